@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(glint VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GLINT_WERROR "Treat warnings as errors" OFF)
+option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GLINT_TESTS "Build the test suite (needs GoogleTest and OSMesa)" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
+pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
+pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
+
+# Warnings and sanitizers travel on an INTERFACE target.
+add_library(glint_warnings INTERFACE)
+target_compile_options(glint_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${GLINT_WERROR}>:-Werror>)
+if(GLINT_SANITIZE)
+  target_compile_options(glint_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(glint_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_library(glint_lib
+  src/shading/shading.cpp
+  src/geometry/mesh.cpp
+  src/geometry/obj.cpp
+  src/scene/scene.cpp
+  src/scene/default_scene.cpp
+  src/render/transform.cpp
+  src/render/render.cpp
+  src/image/image.cpp)
+set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
+target_include_directories(glint_lib PUBLIC include)
+target_link_libraries(glint_lib
+  PUBLIC PkgConfig::GLM glint_warnings
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads)
+
+add_executable(glint_cli apps/glint.cpp)
+set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(glint_cli PRIVATE glint_lib PkgConfig::CLI11)
+
+if(GLINT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

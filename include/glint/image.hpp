@@ -1,0 +1,33 @@
+// Images and their encoding (PNG, PPM).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace glint {
+
+// An 8-bit RGB image, first row at the top.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  // width * height * 3 bytes
+
+  std::uint8_t* pixel(int x, int y) noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
+  const std::uint8_t* pixel(int x, int y) const noexcept {
+    return &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
+  }
+};
+
+// Writes PNG or PPM, chosen by the extension (.png, .ppm). The image is written
+// to a temporary file beside `path` and renamed into place, so a failure never
+// leaves a partial image. Throws InputError when the path cannot be written.
+void write_image(const Image& image, const std::filesystem::path& path);
+
+// True when `path` ends in an extension write_image knows.
+bool is_image_path(const std::filesystem::path& path);
+
+// Reads a PNG written by write_image (or any 8-bit RGB/RGBA PNG).
+Image read_png(const std::filesystem::path& path);
+
+}  // namespace glint

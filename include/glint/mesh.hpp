@@ -1,0 +1,41 @@
+// Triangle meshes: loading Wavefront OBJ/MTL, generating primitives, normals.
+#pragma once
+
+#include "glint/error.hpp"
+#include "glint/shading.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+namespace glint {
+
+// An indexed triangle mesh in object space; normals are per vertex, unit length.
+struct Mesh {
+  std::vector<Vec3> positions;               // object-space vertex positions
+  std::vector<Vec3> normals;                 // one per position
+  std::vector<std::uint32_t> indices;        // three per triangle, counter-clockwise front faces
+  std::optional<Material> material;          // the OBJ's MTL material, when it has one
+
+  std::size_t triangle_count() const noexcept { return indices.size() / 3; }
+};
+
+// Loads an OBJ file. `vn` normals are used where every face corner has one;
+// otherwise smooth normals are computed. The first MTL material used by a face
+// becomes `material` (Ke, Ka, Kd, Ks, Ns). Errors name the file and line.
+Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr);
+
+// Replaces the normals by area-weighted averages of the face normals at each vertex.
+void compute_smooth_normals(Mesh& mesh);
+
+// A torus around the z axis: `major` radius of the ring, `minor` of the tube.
+Mesh make_torus(float major, float minor, int slices, int rings);
+
+// A UV sphere centred at the origin, poles on the z axis.
+Mesh make_sphere(float radius, int slices, int stacks);
+
+// Writes `mesh` as OBJ text with `v` and `vn` lines (for tests and tools).
+void save_obj(const Mesh& mesh, const std::filesystem::path& path);
+
+}  // namespace glint

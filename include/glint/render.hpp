@@ -1,0 +1,53 @@
+// The renderer: a scene in, pixels out, exactly as OpenGL 2.1 draws it.
+// No global state: a render is a function of a scene and options, and any
+// number of renders may run at once.
+#pragma once
+
+#include "glint/error.hpp"
+#include "glint/image.hpp"
+#include "glint/scene.hpp"
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include <cstddef>
+#include <optional>
+
+namespace glint {
+
+using Mat3 = glm::mat3;
+using Mat4 = glm::mat4;
+
+// What a render may override in its scene, and its limits.
+struct RenderOptions {
+  std::optional<int> width;                   // overrides Scene::width
+  std::optional<int> height;                  // overrides Scene::height
+  std::optional<IlluminationModel> model;     // overrides Scene::model
+  std::optional<Shading> shading;             // overrides Scene::shading
+  std::size_t max_memory = std::size_t{4} << 30;  // bytes the framebuffers may take
+  int threads = 0;                            // 0: one per hardware thread
+};
+
+// Milliseconds spent in each stage of one render.
+struct RenderTimings {
+  double geometry = 0;  // vertex transform and lighting, clipping, setup
+  double raster = 0;    // rasterization and depth test
+  double shading = 0;   // per-pixel interpolation and lighting
+};
+
+// The matrices of a scene's camera, as the GL calls build them.
+Mat4 eye_from_world(const Camera& camera);                    // gluLookAt
+Mat4 clip_from_eye(const Camera& camera, float aspect);       // gluPerspective or glOrtho
+Mat4 object_to_world(const std::vector<TransformStep>& steps);  // glTranslate/... in order
+Mat3 normal_matrix(const Mat4& eye_from_object);              // inverse transpose of the upper 3x3
+
+// The lights of a scene in eye space, as glLight stores them.
+std::vector<Light> eye_space_lights(const Scene& scene);
+
+// Bytes of framebuffer a render of width x height needs.
+std::size_t framebuffer_bytes(int width, int height) noexcept;
+
+// Renders the scene. Throws InputError when the image would exceed max_memory.
+Image render(const Scene& scene, const RenderOptions& options = {}, RenderTimings* timings = nullptr);
+
+}  // namespace glint

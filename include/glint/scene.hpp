@@ -1,0 +1,93 @@
+// Scene files (version 1 of the contract in the README): parsed and fully
+// validated into plain structs; every error is found here.
+#pragma once
+
+#include "glint/error.hpp"
+#include "glint/mesh.hpp"
+#include "glint/shading.hpp"
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glint {
+
+// The camera: gluLookAt, then gluPerspective or glOrtho.
+struct Camera {
+  Vec3 eye{0.0f, 0.0f, 5.0f};     // gluLookAt eye, world space
+  Vec3 target{0.0f, 0.0f, 0.0f};  // gluLookAt center
+  Vec3 up{0.0f, 1.0f, 0.0f};      // gluLookAt up, not parallel to target - eye
+  float fovy = 45.0f;             // vertical field of view, degrees, (0, 180)
+  std::optional<float> orthographic_height;  // set: glOrtho with this height instead
+  float near_plane = 0.1f;        // clip distance > 0 (perspective)
+  float far_plane = 100.0f;       // clip distance > near
+};
+
+// How colors are interpolated across a triangle.
+enum class Shading {
+  flat,     // one color per triangle: the face normal lit at the centroid
+  gouraud,  // lit at the vertices, clamped colors interpolated
+  phong,    // position and normal interpolated, normal renormalized, lit per pixel
+};
+std::string_view to_string(Shading shading) noexcept;
+std::optional<Shading> shading_from_string(std::string_view name) noexcept;
+
+// Where a light's position and spot direction are given.
+enum class LightSpace {
+  world,  // set after the camera (glLight after gluLookAt)
+  eye,    // fixed to the camera (glLight before gluLookAt)
+};
+
+// A light as the scene file gives it.
+struct SceneLight {
+  Light light;                          // position and spot direction in `space`
+  LightSpace space = LightSpace::world;
+};
+
+// One step of an object's transform, applied as the matching GL call.
+struct TransformStep {
+  enum class Kind { translate, rotate, scale, matrix } kind = Kind::translate;
+  std::array<float, 16> values{};  // translate/scale: x,y,z; rotate: degrees,x,y,z; matrix: row-major
+};
+
+// One drawn object.
+struct Object {
+  std::shared_ptr<const Mesh> mesh;       // object-space geometry
+  Material material;                      // front material
+  Material back_material;                 // used for back faces with two-sided lighting
+  std::vector<TransformStep> transform;   // glTranslate/glRotate/glScale/glMultMatrix, in order
+};
+
+// A whole scene, everything a render needs.
+struct Scene {
+  int width = 640;                        // image width, pixels >= 1
+  int height = 480;                       // image height, pixels >= 1
+  Color background{0.0f, 0.0f, 0.0f, 1.0f};  // clear color
+  Camera camera;
+  IlluminationModel model = IlluminationModel::blinn_phong;
+  Shading shading = Shading::phong;
+  LightModel light_model;
+  std::vector<SceneLight> lights;         // any number
+  std::vector<Object> objects;
+};
+
+// Reads and validates a scene file, loading the meshes it names (relative to
+// the file). Throws InputError naming the file, line:col or JSON path.
+Scene load_scene(const std::filesystem::path& path, Warnings* warnings = nullptr);
+
+// The same from text already in memory; `file` names it in errors and is the
+// base of relative mesh paths.
+Scene parse_scene(const std::string& text, const std::filesystem::path& file,
+                  Warnings* warnings = nullptr);
+
+// The built-in default scene: a torus and a sphere lit the lecture's way.
+Scene default_scene();
+
+// A scene that frames a bare model: camera on its bounding sphere, a headlight
+// and a key light, its MTL material (or a plastic one).
+Scene scene_for_model(std::shared_ptr<const Mesh> mesh);
+
+}  // namespace glint

@@ -1,0 +1,92 @@
+// The conformance suite: every scene under tests/conformance/ rendered by glint
+// and by Mesa (llvmpipe), with at most 100 pixels per million differing by
+// more than 2 levels in any channel.
+#include "conformance.hpp"
+#include "reference/gl_reference.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+namespace glint::testing {
+
+ImageDiff compare(const Image& a, const Image& b, int tolerance) {
+  ImageDiff d;
+  d.pixels = static_cast<std::size_t>(a.width) * a.height;
+  for (std::size_t p = 0; p < d.pixels; ++p) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.rgb[3 * p + c]) - int(b.rgb[3 * p + c])));
+    d.max_difference = std::max(d.max_difference, worst);
+    if (worst > tolerance) ++d.over;
+  }
+  return d;
+}
+
+Image diff_image(const Image& a, const Image& b, int tolerance) {
+  Image out = a;
+  for (std::size_t p = 0; p < a.rgb.size() / 3; ++p) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.rgb[3 * p + c]) - int(b.rgb[3 * p + c])));
+    const auto grey = static_cast<std::uint8_t>(std::min(64 + worst * 16, 255));
+    if (worst > tolerance) out.rgb[3 * p] = 255, out.rgb[3 * p + 1] = 0, out.rgb[3 * p + 2] = 0;
+    else out.rgb[3 * p] = out.rgb[3 * p + 1] = out.rgb[3 * p + 2] = grey;
+  }
+  return out;
+}
+
+namespace {
+
+constexpr int tolerance = 2;         // levels of 255
+constexpr double bar_ppm = 100.0;    // pixels per million allowed over the tolerance
+
+std::filesystem::path conformance_dir() {
+  return std::filesystem::path(GLINT_SOURCE_DIR) / "tests" / "conformance";
+}
+
+std::vector<std::string> scene_names() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(conformance_dir()))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Conformance, MatchesMesa) {
+  const std::string name = GetParam();
+  const Scene scene = load_scene(conformance_dir() / (name + ".json"));
+  reference::GlPath path;
+  const Image mesa = reference::render_gl(scene, {}, &path);
+  const Image ours = render(scene);
+  ASSERT_EQ(ours.width, mesa.width);
+  ASSERT_EQ(ours.height, mesa.height);
+  const ImageDiff d = compare(ours, mesa, tolerance);
+  std::printf("[conformance] %-28s %8.1f ppm  (%zu of %zu pixels > %d levels, max %d; Mesa %s)\n",
+              name.c_str(), d.ppm(), d.over, d.pixels, tolerance, d.max_difference,
+              reference::to_string(path).c_str());
+  const char* keep = std::getenv("GLINT_CONFORMANCE_IMAGES");
+  if (d.ppm() > bar_ppm || keep) {
+    const std::filesystem::path out = std::filesystem::current_path() / "conformance-diffs";
+    std::filesystem::create_directories(out);
+    write_image(ours, out / (name + "-glint.png"));
+    write_image(mesa, out / (name + "-mesa.png"));
+    write_image(diff_image(ours, mesa, tolerance), out / (name + "-diff.png"));
+    if (d.ppm() > bar_ppm)
+      ADD_FAILURE() << "scene " << name << ": " << d.ppm() << " ppm differ from Mesa by more than "
+                    << tolerance << " levels (bar " << bar_ppm << "); diff image "
+                    << (out / (name + "-diff.png")).string();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, ::testing::ValuesIn(scene_names()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace glint::testing

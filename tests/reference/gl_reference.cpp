@@ -1,0 +1,468 @@
+#include "reference/gl_reference.hpp"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/glu.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace glint::reference {
+
+std::string to_string(GlPath path) {
+  switch (path) {
+    case GlPath::fixed_function: return "fixed-function";
+    case GlPath::glsl_per_vertex: return "glsl-per-vertex";
+    case GlPath::glsl_per_fragment: return "glsl-per-fragment";
+    case GlPath::glsl_flat: return "glsl-flat";
+  }
+  return "?";
+}
+
+namespace {
+
+// GL 2.0 entry points, fetched from OSMesa.
+struct Gl20 {
+  PFNGLCREATESHADERPROC CreateShader;
+  PFNGLSHADERSOURCEPROC ShaderSource;
+  PFNGLCOMPILESHADERPROC CompileShader;
+  PFNGLGETSHADERIVPROC GetShaderiv;
+  PFNGLGETSHADERINFOLOGPROC GetShaderInfoLog;
+  PFNGLCREATEPROGRAMPROC CreateProgram;
+  PFNGLATTACHSHADERPROC AttachShader;
+  PFNGLLINKPROGRAMPROC LinkProgram;
+  PFNGLGETPROGRAMIVPROC GetProgramiv;
+  PFNGLGETPROGRAMINFOLOGPROC GetProgramInfoLog;
+  PFNGLUSEPROGRAMPROC UseProgram;
+  PFNGLGETUNIFORMLOCATIONPROC GetUniformLocation;
+  PFNGLUNIFORM1IPROC Uniform1i;
+  PFNGLUNIFORM1FPROC Uniform1f;
+  PFNGLUNIFORM3FVPROC Uniform3fv;
+  PFNGLUNIFORM4FVPROC Uniform4fv;
+  PFNGLUNIFORM1FVPROC Uniform1fv;
+
+  Gl20() {
+    auto get = [](const char* name) {
+      auto p = OSMesaGetProcAddress(name);
+      if (!p) throw std::runtime_error(std::string("OSMesa lacks ") + name);
+      return p;
+    };
+#define GLINT_LOAD(name) name = reinterpret_cast<decltype(name)>(get("gl" #name))
+    GLINT_LOAD(CreateShader); GLINT_LOAD(ShaderSource); GLINT_LOAD(CompileShader);
+    GLINT_LOAD(GetShaderiv); GLINT_LOAD(GetShaderInfoLog); GLINT_LOAD(CreateProgram);
+    GLINT_LOAD(AttachShader); GLINT_LOAD(LinkProgram); GLINT_LOAD(GetProgramiv);
+    GLINT_LOAD(GetProgramInfoLog); GLINT_LOAD(UseProgram); GLINT_LOAD(GetUniformLocation);
+    GLINT_LOAD(Uniform1i); GLINT_LOAD(Uniform1f); GLINT_LOAD(Uniform3fv); GLINT_LOAD(Uniform4fv);
+    GLINT_LOAD(Uniform1fv);
+#undef GLINT_LOAD
+  }
+};
+
+// The lighting equation in GLSL 1.20, written from the contract on its own.
+const char* lighting_glsl = R"(
+uniform vec4 light_position[NUM_LIGHTS];   // eye space
+uniform vec3 light_ambient[NUM_LIGHTS];
+uniform vec3 light_diffuse[NUM_LIGHTS];
+uniform vec3 light_specular[NUM_LIGHTS];
+uniform vec3 light_spot_direction[NUM_LIGHTS];
+uniform float light_spot_cos_cutoff[NUM_LIGHTS];  // -2: no spotlight
+uniform float light_spot_exponent[NUM_LIGHTS];
+uniform vec3 light_attenuation[NUM_LIGHTS];
+uniform vec3 global_ambient;
+uniform int model;          // 0 emissive, 1 ambient, 2 lambert, 3 blinn-phong, 4 phong
+uniform bool local_viewer;
+uniform bool separate_specular;
+uniform bool two_sided;
+struct Surface { vec3 emission; vec3 ambient; vec3 diffuse; vec3 specular; float shininess; };
+uniform Surface front_material;
+uniform Surface back_material;
+
+float power(float x, float y) {
+  if (y == 0.0) return 1.0;
+  return x <= 0.0 ? 0.0 : pow(x, y);
+}
+
+// Returns the unclamped primary color; `specular` gets the specular sum.
+vec3 lighting(vec3 P, vec3 N, Surface m, out vec3 specular) {
+  vec3 color = m.emission;
+  specular = vec3(0.0);
+  if (model == 0) return color;
+  color += m.ambient * global_ambient;
+  vec3 V = local_viewer ? normalize(-P) : vec3(0.0, 0.0, 1.0);
+  for (int j = 0; j < NUM_LIGHTS; ++j) {
+    vec3 L;
+    float scale = 1.0;
+    if (light_position[j].w == 0.0) {
+      L = normalize(light_position[j].xyz);
+    } else {
+      vec3 VP = light_position[j].xyz / light_position[j].w - P;
+      float d = length(VP);
+      L = VP / d;
+      scale = 1.0 / (light_attenuation[j].x + light_attenuation[j].y * d + light_attenuation[j].z * d * d);
+      if (light_spot_cos_cutoff[j] > -1.5) {
+        float c = dot(-L, normalize(light_spot_direction[j]));
+        scale *= c >= light_spot_cos_cutoff[j] ? power(max(c, 0.0), light_spot_exponent[j]) : 0.0;
+      }
+    }
+    color += scale * m.ambient * light_ambient[j];
+    if (model == 1) continue;
+    float NdotL = dot(N, L);
+    if (NdotL > 0.0) {
+      color += scale * NdotL * m.diffuse * light_diffuse[j];
+      if (model == 2) continue;
+      float f;
+      if (model == 4) {
+        vec3 R = 2.0 * NdotL * N - L;
+        f = power(max(dot(R, V), 0.0), m.shininess);
+      } else {
+        vec3 H = normalize(L + V);
+        f = power(max(dot(N, H), 0.0), m.shininess);
+      }
+      specular += scale * f * m.specular * light_specular[j];
+    }
+  }
+  return color;
+}
+
+// The clamped colors GL carries: primary, secondary (separate specular).
+void lit(vec3 P, vec3 N, Surface m, out vec3 primary, out vec3 secondary) {
+  vec3 s;
+  vec3 c = lighting(P, N, m, s);
+  if (separate_specular) {
+    primary = clamp(c, 0.0, 1.0);
+    secondary = clamp(s, 0.0, 1.0);
+  } else {
+    primary = clamp(c + s, 0.0, 1.0);
+    secondary = vec3(0.0);
+  }
+}
+)";
+
+// Per vertex: gouraud (and flat, whose three vertices carry the face normal and centroid).
+const char* per_vertex_vs = R"(
+attribute vec3 centroid;
+uniform bool flat_faces;
+varying vec3 front_primary; varying vec3 front_secondary;
+varying vec3 back_primary; varying vec3 back_secondary;
+void main() {
+  vec4 P = gl_ModelViewMatrix * (flat_faces ? vec4(centroid, 1.0) : gl_Vertex);
+  vec3 N = normalize(gl_NormalMatrix * gl_Normal);
+  lit(P.xyz, N, front_material, front_primary, front_secondary);
+  if (two_sided) lit(P.xyz, -N, back_material, back_primary, back_secondary);
+  else { back_primary = front_primary; back_secondary = front_secondary; }
+  gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+}
+)";
+const char* per_vertex_fs = R"(
+varying vec3 front_primary; varying vec3 front_secondary;
+varying vec3 back_primary; varying vec3 back_secondary;
+void main() {
+  vec3 c = gl_FrontFacing ? front_primary + front_secondary : back_primary + back_secondary;
+  gl_FragColor = vec4(clamp(c, 0.0, 1.0), 1.0);
+}
+)";
+
+// Per fragment: phong shading.
+const char* per_fragment_vs = R"(
+varying vec3 eye_position; varying vec3 eye_normal;
+void main() {
+  eye_position = (gl_ModelViewMatrix * gl_Vertex).xyz;
+  eye_normal = normalize(gl_NormalMatrix * gl_Normal);
+  gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+}
+)";
+const char* per_fragment_fs = R"(
+varying vec3 eye_position; varying vec3 eye_normal;
+void main() {
+  vec3 N = normalize(eye_normal);
+  vec3 p, s;
+  if (two_sided && !gl_FrontFacing) lit(eye_position, -N, back_material, p, s);
+  else lit(eye_position, N, front_material, p, s);
+  gl_FragColor = vec4(clamp(p + s, 0.0, 1.0), 1.0);
+}
+)";
+
+struct ContextDeleter {
+  void operator()(osmesa_context* c) const noexcept { OSMesaDestroyContext(c); }
+};
+
+GLuint compile(const Gl20& gl, GLenum kind, const std::string& source) {
+  const GLuint s = gl.CreateShader(kind);
+  const char* text = source.c_str();
+  gl.ShaderSource(s, 1, &text, nullptr);
+  gl.CompileShader(s);
+  GLint ok = 0;
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("GLSL compile failed: ") + log);
+  }
+  return s;
+}
+
+void set_material_uniforms(const Gl20& gl, GLuint program, const char* name, const Material& m) {
+  auto loc = [&](const char* field) {
+    return gl.GetUniformLocation(program, (std::string(name) + "." + field).c_str());
+  };
+  gl.Uniform3fv(loc("emission"), 1, &m.emission[0]);
+  gl.Uniform3fv(loc("ambient"), 1, &m.ambient[0]);
+  gl.Uniform3fv(loc("diffuse"), 1, &m.diffuse[0]);
+  gl.Uniform3fv(loc("specular"), 1, &m.specular[0]);
+  gl.Uniform1f(loc("shininess"), m.shininess);
+}
+
+void gl_material(GLenum face, const Material& m) {
+  glMaterialfv(face, GL_EMISSION, &m.emission[0]);
+  glMaterialfv(face, GL_AMBIENT, &m.ambient[0]);
+  glMaterialfv(face, GL_DIFFUSE, &m.diffuse[0]);
+  glMaterialfv(face, GL_SPECULAR, &m.specular[0]);
+  glMaterialf(face, GL_SHININESS, m.shininess);
+}
+
+void apply_transform(const std::vector<TransformStep>& steps) {
+  for (const TransformStep& s : steps) {
+    const auto& v = s.values;
+    switch (s.kind) {
+      case TransformStep::Kind::translate: glTranslatef(v[0], v[1], v[2]); break;
+      case TransformStep::Kind::rotate: glRotatef(v[0], v[1], v[2], v[3]); break;
+      case TransformStep::Kind::scale: glScalef(v[0], v[1], v[2]); break;
+      case TransformStep::Kind::matrix: glMultTransposeMatrixf(v.data()); break;  // row-major
+    }
+  }
+}
+
+// Sets glLight i from a scene light under the current modelview, with the
+// terms the model leaves out set to zero.
+void gl_light(GLenum id, const Light& l, IlluminationModel model) {
+  const Color black{0.0f, 0.0f, 0.0f, 1.0f};
+  glEnable(id);
+  glLightfv(id, GL_POSITION, &l.position[0]);
+  glLightfv(id, GL_AMBIENT, &l.ambient[0]);
+  glLightfv(id, GL_DIFFUSE, model >= IlluminationModel::lambert ? &l.diffuse[0] : &black[0]);
+  glLightfv(id, GL_SPECULAR, model >= IlluminationModel::blinn_phong ? &l.specular[0] : &black[0]);
+  glLightfv(id, GL_SPOT_DIRECTION, &l.spot_direction[0]);
+  glLightf(id, GL_SPOT_CUTOFF, l.spot_cutoff);
+  glLightf(id, GL_SPOT_EXPONENT, l.spot_exponent);
+  glLightf(id, GL_CONSTANT_ATTENUATION, l.constant_attenuation);
+  glLightf(id, GL_LINEAR_ATTENUATION, l.linear_attenuation);
+  glLightf(id, GL_QUADRATIC_ATTENUATION, l.quadratic_attenuation);
+}
+
+}  // namespace
+
+Image render_gl(const Scene& scene, const RenderOptions& options, GlPath* path_out) {
+  const int width = options.width.value_or(scene.width);
+  const int height = options.height.value_or(scene.height);
+  const IlluminationModel model = options.model.value_or(scene.model);
+  const Shading shading = options.shading.value_or(scene.shading);
+
+  std::vector<const SceneLight*> lights;
+  for (const SceneLight& l : scene.lights)
+    if (l.light.enabled) lights.push_back(&l);
+  bool fixed_ok = shading == Shading::gouraud && model != IlluminationModel::phong && lights.size() <= 8;
+  for (const SceneLight* l : lights) fixed_ok = fixed_ok && l->light.spot_exponent <= 128.0f;
+  for (const Object& o : scene.objects)
+    fixed_ok = fixed_ok && o.material.shininess <= 128.0f && o.back_material.shininess <= 128.0f;
+  const GlPath path = fixed_ok ? GlPath::fixed_function
+                      : shading == Shading::phong ? GlPath::glsl_per_fragment
+                      : shading == Shading::flat  ? GlPath::glsl_flat
+                                                  : GlPath::glsl_per_vertex;
+  if (path_out) *path_out = path;
+
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 2,
+                         OSMESA_CONTEXT_MINOR_VERSION, 1, 0};
+  std::unique_ptr<osmesa_context, ContextDeleter> context(OSMesaCreateContextAttribs(attribs, nullptr));
+  if (!context) throw std::runtime_error("OSMesaCreateContextAttribs failed");
+  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(width) * height * 4);
+  if (!OSMesaMakeCurrent(context.get(), buffer.data(), GL_UNSIGNED_BYTE, width, height))
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  const Gl20 gl;
+
+  glViewport(0, 0, width, height);
+  glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glFrontFace(GL_CCW);
+  glEnable(GL_NORMALIZE);
+
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  const double aspect = double(width) / double(height);
+  const Camera& cam = scene.camera;
+  if (cam.orthographic_height) {
+    const double h = *cam.orthographic_height / 2.0;
+    glOrtho(-h * aspect, h * aspect, -h, h, cam.near_plane, cam.far_plane);
+  } else {
+    gluPerspective(cam.fovy, aspect, cam.near_plane, cam.far_plane);
+  }
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+
+  // Lights in eye space: the fixed-function path sets them with glLight; the
+  // GLSL path reads back the modelview GL built and transforms them alike.
+  GLuint program = 0;
+  std::vector<Light> eye_lights;
+  GLfloat view[16];
+  auto set_lights = [&](LightSpace space, const GLfloat* m) {
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      if (lights[i]->space != space) continue;
+      if (path == GlPath::fixed_function) {
+        gl_light(GL_LIGHT0 + static_cast<GLenum>(i), lights[i]->light, model);
+        continue;
+      }
+      Light l = lights[i]->light;
+      const Vec4 p = l.position;
+      const Vec3 s = l.spot_direction;
+      for (int r = 0; r < 4; ++r) l.position[r] = m[r] * p.x + m[4 + r] * p.y + m[8 + r] * p.z + m[12 + r] * p.w;
+      for (int r = 0; r < 3; ++r) l.spot_direction[r] = m[r] * s.x + m[4 + r] * s.y + m[8 + r] * s.z;
+      eye_lights[i] = l;
+    }
+  };
+  eye_lights.resize(lights.size());
+  const GLfloat identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  set_lights(LightSpace::eye, identity);
+  gluLookAt(cam.eye.x, cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x,
+            cam.up.y, cam.up.z);
+  glGetFloatv(GL_MODELVIEW_MATRIX, view);
+  set_lights(LightSpace::world, view);
+
+  const Color zero{0.0f, 0.0f, 0.0f, 1.0f};
+  if (path == GlPath::fixed_function) {
+    glEnable(GL_LIGHTING);
+    glShadeModel(GL_SMOOTH);
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT,
+                   model == IlluminationModel::emissive ? &zero[0] : &scene.light_model.ambient[0]);
+    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, scene.light_model.local_viewer);
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, scene.light_model.two_sided);
+    glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
+                  scene.light_model.separate_specular ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR);
+    if (model == IlluminationModel::emissive)
+      for (std::size_t i = 0; i < lights.size(); ++i) glDisable(GL_LIGHT0 + static_cast<GLenum>(i));
+  } else {
+    const std::string header = "#version 120\n#define NUM_LIGHTS " +
+                               std::to_string(std::max<std::size_t>(lights.size(), 1)) + "\n" +
+                               lighting_glsl;
+    const bool per_fragment = path == GlPath::glsl_per_fragment;
+    program = gl.CreateProgram();
+    gl.AttachShader(program, compile(gl, GL_VERTEX_SHADER, header + (per_fragment ? per_fragment_vs : per_vertex_vs)));
+    gl.AttachShader(program, compile(gl, GL_FRAGMENT_SHADER, header + (per_fragment ? per_fragment_fs : per_vertex_fs)));
+    gl.LinkProgram(program);
+    GLint ok = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[4096];
+      gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+      throw std::runtime_error(std::string("GLSL link failed: ") + log);
+    }
+    gl.UseProgram(program);
+    auto u = [&](const char* name) { return gl.GetUniformLocation(program, name); };
+    const int n = static_cast<int>(lights.size());
+    if (n == 0) {  // one black light keeps the arrays non-empty
+      Light dark;
+      dark.diffuse = dark.specular = zero;
+      eye_lights.push_back(dark);
+    }
+    std::vector<float> pos, amb, dif, spe, dir, cosc, expo, att;
+    for (const Light& l : eye_lights) {
+      pos.insert(pos.end(), {l.position.x, l.position.y, l.position.z, l.position.w});
+      amb.insert(amb.end(), {l.ambient.r, l.ambient.g, l.ambient.b});
+      dif.insert(dif.end(), {l.diffuse.r, l.diffuse.g, l.diffuse.b});
+      spe.insert(spe.end(), {l.specular.r, l.specular.g, l.specular.b});
+      dir.insert(dir.end(), {l.spot_direction.x, l.spot_direction.y, l.spot_direction.z});
+      cosc.push_back(l.spot_cutoff == 180.0f ? -2.0f : std::cos(l.spot_cutoff * float(M_PI) / 180.0f));
+      expo.push_back(l.spot_exponent);
+      att.insert(att.end(), {l.constant_attenuation, l.linear_attenuation, l.quadratic_attenuation});
+    }
+    const int count = static_cast<int>(eye_lights.size());
+    gl.Uniform4fv(u("light_position"), count, pos.data());
+    gl.Uniform3fv(u("light_ambient"), count, amb.data());
+    gl.Uniform3fv(u("light_diffuse"), count, dif.data());
+    gl.Uniform3fv(u("light_specular"), count, spe.data());
+    gl.Uniform3fv(u("light_spot_direction"), count, dir.data());
+    gl.Uniform1fv(u("light_spot_cos_cutoff"), count, cosc.data());
+    gl.Uniform1fv(u("light_spot_exponent"), count, expo.data());
+    gl.Uniform3fv(u("light_attenuation"), count, att.data());
+    gl.Uniform3fv(u("global_ambient"), 1, &scene.light_model.ambient[0]);
+    gl.Uniform1i(u("model"), static_cast<int>(model));
+    gl.Uniform1i(u("local_viewer"), scene.light_model.local_viewer);
+    gl.Uniform1i(u("separate_specular"), scene.light_model.separate_specular);
+    gl.Uniform1i(u("two_sided"), scene.light_model.two_sided);
+    gl.Uniform1i(u("flat_faces"), path == GlPath::glsl_flat);
+  }
+
+  PFNGLVERTEXATTRIBPOINTERPROC VertexAttribPointer =
+      reinterpret_cast<PFNGLVERTEXATTRIBPOINTERPROC>(OSMesaGetProcAddress("glVertexAttribPointer"));
+  PFNGLENABLEVERTEXATTRIBARRAYPROC EnableVertexAttribArray =
+      reinterpret_cast<PFNGLENABLEVERTEXATTRIBARRAYPROC>(OSMesaGetProcAddress("glEnableVertexAttribArray"));
+  PFNGLGETATTRIBLOCATIONPROC GetAttribLocation =
+      reinterpret_cast<PFNGLGETATTRIBLOCATIONPROC>(OSMesaGetProcAddress("glGetAttribLocation"));
+
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  for (const Object& object : scene.objects) {
+    glPushMatrix();
+    apply_transform(object.transform);
+    if (path == GlPath::fixed_function) {
+      gl_material(GL_FRONT, object.material);
+      gl_material(GL_BACK, object.back_material);
+    } else {
+      set_material_uniforms(gl, program, "front_material", object.material);
+      set_material_uniforms(gl, program, "back_material", object.back_material);
+    }
+    const Mesh& mesh = *object.mesh;
+    if (path == GlPath::glsl_flat) {
+      // Unshared corners: each carries its face's normal and centroid.
+      std::vector<Vec3> p, n, c;
+      for (std::size_t f = 0; f < mesh.triangle_count(); ++f) {
+        const Vec3 a = mesh.positions[mesh.indices[3 * f]], b = mesh.positions[mesh.indices[3 * f + 1]],
+                   d = mesh.positions[mesh.indices[3 * f + 2]];
+        const Vec3 normal = glm::cross(b - a, d - a);
+        const Vec3 centroid = (a + b + d) / 3.0f;
+        p.insert(p.end(), {a, b, d});
+        n.insert(n.end(), {normal, normal, normal});
+        c.insert(c.end(), {centroid, centroid, centroid});
+      }
+      const GLint loc = GetAttribLocation(program, "centroid");
+      glVertexPointer(3, GL_FLOAT, 0, p.data());
+      glNormalPointer(GL_FLOAT, 0, n.data());
+      if (loc >= 0) {
+        EnableVertexAttribArray(static_cast<GLuint>(loc));
+        VertexAttribPointer(static_cast<GLuint>(loc), 3, GL_FLOAT, GL_FALSE, 0, c.data());
+      }
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(p.size()));
+      glFinish();
+    } else {
+      glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
+      glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT,
+                     mesh.indices.data());
+    }
+    glPopMatrix();
+  }
+  glFinish();
+
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgb.resize(static_cast<std::size_t>(width) * height * 3);
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t* src = &rgba[(static_cast<std::size_t>(height - 1 - y) * width + x) * 4];
+      std::uint8_t* dst = image.pixel(x, y);
+      dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
+    }
+  return image;
+}
+
+}  // namespace glint::reference

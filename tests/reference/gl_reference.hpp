@@ -1,0 +1,21 @@
+// The reference renderer: a glint scene drawn by Mesa (llvmpipe through OSMesa,
+// a GL 2.1 compatibility context). Blinn-Phong-family gouraud scenes with at
+// most 8 lights use real glLight/glMaterial; the rest use GLSL 1.20 shaders
+// that evaluate the same equation per vertex or per fragment.
+#pragma once
+
+#include "glint/render.hpp"
+
+#include <string>
+
+namespace glint::reference {
+
+// How the reference drew a scene.
+enum class GlPath { fixed_function, glsl_per_vertex, glsl_per_fragment, glsl_flat };
+std::string to_string(GlPath path);
+
+// Draws `scene` with Mesa and reads the pixels back (first row at the top).
+// Throws std::runtime_error when OSMesa or a shader fails.
+Image render_gl(const Scene& scene, const RenderOptions& options = {}, GlPath* path = nullptr);
+
+}  // namespace glint::reference
