@@ -1,1 +1,122 @@
+// OBJ loading, its errors, and generated meshes with known normals.
+#include "glint/mesh.hpp"
+
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace glint {
+namespace {
+
+class Obj : public ::testing::Test {
+protected:
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("glint_mesh_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  void SetUp() override { std::filesystem::create_directories(dir); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+  std::string error_of(const std::string& text) {
+    try {
+      load_obj(write("bad.obj", text));
+    } catch (const InputError& e) {
+      return e.describe();
+    }
+    return "no error";
+  }
+};
+
+TEST_F(Obj, UsesVnNormals) {
+  const Mesh m = load_obj(write("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 0 1 0\n"
+                                          "f 1//1 2//1 3//2\n"));
+  ASSERT_EQ(m.triangle_count(), 1u);
+  EXPECT_EQ(m.positions.size(), 3u);
+  EXPECT_EQ(m.normals[0], Vec3(0, 0, 1));  // renormalized
+  EXPECT_EQ(m.normals[2], Vec3(0, 1, 0));
+}
+
+TEST_F(Obj, ComputesSmoothNormalsWhenAbsent) {
+  // Two triangles of a unit square in z = 0, one of them wound clockwise away:
+  // all normals are +z for a consistently wound square.
+  const Mesh m = load_obj(write("b.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  ASSERT_EQ(m.triangle_count(), 2u);  // the quad is triangulated
+  for (const Vec3& n : m.normals) EXPECT_NEAR(glm::distance(n, Vec3(0, 0, 1)), 0.0f, 1e-6f);
+}
+
+TEST_F(Obj, SmoothNormalsAreAreaWeighted) {
+  // A roof: a big face with normal +z and a small one with normal +x share vertex 1.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {4, 0, 0}, {0, 4, 0}, {0, 0, -1}, {0, 1, 0}};
+  m.indices = {0, 1, 2, 0, 4, 3};
+  compute_smooth_normals(m);
+  const Vec3 expected = glm::normalize(Vec3(-1.0f, 0.0f, 16.0f));  // areas 8 and 0.5
+  EXPECT_NEAR(glm::distance(m.normals[0], expected), 0.0f, 1e-6f);
+}
+
+TEST_F(Obj, UsesTheMtlMaterial) {
+  write("c.mtl", "newmtl shiny\nKa 0.1 0.2 0.3\nKd 0.4 0.5 0.6\nKs 0.7 0.8 0.9\nNs 77\n");
+  const Mesh m = load_obj(write("c.obj", "mtllib c.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
+  ASSERT_TRUE(m.material);
+  EXPECT_EQ(m.material->ambient, Color(0.1f, 0.2f, 0.3f, 1.0f));
+  EXPECT_EQ(m.material->specular, Color(0.7f, 0.8f, 0.9f, 1.0f));
+  EXPECT_EQ(m.material->shininess, 77.0f);
+}
+
+TEST_F(Obj, ErrorsNameFileAndLine) {
+  EXPECT_NE(error_of("v 0 0 0\nv 1 x 0\n").find("bad.obj:2:5: 'x' is not a number"), std::string::npos)
+      << error_of("v 0 0 0\nv 1 x 0\n");
+  EXPECT_NE(error_of("v 0 0\n").find("bad.obj:1:1: 'v' needs 3 numbers"), std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").find("bad.obj:4:7: vertex index 4 is out of range"),
+            std::string::npos) << error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2 3\n").find("normal index 1 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n").find("bad.obj:3:1: a face needs at least 3 vertices"),
+            std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 a\n").find("is not a face vertex"), std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv nan 1 0\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").find("vertex index 0 is out of range"),
+            std::string::npos);
+  try {
+    load_obj(dir / "missing.obj");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.describe().find("missing.obj: cannot open file"), std::string::npos);
+  }
+}
+
+TEST_F(Obj, NegativeIndicesAreRelative) {
+  const Mesh m = load_obj(write("d.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n"));
+  EXPECT_EQ(m.triangle_count(), 1u);
+}
+
+TEST_F(Obj, SaveThenLoadKeepsTheMesh) {
+  const Mesh t = make_torus(1.0f, 0.25f, 12, 8);
+  save_obj(t, dir / "t.obj");
+  const Mesh u = load_obj(dir / "t.obj");
+  EXPECT_EQ(u.triangle_count(), t.triangle_count());
+}
+
+TEST(Generated, SphereNormalsAreRadial) {
+  const Mesh s = make_sphere(2.0f, 16, 8);
+  for (std::size_t i = 0; i < s.positions.size(); ++i) {
+    EXPECT_NEAR(glm::length(s.positions[i]), 2.0f, 1e-5f);
+    EXPECT_NEAR(glm::distance(s.normals[i], s.positions[i] / 2.0f), 0.0f, 1e-5f);
+  }
+}
+
+TEST(Generated, WindingAgreesWithNormals) {
+  for (const Mesh& m : {make_sphere(1.0f, 16, 8), make_torus(1.0f, 0.3f, 16, 8)})
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const auto a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
+      const Vec3 face = glm::cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);
+      if (glm::length(face) < 1e-7f) continue;  // the sphere's pole triangles are degenerate
+      EXPECT_GT(glm::dot(face, m.normals[a] + m.normals[b] + m.normals[c]), 0.0f);
+    }
+}
+
+}  // namespace
+}  // namespace glint

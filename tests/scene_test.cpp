@@ -1,1 +1,174 @@
+// Scene files: defaults, every key, and the errors for bad input.
+#include "glint/scene.hpp"
+
 #include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace glint {
+namespace {
+
+const std::filesystem::path dir = std::filesystem::path(GLINT_SOURCE_DIR) / "tests" / "conformance" / "x.json";
+
+Scene parse(const std::string& text) { return parse_scene(text, dir); }
+
+// The error a scene gives, as the CLI would print it after "glint: error: ".
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.describe();
+  }
+  return "no error";
+}
+
+const std::string sphere = R"("objects": [{"mesh": "meshes/sphere.obj"}])";
+
+TEST(Scene, DefaultsAreOpenGLs) {
+  const Scene s = parse("{" + sphere + "}");
+  EXPECT_EQ(s.width, 640);
+  EXPECT_EQ(s.height, 480);
+  EXPECT_EQ(s.model, IlluminationModel::blinn_phong);
+  EXPECT_EQ(s.shading, Shading::phong);
+  EXPECT_EQ(s.camera.eye, Vec3(0, 0, 5));
+  EXPECT_EQ(s.camera.fovy, 45.0f);
+  EXPECT_EQ(s.light_model.ambient, Color(0.2f, 0.2f, 0.2f, 1.0f));
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_EQ(s.objects[0].material.diffuse, Color(0.8f, 0.8f, 0.8f, 1.0f));
+  EXPECT_EQ(s.objects[0].material.specular, Color(0.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(s.objects[0].back_material.diffuse, s.objects[0].material.diffuse);
+  EXPECT_TRUE(s.lights.empty());
+}
+
+TEST(Scene, ReadsEveryKey) {
+  const Scene s = parse(R"({
+    "width": 10, "height": 20, "background": [0.1, 0.2, 0.3, 0.4],
+    "camera": {"eye": [1, 2, 3], "target": [0, 1, 0], "up": [0, 0, 1], "fovy": 30, "near": 0.5, "far": 50,
+               "orthographic": {"height": 3}},
+    "model": "phong", "shading": "flat",
+    "lightModel": {"ambient": [0, 0, 0], "localViewer": true, "twoSided": true, "separateSpecular": true},
+    "lights": [{"position": [1, 2, 3], "space": "eye", "ambient": [0.1, 0.1, 0.1], "diffuse": [0.5, 0.5, 0.5],
+                "specular": [0.2, 0.2, 0.2], "attenuation": [1, 0.5, 0.25], "spotDirection": [0, -1, 0],
+                "spotCutoff": 45, "spotExponent": 3, "enabled": false}],
+    "materials": {"m": {"emission": [0.1, 0, 0], "ambient": [0, 0.1, 0], "diffuse": [0, 0, 0.5, 0.5],
+                        "specular": [1, 1, 1], "shininess": 500}},
+    "objects": [{"mesh": "meshes/sphere.obj", "material": "m", "backMaterial": {"diffuse": [1, 0, 0]},
+                 "transform": [{"translate": [1, 0, 0]}, {"rotate": [90, 0, 0, 1]}, {"scale": [2, 2, 2]},
+                               {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]}]})");
+  EXPECT_EQ(s.width, 10);
+  EXPECT_EQ(s.background.a, 0.4f);
+  EXPECT_EQ(*s.camera.orthographic_height, 3.0f);
+  EXPECT_EQ(s.model, IlluminationModel::phong);
+  EXPECT_EQ(s.shading, Shading::flat);
+  EXPECT_TRUE(s.light_model.separate_specular);
+  const Light& l = s.lights[0].light;
+  EXPECT_EQ(s.lights[0].space, LightSpace::eye);
+  EXPECT_EQ(l.position, Vec4(1, 2, 3, 1));  // [x,y,z] means w = 1
+  EXPECT_EQ(l.quadratic_attenuation, 0.25f);
+  EXPECT_EQ(l.spot_cutoff, 45.0f);
+  EXPECT_FALSE(l.enabled);
+  EXPECT_EQ(s.objects[0].material.shininess, 500.0f);
+  EXPECT_EQ(s.objects[0].back_material.diffuse, Color(1, 0, 0, 1));
+  ASSERT_EQ(s.objects[0].transform.size(), 4u);
+  EXPECT_EQ(s.objects[0].transform[1].kind, TransformStep::Kind::rotate);
+}
+
+TEST(Scene, SyntaxErrorsGiveLineAndColumn) {
+  const std::string e = error_of("{\n  \"width\": 10,\n  \"height\": ,\n}");
+  EXPECT_NE(e.find("x.json:3:13: invalid JSON"), std::string::npos) << e;
+}
+
+TEST(Scene, UnknownKeysSuggestTheNearestOne) {
+  const std::string e = error_of(R"({"materials": {"m": {"shinyness": 3}}, )" + sphere + "}");
+  EXPECT_NE(e.find("unknown key 'shinyness' (did you mean 'shininess'?) at materials.m.shinyness"),
+            std::string::npos) << e;
+  EXPECT_NE(error_of(R"({"lights": [{"positon": [1,2,3]}], )" + sphere + "}").find("did you mean 'position'"),
+            std::string::npos);
+}
+
+struct BadCase {
+  const char* json;   // inserted before the objects
+  const char* path;   // expected JSON path
+  const char* words;  // expected part of the message
+};
+
+TEST(Scene, EveryBadValueNamesItsPath) {
+  const BadCase cases[] = {
+      {R"("width": 0,)", "at width", "must be in [1"},
+      {R"("width": 2.5,)", "at width", "expected an integer"},
+      {R"("height": "tall",)", "at height", "expected an integer"},
+      {R"("background": [1, 2],)", "at background", "expected 3 or 4 numbers"},
+      {R"("background": [1, "x", 2],)", "at background[1]", "expected a number"},
+      {R"("model": "blinn",)", "at model", "unknown model"},
+      {R"("shading": "goraud",)", "at shading", "did you mean 'gouraud'"},
+      {R"("camera": {"fovy": 180},)", "at camera.fovy", "(0, 180)"},
+      {R"("camera": {"near": 0},)", "at camera.near", "must be > 0"},
+      {R"("camera": {"near": 5, "far": 1},)", "at camera.far", "greater than near"},
+      {R"("camera": {"eye": [0, 0, 0]},)", "at camera.target", "must differ from eye"},
+      {R"("camera": {"up": [0, 0, 2]},)", "at camera.up", "parallel"},
+      {R"("camera": {"orthographic": {"height": -1}},)", "at camera.orthographic.height", "must be > 0"},
+      {R"("lightModel": {"twoSided": 1},)", "at lightModel.twoSided", "expected true or false"},
+      {R"("lights": {},)", "at lights", "expected an array"},
+      {R"("lights": [{"position": [1, 2]}],)", "at lights[0].position", "3 or 4 numbers"},
+      {R"("lights": [{}, {"spotCutoff": 95}],)", "at lights[1].spotCutoff", "[0, 90] or exactly 180"},
+      {R"("lights": [{"spotExponent": -1}],)", "at lights[0].spotExponent", "must be >= 0"},
+      {R"("lights": [{"attenuation": [0, 0, 0]}],)", "at lights[0].attenuation", "all zero"},
+      {R"("lights": [{"attenuation": [1, -1, 0]}],)", "at lights[0].attenuation[1]", "must be >= 0"},
+      {R"("lights": [{"space": "camera"}],)", "at lights[0].space", "\"world\" or \"eye\""},
+      {R"("materials": {"m": {"shininess": -2}},)", "at materials.m.shininess", "must be >= 0"},
+      {R"("materials": {"m": {"diffuse": "red"}},)", "at materials.m.diffuse", "expected an array"},
+  };
+  for (const BadCase& c : cases) {
+    const std::string e = error_of(std::string("{") + c.json + sphere + "}");
+    EXPECT_NE(e.find(c.path), std::string::npos) << c.json << " -> " << e;
+    EXPECT_NE(e.find(c.words), std::string::npos) << c.json << " -> " << e;
+    EXPECT_NE(e.find("x.json: "), std::string::npos) << e;
+  }
+}
+
+TEST(Scene, ObjectErrors) {
+  EXPECT_NE(error_of("{}").find("missing key 'objects'"), std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{}]})").find("missing key 'mesh' (path of an OBJ file) at objects[0]"), std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "nope.obj"}]})").find("cannot open mesh file"), std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "material": "gold"}]})")
+                .find("no material named 'gold' in materials at objects[0].material"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"materials": {"gold": {}}, "objects": [{"mesh": "meshes/sphere.obj", "material": "glod"}]})")
+                .find("did you mean 'gold'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"rotate": [1, 0, 0, 0]}]}]})")
+                .find("axis must not be zero at objects[0].transform[0].rotate"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"translate": [1, 0, 0], "scale": [1, 1, 1]}]}]})")
+                .find("exactly one of"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"matrix": [1, 2, 3]}]}]})")
+                .find("expected 16 numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
+}
+
+TEST(Scene, MeshesAreSharedAndMtlMaterialsUsed) {
+  const auto tmp = std::filesystem::temp_directory_path() / "glint_scene_test";
+  std::filesystem::create_directories(tmp);
+  std::ofstream(tmp / "m.mtl") << "newmtl red\nKa 0.1 0 0\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nKe 0.05 0 0\nNs 42\n";
+  std::ofstream(tmp / "t.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+  const Scene s = parse_scene(R"({"objects": [{"mesh": "t.obj"}, {"mesh": "t.obj", "material": {}}]})",
+                              tmp / "s.json");
+  EXPECT_EQ(s.objects[0].mesh, s.objects[1].mesh);
+  EXPECT_EQ(s.objects[0].material.diffuse, Color(0.9f, 0.1f, 0.1f, 1.0f));
+  EXPECT_EQ(s.objects[0].material.emission, Color(0.05f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(s.objects[0].material.shininess, 42.0f);
+  EXPECT_EQ(s.objects[1].material.diffuse, Color(0.8f, 0.8f, 0.8f, 1.0f));  // named material wins
+  std::filesystem::remove_all(tmp);
+}
+
+TEST(Scene, DefaultSceneIsLitTheLecturesWay) {
+  const Scene s = default_scene();
+  EXPECT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.lights.size(), 3u);
+  EXPECT_GT(s.objects[0].mesh->triangle_count(), 1000u);
+}
+
+}  // namespace
+}  // namespace glint

@@ -143,12 +143,12 @@ void lit(vec3 P, vec3 N, Surface m, out vec3 primary, out vec3 secondary) {
 
 // Per vertex: gouraud (and flat, whose three vertices carry the face normal and centroid).
 const char* per_vertex_vs = R"(
-attribute vec3 centroid;
+attribute vec3 face_centroid;
 uniform bool flat_faces;
 varying vec3 front_primary; varying vec3 front_secondary;
 varying vec3 back_primary; varying vec3 back_secondary;
 void main() {
-  vec4 P = gl_ModelViewMatrix * (flat_faces ? vec4(centroid, 1.0) : gl_Vertex);
+  vec4 P = gl_ModelViewMatrix * (flat_faces ? vec4(face_centroid, 1.0) : gl_Vertex);
   vec3 N = normalize(gl_NormalMatrix * gl_Normal);
   lit(P.xyz, N, front_material, front_primary, front_secondary);
   if (two_sided) lit(P.xyz, -N, back_material, back_primary, back_secondary);
@@ -430,7 +430,7 @@ Image render_gl(const Scene& scene, const RenderOptions& options, GlPath* path_o
         n.insert(n.end(), {normal, normal, normal});
         c.insert(c.end(), {centroid, centroid, centroid});
       }
-      const GLint loc = GetAttribLocation(program, "centroid");
+      const GLint loc = GetAttribLocation(program, "face_centroid");
       glVertexPointer(3, GL_FLOAT, 0, p.data());
       glNormalPointer(GL_FLOAT, 0, n.data());
       if (loc >= 0) {
