@@ -24,7 +24,7 @@ pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
 # Warnings and sanitizers travel on an INTERFACE target.
 add_library(glint_warnings INTERFACE)
 target_compile_options(glint_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion $<$<BOOL:${GLINT_WERROR}>:-Werror>
+  -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${GLINT_WERROR}>:-Werror>
   # GCC 12 reports a false -Wrestrict inside std::string operator+ (GCC bug 105651).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(GLINT_SANITIZE)

@@ -1,1 +1,234 @@
+// The renderer: GL's matrices, the fill rule, clipping, depth, threads.
+#include "glint/render.hpp"
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+namespace glint {
+namespace {
+
+void expect_near(const Mat4& a, const Mat4& b, float eps = 1e-5f) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], eps) << "column " << c << " row " << r;
+}
+
+TEST(Transform, LookAtIsGluLookAt) {
+  Camera cam;
+  cam.eye = {1, 2, 3};
+  cam.target = {4, 6, 3};
+  cam.up = {0, 0, 1};
+  const Mat4 m = eye_from_world(cam);
+  // The eye goes to the origin, the target onto -z, up onto +y.
+  const Vec4 eye = m * Vec4(cam.eye, 1.0f), target = m * Vec4(cam.target, 1.0f);
+  EXPECT_NEAR(glm::length(Vec3(eye)), 0.0f, 1e-5f);
+  EXPECT_NEAR(target.x, 0.0f, 1e-5f);
+  EXPECT_NEAR(target.y, 0.0f, 1e-5f);
+  EXPECT_NEAR(target.z, -5.0f, 1e-5f);
+  const Vec4 up = m * Vec4(0, 0, 1, 0);
+  EXPECT_NEAR(up.y, 1.0f, 1e-6f);
+}
+
+TEST(Transform, PerspectiveAndOrthoAreGlus) {
+  Camera cam;
+  cam.fovy = 60.0f;
+  cam.near_plane = 1.0f;
+  cam.far_plane = 10.0f;
+  const float f = 1.0f / std::tan(glm::radians(30.0f)), aspect = 2.0f;
+  Mat4 expected(0.0f);
+  expected[0][0] = f / aspect;
+  expected[1][1] = f;
+  expected[2][2] = (10.0f + 1.0f) / (1.0f - 10.0f);
+  expected[2][3] = -1.0f;
+  expected[3][2] = 2.0f * 10.0f * 1.0f / (1.0f - 10.0f);
+  expect_near(clip_from_eye(cam, aspect), expected);
+  cam.orthographic_height = 4.0f;
+  Mat4 ortho(1.0f);
+  ortho[0][0] = 2.0f / (4.0f * aspect);
+  ortho[1][1] = 2.0f / 4.0f;
+  ortho[2][2] = -2.0f / 9.0f;
+  ortho[3][2] = -11.0f / 9.0f;
+  expect_near(clip_from_eye(cam, aspect), ortho);
+}
+
+TEST(Transform, StepsComposeAsGlCalls) {
+  // glTranslate then glRotate: a point is rotated first, then translated.
+  const Mat4 m = object_to_world({{TransformStep::Kind::translate, {5, 0, 0}},
+                                  {TransformStep::Kind::rotate, {90, 0, 0, 2}},  // axis normalized
+                                  {TransformStep::Kind::scale, {2, 1, 1}}});
+  const Vec4 p = m * Vec4(1, 0, 0, 1);  // scaled to (2,0,0), rotated to (0,2,0), moved to (5,2,0)
+  EXPECT_NEAR(p.x, 5.0f, 1e-5f);
+  EXPECT_NEAR(p.y, 2.0f, 1e-5f);
+  // A row-major matrix: the translation is the last column of its rows.
+  const Mat4 t = object_to_world({{TransformStep::Kind::matrix, {1, 0, 0, 7, 0, 1, 0, 8, 0, 0, 1, 9, 0, 0, 0, 1}}});
+  EXPECT_EQ(t * Vec4(0, 0, 0, 1), Vec4(7, 8, 9, 1));
+}
+
+TEST(Transform, NormalsUseTheInverseTranspose) {
+  const Mat4 m = object_to_world({{TransformStep::Kind::scale, {4, 1, 1}}});
+  // The plane x + y = 0 has normal (1,1,0); after scaling x by 4 its tangent
+  // (1,-1,0) becomes (4,-1,0) and the normal must stay perpendicular to it.
+  const Vec3 n = normal_matrix(m) * Vec3(1, 1, 0);
+  EXPECT_NEAR(glm::dot(n, Vec3(4, -1, 0)), 0.0f, 1e-6f);
+}
+
+TEST(Transform, WorldLightsFollowTheCameraEyeLightsDoNot) {
+  Scene s;
+  s.camera.eye = {0, 0, 10};
+  SceneLight world, eye;
+  world.light.position = {0, 0, 0, 1};
+  world.light.spot_direction = {0, 1, 0};
+  eye.space = LightSpace::eye;
+  eye.light.position = {1, 2, 3, 1};
+  SceneLight off;
+  off.light.enabled = false;
+  s.lights = {world, eye, off};
+  const auto lights = eye_space_lights(s);
+  ASSERT_EQ(lights.size(), 2u);
+  EXPECT_NEAR(lights[0].position.z, -10.0f, 1e-5f);
+  EXPECT_NEAR(lights[0].spot_direction.y, 1.0f, 1e-6f);
+  EXPECT_EQ(lights[1].position, Vec4(1, 2, 3, 1));
+}
+
+// Axis-aligned rectangles in z = z, drawn with emission only.
+std::shared_ptr<const Mesh> rect(float x0, float y0, float x1, float y1, float z = 0.0f) {
+  auto m = std::make_shared<Mesh>();
+  m->positions = {{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
+  m->normals.assign(4, Vec3(0, 0, 1));
+  m->indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+Object emissive(std::shared_ptr<const Mesh> mesh, Color c) {
+  Object o;
+  o.mesh = std::move(mesh);
+  o.material.emission = c;
+  o.back_material = o.material;
+  return o;
+}
+
+// A 4x4 image whose window coordinates are world x, y + 2 (orthographic).
+Scene pixel_scene() {
+  Scene s;
+  s.width = s.height = 4;
+  s.camera.orthographic_height = 4.0f;
+  s.model = IlluminationModel::emissive;
+  s.shading = Shading::flat;
+  return s;
+}
+
+const Color red{1, 0, 0, 1}, green{0, 1, 0, 1};
+
+TEST(Raster, SamplesOnALeftEdgeBelongToTheRightTriangle) {
+  Scene s = pixel_scene();
+  // Window x = 1.5 is the sample column 1; it lies on the shared edge.
+  s.objects = {emissive(rect(-2, -2, -0.5f, 2), red), emissive(rect(-0.5f, -2, 2, 2), green)};
+  const Image img = render(s);
+  for (int y = 0; y < 4; ++y) {
+    EXPECT_EQ(img.pixel(0, y)[0], 255) << y;
+    for (int x = 1; x < 4; ++x) EXPECT_EQ(img.pixel(x, y)[1], 255) << x << "," << y;
+  }
+}
+
+TEST(Raster, SamplesOnABottomEdgeBelongToTheUpperTriangle) {
+  Scene s = pixel_scene();
+  s.objects = {emissive(rect(-2, -2, 2, -0.5f), red), emissive(rect(-2, -0.5f, 2, 2), green)};
+  const Image img = render(s);
+  for (int x = 0; x < 4; ++x) {
+    for (int y = 0; y < 3; ++y) EXPECT_EQ(img.pixel(x, y)[1], 255) << x << "," << y;  // first row is the top
+    EXPECT_EQ(img.pixel(x, 3)[0], 255) << x;
+  }
+}
+
+TEST(Raster, SharedEdgesLeaveNoGaps) {
+  Scene s;
+  s.width = 97;
+  s.height = 61;
+  s.model = IlluminationModel::emissive;
+  s.camera.eye = {0.3f, -0.2f, 1.1f};
+  s.background = {0, 0, 1, 1};
+  // A sphere seen from inside covers the whole view: any gap shows blue.
+  Object o = emissive(std::make_shared<Mesh>(make_sphere(3.0f, 37, 23)), red);
+  s.objects = {o};
+  const Image img = render(s);
+  for (std::size_t p = 0; p < img.rgb.size(); p += 3) ASSERT_EQ(img.rgb[p + 2], 0) << p / 3;
+}
+
+TEST(Raster, NearerSurfacesWinInAnyOrder) {
+  Scene s = pixel_scene();
+  s.objects = {emissive(rect(-2, -2, 2, 2, 1.0f), red), emissive(rect(-2, -2, 2, 2, -1.0f), green)};
+  EXPECT_EQ(render(s).pixel(1, 1)[0], 255);
+  std::swap(s.objects[0], s.objects[1]);
+  EXPECT_EQ(render(s).pixel(1, 1)[0], 255);
+}
+
+TEST(Raster, TrianglesCrossingTheNearPlaneAreClippedNotDropped) {
+  Scene s;
+  s.width = s.height = 32;
+  s.model = IlluminationModel::emissive;
+  s.camera.eye = {0, 0, 1};
+  s.camera.near_plane = 0.5f;
+  // A floor running from far in front to behind the eye.
+  auto m = std::make_shared<Mesh>();
+  m->positions = {{-1, -0.3f, 3}, {1, -0.3f, 3}, {0, -0.3f, -20}};
+  m->normals.assign(3, Vec3(0, 1, 0));
+  m->indices = {0, 1, 2};
+  s.objects = {emissive(m, red)};
+  const Image img = render(s);
+  int covered = 0;
+  for (std::size_t p = 0; p < img.rgb.size(); p += 3) covered += img.rgb[p] == 255;
+  EXPECT_GT(covered, 50);
+}
+
+TEST(Raster, FlatShadingGivesOneColorPerTriangle) {
+  Scene s;
+  s.width = s.height = 64;
+  s.shading = Shading::flat;
+  s.model = IlluminationModel::lambert;
+  SceneLight l;
+  l.light.position = {0.3f, 0.4f, 1, 0};
+  s.lights = {l};
+  Object o;
+  o.mesh = rect(-1, -1, 1, 1);
+  o.back_material = o.material;
+  s.objects = {o};
+  const Image img = render(s);
+  // Both triangles of the square have normal +z: the whole square is one color.
+  const std::uint8_t* c = img.pixel(32, 32);
+  EXPECT_EQ(img.pixel(25, 40)[0], c[0]);
+  EXPECT_EQ(img.pixel(40, 25)[0], c[0]);
+}
+
+TEST(Render, ThreadCountsAndConcurrentRendersAgree) {
+  Scene s = default_scene();
+  s.width = 200;
+  s.height = 150;
+  const Image one = render(s, {.threads = 1});
+  const Image many = render(s, {.threads = 4});
+  EXPECT_EQ(one.rgb, many.rgb);
+  Image a, b;
+  std::thread ta([&] { a = render(s, {.shading = Shading::gouraud}); });
+  std::thread tb([&] { b = render(s, {.shading = Shading::gouraud}); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a.rgb, b.rgb);
+  EXPECT_NE(a.rgb, one.rgb);
+}
+
+TEST(Render, RefusesImagesOverTheMemoryLimitBeforeAllocating) {
+  Scene s = default_scene();
+  try {
+    render(s, {.width = 1 << 20, .height = 1 << 20});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--max-memory"), std::string::npos);
+  }
+  EXPECT_THROW(render(s, {.width = 100, .height = 100, .max_memory = 1000}), InputError);
+  EXPECT_NO_THROW(render(s, {.width = 10, .height = 10, .max_memory = framebuffer_bytes(10, 10)}));
+}
+
+}  // namespace
+}  // namespace glint

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs what glint needs to build and test on Debian 12 (run as root).
+set -euo pipefail
+packages=(cmake ninja-build g++ pkg-config nlohmann-json3-dev libtinyobjloader-dev libpng-dev
+          libcli11-dev libglm-dev libgtest-dev libosmesa6-dev libglu1-mesa-dev)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
