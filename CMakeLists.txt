@@ -20,6 +20,8 @@ find_package(Threads REQUIRED)
 pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
 pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
 pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
+find_package(TBB REQUIRED)
 
 # Warnings and sanitizers travel on an INTERFACE target.
 add_library(glint_warnings INTERFACE)
@@ -41,12 +43,13 @@ add_library(glint_lib
   src/scene/default_scene.cpp
   src/render/transform.cpp
   src/render/render.cpp
+  src/render/kernels.cpp
   src/image/image.cpp)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
-target_include_directories(glint_lib PUBLIC include)
+target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib
   PUBLIC PkgConfig::GLM glint_warnings
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads PkgConfig::HWY TBB::tbb)
 
 add_executable(glint_cli apps/glint.cpp)
 set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -56,3 +59,6 @@ if(GLINT_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+add_executable(make_bench_meshes bench/make_bench_meshes.cpp)
+target_link_libraries(make_bench_meshes PRIVATE glint_lib)

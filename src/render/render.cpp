@@ -1,84 +1,65 @@
-// The pipeline: vertex stage -> clipping -> setup -> rasterization into a
-// visibility buffer (depth + triangle) -> one shading pass over the visible
-// pixels -> 8-bit image.
+// The pipeline, one pass per stage, each in parallel:
+//   vertex stage (transform, per-vertex lighting for gouraud)
+//   -> setup (clip in homogeneous space, snap, cull, bin into screen tiles)
+//   -> per tile: rasterize into a tile-sized depth + triangle buffer, then
+//      light each visible pixel once and write the image.
+// Triangles are binned in submission order, so each tile sees them in the
+// order GL would draw them.
 #include "glint/render.hpp"
 
+#include "render/kernels.hpp"
+
 #include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <thread>
 
 namespace glint {
 namespace {
 
 constexpr std::uint32_t no_triangle = 0xFFFFFFFFu;
-constexpr int subpixel_bits = 8;  // vertices snap to 1/256 pixel, as Mesa's llvmpipe
-constexpr std::int64_t subpixel_one = std::int64_t{1} << subpixel_bits;
-
-// A vertex after the vertex stage, carrying everything that is interpolated.
-struct Vertex {
-  Vec4 clip{0.0f};                // clip-space position
-  Vec3 eye{0.0f};                 // eye-space position (phong)
-  Vec3 normal{0.0f};              // eye-space unit normal (phong)
-  Color front{0.0f};              // clamped primary color, front material (gouraud)
-  Vec3 front_secondary{0.0f};     // clamped specular with separate specular (gouraud)
-  Color back{0.0f};               // the same for the back material and -N (two-sided)
-  Vec3 back_secondary{0.0f};
-  Vec4 window{0.0f};              // x, y, z in window coordinates and 1/w
-};
-
-Vertex lerp(const Vertex& a, const Vertex& b, float t) {
-  Vertex v;
-  v.clip = a.clip + t * (b.clip - a.clip);
-  v.eye = a.eye + t * (b.eye - a.eye);
-  v.normal = a.normal + t * (b.normal - a.normal);
-  v.front = a.front + t * (b.front - a.front);
-  v.front_secondary = a.front_secondary + t * (b.front_secondary - a.front_secondary);
-  v.back = a.back + t * (b.back - a.back);
-  v.back_secondary = a.back_secondary + t * (b.back_secondary - a.back_secondary);
-  return v;
-}
-
-// A triangle ready to shade: barycentric planes over pixel indices, its vertices.
-struct Triangle {
-  float l1[3];             // lambda_1 = l1[0] i + l1[1] j + l1[2] at pixel (i, j)
-  float l2[3];             // lambda_2, the same
-  std::uint32_t v[3];      // vertices, in rasterization order (counter-clockwise)
-  std::uint32_t face;      // index of the source triangle (flat colors)
-  std::uint32_t object;    // index of the object
-  bool front;              // counter-clockwise in window coordinates
-};
-
-// The flat colors of one source triangle.
-struct FaceColor {
-  LitColor front, back;
-};
-
-void parallel_for(int threads, std::size_t count, const std::function<void(std::size_t, std::size_t)>& fn) {
-  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)),
-                                              std::max<std::size_t>(count / 1024, 1));
-  if (n <= 1) {
-    fn(0, count);
-    return;
-  }
-  std::vector<std::jthread> pool;
-  for (std::size_t t = 0; t < n; ++t)
-    pool.emplace_back([&, t] { fn(count * t / n, count * (t + 1) / n); });
-}
+constexpr std::int64_t subpixel_one = 256;  // vertices snap to 1/256 pixel, as Mesa's llvmpipe
+constexpr int tile_shift = 6;
+constexpr int tile_size = 1 << tile_shift;  // 64 x 64 pixels: depth + ids take 32 KiB
 
 std::int64_t snap(float window) {
   // Pixel centers land on integers: llvmpipe subtracts the half-pixel offset,
   // then rounds to the nearest 1/256 (ties to even, as cvtps2dq).
   return static_cast<std::int64_t>(std::nearbyint((window - 0.5f) * static_cast<float>(subpixel_one)));
 }
-
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
 
-// Everything one render holds; the stages fill it in order.
+// What a vertex carries to the rasterizer besides its position.
+struct VaryingLayout {
+  int count = 0;           // floats per vertex
+  int back = -1;           // gouraud two-sided: offset of the back color
+  bool secondary = false;  // gouraud separate specular: each color is primary rgb + secondary rgb
+};
+
+// A triangle after setup. Vertex indices below the vertex-stage count refer to
+// the shared arrays; the others to its chunk's clip-generated vertices.
+struct Triangle {
+  std::uint32_t v[3];   // counter-clockwise in window coordinates
+  std::uint32_t face;   // source triangle (flat colors)
+  std::uint32_t object;  // index of the object
+  bool front;            // counter-clockwise in window coordinates
+};
+
+// The triangles of one contiguous range of source triangles, binned by tile.
+struct Chunk {
+  std::vector<Triangle> triangles;
+  std::vector<Vec4> window;                 // clip-generated vertices
+  std::vector<float> varyings;
+  std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into triangles
+};
+
 class Pipeline {
 public:
   Pipeline(const Scene& scene, const RenderOptions& options)
@@ -89,106 +70,190 @@ public:
         shading_(options.shading.value_or(scene.shading)),
         threads_(options.threads > 0 ? options.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
-        lights_(eye_space_lights(scene)) {
+        lights_(eye_space_lights(scene)),
+        tiles_x_((width_ + tile_size - 1) / tile_size),
+        tiles_y_((height_ + tile_size - 1) / tile_size) {
     const float aspect = static_cast<float>(width_) / static_cast<float>(height_);
     clip_from_eye_ = clip_from_eye(scene.camera, aspect);
     eye_from_world_ = eye_from_world(scene.camera);
     // Guard band: x and y are clipped only far outside the viewport, so that
     // fixed-point edge functions stay well inside 64 bits.
     guard_ = std::max(1.0f, static_cast<float>(1 << 21) / static_cast<float>(std::max(width_, height_)));
+    const bool two_sided = scene.light_model.two_sided;
+    if (shading_ == Shading::phong) {
+      layout_.count = 6;  // eye position, eye normal
+    } else if (shading_ == Shading::gouraud) {
+      layout_.secondary = scene.light_model.separate_specular;
+      const int color = layout_.secondary ? 6 : 3;
+      layout_.count = two_sided ? 2 * color : color;
+      layout_.back = two_sided ? color : -1;
+    }
+    kernel_lights_ = make_kernel_lights(lights_);
   }
 
   Image run(RenderTimings* timings) {
     using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
-    for (std::uint32_t o = 0; o < scene_.objects.size(); ++o) process_object(o);
-    const auto t1 = clock::now();
-    rasterize();
-    const auto t2 = clock::now();
-    Image image = shade();
-    const auto t3 = clock::now();
-    if (timings) {
-      auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-      timings->geometry = ms(t0, t1);
-      timings->raster = ms(t1, t2);
-      timings->shading = ms(t2, t3);
-    }
+    tbb::task_arena arena(threads_);
+    Image image;
+    arena.execute([&] {
+      const auto t0 = clock::now();
+      vertex_stage();
+      setup_stage();
+      const auto t1 = clock::now();
+      image = tile_stage(timings);
+      const auto t2 = clock::now();
+      if (timings) {
+        timings->geometry = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        const double tiles = std::chrono::duration<double, std::milli>(t2 - t1).count();
+        // The tile stage interleaves raster and shading; split its wall time by their CPU time.
+        const double busy = double(raster_ns_.load() + shade_ns_.load());
+        timings->raster = busy > 0 ? tiles * double(raster_ns_.load()) / busy : tiles;
+        timings->shading = tiles - timings->raster;
+      }
+    });
     return image;
   }
 
 private:
-  LitColor light(const Material& material, Vec3 position, Vec3 normal) const {
-    return glint::shade(model_, material, lights_, scene_.light_model, position, normal);
+  // --- vertex stage -------------------------------------------------------
+
+  void vertex_stage() {
+    std::size_t total = 0, faces = 0;
+    for (const Object& o : scene_.objects) {
+      vertex_base_.push_back(total);
+      face_base_.push_back(faces);
+      total += o.mesh->positions.size();
+      faces += o.mesh->triangle_count();
+    }
+    vertex_count_ = total;
+    face_count_ = faces;
+    clip_.resize(total);
+    window_.resize(total);
+    varyings_.resize(total * static_cast<std::size_t>(layout_.count));
+    if (shading_ == Shading::flat) face_colors_.resize(faces * (scene_.light_model.two_sided ? 6 : 3));
+
+    for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
+      const Object& object = scene_.objects[o];
+      const Mesh& mesh = *object.mesh;
+      const Mat4 eye_from_object = eye_from_world_ * object_to_world(object.transform);
+      const Mat3 normals = normal_matrix(eye_from_object);
+      const std::size_t base = vertex_base_[o];
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096), [&](const auto& r) {
+        transform_vertices(object, eye_from_object, normals, base, r.begin(), r.end());
+      });
+      if (shading_ == Shading::flat)
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangle_count(), 4096), [&](const auto& r) {
+          light_faces(object, eye_from_object, normals, face_base_[o], r.begin(), r.end());
+        });
+    }
   }
 
-  // Vertex stage and primitive assembly of one object.
-  void process_object(std::uint32_t object_index) {
-    const Object& object = scene_.objects[object_index];
+  void transform_vertices(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
+                          std::size_t base, std::size_t begin, std::size_t end) {
     const Mesh& mesh = *object.mesh;
-    const Mat4 eye_from_object = eye_from_world_ * object_to_world(object.transform);
-    const Mat3 normals = normal_matrix(eye_from_object);
-    const bool two_sided = scene_.light_model.two_sided;
-    const bool gouraud = shading_ == Shading::gouraud;
+    const int k = layout_.count;
+    const std::size_t n = end - begin;
+    // Eye-space positions and normals of the block, SoA for the lighting kernel.
+    thread_local std::vector<float> soa;
+    soa.resize(6 * n);
+    float *px = soa.data(), *py = px + n, *pz = py + n, *nx = pz + n, *ny = nx + n, *nz = ny + n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t v = begin + i;
+      const Vec4 eye = eye_from_object * Vec4(mesh.positions[v], 1.0f);
+      const Vec4 clip = clip_from_eye_ * eye;
+      clip_[base + v] = clip;
+      window_[base + v] = to_window(clip);
+      Vec3 normal = normals * mesh.normals[v];
+      const float len = glm::length(normal);
+      if (len > 0.0f) normal /= len;  // GL_NORMALIZE
+      px[i] = eye.x, py[i] = eye.y, pz[i] = eye.z;
+      nx[i] = normal.x, ny[i] = normal.y, nz[i] = normal.z;
+    }
+    float* out = varyings_.data() + (base + begin) * static_cast<std::size_t>(k);
+    if (shading_ == Shading::phong) {
+      for (std::size_t i = 0; i < n; ++i) {
+        float* o = out + i * 6;
+        o[0] = px[i], o[1] = py[i], o[2] = pz[i], o[3] = nx[i], o[4] = ny[i], o[5] = nz[i];
+      }
+    } else if (shading_ == Shading::gouraud) {
+      // Lit at each vertex, colors clamped there.
+      const int color = layout_.secondary ? 6 : 3;
+      light_batch(object.material, n, px, py, pz, nx, ny, nz, false, out, k, color);
+      if (layout_.back >= 0)
+        light_batch(object.back_material, n, px, py, pz, nx, ny, nz, true, out + layout_.back, k, color);
+    }
+  }
 
-    const std::size_t base = vertices_.size();
-    vertices_.resize(base + mesh.positions.size());
-    parallel_for(threads_, mesh.positions.size(), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i) {
-        Vertex& v = vertices_[base + i];
-        const Vec4 eye = eye_from_object * Vec4(mesh.positions[i], 1.0f);
-        v.eye = Vec3(eye);
-        v.clip = clip_from_eye_ * eye;
-        const Vec3 n = normals * mesh.normals[i];
-        const float len = glm::length(n);
-        v.normal = len > 0.0f ? n / len : n;  // GL_NORMALIZE
-        if (gouraud) {
-          const LitColor f = light(object.material, v.eye, v.normal);
-          v.front = f.primary, v.front_secondary = f.secondary;
-          if (two_sided) {
-            const LitColor b = light(object.back_material, v.eye, -v.normal);
-            v.back = b.primary, v.back_secondary = b.secondary;
-          }
-        }
-        window(v);
+  // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
+  void light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz,
+                   const float* nx, const float* ny, const float* nz, bool negate, float* out,
+                   int stride, int color) const {
+    KernelInput in{px, py, pz, nx, ny, nz, n, negate};
+    thread_local std::vector<float> rgb;
+    rgb.resize(6 * n);
+    shade_points(kernel_lights_, make_kernel_material(m), model_, scene_.light_model, in, rgb.data());
+    const float *r = rgb.data(), *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
+    for (std::size_t i = 0; i < n; ++i) {
+      float* o = out + i * static_cast<std::size_t>(stride);
+      o[0] = r[i], o[1] = g[i], o[2] = b[i];
+      if (color == 6) o[3] = sr[i], o[4] = sg[i], o[5] = sb[i];
+    }
+  }
+
+  void light_faces(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
+                   std::size_t face_base, std::size_t begin, std::size_t end) {
+    const Mesh& mesh = *object.mesh;
+    const bool two_sided = scene_.light_model.two_sided;
+    const std::size_t stride = two_sided ? 6 : 3;
+    for (std::size_t f = begin; f < end; ++f) {
+      const Vec3 p0 = mesh.positions[mesh.indices[3 * f]];
+      const Vec3 p1 = mesh.positions[mesh.indices[3 * f + 1]];
+      const Vec3 p2 = mesh.positions[mesh.indices[3 * f + 2]];
+      // The face normal, by the triangle's winding, lit at the centroid.
+      const Vec3 n = normals * glm::cross(p1 - p0, p2 - p0);
+      const float len = glm::length(n);
+      const Vec3 normal = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
+      const Vec3 centroid = Vec3(eye_from_object * Vec4((p0 + p1 + p2) / 3.0f, 1.0f));
+      float* out = &face_colors_[(face_base + f) * stride];
+      const Color c = glint::shade(model_, object.material, lights_, scene_.light_model, centroid, normal).combined();
+      out[0] = c.r, out[1] = c.g, out[2] = c.b;
+      if (two_sided) {
+        const Color b = glint::shade(model_, object.back_material, lights_, scene_.light_model, centroid, -normal).combined();
+        out[3] = b.r, out[4] = b.g, out[5] = b.b;
+      }
+    }
+  }
+
+  Vec4 to_window(const Vec4& clip) const {
+    const float oow = 1.0f / clip.w;
+    const float w2 = static_cast<float>(width_) * 0.5f, h2 = static_cast<float>(height_) * 0.5f;
+    return {clip.x * oow * w2 + w2, clip.y * oow * h2 + h2, clip.z * oow * 0.5f + 0.5f, oow};
+  }
+
+  // --- setup: clip, snap, cull, bin ---------------------------------------
+
+  void setup_stage() {
+    const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(4 * threads_, face_count_ / 2048 + 1));
+    chunks_.resize(chunks);
+    const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+      Chunk& chunk = chunks_[c];
+      chunk.bins.resize(tiles);
+      const std::size_t begin = face_count_ * c / chunks, end = face_count_ * (c + 1) / chunks;
+      std::size_t object = std::upper_bound(face_base_.begin(), face_base_.end(), begin) - face_base_.begin() - 1;
+      for (std::size_t f = begin; f < end; ++f) {
+        while (object + 1 < face_base_.size() && f >= face_base_[object + 1]) ++object;
+        const Mesh& mesh = *scene_.objects[object].mesh;
+        const std::size_t local = f - face_base_[object];
+        const auto base = static_cast<std::uint32_t>(vertex_base_[object]);
+        const std::uint32_t idx[3] = {base + mesh.indices[3 * local], base + mesh.indices[3 * local + 1],
+                                      base + mesh.indices[3 * local + 2]};
+        assemble(chunk, idx, static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(object));
       }
     });
-
-    const std::size_t faces = mesh.triangle_count();
-    const std::size_t face_base = face_colors_.size();
-    if (shading_ == Shading::flat) {
-      face_colors_.resize(face_base + faces);
-      parallel_for(threads_, faces, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t f = begin; f < end; ++f) {
-          const Vec3 p0 = mesh.positions[mesh.indices[3 * f]];
-          const Vec3 p1 = mesh.positions[mesh.indices[3 * f + 1]];
-          const Vec3 p2 = mesh.positions[mesh.indices[3 * f + 2]];
-          // The face normal, by the triangle's winding, and its centroid.
-          const Vec3 n = normals * glm::cross(p1 - p0, p2 - p0);
-          const float len = glm::length(n);
-          const Vec3 normal = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
-          const Vec3 centroid = Vec3(eye_from_object * Vec4((p0 + p1 + p2) / 3.0f, 1.0f));
-          FaceColor& c = face_colors_[face_base + f];
-          c.front = light(object.material, centroid, normal);
-          if (two_sided) c.back = light(object.back_material, centroid, -normal);
-        }
-      });
-    }
-
-    for (std::size_t f = 0; f < faces; ++f) {
-      const std::uint32_t idx[3] = {static_cast<std::uint32_t>(base + mesh.indices[3 * f]),
-                                    static_cast<std::uint32_t>(base + mesh.indices[3 * f + 1]),
-                                    static_cast<std::uint32_t>(base + mesh.indices[3 * f + 2])};
-      assemble(idx, static_cast<std::uint32_t>(face_base + f), object_index);
-    }
   }
 
-  void window(Vertex& v) const {
-    const float oow = 1.0f / v.clip.w;
-    const float w2 = static_cast<float>(width_) * 0.5f, h2 = static_cast<float>(height_) * 0.5f;
-    v.window = {v.clip.x * oow * w2 + w2, v.clip.y * oow * h2 + h2, v.clip.z * oow * 0.5f + 0.5f, oow};
-  }
-
-  // Signed distances of a clip-space point to the clip planes (inside >= 0).
+  // Signed distance of a clip-space point to clip plane p (inside >= 0).
   float plane_distance(const Vec4& c, int plane) const {
     switch (plane) {
       case 0: return c.w + c.z;           // near
@@ -200,89 +265,170 @@ private:
     }
   }
 
-  void assemble(const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object) {
-    unsigned outside_all = 0x3F, outside_any = 0;
-    for (int k = 0; k < 3; ++k) {
-      const Vec4& c = vertices_[idx[k]].clip;
-      unsigned code = 0;
-      for (int p = 0; p < 6; ++p)
-        if (!(plane_distance(c, p) >= 0.0f)) code |= 1u << p;  // NaN counts as outside
-      outside_all &= code;
-      outside_any |= code;
-    }
-    if (outside_all) return;  // wholly outside one plane
-    if (!outside_any) {
-      setup(idx[0], idx[1], idx[2], face, object);
+  unsigned outcode(const Vec4& c) const {
+    unsigned code = 0;
+    for (int p = 0; p < 6; ++p)
+      if (!(plane_distance(c, p) >= 0.0f)) code |= 1u << p;  // NaN counts as outside
+    return code;
+  }
+
+  const float* varyings_of(const Chunk& chunk, std::uint32_t v) const {
+    const std::size_t k = static_cast<std::size_t>(layout_.count);
+    return v < vertex_count_ ? &varyings_[v * k] : &chunk.varyings[(v - vertex_count_) * k];
+  }
+  const Vec4& window_of(const Chunk& chunk, std::uint32_t v) const {
+    return v < vertex_count_ ? window_[v] : chunk.window[v - vertex_count_];
+  }
+
+  void assemble(Chunk& chunk, const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object) {
+    const unsigned c0 = outcode(clip_[idx[0]]), c1 = outcode(clip_[idx[1]]), c2 = outcode(clip_[idx[2]]);
+    if (c0 & c1 & c2) return;  // wholly outside one plane
+    if (!(c0 | c1 | c2)) {
+      setup(chunk, idx[0], idx[1], idx[2], face, object);
       return;
     }
-    // Sutherland-Hodgman against each plane the triangle crosses, in homogeneous space.
-    std::vector<std::uint32_t> polygon(idx, idx + 3), next;
+    clip_polygon(chunk, idx, c0 | c1 | c2, face, object);
+  }
+
+  // Sutherland-Hodgman against each plane the triangle crosses, in homogeneous
+  // space; new vertices go to the chunk.
+  void clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned planes, std::uint32_t face,
+                    std::uint32_t object) {
+    struct ClipVertex {
+      Vec4 clip;
+      float varyings[12];
+      std::uint32_t index;  // original vertex, or no_triangle when new
+    };
+    const int k = layout_.count;
+    std::vector<ClipVertex> polygon, next;
+    for (int i = 0; i < 3; ++i) {
+      ClipVertex v{clip_[idx[i]], {}, idx[i]};
+      std::copy_n(&varyings_[idx[i] * static_cast<std::size_t>(k)], k, v.varyings);
+      polygon.push_back(v);
+    }
     for (int p = 0; p < 6 && polygon.size() >= 3; ++p) {
-      if (!(outside_any & (1u << p))) continue;
+      if (!(planes & (1u << p))) continue;
       next.clear();
-      for (std::size_t k = 0; k < polygon.size(); ++k) {
-        const std::uint32_t a = polygon[k], b = polygon[(k + 1) % polygon.size()];
-        const float da = plane_distance(vertices_[a].clip, p);
-        const float db = plane_distance(vertices_[b].clip, p);
+      for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const ClipVertex &a = polygon[i], &b = polygon[(i + 1) % polygon.size()];
+        const float da = plane_distance(a.clip, p), db = plane_distance(b.clip, p);
         const bool in_a = da >= 0.0f, in_b = db >= 0.0f;
         if (in_a) next.push_back(a);
         if (in_a != in_b) {
           // Interpolate from the inside vertex, so a shared edge is cut identically.
-          Vertex v = in_a ? lerp(vertices_[a], vertices_[b], da / (da - db))
-                          : lerp(vertices_[b], vertices_[a], db / (db - da));
-          window(v);
-          next.push_back(static_cast<std::uint32_t>(vertices_.size()));
-          vertices_.push_back(v);
+          const ClipVertex& from = in_a ? a : b;
+          const ClipVertex& to = in_a ? b : a;
+          const float t = in_a ? da / (da - db) : db / (db - da);
+          ClipVertex v;
+          v.clip = from.clip + t * (to.clip - from.clip);
+          for (int j = 0; j < k; ++j) v.varyings[j] = from.varyings[j] + t * (to.varyings[j] - from.varyings[j]);
+          v.index = no_triangle;
+          next.push_back(v);
         }
       }
       polygon.swap(next);
     }
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) setup(polygon[0], polygon[k], polygon[k + 1], face, object);
+    if (polygon.size() < 3) return;
+    std::vector<std::uint32_t> ids;
+    for (const ClipVertex& v : polygon) {
+      if (v.index != no_triangle) {
+        ids.push_back(v.index);
+        continue;
+      }
+      ids.push_back(static_cast<std::uint32_t>(vertex_count_ + chunk.window.size()));
+      chunk.window.push_back(to_window(v.clip));
+      chunk.varyings.insert(chunk.varyings.end(), v.varyings, v.varyings + k);
+    }
+    for (std::size_t i = 1; i + 1 < ids.size(); ++i) setup(chunk, ids[0], ids[i], ids[i + 1], face, object);
   }
 
-  void setup(std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, std::uint32_t face, std::uint32_t object) {
-    Triangle t;
-    t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
-    t.face = face;
-    t.object = object;
-    const Vec4 &w0 = vertices_[i0].window, &w1 = vertices_[i1].window, &w2 = vertices_[i2].window;
+  void setup(Chunk& chunk, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, std::uint32_t face,
+             std::uint32_t object) {
+    const Vec4 &w0 = window_of(chunk, i0), &w1 = window_of(chunk, i1), &w2 = window_of(chunk, i2);
     const std::int64_t x0 = snap(w0.x), y0 = snap(w0.y), x1 = snap(w1.x), y1 = snap(w1.y),
                        x2 = snap(w2.x), y2 = snap(w2.y);
     const std::int64_t area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
     if (area == 0) return;  // degenerate after snapping: draws nothing, as in GL
+    // Cull what covers no sample inside the viewport.
+    const std::int64_t i_lo = std::max<std::int64_t>(ceil_div(std::min({x0, x1, x2}), subpixel_one), 0);
+    const std::int64_t i_hi = std::min<std::int64_t>(floor_div(std::max({x0, x1, x2}), subpixel_one), width_ - 1);
+    const std::int64_t j_lo = std::max<std::int64_t>(ceil_div(std::min({y0, y1, y2}), subpixel_one), 0);
+    const std::int64_t j_hi = std::min<std::int64_t>(floor_div(std::max({y0, y1, y2}), subpixel_one), height_ - 1);
+    if (i_lo > i_hi || j_lo > j_hi) return;
+    Triangle t;
+    t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
+    t.face = face;
+    t.object = object;
     t.front = area > 0;
     if (!t.front) std::swap(t.v[1], t.v[2]);
-    triangles_.push_back(t);
+    const auto id = static_cast<std::uint32_t>(chunk.triangles.size());
+    chunk.triangles.push_back(t);
+    for (std::int64_t ty = j_lo >> tile_shift; ty <= j_hi >> tile_shift; ++ty)
+      for (std::int64_t tx = i_lo >> tile_shift; tx <= i_hi >> tile_shift; ++tx)
+        chunk.bins[static_cast<std::size_t>(ty * tiles_x_ + tx)].push_back(id);
   }
 
-  // Rasterizes every triangle in order into the depth and triangle buffers.
-  void rasterize() {
-    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
-    depth_.assign(pixels, 0xFFFFFFu);  // cleared to 1.0 in 24-bit depth
-    ids_.assign(pixels, no_triangle);
-    for (std::uint32_t id = 0; id < triangles_.size(); ++id) rasterize(id);
+  // --- tiles: rasterize, then shade the visible pixels --------------------
+
+  // A triangle as one tile sees it: its planes over pixel indices.
+  struct TileTriangle {
+    float l1[3], l2[3];    // lambda_k = l[0] i + l[1] j + l[2]
+    float oow[3];          // 1/w at the vertices
+    const float* var[3];   // the vertices' varyings
+    const Chunk* chunk;
+    const Triangle* tri;
+  };
+
+  struct TileScratch {
+    std::uint32_t depth[tile_size * tile_size];
+    std::uint32_t ids[tile_size * tile_size];
+    std::vector<TileTriangle> triangles;
+    std::vector<float> soa;
+    std::vector<std::uint32_t> pixels;
+  };
+
+  Image tile_stage(RenderTimings* timings) {
+    Image image;
+    image.width = width_;
+    image.height = height_;
+    image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
+    const bool timed = timings != nullptr;
+    tbb::parallel_for(0, tiles_x_ * tiles_y_, [&](int tile) {
+      thread_local TileScratch scratch;
+      const auto t0 = std::chrono::steady_clock::now();
+      rasterize_tile(tile, scratch);
+      const auto t1 = std::chrono::steady_clock::now();
+      shade_tile(tile, scratch, image);
+      if (timed) {
+        const auto t2 = std::chrono::steady_clock::now();
+        raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+        shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+      }
+    });
+    return image;
   }
 
-  void rasterize(std::uint32_t id) {
-    Triangle& t = triangles_[id];
-    const Vec4 &w0 = vertices_[t.v[0]].window, &w1 = vertices_[t.v[1]].window,
-               &w2 = vertices_[t.v[2]].window;
+  void rasterize_tile(int tile, TileScratch& s) const {
+    std::fill(std::begin(s.depth), std::end(s.depth), 0xFFFFFFu);  // cleared to 1.0 in 24-bit depth
+    std::fill(std::begin(s.ids), std::end(s.ids), no_triangle);
+    s.triangles.clear();
+    const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+    const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
+    for (const Chunk& chunk : chunks_)
+      for (std::uint32_t id : chunk.bins[static_cast<std::size_t>(tile)])
+        rasterize(chunk, chunk.triangles[id], tx0, ty0, tx1, ty1, s);
+  }
+
+  void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
+                 TileScratch& s) const {
+    const Vec4 &w0 = window_of(chunk, t.v[0]), &w1 = window_of(chunk, t.v[1]), &w2 = window_of(chunk, t.v[2]);
     const std::int64_t X[3] = {snap(w0.x), snap(w1.x), snap(w2.x)};
     const std::int64_t Y[3] = {snap(w0.y), snap(w1.y), snap(w2.y)};
-
-    // Barycentric and depth planes over pixel indices (sample (i, j) is at
-    // fixed-point (i, j) * 256), from the snapped positions.
-    const double fx[3] = {double(X[0]) / subpixel_one, double(X[1]) / subpixel_one, double(X[2]) / subpixel_one};
-    const double fy[3] = {double(Y[0]) / subpixel_one, double(Y[1]) / subpixel_one, double(Y[2]) / subpixel_one};
-    const double dx1 = fx[1] - fx[0], dy1 = fy[1] - fy[0], dx2 = fx[2] - fx[0], dy2 = fy[2] - fy[0];
-    const double inv_area = 1.0 / (dx1 * dy2 - dx2 * dy1);
-    // lambda_1 = ((i - x0) dy2 - (j - y0) dx2) / area, lambda_2 = ((j - y0) dx1 - (i - x0) dy1) / area
-    const double a1 = dy2 * inv_area, b1 = -dx2 * inv_area, c1 = -(a1 * fx[0] + b1 * fy[0]);
-    const double a2 = -dy1 * inv_area, b2 = dx1 * inv_area, c2 = -(a2 * fx[0] + b2 * fy[0]);
-    t.l1[0] = float(a1), t.l1[1] = float(b1), t.l1[2] = float(c1);
-    t.l2[0] = float(a2), t.l2[1] = float(b2), t.l2[2] = float(c2);
-    const double z0 = w0.z, dz1 = double(w1.z) - z0, dz2 = double(w2.z) - z0;
-    const double za = a1 * dz1 + a2 * dz2, zb = b1 * dz1 + b2 * dz2, zc = z0 + c1 * dz1 + c2 * dz2;
+    const std::int64_t i0 = std::max<std::int64_t>(ceil_div(std::min({X[0], X[1], X[2]}), subpixel_one), tx0);
+    const std::int64_t i1 = std::min<std::int64_t>(floor_div(std::max({X[0], X[1], X[2]}), subpixel_one), tx1);
+    const std::int64_t j0 = std::max<std::int64_t>(ceil_div(std::min({Y[0], Y[1], Y[2]}), subpixel_one), ty0);
+    const std::int64_t j1 = std::min<std::int64_t>(floor_div(std::max({Y[0], Y[1], Y[2]}), subpixel_one), ty1);
+    if (i0 > i1 || j0 > j1) return;
 
     // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside a
     // counter-clockwise triangle. Samples exactly on an edge belong to it when
@@ -291,97 +437,168 @@ private:
     for (int k = 0; k < 3; ++k) {
       const int a = k, b = (k + 1) % 3;
       const std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
-      ea[k] = -dy * subpixel_one;  // per pixel step in i
-      eb[k] = dx * subpixel_one;   // per pixel step in j
+      ea[k] = -dy * subpixel_one;
+      eb[k] = dx * subpixel_one;
       const bool owns_edge = dy < 0 || (dy == 0 && dx > 0);
-      ec[k] = dx * (-Y[a]) - dy * (-X[a]) - (owns_edge ? 0 : 1);  // test E >= 0
+      ec[k] = dy * X[a] - dx * Y[a] - (owns_edge ? 0 : 1);  // test E >= 0
     }
-    const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
-    const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
-    const std::int64_t i0 = std::max<std::int64_t>(ceil_div(min_x, subpixel_one), 0);
-    const std::int64_t i1 = std::min<std::int64_t>(floor_div(max_x, subpixel_one), width_ - 1);
-    const std::int64_t j0 = std::max<std::int64_t>(ceil_div(min_y, subpixel_one), 0);
-    const std::int64_t j1 = std::min<std::int64_t>(floor_div(max_y, subpixel_one), height_ - 1);
+    // Barycentric and depth planes over pixel indices, from the snapped positions.
+    const double fx0 = double(X[0]) / subpixel_one, fy0 = double(Y[0]) / subpixel_one;
+    const double dx1 = double(X[1] - X[0]) / subpixel_one, dy1 = double(Y[1] - Y[0]) / subpixel_one;
+    const double dx2 = double(X[2] - X[0]) / subpixel_one, dy2 = double(Y[2] - Y[0]) / subpixel_one;
+    const double inv_area = 1.0 / (dx1 * dy2 - dx2 * dy1);
+    const double a1 = dy2 * inv_area, b1 = -dx2 * inv_area, c1 = -(a1 * fx0 + b1 * fy0);
+    const double a2 = -dy1 * inv_area, b2 = dx1 * inv_area, c2 = -(a2 * fx0 + b2 * fy0);
+    const double z0 = w0.z, dz1 = double(w1.z) - z0, dz2 = double(w2.z) - z0;
+    const double za = a1 * dz1 + a2 * dz2, zb = b1 * dz1 + b2 * dz2, zc = z0 + c1 * dz1 + c2 * dz2;
+
+    bool any = false;
+    const auto local = static_cast<std::uint32_t>(s.triangles.size());
     for (std::int64_t j = j0; j <= j1; ++j) {
-      std::int64_t e[3];
-      for (int k = 0; k < 3; ++k) e[k] = ea[k] * i0 + eb[k] * j + ec[k];
-      const std::size_t row = static_cast<std::size_t>(j) * width_;
-      for (std::int64_t i = i0; i <= i1; ++i) {
-        if ((e[0] | e[1] | e[2]) >= 0) {
-          const double z = za * double(i) + zb * double(j) + zc;
-          const double clamped = std::clamp(z, 0.0, 1.0);
-          const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0 + 0.5);
-          const std::size_t p = row + static_cast<std::size_t>(i);
-          if (depth < depth_[p]) {  // GL_LESS
-            depth_[p] = depth;
-            ids_[p] = id;
-          }
+      std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
+      std::int64_t e1 = ea[1] * i0 + eb[1] * j + ec[1];
+      std::int64_t e2 = ea[2] * i0 + eb[2] * j + ec[2];
+      std::uint32_t* depth_row = &s.depth[(j - ty0) * tile_size - tx0];
+      std::uint32_t* id_row = &s.ids[(j - ty0) * tile_size - tx0];
+      const double zrow = zb * double(j) + zc;
+      for (std::int64_t i = i0; i <= i1; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
+        if ((e0 | e1 | e2) < 0) continue;
+        const double z = std::clamp(za * double(i) + zrow, 0.0, 1.0);
+        const auto depth = static_cast<std::uint32_t>(z * 16777215.0 + 0.5);
+        if (depth < depth_row[i]) {  // GL_LESS
+          depth_row[i] = depth;
+          id_row[i] = local;
+          any = true;
         }
-        e[0] += ea[0], e[1] += ea[1], e[2] += ea[2];
       }
     }
+    if (!any) return;
+    TileTriangle tt;
+    tt.l1[0] = float(a1), tt.l1[1] = float(b1), tt.l1[2] = float(c1);
+    tt.l2[0] = float(a2), tt.l2[1] = float(b2), tt.l2[2] = float(c2);
+    tt.oow[0] = w0.w, tt.oow[1] = w1.w, tt.oow[2] = w2.w;
+    for (int k = 0; k < 3; ++k) tt.var[k] = layout_.count ? varyings_of(chunk, t.v[k]) : nullptr;
+    tt.chunk = &chunk;
+    tt.tri = &t;
+    s.triangles.push_back(tt);
   }
 
-  // Lights each visible pixel once and writes the image, top row first.
-  Image shade() const {
-    Image image;
-    image.width = width_;
-    image.height = height_;
-    image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
-    auto to_byte = [](float c) {
-      return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
-    };
-    const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g),
-                                to_byte(scene_.background.b)};
+  void shade_tile(int tile, TileScratch& s, Image& image) const {
+    const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+    const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+    auto to_byte = [](float c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
+    const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
     const bool two_sided = scene_.light_model.two_sided;
-    parallel_for(threads_, static_cast<std::size_t>(height_), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t j = begin; j < end; ++j) {
-        std::uint8_t* out = image.pixel(0, height_ - 1 - static_cast<int>(j));
-        for (int i = 0; i < width_; ++i, out += 3) {
-          const std::uint32_t id = ids_[j * width_ + i];
-          if (id == no_triangle) {
-            out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
-            continue;
-          }
-          const Color c = pixel_color(triangles_[id], float(i), float(j), two_sided);
-          out[0] = to_byte(c.r), out[1] = to_byte(c.g), out[2] = to_byte(c.b);
+    auto out_pixel = [&](int i, int j) { return image.pixel(tx0 + i, height_ - 1 - (ty0 + j)); };
+
+    if (shading_ == Shading::phong) {
+      shade_tile_phong(s, tx0, ty0, w, h, out_pixel, bg);
+      return;
+    }
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        std::uint8_t* out = out_pixel(i, j);
+        const std::uint32_t id = s.ids[j * tile_size + i];
+        if (id == no_triangle) {
+          out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
+          continue;
         }
+        const TileTriangle& t = s.triangles[id];
+        const bool back = two_sided && !t.tri->front;
+        float c[3];
+        if (shading_ == Shading::flat) {
+          const float* f = &face_colors_[t.tri->face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
+          c[0] = f[0], c[1] = f[1], c[2] = f[2];
+        } else {
+          float wt[3];
+          weights(t, float(tx0 + i), float(ty0 + j), wt);
+          const int offset = back ? layout_.back : 0;
+          for (int ch = 0; ch < 3; ++ch) {
+            const int o = offset + ch;
+            c[ch] = wt[0] * t.var[0][o] + wt[1] * t.var[1][o] + wt[2] * t.var[2][o];
+            if (layout_.secondary)  // primary and secondary interpolated apart, then summed
+              c[ch] += wt[0] * t.var[0][o + 3] + wt[1] * t.var[1][o + 3] + wt[2] * t.var[2][o + 3];
+          }
+        }
+        out[0] = to_byte(c[0]), out[1] = to_byte(c[1]), out[2] = to_byte(c[2]);
       }
-    });
-    return image;
   }
 
-  Color pixel_color(const Triangle& t, float i, float j, bool two_sided) const {
-    const bool back = two_sided && !t.front;
-    if (shading_ == Shading::flat) {
-      const FaceColor& f = face_colors_[t.face];
-      return (back ? f.back : f.front).combined();
-    }
-    // Perspective-correct weights: interpolate lambda_k / w_k, divide by the sum.
-    const Vertex &v0 = vertices_[t.v[0]], &v1 = vertices_[t.v[1]], &v2 = vertices_[t.v[2]];
+  // Perspective-correct weights: interpolate lambda_k / w_k, divide by the sum.
+  static void weights(const TileTriangle& t, float i, float j, float w[3]) {
     const float l1 = t.l1[0] * i + t.l1[1] * j + t.l1[2];
     const float l2 = t.l2[0] * i + t.l2[1] * j + t.l2[2];
-    float w0 = (1.0f - l1 - l2) * v0.window.w, w1 = l1 * v1.window.w, w2 = l2 * v2.window.w;
-    const float inv = 1.0f / (w0 + w1 + w2);
-    w0 *= inv, w1 *= inv, w2 *= inv;
-    if (shading_ == Shading::gouraud) {
-      LitColor c;
-      if (back) {
-        c.primary = w0 * v0.back + w1 * v1.back + w2 * v2.back;
-        c.secondary = w0 * v0.back_secondary + w1 * v1.back_secondary + w2 * v2.back_secondary;
-      } else {
-        c.primary = w0 * v0.front + w1 * v1.front + w2 * v2.front;
-        c.secondary = w0 * v0.front_secondary + w1 * v1.front_secondary + w2 * v2.front_secondary;
+    w[0] = (1.0f - l1 - l2) * t.oow[0], w[1] = l1 * t.oow[1], w[2] = l2 * t.oow[2];
+    const float inv = 1.0f / (w[0] + w[1] + w[2]);
+    w[0] *= inv, w[1] *= inv, w[2] *= inv;
+  }
+
+  // Phong shading: interpolate position and normal for every visible pixel,
+  // then light them in batches that share a material.
+  template <class OutPixel>
+  void shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, OutPixel out_pixel,
+                        const std::uint8_t bg[3]) const {
+    const bool two_sided = scene_.light_model.two_sided;
+    // Visible pixels grouped by (object, side), in order of first appearance.
+    s.pixels.clear();
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const std::uint32_t id = s.ids[j * tile_size + i];
+        if (id == no_triangle) {
+          std::uint8_t* out = out_pixel(i, j);
+          out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
+        } else {
+          s.pixels.push_back(static_cast<std::uint32_t>(j * tile_size + i));
+        }
       }
-      return c.combined();
+    auto key_of = [&](std::uint32_t p) {
+      const Triangle* t = s.triangles[s.ids[p]].tri;
+      return (t->object << 1) | (two_sided && !t->front ? 1u : 0u);
+    };
+    std::stable_sort(s.pixels.begin(), s.pixels.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return key_of(a) < key_of(b); });
+    const std::size_t total = s.pixels.size();
+    s.soa.resize(12 * tile_size * tile_size);
+    for (std::size_t start = 0; start < total;) {
+      const std::uint32_t key = key_of(s.pixels[start]);
+      std::size_t end = start;
+      while (end < total && key_of(s.pixels[end]) == key) ++end;
+      const std::size_t n = end - start;
+      float *px = s.soa.data(), *py = px + n, *pz = py + n, *nx = pz + n, *ny = nx + n, *nz = ny + n;
+      float* rgb = nz + n;
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint32_t p = s.pixels[start + q];
+        const TileTriangle& t = s.triangles[s.ids[p]];
+        float wt[3];
+        weights(t, float(tx0 + int(p % tile_size)), float(ty0 + int(p / tile_size)), wt);
+        const float *a = t.var[0], *b = t.var[1], *c = t.var[2];
+        px[q] = wt[0] * a[0] + wt[1] * b[0] + wt[2] * c[0];
+        py[q] = wt[0] * a[1] + wt[1] * b[1] + wt[2] * c[1];
+        pz[q] = wt[0] * a[2] + wt[1] * b[2] + wt[2] * c[2];
+        nx[q] = wt[0] * a[3] + wt[1] * b[3] + wt[2] * c[3];
+        ny[q] = wt[0] * a[4] + wt[1] * b[4] + wt[2] * c[4];
+        nz[q] = wt[0] * a[5] + wt[1] * b[5] + wt[2] * c[5];
+      }
+      const Object& object = scene_.objects[key >> 1];
+      const bool back = key & 1u;
+      // The kernel renormalizes the interpolated normal and negates it for back faces.
+      KernelInput in{px, py, pz, nx, ny, nz, n, back, true};
+      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                   scene_.light_model, in, rgb);
+      const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
+      const bool sep = scene_.light_model.separate_specular;
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint32_t p = s.pixels[start + q];
+        std::uint8_t* out = out_pixel(int(p % tile_size), int(p / tile_size));
+        const float cr = sep ? r[q] + sr[q] : r[q], cg = sep ? g[q] + sg[q] : g[q], cb = sep ? bl[q] + sb[q] : bl[q];
+        out[0] = to_byte(cr), out[1] = to_byte(cg), out[2] = to_byte(cb);
+      }
+      start = end;
     }
-    const Vec3 position = w0 * v0.eye + w1 * v1.eye + w2 * v2.eye;
-    Vec3 normal = w0 * v0.normal + w1 * v1.normal + w2 * v2.normal;
-    const float len = glm::length(normal);
-    if (len > 0.0f) normal /= len;
-    const Object& object = scene_.objects[t.object];
-    return back ? light(object.back_material, position, -normal).combined()
-                : light(object.material, position, normal).combined();
+  }
+
+  static std::uint8_t to_byte(float c) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
   }
 
   const Scene& scene_;
@@ -390,21 +607,27 @@ private:
   Shading shading_;
   int threads_;
   std::vector<Light> lights_;
+  KernelLights kernel_lights_;
+  int tiles_x_, tiles_y_;
   Mat4 clip_from_eye_{1.0f}, eye_from_world_{1.0f};
   float guard_ = 1.0f;
+  VaryingLayout layout_;
 
-  std::vector<Vertex> vertices_;
-  std::vector<Triangle> triangles_;
-  std::vector<FaceColor> face_colors_;
-  std::vector<std::uint32_t> depth_;
-  std::vector<std::uint32_t> ids_;
+  std::vector<std::size_t> vertex_base_, face_base_;
+  std::size_t vertex_count_ = 0, face_count_ = 0;
+  std::vector<Vec4> clip_;
+  std::vector<Vec4> window_;
+  std::vector<float> varyings_;
+  std::vector<float> face_colors_;
+  std::vector<Chunk> chunks_;
+  std::atomic<std::int64_t> raster_ns_{0}, shade_ns_{0};
 };
 
 }  // namespace
 
 std::size_t framebuffer_bytes(int width, int height) noexcept {
-  // depth (4) + triangle id (4) + RGB (3) per pixel
-  return static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0)) * 11;
+  // the RGB image; tiles' depth and triangle buffers are per thread and small
+  return static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0)) * 3;
 }
 
 Image render(const Scene& scene, const RenderOptions& options, RenderTimings* timings) {
@@ -414,7 +637,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderTimings* ti
   const std::size_t bytes = framebuffer_bytes(width, height);
   if (bytes > options.max_memory)
     throw InputError("", "a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +
-                             std::to_string(bytes >> 20) + " MiB of framebuffers, over the limit of " +
+                             std::to_string(bytes >> 20) + " MiB of framebuffer, over the limit of " +
                              std::to_string(options.max_memory >> 20) + " MiB (--max-memory)");
   return Pipeline(scene, options).run(timings);
 }
