@@ -58,7 +58,5 @@ target_link_libraries(glint_cli PRIVATE glint_lib PkgConfig::CLI11)
 if(GLINT_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(bench)
 endif()
-
-add_executable(make_bench_meshes bench/make_bench_meshes.cpp)
-target_link_libraries(make_bench_meshes PRIVATE glint_lib)

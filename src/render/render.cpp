@@ -20,6 +20,8 @@
 #include <cmath>
 #include <thread>
 
+#include <immintrin.h>
+
 namespace glint {
 namespace {
 
@@ -28,10 +30,10 @@ constexpr std::int64_t subpixel_one = 256;  // vertices snap to 1/256 pixel, as 
 constexpr int tile_shift = 6;
 constexpr int tile_size = 1 << tile_shift;  // 64 x 64 pixels: depth + ids take 32 KiB
 
-std::int64_t snap(float window) {
+std::int32_t snap(float window) {
   // Pixel centers land on integers: llvmpipe subtracts the half-pixel offset,
   // then rounds to the nearest 1/256 (ties to even, as cvtps2dq).
-  return static_cast<std::int64_t>(std::nearbyint((window - 0.5f) * static_cast<float>(subpixel_one)));
+  return _mm_cvt_ss2si(_mm_set_ss((window - 0.5f) * static_cast<float>(subpixel_one)));
 }
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
@@ -46,6 +48,7 @@ struct VaryingLayout {
 // A triangle after setup. Vertex indices below the vertex-stage count refer to
 // the shared arrays; the others to its chunk's clip-generated vertices.
 struct Triangle {
+  std::int32_t x[3], y[3];  // snapped window positions, 1/256 pixel, pixel centers on integers
   std::uint32_t v[3];   // counter-clockwise in window coordinates
   std::uint32_t face;   // source triangle (flat colors)
   std::uint32_t object;  // index of the object
@@ -240,6 +243,8 @@ private:
       Chunk& chunk = chunks_[c];
       chunk.bins.resize(tiles);
       const std::size_t begin = face_count_ * c / chunks, end = face_count_ * (c + 1) / chunks;
+      chunk.triangles.reserve(end - begin);
+      for (auto& bin : chunk.bins) bin.reserve((end - begin) / tiles + 16);
       std::size_t object = std::upper_bound(face_base_.begin(), face_base_.end(), begin) - face_base_.begin() - 1;
       for (std::size_t f = begin; f < end; ++f) {
         while (object + 1 < face_base_.size() && f >= face_base_[object + 1]) ++object;
@@ -349,6 +354,7 @@ private:
                        x2 = snap(w2.x), y2 = snap(w2.y);
     const std::int64_t area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
     if (area == 0) return;  // degenerate after snapping: draws nothing, as in GL
+    if (!(w0.z == w0.z && w1.z == w1.z && w2.z == w2.z)) return;  // NaN depth: nothing GL could draw
     // Cull what covers no sample inside the viewport.
     const std::int64_t i_lo = std::max<std::int64_t>(ceil_div(std::min({x0, x1, x2}), subpixel_one), 0);
     const std::int64_t i_hi = std::min<std::int64_t>(floor_div(std::max({x0, x1, x2}), subpixel_one), width_ - 1);
@@ -360,6 +366,10 @@ private:
     t.face = face;
     t.object = object;
     t.front = area > 0;
+    const int second = t.front ? 1 : 2, third = t.front ? 2 : 1;
+    t.x[0] = static_cast<std::int32_t>(x0), t.y[0] = static_cast<std::int32_t>(y0);
+    t.x[second] = static_cast<std::int32_t>(x1), t.y[second] = static_cast<std::int32_t>(y1);
+    t.x[third] = static_cast<std::int32_t>(x2), t.y[third] = static_cast<std::int32_t>(y2);
     if (!t.front) std::swap(t.v[1], t.v[2]);
     const auto id = static_cast<std::uint32_t>(chunk.triangles.size());
     chunk.triangles.push_back(t);
@@ -422,8 +432,8 @@ private:
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
                  TileScratch& s) const {
     const Vec4 &w0 = window_of(chunk, t.v[0]), &w1 = window_of(chunk, t.v[1]), &w2 = window_of(chunk, t.v[2]);
-    const std::int64_t X[3] = {snap(w0.x), snap(w1.x), snap(w2.x)};
-    const std::int64_t Y[3] = {snap(w0.y), snap(w1.y), snap(w2.y)};
+    const std::int64_t X[3] = {t.x[0], t.x[1], t.x[2]};
+    const std::int64_t Y[3] = {t.y[0], t.y[1], t.y[2]};
     const std::int64_t i0 = std::max<std::int64_t>(ceil_div(std::min({X[0], X[1], X[2]}), subpixel_one), tx0);
     const std::int64_t i1 = std::min<std::int64_t>(floor_div(std::max({X[0], X[1], X[2]}), subpixel_one), tx1);
     const std::int64_t j0 = std::max<std::int64_t>(ceil_div(std::min({Y[0], Y[1], Y[2]}), subpixel_one), ty0);
@@ -486,7 +496,6 @@ private:
   void shade_tile(int tile, TileScratch& s, Image& image) const {
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
-    auto to_byte = [](float c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
     const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
     const bool two_sided = scene_.light_model.two_sided;
     auto out_pixel = [&](int i, int j) { return image.pixel(tx0 + i, height_ - 1 - (ty0 + j)); };
@@ -555,8 +564,11 @@ private:
       const Triangle* t = s.triangles[s.ids[p]].tri;
       return (t->object << 1) | (two_sided && !t->front ? 1u : 0u);
     };
-    std::stable_sort(s.pixels.begin(), s.pixels.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return key_of(a) < key_of(b); });
+    const bool mixed = std::any_of(s.pixels.begin(), s.pixels.end(),
+                                   [&](std::uint32_t p) { return key_of(p) != key_of(s.pixels.front()); });
+    if (mixed)
+      std::stable_sort(s.pixels.begin(), s.pixels.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return key_of(a) < key_of(b); });
     const std::size_t total = s.pixels.size();
     s.soa.resize(12 * tile_size * tile_size);
     for (std::size_t start = 0; start < total;) {
@@ -597,8 +609,9 @@ private:
     }
   }
 
+  // round(clamp(c, 0, 1) * 255); NaN gives 0.
   static std::uint8_t to_byte(float c) {
-    return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
+    return static_cast<std::uint8_t>(static_cast<int>(std::fmin(std::fmax(c, 0.0f), 1.0f) * 255.0f + 0.5f));
   }
 
   const Scene& scene_;

@@ -5,6 +5,7 @@
 #include <GL/glext.h>
 #include <GL/glu.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -255,6 +256,11 @@ void gl_light(GLenum id, const Light& l, IlluminationModel model) {
 }  // namespace
 
 Image render_gl(const Scene& scene, const RenderOptions& options, GlPath* path_out) {
+  return render_gl_timed(scene, options, 0, nullptr, path_out);
+}
+
+Image render_gl_timed(const Scene& scene, const RenderOptions& options, int frames, double* ms_per_frame,
+                      GlPath* path_out) {
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
   const IlluminationModel model = options.model.value_or(scene.model);
@@ -286,7 +292,6 @@ Image render_gl(const Scene& scene, const RenderOptions& options, GlPath* path_o
   glViewport(0, 0, width, height);
   glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
   glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
@@ -405,49 +410,67 @@ Image render_gl(const Scene& scene, const RenderOptions& options, GlPath* path_o
   PFNGLGETATTRIBLOCATIONPROC GetAttribLocation =
       reinterpret_cast<PFNGLGETATTRIBLOCATIONPROC>(OSMesaGetProcAddress("glGetAttribLocation"));
 
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  for (const Object& object : scene.objects) {
-    glPushMatrix();
-    apply_transform(object.transform);
-    if (path == GlPath::fixed_function) {
-      gl_material(GL_FRONT, object.material);
-      gl_material(GL_BACK, object.back_material);
-    } else {
-      set_material_uniforms(gl, program, "front_material", object.material);
-      set_material_uniforms(gl, program, "back_material", object.back_material);
-    }
-    const Mesh& mesh = *object.mesh;
-    if (path == GlPath::glsl_flat) {
-      // Unshared corners: each carries its face's normal and centroid.
-      std::vector<Vec3> p, n, c;
+  // Flat shading draws unshared corners, each with its face's normal and centroid.
+  struct FlatArrays {
+    std::vector<Vec3> p, n, c;
+  };
+  std::vector<FlatArrays> flat(scene.objects.size());
+  if (path == GlPath::glsl_flat)
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      const Mesh& mesh = *scene.objects[o].mesh;
       for (std::size_t f = 0; f < mesh.triangle_count(); ++f) {
         const Vec3 a = mesh.positions[mesh.indices[3 * f]], b = mesh.positions[mesh.indices[3 * f + 1]],
                    d = mesh.positions[mesh.indices[3 * f + 2]];
         const Vec3 normal = glm::cross(b - a, d - a);
         const Vec3 centroid = (a + b + d) / 3.0f;
-        p.insert(p.end(), {a, b, d});
-        n.insert(n.end(), {normal, normal, normal});
-        c.insert(c.end(), {centroid, centroid, centroid});
+        flat[o].p.insert(flat[o].p.end(), {a, b, d});
+        flat[o].n.insert(flat[o].n.end(), {normal, normal, normal});
+        flat[o].c.insert(flat[o].c.end(), {centroid, centroid, centroid});
       }
-      const GLint loc = GetAttribLocation(program, "face_centroid");
-      glVertexPointer(3, GL_FLOAT, 0, p.data());
-      glNormalPointer(GL_FLOAT, 0, n.data());
-      if (loc >= 0) {
-        EnableVertexAttribArray(static_cast<GLuint>(loc));
-        VertexAttribPointer(static_cast<GLuint>(loc), 3, GL_FLOAT, GL_FALSE, 0, c.data());
-      }
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(p.size()));
-      glFinish();
-    } else {
-      glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
-      glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT,
-                     mesh.indices.data());
     }
-    glPopMatrix();
+  const GLint centroid_location = path == GlPath::glsl_flat ? GetAttribLocation(program, "face_centroid") : -1;
+
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  auto draw_frame = [&] {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      const Object& object = scene.objects[o];
+      glPushMatrix();
+      apply_transform(object.transform);
+      if (path == GlPath::fixed_function) {
+        gl_material(GL_FRONT, object.material);
+        gl_material(GL_BACK, object.back_material);
+      } else {
+        set_material_uniforms(gl, program, "front_material", object.material);
+        set_material_uniforms(gl, program, "back_material", object.back_material);
+      }
+      const Mesh& mesh = *object.mesh;
+      if (path == GlPath::glsl_flat) {
+        glVertexPointer(3, GL_FLOAT, 0, flat[o].p.data());
+        glNormalPointer(GL_FLOAT, 0, flat[o].n.data());
+        if (centroid_location >= 0) {
+          EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
+          VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, flat[o].c.data());
+        }
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(flat[o].p.size()));
+      } else {
+        glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
+        glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
+        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT,
+                       mesh.indices.data());
+      }
+      glPopMatrix();
+    }
+    glFinish();
+  };
+  draw_frame();
+  if (frames > 0) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int f = 0; f < frames; ++f) draw_frame();
+    const auto elapsed = std::chrono::steady_clock::now() - start;
+    if (ms_per_frame) *ms_per_frame = std::chrono::duration<double, std::milli>(elapsed).count() / frames;
   }
-  glFinish();
 
   Image image;
   image.width = width;

@@ -18,4 +18,9 @@ std::string to_string(GlPath path);
 // Throws std::runtime_error when OSMesa or a shader fails.
 Image render_gl(const Scene& scene, const RenderOptions& options = {}, GlPath* path = nullptr);
 
+// The same, drawn once more `frames` times in the same context after that
+// warm-up; the mean time of those frames (draw + glFinish) goes to ms_per_frame.
+Image render_gl_timed(const Scene& scene, const RenderOptions& options, int frames, double* ms_per_frame,
+                      GlPath* path = nullptr);
+
 }  // namespace glint::reference

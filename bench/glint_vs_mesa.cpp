@@ -1,0 +1,74 @@
+// glint and Mesa's llvmpipe on the same scenes in the same run:
+//   glint_vs_mesa [--frames N] SCENE.json...
+// prints each one's frame time, the ratio, glint on one thread, and the pixel
+// agreement (pixels per million differing by more than 2 levels).
+#include "reference/gl_reference.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+double glint_ms(const glint::Scene& scene, glint::RenderOptions options, int frames, glint::Image* image) {
+  *image = glint::render(scene, options);  // warm-up
+  const auto start = std::chrono::steady_clock::now();
+  for (int f = 0; f < frames; ++f) glint::render(scene, options);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / frames;
+}
+
+double ppm_over(const glint::Image& a, const glint::Image& b, int tolerance) {
+  std::size_t over = 0;
+  const std::size_t n = static_cast<std::size_t>(a.width) * a.height;
+  for (std::size_t p = 0; p < n; ++p) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.rgb[3 * p + c]) - int(b.rgb[3 * p + c])));
+    over += worst > tolerance;
+  }
+  return 1e6 * double(over) / double(n);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 10;
+  std::vector<std::string> scenes;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
+    else scenes.emplace_back(argv[i]);
+  }
+  if (scenes.empty()) {
+    std::fprintf(stderr, "usage: glint_vs_mesa [--frames N] SCENE.json...\n");
+    return 2;
+  }
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
+              std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
+  std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio",
+              "1thr_ms", "2thr/1thr", "ppm>2");
+  for (const std::string& path : scenes) {
+    try {
+      const glint::Scene scene = glint::load_scene(path);
+      std::size_t triangles = 0;
+      for (const auto& o : scene.objects) triangles += o.mesh->triangle_count();
+      double mesa = 0;
+      const glint::Image reference = glint::reference::render_gl_timed(scene, {}, frames, &mesa);
+      glint::Image ours, single;
+      const double fast = glint_ms(scene, {}, frames, &ours);
+      const double one = glint_ms(scene, {.threads = 1}, frames, &single);
+      std::string name = path.substr(path.find_last_of('/') + 1);
+      name = name.substr(0, name.rfind(".json"));
+      std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %9.1f\n", name.c_str(), triangles, mesa, fast,
+                  mesa / fast, one, one / fast, ppm_over(ours, reference, 2));
+      std::fflush(stdout);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "glint_vs_mesa: %s: %s\n", path.c_str(), e.what());
+      return 1;
+    }
+  }
+}
