@@ -107,19 +107,29 @@ int run_bench(const Flags& f) {
   glint::Warnings warnings;
   const glint::Scene scene = load_input(f.input, warnings);
   print_warnings(warnings);
-  glint::render(scene, options);  // warm-up
+  glint::Renderer renderer;  // keeps its buffers from frame to frame
+  glint::Image image = renderer.render(scene, options);  // warm-up
   glint::RenderTimings sum;
-  const auto start = std::chrono::steady_clock::now();
+  double encode = 0;
+  // Each frame is rendered, then encoded as PNG as a render to a file would
+  // be; ms_per_frame is the render alone, encode_ms is reported beside it.
+  const auto scratch = std::filesystem::temp_directory_path() / ("glint-bench-" + std::to_string(getpid()) + ".png");
+  double total = 0;
   for (int i = 0; i < f.frames; ++i) {
     glint::RenderTimings t;
-    glint::render(scene, options, &t);
-    sum.geometry += t.geometry, sum.raster += t.raster, sum.shading += t.shading;
+    const auto r0 = std::chrono::steady_clock::now();
+    renderer.render(scene, options, image, &t);
+    const auto e0 = std::chrono::steady_clock::now();
+    glint::write_image(image, scratch);
+    encode += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - e0).count();
+    total += std::chrono::duration<double, std::milli>(e0 - r0).count();
+    sum.geometry += t.geometry, sum.binning += t.binning, sum.raster += t.raster, sum.shading += t.shading;
   }
-  const double total =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::filesystem::remove(scratch);
   const double n = f.frames;
-  std::printf("frames: %d\ngeometry_ms: %.3f\nraster_ms: %.3f\nshading_ms: %.3f\nms_per_frame: %.3f\n",
-              f.frames, sum.geometry / n, sum.raster / n, sum.shading / n, total / n);
+  std::printf("frames: %d\ngeometry_ms: %.3f\nbinning_ms: %.3f\nraster_ms: %.3f\nshading_ms: %.3f\nencode_ms: %.3f\n"
+              "ms_per_frame: %.3f\n",
+              f.frames, sum.geometry / n, sum.binning / n, sum.raster / n, sum.shading / n, encode / n, total / n);
   return 0;
 }
 

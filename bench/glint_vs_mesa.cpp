@@ -16,9 +16,10 @@
 namespace {
 
 double glint_ms(const glint::Scene& scene, glint::RenderOptions options, int frames, glint::Image* image) {
-  *image = glint::render(scene, options);  // warm-up
+  glint::Renderer renderer;  // like the GL context, it keeps its buffers between frames
+  renderer.render(scene, options, *image);  // warm-up
   const auto start = std::chrono::steady_clock::now();
-  for (int f = 0; f < frames; ++f) glint::render(scene, options);
+  for (int f = 0; f < frames; ++f) renderer.render(scene, options, *image);
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / frames;
 }
 

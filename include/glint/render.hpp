@@ -11,6 +11,7 @@
 #include <glm/mat4x4.hpp>
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 
 namespace glint {
@@ -30,7 +31,8 @@ struct RenderOptions {
 
 // Milliseconds spent in each stage of one render.
 struct RenderTimings {
-  double geometry = 0;  // vertex transform and lighting, clipping, setup
+  double geometry = 0;  // vertex transform and per-vertex lighting
+  double binning = 0;   // clipping, triangle setup, culling, binning into tiles
   double raster = 0;    // rasterization and depth test
   double shading = 0;   // per-pixel interpolation and lighting
 };
@@ -49,5 +51,26 @@ std::size_t framebuffer_bytes(int width, int height) noexcept;
 
 // Renders the scene. Throws InputError when the image would exceed max_memory.
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderTimings* timings = nullptr);
+
+// A renderer that keeps its working buffers from one render to the next, for
+// many frames or many scenes in a row. One Renderer renders one scene at a
+// time; separate Renderers may run at once.
+class Renderer {
+public:
+  Renderer();
+  ~Renderer();
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+
+  // As glint::render.
+  Image render(const Scene& scene, const RenderOptions& options = {}, RenderTimings* timings = nullptr);
+  // The same into `image`, reusing its memory.
+  void render(const Scene& scene, const RenderOptions& options, Image& image, RenderTimings* timings = nullptr);
+
+  struct Workspace;
+
+private:
+  std::unique_ptr<Workspace> workspace_;
+};
 
 }  // namespace glint

@@ -1,108 +1,222 @@
-// OBJ/MTL loading through tinyobjloader's ObjReader, after a line-by-line check
-// that names the line of anything tinyobjloader would silently accept.
+// Wavefront OBJ loading: one pass over the memory-mapped file with fast_float
+// for the numbers; MTL files through tinyobjloader's LoadMtl. Every malformed
+// statement is an error naming the file, line and column.
 #include "glint/mesh.hpp"
 
+#include <fast_float/fast_float.h>
+#include <glm/geometric.hpp>
 #include <tiny_obj_loader.h>
 
 #include <charconv>
 #include <cmath>
-#include <glm/geometric.hpp>
+#include <optional>
+#include <cstring>
+#include <fcntl.h>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string_view>
-#include <unordered_map>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace glint {
 namespace {
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError(path.string(), "cannot read file");
-  return std::move(s).str();
-}
-
-bool parse_number(std::string_view token, double& value) {
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc() && ptr == end;
-}
-
-bool parse_index(std::string_view token, long& value) {
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc() && ptr == end;
-}
-
-// Checks the statements that carry numbers; the rest is left to tinyobjloader.
-void check_obj_text(const std::string& text, const std::string& file) {
-  long counts[3] = {0, 0, 0};  // v, vt, vn defined so far
-  std::size_t pos = 0;
-  int line_no = 0;
-  while (pos < text.size()) {
-    std::size_t eol = text.find('\n', pos);
-    if (eol == std::string::npos) eol = text.size();
-    std::string_view line(text.data() + pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    std::vector<std::pair<std::string_view, int>> tokens;  // token, 1-based column
-    for (std::size_t i = 0; i < line.size();) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      const std::size_t start = i;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-      if (i > start) tokens.emplace_back(line.substr(start, i - start), static_cast<int>(start) + 1);
+// A read-only view of a whole file, mapped into memory.
+class MappedFile {
+public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError(path.string(), "cannot open file");
+    struct stat st{};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw InputError(path.string(), "not a regular file");
     }
-    if (tokens.empty()) continue;
-    const std::string_view kind = tokens[0].first;
-    auto fail = [&](int col, const std::string& what) {
-      throw InputError(file, what, line_no, col);
-    };
-    if (kind == "v" || kind == "vn" || kind == "vt") {
-      const std::size_t min = kind == "vt" ? 1 : 3;
-      if (tokens.size() - 1 < min)
-        fail(tokens[0].second, "'" + std::string(kind) + "' needs " + std::to_string(min) +
-                                   " numbers, found " + std::to_string(tokens.size() - 1));
-      for (std::size_t k = 1; k < tokens.size(); ++k) {
-        double value;
-        if (!parse_number(tokens[k].first, value))
-          fail(tokens[k].second, "'" + std::string(tokens[k].first) + "' is not a number");
-        if (!std::isfinite(value))
-          fail(tokens[k].second, "'" + std::string(tokens[k].first) + "' is not a finite number");
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
+      if (p == MAP_FAILED) {
+        ::close(fd_);
+        throw InputError(path.string(), "cannot read file");
       }
-      ++counts[kind == "v" ? 0 : kind == "vt" ? 1 : 2];
-    } else if (kind == "f") {
-      if (tokens.size() < 4)
-        fail(tokens[0].second, "a face needs at least 3 vertices, found " +
-                                   std::to_string(tokens.size() - 1));
-      for (std::size_t k = 1; k < tokens.size(); ++k) {
-        const std::string_view ref = tokens[k].first;
-        std::size_t part_start = 0;
-        for (int part = 0; part < 3 && part_start <= ref.size(); ++part) {
-          std::size_t slash = ref.find('/', part_start);
-          if (slash == std::string_view::npos) slash = ref.size();
-          const std::string_view idx = ref.substr(part_start, slash - part_start);
-          part_start = slash + 1;
-          if (idx.empty()) {
-            if (part == 0) fail(tokens[k].second, "face vertex '" + std::string(ref) + "' has no position index");
-            continue;
-          }
-          long value;
-          if (!parse_index(idx, value))
-            fail(tokens[k].second, "'" + std::string(ref) + "' is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
-          const char* names[3] = {"vertex", "texture coordinate", "normal"};
-          if (value == 0 || value > counts[part] || value < -counts[part])
-            fail(tokens[k].second, std::string(names[part]) + " index " + std::to_string(value) +
-                                       " is out of range (" + std::to_string(counts[part]) +
-                                       " defined so far)");
-          if (slash == ref.size()) break;
-        }
-      }
+      ::madvise(p, size_, MADV_SEQUENTIAL);
+      data_ = static_cast<const char*>(p);
     }
   }
-}
+  ~MappedFile() {
+    if (data_) ::munmap(const_cast<char*>(data_), size_);
+    ::close(fd_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view text() const noexcept { return {data_ ? data_ : "", size_}; }
+
+private:
+  int fd_ = -1;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// Parses one OBJ file's statements; numbers via fast_float.
+class ObjParser {
+public:
+  ObjParser(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
+
+  void parse() {
+    // Room for what a typical file of this size holds (a `v` line is about 30
+    // bytes, an `f` line about 40); reserved but untouched memory costs nothing.
+    positions.reserve(text_.size() / 64);
+    normals.reserve(text_.size() / 64);
+    corner_position.reserve(text_.size() / 24);
+    corner_normal.reserve(text_.size() / 24);
+    std::size_t pos = 0;
+    while (pos < text_.size()) {
+      const char* nl = static_cast<const char*>(std::memchr(text_.data() + pos, '\n', text_.size() - pos));
+      const std::size_t eol = nl ? static_cast<std::size_t>(nl - text_.data()) : text_.size();
+      ++line_;
+      line_start_ = pos;
+      statement(pos, eol);
+      pos = eol + 1;
+    }
+  }
+
+  std::vector<Vec3> positions, normals;
+  std::size_t texcoords = 0;
+  // Face corners: position, normal (or -1), both 0-based; three per triangle.
+  std::vector<std::int32_t> corner_position, corner_normal;
+  bool all_normals = true;
+  std::vector<std::string> mtllibs;
+  std::string first_material;  // the usemtl in force at the first face
+  std::string current_material;
+
+private:
+  [[noreturn]] void fail(std::size_t at, const std::string& what) const {
+    throw InputError(file_, what, line_, static_cast<int>(at - line_start_) + 1);
+  }
+
+  // The next token in [pos, end): returns false at the end of the line or a comment.
+  bool token(std::size_t& pos, std::size_t end, std::string_view& out) const {
+    while (pos < end && is_space(text_[pos])) ++pos;
+    if (pos >= end || text_[pos] == '#') return false;
+    const std::size_t start = pos;
+    while (pos < end && !is_space(text_[pos]) && text_[pos] != '#') ++pos;
+    out = text_.substr(start, pos - start);
+    return true;
+  }
+
+  float number(std::string_view tok) const {
+    float value = 0.0f;
+    const char* first = tok.data();
+    if (!tok.empty() && *first == '+') ++first;  // fast_float, like from_chars, takes no '+'
+    const auto r = fast_float::from_chars(first, tok.data() + tok.size(), value);
+    const std::size_t at = static_cast<std::size_t>(tok.data() - text_.data());
+    if (r.ec != std::errc() || r.ptr != tok.data() + tok.size())
+      fail(at, "'" + std::string(tok) + "' is not a number");
+    if (!std::isfinite(value)) fail(at, "'" + std::string(tok) + "' is not a finite number");
+    return value;
+  }
+
+  void vector3(std::size_t pos, std::size_t end, std::size_t kind_at, std::string_view kind,
+               std::vector<Vec3>& out, std::size_t min) {
+    float v[3] = {0, 0, 0};
+    std::size_t n = 0;
+    std::string_view tok;
+    while (token(pos, end, tok)) {
+      const float value = number(tok);
+      if (n < 3) v[n] = value;
+      ++n;
+    }
+    if (n < min)
+      fail(kind_at, "'" + std::string(kind) + "' needs " + std::to_string(min) + " numbers, found " + std::to_string(n));
+    out.emplace_back(v[0], v[1], v[2]);
+  }
+
+  // An index of a face corner, resolved to 0-based (negative: relative to the end).
+  std::int32_t index(std::string_view part, std::string_view ref, std::size_t count, const char* what) const {
+    const std::size_t at = static_cast<std::size_t>(ref.data() - text_.data());
+    long long value = 0;
+    const char* first = part.data();
+    const auto r = std::from_chars(first, part.data() + part.size(), value);
+    if (r.ec != std::errc() || r.ptr != part.data() + part.size())
+      fail(at, "'" + std::string(ref) + "' is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
+    const auto n = static_cast<long long>(count);
+    if (value == 0 || value > n || value < -n)
+      fail(at, std::string(what) + " index " + std::to_string(value) + " is out of range (" + std::to_string(n) +
+                   " defined so far)");
+    return static_cast<std::int32_t>(value > 0 ? value - 1 : n + value);
+  }
+
+  void face(std::size_t pos, std::size_t end, std::size_t kind_at) {
+    std::string_view tok;
+    std::int32_t first_p = 0, first_n = 0, prev_p = 0, prev_n = 0;
+    int corners = 0;
+    while (token(pos, end, tok)) {
+      const std::size_t s1 = tok.find('/');
+      const std::string_view vpart = tok.substr(0, s1);
+      if (vpart.empty()) fail(static_cast<std::size_t>(tok.data() - text_.data()), "face vertex '" + std::string(tok) + "' has no position index");
+      const std::int32_t p = index(vpart, tok, positions.size(), "vertex");
+      std::int32_t n = -1;
+      if (s1 != std::string_view::npos) {
+        const std::size_t s2 = tok.find('/', s1 + 1);
+        const std::string_view tpart = tok.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+        if (!tpart.empty()) index(tpart, tok, texcoords, "texture coordinate");
+        if (s2 != std::string_view::npos) {
+          const std::string_view npart = tok.substr(s2 + 1);
+          if (npart.empty() || npart.find('/') != std::string_view::npos)
+            fail(static_cast<std::size_t>(tok.data() - text_.data()),
+                 "'" + std::string(tok) + "' is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
+          n = index(npart, tok, normals.size(), "normal");
+        }
+      }
+      if (n < 0) all_normals = false;
+      // A polygon becomes a fan of triangles around its first corner.
+      if (corners == 0) first_p = p, first_n = n;
+      if (corners >= 2) {
+        corner_position.insert(corner_position.end(), {first_p, prev_p, p});
+        corner_normal.insert(corner_normal.end(), {first_n, prev_n, n});
+      }
+      prev_p = p, prev_n = n;
+      ++corners;
+    }
+    if (corners < 3) fail(kind_at, "a face needs at least 3 vertices, found " + std::to_string(corners));
+    if (first_material.empty() && !current_material.empty()) first_material = current_material;
+  }
+
+  void statement(std::size_t pos, std::size_t end) {
+    std::string_view kind;
+    if (!token(pos, end, kind)) return;
+    const std::size_t kind_at = static_cast<std::size_t>(kind.data() - text_.data());
+    if (kind == "v") {
+      vector3(pos, end, kind_at, kind, positions, 3);
+    } else if (kind == "vn") {
+      vector3(pos, end, kind_at, kind, normals, 3);
+    } else if (kind == "vt") {
+      std::vector<Vec3> ignored;
+      vector3(pos, end, kind_at, kind, ignored, 1);
+      ++texcoords;
+    } else if (kind == "f") {
+      face(pos, end, kind_at);
+    } else if (kind == "mtllib" || kind == "usemtl") {
+      while (pos < end && is_space(text_[pos])) ++pos;
+      std::size_t stop = end;
+      while (stop > pos && is_space(text_[stop - 1])) --stop;
+      const std::string name(text_.substr(pos, stop - pos));
+      if (name.empty()) fail(kind_at, "'" + std::string(kind) + "' needs a name");
+      if (kind == "mtllib") mtllibs.push_back(name);
+      else current_material = name;
+    }
+    // o, g, s, l, p and the rest carry nothing glint draws.
+  }
+
+  std::string_view text_;
+  std::string file_;
+  int line_ = 0;
+  std::size_t line_start_ = 0;
+};
 
 Material material_from_mtl(const tinyobj::material_t& m) {
   Material mat;
@@ -114,71 +228,78 @@ Material material_from_mtl(const tinyobj::material_t& m) {
   return mat;
 }
 
+// The named material from the OBJ's MTL libraries, if one defines it.
+std::optional<Material> find_material(const std::vector<std::string>& libraries, const std::string& name,
+                                      const std::filesystem::path& dir, const std::string& file, Warnings* warnings) {
+  for (const std::string& lib : libraries) {
+    std::ifstream in(dir / lib);
+    if (!in) {
+      if (warnings) warnings->push_back(file + ": material library '" + lib + "' not found");
+      continue;
+    }
+    std::map<std::string, int> ids;
+    std::vector<tinyobj::material_t> materials;
+    std::string warn, err;
+    tinyobj::LoadMtl(&ids, &materials, &in, &warn, &err);
+    if (warnings && !warn.empty()) warnings->push_back((dir / lib).string() + ": " + warn.substr(0, warn.find('\n')));
+    const auto it = ids.find(name);
+    if (it != ids.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < materials.size())
+      return material_from_mtl(materials[static_cast<std::size_t>(it->second)]);
+  }
+  if (warnings) warnings->push_back(file + ": material '" + name + "' is not in its material libraries");
+  return std::nullopt;
+}
+
 }  // namespace
 
 Mesh load_obj(const std::filesystem::path& path, Warnings* warnings) {
   const std::string file = path.string();
-  const std::string text = read_text(path);
-  check_obj_text(text, file);
-
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  config.mtl_search_path = path.parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(file, config)) {
-    std::string err = reader.Error();
-    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw InputError(file, err.empty() ? "cannot parse OBJ file" : err);
-  }
-  if (warnings && !reader.Warning().empty()) {
-    std::istringstream lines(reader.Warning());
-    for (std::string line; std::getline(lines, line);)
-      if (!line.empty()) warnings->push_back(file + ": " + line);
-  }
-
-  const auto& attrib = reader.GetAttrib();
-  const auto& shapes = reader.GetShapes();
-  bool all_normals = true;
-  int first_material = -1;
-  for (const auto& shape : shapes) {
-    for (const auto& idx : shape.mesh.indices) all_normals = all_normals && idx.normal_index >= 0;
-    for (int id : shape.mesh.material_ids)
-      if (first_material < 0 && id >= 0) first_material = id;
-  }
-
+  std::optional<MappedFile> mapped(std::in_place, path);
+  ObjParser parser(mapped->text(), file);
+  parser.parse();
+  mapped.reset();  // the text is no longer needed: unmap it before the mesh is built
   Mesh mesh;
-  if (all_normals) {
-    // One glint vertex per distinct (position, normal) pair.
-    std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
-    for (const auto& shape : shapes)
-      for (const auto& idx : shape.mesh.indices) {
-        const std::uint64_t key = (static_cast<std::uint64_t>(idx.vertex_index) << 32) |
-                                  static_cast<std::uint32_t>(idx.normal_index);
-        auto [it, inserted] = vertex_of.try_emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
+  const std::size_t corners = parser.corner_position.size();
+  mesh.indices.resize(corners);
+  if (parser.all_normals && corners > 0) {
+    // One glint vertex per distinct (position, normal) pair; most files pair
+    // them one to one, which needs no table.
+    std::vector<std::int32_t> normal_of(parser.positions.size(), -1);
+    std::vector<std::uint32_t> vertex_of(parser.positions.size(), 0);
+    std::map<std::pair<std::int32_t, std::int32_t>, std::uint32_t> extra;
+    mesh.positions.reserve(parser.positions.size());
+    mesh.normals.reserve(parser.positions.size());
+    for (std::size_t c = 0; c < corners; ++c) {
+      const std::int32_t p = parser.corner_position[c], n = parser.corner_normal[c];
+      std::uint32_t v;
+      if (normal_of[p] == n) {
+        v = vertex_of[p];
+      } else if (normal_of[p] < 0) {
+        normal_of[p] = n;
+        v = vertex_of[p] = static_cast<std::uint32_t>(mesh.positions.size());
+        mesh.positions.push_back(parser.positions[p]);
+        mesh.normals.push_back(parser.normals[n]);
+      } else {
+        auto [it, inserted] = extra.try_emplace({p, n}, static_cast<std::uint32_t>(mesh.positions.size()));
         if (inserted) {
-          const float* p = &attrib.vertices[3 * static_cast<std::size_t>(idx.vertex_index)];
-          const float* n = &attrib.normals[3 * static_cast<std::size_t>(idx.normal_index)];
-          mesh.positions.emplace_back(p[0], p[1], p[2]);
-          const Vec3 normal(n[0], n[1], n[2]);
-          const float len = glm::length(normal);
-          mesh.normals.push_back(len > 0.0f ? normal / len : Vec3(0.0f, 0.0f, 1.0f));
+          mesh.positions.push_back(parser.positions[p]);
+          mesh.normals.push_back(parser.normals[n]);
         }
-        mesh.indices.push_back(it->second);
+        v = it->second;
       }
+      mesh.indices[c] = v;
+    }
+    for (Vec3& n : mesh.normals) {
+      const float len = glm::length(n);
+      n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
+    }
   } else {
-    const std::size_t count = attrib.vertices.size() / 3;
-    mesh.positions.reserve(count);
-    for (std::size_t i = 0; i < count; ++i)
-      mesh.positions.emplace_back(attrib.vertices[3 * i], attrib.vertices[3 * i + 1],
-                                  attrib.vertices[3 * i + 2]);
-    for (const auto& shape : shapes)
-      for (const auto& idx : shape.mesh.indices)
-        mesh.indices.push_back(static_cast<std::uint32_t>(idx.vertex_index));
+    mesh.positions = std::move(parser.positions);
+    for (std::size_t c = 0; c < corners; ++c) mesh.indices[c] = static_cast<std::uint32_t>(parser.corner_position[c]);
     compute_smooth_normals(mesh);
   }
-  if (first_material >= 0 && static_cast<std::size_t>(first_material) < reader.GetMaterials().size())
-    mesh.material = material_from_mtl(reader.GetMaterials()[static_cast<std::size_t>(first_material)]);
+  if (!parser.first_material.empty())
+    mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);
   if (mesh.indices.empty() && warnings) warnings->push_back(file + ": the OBJ file has no faces");
   return mesh;
 }

@@ -155,6 +155,46 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);
 }
 
+// Stamps of 4 x (lanes / 4) pixels, inside one 4 x 4 block of the tile.
+bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids) {
+  const hn::CappedTag<std::int32_t, 16> di;
+  const hn::Rebind<float, decltype(di)> df;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const int rows = lanes / 4;
+  const auto iota = hn::Iota(di, 0);
+  const auto lx = hn::And(iota, hn::Set(di, 3)), ly = hn::ShiftRight<2>(iota);
+  const auto off0 = hn::Add(hn::Mul(lx, hn::Set(di, t.a[0])), hn::Mul(ly, hn::Set(di, t.b[0])));
+  const auto off1 = hn::Add(hn::Mul(lx, hn::Set(di, t.a[1])), hn::Mul(ly, hn::Set(di, t.b[1])));
+  const auto off2 = hn::Add(hn::Mul(lx, hn::Set(di, t.a[2])), hn::Mul(ly, hn::Set(di, t.b[2])));
+  const auto flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
+  const auto zoff = hn::MulAdd(flx, hn::Set(df, t.za), hn::Mul(fly, hn::Set(df, t.zb)));
+  const auto id = hn::Set(di, static_cast<std::int32_t>(t.id));
+  const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
+  bool any = false;
+  for (int y = t.y0 & ~(rows - 1); y <= t.y1; y += rows) {
+    for (int x = t.x0 & ~3; x <= t.x1; x += 4) {
+      const auto e0 = hn::Add(hn::Set(di, t.c[0] + t.a[0] * x + t.b[0] * y), off0);
+      const auto e1 = hn::Add(hn::Set(di, t.c[1] + t.a[1] * x + t.b[1] * y), off1);
+      const auto e2 = hn::Add(hn::Set(di, t.c[2] + t.a[2] * x + t.b[2] * y), off2);
+      const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
+      if (hn::AllFalse(di, inside)) continue;
+      auto z = hn::Add(hn::Set(df, t.zc + t.za * float(x) + t.zb * float(y)), zoff);
+      z = hn::Min(hn::Max(z, zero), one);
+      // Depths are below 2^24 and compare alike as signed integers.
+      const auto d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
+      std::int32_t* dp = reinterpret_cast<std::int32_t*>(depth) + tile_index(x, y);
+      std::int32_t* ip = reinterpret_cast<std::int32_t*>(ids) + tile_index(x, y);
+      const auto old = hn::Load(di, dp);
+      const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
+      if (hn::AllFalse(di, pass)) continue;
+      any = true;
+      hn::Store(hn::IfThenElse(pass, d, old), di, dp);
+      hn::Store(hn::IfThenElse(pass, id, hn::Load(di, ip)), di, ip);
+    }
+  }
+  return any;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();
@@ -163,6 +203,11 @@ HWY_AFTER_NAMESPACE();
 namespace glint {
 
 HWY_EXPORT(ShadePoints);
+HWY_EXPORT(RasterizeStamps);
+
+bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeStamps)(t, depth, ids);
+}
 
 void shade_points(const KernelLights& lights, const KernelMaterial& material, IlluminationModel model,
                   const LightModel& light_model, const KernelInput& in, float* out) {

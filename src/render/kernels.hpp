@@ -45,3 +45,27 @@ void shade_points(const KernelLights& lights, const KernelMaterial& material, Il
                   const LightModel& light_model, const KernelInput& in, float* out);
 
 }  // namespace glint
+
+namespace glint {
+
+// A tile's depth and triangle buffers hold 64 x 64 pixels in 4 x 4 blocks, so
+// that a block of pixels is one run of memory.
+constexpr int raster_tile_size = 64;
+constexpr int tile_index(int i, int j) noexcept {
+  return ((j >> 2) * (raster_tile_size / 4) + (i >> 2)) * 16 + (j & 3) * 4 + (i & 3);
+}
+
+// A small triangle (bounding box under 64 pixels) in one tile, in tile-local
+// pixel indices (i, j): inside where every E_k = c_k + a_k i + b_k j >= 0 (the
+// fill rule is already folded into c_k); depth z = zc + za i + zb j.
+struct StampTriangle {
+  std::int32_t c[3], a[3], b[3];
+  float zc, za, zb;
+  int x0, y0, x1, y1;  // bounding box in the tile, inclusive
+  std::uint32_t id;    // written to the triangle buffer where the depth test passes
+};
+
+// Rasterizes with GL_LESS against 24-bit depth; returns whether any pixel passed.
+bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids);
+
+}  // namespace glint

@@ -29,14 +29,16 @@ constexpr std::uint32_t no_triangle = 0xFFFFFFFFu;
 constexpr std::int64_t subpixel_one = 256;  // vertices snap to 1/256 pixel, as Mesa's llvmpipe
 constexpr int tile_shift = 6;
 constexpr int tile_size = 1 << tile_shift;  // 64 x 64 pixels: depth + ids take 32 KiB
+static_assert(tile_size == raster_tile_size);
 
 std::int32_t snap(float window) {
   // Pixel centers land on integers: llvmpipe subtracts the half-pixel offset,
   // then rounds to the nearest 1/256 (ties to even, as cvtps2dq).
   return _mm_cvt_ss2si(_mm_set_ss((window - 0.5f) * static_cast<float>(subpixel_one)));
 }
-std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+// floor(a / 256) and ceil(a / 256): the first and last pixel index a sample range covers.
+std::int64_t floor_pixel(std::int64_t a) { return a >> 8; }
+std::int64_t ceil_pixel(std::int64_t a) { return (a + 255) >> 8; }
 
 // What a vertex carries to the rasterizer besides its position.
 struct VaryingLayout {
@@ -49,6 +51,8 @@ struct VaryingLayout {
 // the shared arrays; the others to its chunk's clip-generated vertices.
 struct Triangle {
   std::int32_t x[3], y[3];  // snapped window positions, 1/256 pixel, pixel centers on integers
+  float z[3];               // window depths
+  float oow[3];             // 1/w
   std::uint32_t v[3];   // counter-clockwise in window coordinates
   std::uint32_t face;   // source triangle (flat colors)
   std::uint32_t object;  // index of the object
@@ -56,16 +60,38 @@ struct Triangle {
 };
 
 // The triangles of one contiguous range of source triangles, binned by tile.
+// A vertex in window coordinates, as setup and rasterization need it.
+struct Screen {
+  std::int32_t x, y;  // snapped to 1/256 pixel, pixel centers on integers
+  float z;            // window depth
+  float oow;          // 1/w
+};
+
 struct Chunk {
   std::vector<Triangle> triangles;
-  std::vector<Vec4> window;                 // clip-generated vertices
+  std::vector<Screen> screen;               // clip-generated vertices
   std::vector<float> varyings;
   std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into triangles
 };
 
+}  // namespace
+
+// Buffers a Renderer keeps from one render to the next.
+struct Renderer::Workspace {
+  std::vector<std::size_t> vertex_base, face_base;
+  std::vector<Vec4> clip;
+  std::vector<Screen> screen;
+  std::vector<std::uint8_t> outcodes;
+  std::vector<float> varyings;
+  std::vector<float> face_colors;
+  std::vector<Chunk> chunks;
+};
+
+namespace {
+
 class Pipeline {
 public:
-  Pipeline(const Scene& scene, const RenderOptions& options)
+  Pipeline(const Scene& scene, const RenderOptions& options, Renderer::Workspace& w)
       : scene_(scene),
         width_(options.width.value_or(scene.width)),
         height_(options.height.value_or(scene.height)),
@@ -75,7 +101,11 @@ public:
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         lights_(eye_space_lights(scene)),
         tiles_x_((width_ + tile_size - 1) / tile_size),
-        tiles_y_((height_ + tile_size - 1) / tile_size) {
+        tiles_y_((height_ + tile_size - 1) / tile_size),
+        vertex_base_(w.vertex_base), face_base_(w.face_base), clip_(w.clip), screen_(w.screen),
+        outcodes_(w.outcodes), varyings_(w.varyings), face_colors_(w.face_colors), chunks_(w.chunks) {
+    vertex_base_.clear();
+    face_base_.clear();
     const float aspect = static_cast<float>(width_) / static_cast<float>(height_);
     clip_from_eye_ = clip_from_eye(scene.camera, aspect);
     eye_from_world_ = eye_from_world(scene.camera);
@@ -94,19 +124,20 @@ public:
     kernel_lights_ = make_kernel_lights(lights_);
   }
 
-  Image run(RenderTimings* timings) {
+  void run(Image& image, RenderTimings* timings) {
     using clock = std::chrono::steady_clock;
     tbb::task_arena arena(threads_);
-    Image image;
     arena.execute([&] {
       const auto t0 = clock::now();
       vertex_stage();
+      const auto tv = clock::now();
       setup_stage();
       const auto t1 = clock::now();
-      image = tile_stage(timings);
+      tile_stage(image, timings);
       const auto t2 = clock::now();
       if (timings) {
-        timings->geometry = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        timings->geometry = std::chrono::duration<double, std::milli>(tv - t0).count();
+        timings->binning = std::chrono::duration<double, std::milli>(t1 - tv).count();
         const double tiles = std::chrono::duration<double, std::milli>(t2 - t1).count();
         // The tile stage interleaves raster and shading; split its wall time by their CPU time.
         const double busy = double(raster_ns_.load() + shade_ns_.load());
@@ -114,7 +145,6 @@ public:
         timings->shading = tiles - timings->raster;
       }
     });
-    return image;
   }
 
 private:
@@ -131,7 +161,8 @@ private:
     vertex_count_ = total;
     face_count_ = faces;
     clip_.resize(total);
-    window_.resize(total);
+    screen_.resize(total);
+    outcodes_.resize(total);
     varyings_.resize(total * static_cast<std::size_t>(layout_.count));
     if (shading_ == Shading::flat) face_colors_.resize(faces * (scene_.light_model.two_sided ? 6 : 3));
 
@@ -165,7 +196,9 @@ private:
       const Vec4 eye = eye_from_object * Vec4(mesh.positions[v], 1.0f);
       const Vec4 clip = clip_from_eye_ * eye;
       clip_[base + v] = clip;
-      window_[base + v] = to_window(clip);
+      const unsigned code = outcode(clip);
+      outcodes_[base + v] = static_cast<std::uint8_t>(code);
+      if (!code) screen_[base + v] = to_screen(clip);  // inside the guard band: snapping fits
       Vec3 normal = normals * mesh.normals[v];
       const float len = glm::length(normal);
       if (len > 0.0f) normal /= len;  // GL_NORMALIZE
@@ -227,10 +260,11 @@ private:
     }
   }
 
-  Vec4 to_window(const Vec4& clip) const {
+  // The viewport transform, then snapping.
+  Screen to_screen(const Vec4& clip) const {
     const float oow = 1.0f / clip.w;
     const float w2 = static_cast<float>(width_) * 0.5f, h2 = static_cast<float>(height_) * 0.5f;
-    return {clip.x * oow * w2 + w2, clip.y * oow * h2 + h2, clip.z * oow * 0.5f + 0.5f, oow};
+    return {snap(clip.x * oow * w2 + w2), snap(clip.y * oow * h2 + h2), clip.z * oow * 0.5f + 0.5f, oow};
   }
 
   // --- setup: clip, snap, cull, bin ---------------------------------------
@@ -241,7 +275,11 @@ private:
     const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
     tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
       Chunk& chunk = chunks_[c];
+      chunk.triangles.clear();
+      chunk.screen.clear();
+      chunk.varyings.clear();
       chunk.bins.resize(tiles);
+      for (auto& bin : chunk.bins) bin.clear();
       const std::size_t begin = face_count_ * c / chunks, end = face_count_ * (c + 1) / chunks;
       chunk.triangles.reserve(end - begin);
       for (auto& bin : chunk.bins) bin.reserve((end - begin) / tiles + 16);
@@ -281,12 +319,12 @@ private:
     const std::size_t k = static_cast<std::size_t>(layout_.count);
     return v < vertex_count_ ? &varyings_[v * k] : &chunk.varyings[(v - vertex_count_) * k];
   }
-  const Vec4& window_of(const Chunk& chunk, std::uint32_t v) const {
-    return v < vertex_count_ ? window_[v] : chunk.window[v - vertex_count_];
+  const Screen& screen_of(const Chunk& chunk, std::uint32_t v) const {
+    return v < vertex_count_ ? screen_[v] : chunk.screen[v - vertex_count_];
   }
 
   void assemble(Chunk& chunk, const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object) {
-    const unsigned c0 = outcode(clip_[idx[0]]), c1 = outcode(clip_[idx[1]]), c2 = outcode(clip_[idx[2]]);
+    const unsigned c0 = outcodes_[idx[0]], c1 = outcodes_[idx[1]], c2 = outcodes_[idx[2]];
     if (c0 & c1 & c2) return;  // wholly outside one plane
     if (!(c0 | c1 | c2)) {
       setup(chunk, idx[0], idx[1], idx[2], face, object);
@@ -340,8 +378,8 @@ private:
         ids.push_back(v.index);
         continue;
       }
-      ids.push_back(static_cast<std::uint32_t>(vertex_count_ + chunk.window.size()));
-      chunk.window.push_back(to_window(v.clip));
+      ids.push_back(static_cast<std::uint32_t>(vertex_count_ + chunk.screen.size()));
+      chunk.screen.push_back(to_screen(v.clip));
       chunk.varyings.insert(chunk.varyings.end(), v.varyings, v.varyings + k);
     }
     for (std::size_t i = 1; i + 1 < ids.size(); ++i) setup(chunk, ids[0], ids[i], ids[i + 1], face, object);
@@ -349,18 +387,18 @@ private:
 
   void setup(Chunk& chunk, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, std::uint32_t face,
              std::uint32_t object) {
-    const Vec4 &w0 = window_of(chunk, i0), &w1 = window_of(chunk, i1), &w2 = window_of(chunk, i2);
-    const std::int64_t x0 = snap(w0.x), y0 = snap(w0.y), x1 = snap(w1.x), y1 = snap(w1.y),
-                       x2 = snap(w2.x), y2 = snap(w2.y);
+    const Screen &s0 = screen_of(chunk, i0), &s1 = screen_of(chunk, i1), &s2 = screen_of(chunk, i2);
+    const std::int64_t x0 = s0.x, y0 = s0.y, x1 = s1.x, y1 = s1.y, x2 = s2.x, y2 = s2.y;
     const std::int64_t area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
     if (area == 0) return;  // degenerate after snapping: draws nothing, as in GL
-    if (!(w0.z == w0.z && w1.z == w1.z && w2.z == w2.z)) return;  // NaN depth: nothing GL could draw
     // Cull what covers no sample inside the viewport.
-    const std::int64_t i_lo = std::max<std::int64_t>(ceil_div(std::min({x0, x1, x2}), subpixel_one), 0);
-    const std::int64_t i_hi = std::min<std::int64_t>(floor_div(std::max({x0, x1, x2}), subpixel_one), width_ - 1);
-    const std::int64_t j_lo = std::max<std::int64_t>(ceil_div(std::min({y0, y1, y2}), subpixel_one), 0);
-    const std::int64_t j_hi = std::min<std::int64_t>(floor_div(std::max({y0, y1, y2}), subpixel_one), height_ - 1);
+    const std::int64_t i_lo = std::max<std::int64_t>(ceil_pixel(std::min({x0, x1, x2})), 0);
+    const std::int64_t i_hi = std::min<std::int64_t>(floor_pixel(std::max({x0, x1, x2})), width_ - 1);
+    const std::int64_t j_lo = std::max<std::int64_t>(ceil_pixel(std::min({y0, y1, y2})), 0);
+    const std::int64_t j_hi = std::min<std::int64_t>(floor_pixel(std::max({y0, y1, y2})), height_ - 1);
     if (i_lo > i_hi || j_lo > j_hi) return;
+    const float z0 = s0.z, z1 = s1.z, z2 = s2.z;
+    if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw
     Triangle t;
     t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
     t.face = face;
@@ -370,6 +408,8 @@ private:
     t.x[0] = static_cast<std::int32_t>(x0), t.y[0] = static_cast<std::int32_t>(y0);
     t.x[second] = static_cast<std::int32_t>(x1), t.y[second] = static_cast<std::int32_t>(y1);
     t.x[third] = static_cast<std::int32_t>(x2), t.y[third] = static_cast<std::int32_t>(y2);
+    t.z[0] = z0, t.z[second] = z1, t.z[third] = z2;
+    t.oow[0] = s0.oow, t.oow[second] = s1.oow, t.oow[third] = s2.oow;
     if (!t.front) std::swap(t.v[1], t.v[2]);
     const auto id = static_cast<std::uint32_t>(chunk.triangles.size());
     chunk.triangles.push_back(t);
@@ -382,23 +422,22 @@ private:
 
   // A triangle as one tile sees it: its planes over pixel indices.
   struct TileTriangle {
-    float l1[3], l2[3];    // lambda_k = l[0] i + l[1] j + l[2]
+    float x0, y0;          // vertex 0, in pixel indices
+    float a1, b1, a2, b2;  // lambda_k = a_k (i - x0) + b_k (j - y0), k = 1, 2
     float oow[3];          // 1/w at the vertices
     const float* var[3];   // the vertices' varyings
-    const Chunk* chunk;
     const Triangle* tri;
   };
 
   struct TileScratch {
-    std::uint32_t depth[tile_size * tile_size];
-    std::uint32_t ids[tile_size * tile_size];
+    alignas(64) std::uint32_t depth[tile_size * tile_size];  // 4 x 4 blocks, see tile_index
+    alignas(64) std::uint32_t ids[tile_size * tile_size];
     std::vector<TileTriangle> triangles;
     std::vector<float> soa;
     std::vector<std::uint32_t> pixels;
   };
 
-  Image tile_stage(RenderTimings* timings) {
-    Image image;
+  void tile_stage(Image& image, RenderTimings* timings) {
     image.width = width_;
     image.height = height_;
     image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
@@ -415,7 +454,6 @@ private:
         shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
       }
     });
-    return image;
   }
 
   void rasterize_tile(int tile, TileScratch& s) const {
@@ -431,13 +469,12 @@ private:
 
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
                  TileScratch& s) const {
-    const Vec4 &w0 = window_of(chunk, t.v[0]), &w1 = window_of(chunk, t.v[1]), &w2 = window_of(chunk, t.v[2]);
     const std::int64_t X[3] = {t.x[0], t.x[1], t.x[2]};
     const std::int64_t Y[3] = {t.y[0], t.y[1], t.y[2]};
-    const std::int64_t i0 = std::max<std::int64_t>(ceil_div(std::min({X[0], X[1], X[2]}), subpixel_one), tx0);
-    const std::int64_t i1 = std::min<std::int64_t>(floor_div(std::max({X[0], X[1], X[2]}), subpixel_one), tx1);
-    const std::int64_t j0 = std::max<std::int64_t>(ceil_div(std::min({Y[0], Y[1], Y[2]}), subpixel_one), ty0);
-    const std::int64_t j1 = std::min<std::int64_t>(floor_div(std::max({Y[0], Y[1], Y[2]}), subpixel_one), ty1);
+    const std::int64_t i0 = std::max<std::int64_t>(ceil_pixel(std::min({X[0], X[1], X[2]})), tx0);
+    const std::int64_t i1 = std::min<std::int64_t>(floor_pixel(std::max({X[0], X[1], X[2]})), tx1);
+    const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
+    const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
     if (i0 > i1 || j0 > j1) return;
 
     // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside a
@@ -452,43 +489,62 @@ private:
       const bool owns_edge = dy < 0 || (dy == 0 && dx > 0);
       ec[k] = dy * X[a] - dx * Y[a] - (owns_edge ? 0 : 1);  // test E >= 0
     }
-    // Barycentric and depth planes over pixel indices, from the snapped positions.
-    const double fx0 = double(X[0]) / subpixel_one, fy0 = double(Y[0]) / subpixel_one;
-    const double dx1 = double(X[1] - X[0]) / subpixel_one, dy1 = double(Y[1] - Y[0]) / subpixel_one;
-    const double dx2 = double(X[2] - X[0]) / subpixel_one, dy2 = double(Y[2] - Y[0]) / subpixel_one;
-    const double inv_area = 1.0 / (dx1 * dy2 - dx2 * dy1);
-    const double a1 = dy2 * inv_area, b1 = -dx2 * inv_area, c1 = -(a1 * fx0 + b1 * fy0);
-    const double a2 = -dy1 * inv_area, b2 = dx1 * inv_area, c2 = -(a2 * fx0 + b2 * fy0);
-    const double z0 = w0.z, dz1 = double(w1.z) - z0, dz2 = double(w2.z) - z0;
-    const double za = a1 * dz1 + a2 * dz2, zb = b1 * dz1 + b2 * dz2, zc = z0 + c1 * dz1 + c2 * dz2;
+    // Barycentric and depth planes over pixel indices, relative to vertex 0,
+    // from the snapped positions.
+    const float fx0 = float(X[0]) / subpixel_one, fy0 = float(Y[0]) / subpixel_one;
+    const float dx1 = float(X[1] - X[0]) / subpixel_one, dy1 = float(Y[1] - Y[0]) / subpixel_one;
+    const float dx2 = float(X[2] - X[0]) / subpixel_one, dy2 = float(Y[2] - Y[0]) / subpixel_one;
+    const float inv_area = 1.0f / (dx1 * dy2 - dx2 * dy1);
+    // lambda_1 = a1 (i - x0) + b1 (j - y0), lambda_2 likewise
+    const float a1 = dy2 * inv_area, b1 = -dx2 * inv_area;
+    const float a2 = -dy1 * inv_area, b2 = dx1 * inv_area;
+    const float z0 = t.z[0], dz1 = t.z[1] - z0, dz2 = t.z[2] - z0;
+    const float za = a1 * dz1 + a2 * dz2, zb = b1 * dz1 + b2 * dz2;
 
-    bool any = false;
     const auto local = static_cast<std::uint32_t>(s.triangles.size());
-    for (std::int64_t j = j0; j <= j1; ++j) {
-      std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
-      std::int64_t e1 = ea[1] * i0 + eb[1] * j + ec[1];
-      std::int64_t e2 = ea[2] * i0 + eb[2] * j + ec[2];
-      std::uint32_t* depth_row = &s.depth[(j - ty0) * tile_size - tx0];
-      std::uint32_t* id_row = &s.ids[(j - ty0) * tile_size - tx0];
-      const double zrow = zb * double(j) + zc;
-      for (std::int64_t i = i0; i <= i1; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
-        if ((e0 | e1 | e2) < 0) continue;
-        const double z = std::clamp(za * double(i) + zrow, 0.0, 1.0);
-        const auto depth = static_cast<std::uint32_t>(z * 16777215.0 + 0.5);
-        if (depth < depth_row[i]) {  // GL_LESS
-          depth_row[i] = depth;
-          id_row[i] = local;
-          any = true;
+    bool any = false;
+    const std::int64_t span_x = std::max({X[0], X[1], X[2]}) - std::min({X[0], X[1], X[2]});
+    const std::int64_t span_y = std::max({Y[0], Y[1], Y[2]}) - std::min({Y[0], Y[1], Y[2]});
+    if (span_x < (tile_size << 8) && span_y < (tile_size << 8)) {
+      // Small: edge functions fit 32 bits relative to the tile; SIMD stamps.
+      StampTriangle st;
+      for (int k = 0; k < 3; ++k) {
+        st.a[k] = static_cast<std::int32_t>(ea[k]);
+        st.b[k] = static_cast<std::int32_t>(eb[k]);
+        st.c[k] = static_cast<std::int32_t>(ea[k] * tx0 + eb[k] * ty0 + ec[k]);
+      }
+      st.za = za, st.zb = zb;
+      st.zc = z0 + za * (float(tx0) - fx0) + zb * (float(ty0) - fy0);
+      st.x0 = int(i0) - tx0, st.x1 = int(i1) - tx0, st.y0 = int(j0) - ty0, st.y1 = int(j1) - ty0;
+      st.id = local;
+      any = rasterize_stamps(st, s.depth, s.ids);
+    } else {
+      for (std::int64_t j = j0; j <= j1; ++j) {
+        std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
+        std::int64_t e1 = ea[1] * i0 + eb[1] * j + ec[1];
+        std::int64_t e2 = ea[2] * i0 + eb[2] * j + ec[2];
+        const int jl = int(j) - ty0;
+        const float zrow = z0 + zb * (float(j) - fy0);
+        for (std::int64_t i = i0; i <= i1; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
+          if ((e0 | e1 | e2) < 0) continue;
+          const float z = zrow + za * (float(i) - fx0);
+          const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
+          const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0f + 0.5f);
+          const int p = tile_index(int(i) - tx0, jl);
+          if (depth < s.depth[p]) {  // GL_LESS
+            s.depth[p] = depth;
+            s.ids[p] = local;
+            any = true;
+          }
         }
       }
     }
     if (!any) return;
     TileTriangle tt;
-    tt.l1[0] = float(a1), tt.l1[1] = float(b1), tt.l1[2] = float(c1);
-    tt.l2[0] = float(a2), tt.l2[1] = float(b2), tt.l2[2] = float(c2);
-    tt.oow[0] = w0.w, tt.oow[1] = w1.w, tt.oow[2] = w2.w;
+    tt.x0 = fx0, tt.y0 = fy0;
+    tt.a1 = a1, tt.b1 = b1, tt.a2 = a2, tt.b2 = b2;
+    tt.oow[0] = t.oow[0], tt.oow[1] = t.oow[1], tt.oow[2] = t.oow[2];
     for (int k = 0; k < 3; ++k) tt.var[k] = layout_.count ? varyings_of(chunk, t.v[k]) : nullptr;
-    tt.chunk = &chunk;
     tt.tri = &t;
     s.triangles.push_back(tt);
   }
@@ -507,7 +563,7 @@ private:
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i) {
         std::uint8_t* out = out_pixel(i, j);
-        const std::uint32_t id = s.ids[j * tile_size + i];
+        const std::uint32_t id = s.ids[tile_index(i, j)];
         if (id == no_triangle) {
           out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
           continue;
@@ -535,8 +591,8 @@ private:
 
   // Perspective-correct weights: interpolate lambda_k / w_k, divide by the sum.
   static void weights(const TileTriangle& t, float i, float j, float w[3]) {
-    const float l1 = t.l1[0] * i + t.l1[1] * j + t.l1[2];
-    const float l2 = t.l2[0] * i + t.l2[1] * j + t.l2[2];
+    const float di = i - t.x0, dj = j - t.y0;
+    const float l1 = t.a1 * di + t.b1 * dj, l2 = t.a2 * di + t.b2 * dj;
     w[0] = (1.0f - l1 - l2) * t.oow[0], w[1] = l1 * t.oow[1], w[2] = l2 * t.oow[2];
     const float inv = 1.0f / (w[0] + w[1] + w[2]);
     w[0] *= inv, w[1] *= inv, w[2] *= inv;
@@ -552,7 +608,7 @@ private:
     s.pixels.clear();
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i) {
-        const std::uint32_t id = s.ids[j * tile_size + i];
+        const std::uint32_t id = s.ids[tile_index(i, j)];
         if (id == no_triangle) {
           std::uint8_t* out = out_pixel(i, j);
           out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
@@ -561,7 +617,7 @@ private:
         }
       }
     auto key_of = [&](std::uint32_t p) {
-      const Triangle* t = s.triangles[s.ids[p]].tri;
+      const Triangle* t = s.triangles[s.ids[tile_index(int(p % tile_size), int(p / tile_size))]].tri;
       return (t->object << 1) | (two_sided && !t->front ? 1u : 0u);
     };
     const bool mixed = std::any_of(s.pixels.begin(), s.pixels.end(),
@@ -580,7 +636,7 @@ private:
       float* rgb = nz + n;
       for (std::size_t q = 0; q < n; ++q) {
         const std::uint32_t p = s.pixels[start + q];
-        const TileTriangle& t = s.triangles[s.ids[p]];
+        const TileTriangle& t = s.triangles[s.ids[tile_index(int(p % tile_size), int(p / tile_size))]];
         float wt[3];
         weights(t, float(tx0 + int(p % tile_size)), float(ty0 + int(p / tile_size)), wt);
         const float *a = t.var[0], *b = t.var[1], *c = t.var[2];
@@ -611,7 +667,8 @@ private:
 
   // round(clamp(c, 0, 1) * 255); NaN gives 0.
   static std::uint8_t to_byte(float c) {
-    return static_cast<std::uint8_t>(static_cast<int>(std::fmin(std::fmax(c, 0.0f), 1.0f) * 255.0f + 0.5f));
+    const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+    return static_cast<std::uint8_t>(static_cast<int>(clamped * 255.0f + 0.5f));
   }
 
   const Scene& scene_;
@@ -626,13 +683,14 @@ private:
   float guard_ = 1.0f;
   VaryingLayout layout_;
 
-  std::vector<std::size_t> vertex_base_, face_base_;
+  std::vector<std::size_t>&vertex_base_, &face_base_;
   std::size_t vertex_count_ = 0, face_count_ = 0;
-  std::vector<Vec4> clip_;
-  std::vector<Vec4> window_;
-  std::vector<float> varyings_;
-  std::vector<float> face_colors_;
-  std::vector<Chunk> chunks_;
+  std::vector<Vec4>& clip_;
+  std::vector<Screen>& screen_;
+  std::vector<std::uint8_t>& outcodes_;
+  std::vector<float>& varyings_;
+  std::vector<float>& face_colors_;
+  std::vector<Chunk>& chunks_;
   std::atomic<std::int64_t> raster_ns_{0}, shade_ns_{0};
 };
 
@@ -643,7 +701,22 @@ std::size_t framebuffer_bytes(int width, int height) noexcept {
   return static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0)) * 3;
 }
 
+Renderer::Renderer() : workspace_(std::make_unique<Workspace>()) {}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+Image Renderer::render(const Scene& scene, const RenderOptions& options, RenderTimings* timings) {
+  Image image;
+  render(scene, options, image, timings);
+  return image;
+}
+
 Image render(const Scene& scene, const RenderOptions& options, RenderTimings* timings) {
+  return Renderer().render(scene, options, timings);
+}
+
+void Renderer::render(const Scene& scene, const RenderOptions& options, Image& image, RenderTimings* timings) {
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
   if (width < 1 || height < 1) throw InputError("", "image size must be at least 1x1");
@@ -652,7 +725,7 @@ Image render(const Scene& scene, const RenderOptions& options, RenderTimings* ti
     throw InputError("", "a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +
                              std::to_string(bytes >> 20) + " MiB of framebuffer, over the limit of " +
                              std::to_string(options.max_memory >> 20) + " MiB (--max-memory)");
-  return Pipeline(scene, options).run(timings);
+  Pipeline(scene, options, *workspace_).run(image, timings);
 }
 
 }  // namespace glint
