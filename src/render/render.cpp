@@ -421,11 +421,13 @@ private:
   // --- tiles: rasterize, then shade the visible pixels --------------------
 
   // A triangle as one tile sees it: its planes over pixel indices.
+  // Perspective-correct interpolation by planes over pixel indices relative
+  // to vertex 0: q = 1/w and p_a = attribute_a / w are linear in screen space,
+  // and attribute_a = p_a / q.
   struct TileTriangle {
-    float x0, y0;          // vertex 0, in pixel indices
-    float a1, b1, a2, b2;  // lambda_k = a_k (i - x0) + b_k (j - y0), k = 1, 2
-    float oow[3];          // 1/w at the vertices
-    const float* var[3];   // the vertices' varyings
+    float x0, y0;       // vertex 0, in pixel indices
+    float q[3];         // q = q[0] + q[1] di + q[2] dj
+    float p[12][3];     // p_a, the same
     const Triangle* tri;
   };
 
@@ -462,9 +464,18 @@ private:
     s.triangles.clear();
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
-    for (const Chunk& chunk : chunks_)
-      for (std::uint32_t id : chunk.bins[static_cast<std::size_t>(tile)])
-        rasterize(chunk, chunk.triangles[id], tx0, ty0, tx1, ty1, s);
+    constexpr std::size_t ahead = 8;  // triangles are scattered in memory: fetch them early
+    for (const Chunk& chunk : chunks_) {
+      const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
+      for (std::size_t k = 0; k < bin.size(); ++k) {
+        if (k + ahead < bin.size()) {
+          const char* next = reinterpret_cast<const char*>(&chunk.triangles[bin[k + ahead]]);
+          __builtin_prefetch(next);
+          __builtin_prefetch(next + 64);
+        }
+        rasterize(chunk, chunk.triangles[bin[k]], tx0, ty0, tx1, ty1, s);
+      }
+    }
   }
 
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
@@ -540,13 +551,21 @@ private:
       }
     }
     if (!any) return;
-    TileTriangle tt;
+    TileTriangle& tt = s.triangles.emplace_back();
     tt.x0 = fx0, tt.y0 = fy0;
-    tt.a1 = a1, tt.b1 = b1, tt.a2 = a2, tt.b2 = b2;
-    tt.oow[0] = t.oow[0], tt.oow[1] = t.oow[1], tt.oow[2] = t.oow[2];
-    for (int k = 0; k < 3; ++k) tt.var[k] = layout_.count ? varyings_of(chunk, t.v[k]) : nullptr;
     tt.tri = &t;
-    s.triangles.push_back(tt);
+    // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
+    auto plane = [&](float f0, float f1, float f2, float out[3]) {
+      out[0] = f0;
+      out[1] = a1 * (f1 - f0) + a2 * (f2 - f0);
+      out[2] = b1 * (f1 - f0) + b2 * (f2 - f0);
+    };
+    plane(t.oow[0], t.oow[1], t.oow[2], tt.q);
+    if (layout_.count) {
+      const float *v0 = varyings_of(chunk, t.v[0]), *v1 = varyings_of(chunk, t.v[1]), *v2 = varyings_of(chunk, t.v[2]);
+      for (int a = 0; a < layout_.count; ++a)
+        plane(v0[a] * t.oow[0], v1[a] * t.oow[1], v2[a] * t.oow[2], tt.p[a]);
+    }
   }
 
   void shade_tile(int tile, TileScratch& s, Image& image) const {
@@ -575,27 +594,20 @@ private:
           const float* f = &face_colors_[t.tri->face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
           c[0] = f[0], c[1] = f[1], c[2] = f[2];
         } else {
-          float wt[3];
-          weights(t, float(tx0 + i), float(ty0 + j), wt);
+          const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
+          const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
           const int offset = back ? layout_.back : 0;
           for (int ch = 0; ch < 3; ++ch) {
-            const int o = offset + ch;
-            c[ch] = wt[0] * t.var[0][o] + wt[1] * t.var[1][o] + wt[2] * t.var[2][o];
-            if (layout_.secondary)  // primary and secondary interpolated apart, then summed
-              c[ch] += wt[0] * t.var[0][o + 3] + wt[1] * t.var[1][o + 3] + wt[2] * t.var[2][o + 3];
+            const float* pa = t.p[offset + ch];
+            c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+            if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
+              const float* ps = t.p[offset + ch + 3];
+              c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
+            }
           }
         }
         out[0] = to_byte(c[0]), out[1] = to_byte(c[1]), out[2] = to_byte(c[2]);
       }
-  }
-
-  // Perspective-correct weights: interpolate lambda_k / w_k, divide by the sum.
-  static void weights(const TileTriangle& t, float i, float j, float w[3]) {
-    const float di = i - t.x0, dj = j - t.y0;
-    const float l1 = t.a1 * di + t.b1 * dj, l2 = t.a2 * di + t.b2 * dj;
-    w[0] = (1.0f - l1 - l2) * t.oow[0], w[1] = l1 * t.oow[1], w[2] = l2 * t.oow[2];
-    const float inv = 1.0f / (w[0] + w[1] + w[2]);
-    w[0] *= inv, w[1] *= inv, w[2] *= inv;
   }
 
   // Phong shading: interpolate position and normal for every visible pixel,
@@ -637,15 +649,10 @@ private:
       for (std::size_t q = 0; q < n; ++q) {
         const std::uint32_t p = s.pixels[start + q];
         const TileTriangle& t = s.triangles[s.ids[tile_index(int(p % tile_size), int(p / tile_size))]];
-        float wt[3];
-        weights(t, float(tx0 + int(p % tile_size)), float(ty0 + int(p / tile_size)), wt);
-        const float *a = t.var[0], *b = t.var[1], *c = t.var[2];
-        px[q] = wt[0] * a[0] + wt[1] * b[0] + wt[2] * c[0];
-        py[q] = wt[0] * a[1] + wt[1] * b[1] + wt[2] * c[1];
-        pz[q] = wt[0] * a[2] + wt[1] * b[2] + wt[2] * c[2];
-        nx[q] = wt[0] * a[3] + wt[1] * b[3] + wt[2] * c[3];
-        ny[q] = wt[0] * a[4] + wt[1] * b[4] + wt[2] * c[4];
-        nz[q] = wt[0] * a[5] + wt[1] * b[5] + wt[2] * c[5];
+        const float di = float(tx0 + int(p % tile_size)) - t.x0, dj = float(ty0 + int(p / tile_size)) - t.y0;
+        const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
+        auto at = [&](int a) { return (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv; };
+        px[q] = at(0), py[q] = at(1), pz[q] = at(2), nx[q] = at(3), ny[q] = at(4), nz[q] = at(5);
       }
       const Object& object = scene_.objects[key >> 1];
       const bool back = key & 1u;
