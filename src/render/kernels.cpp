@@ -156,7 +156,7 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
 }
 
 // Stamps of 4 x (lanes / 4) pixels, inside one 4 x 4 block of the tile.
-bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids) {
+bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max) {
   const hn::CappedTag<std::int32_t, 16> di;
   const hn::Rebind<float, decltype(di)> df;
   const int lanes = static_cast<int>(hn::Lanes(di));
@@ -173,6 +173,8 @@ bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t
   bool any = false;
   for (int y = t.y0 & ~(rows - 1); y <= t.y1; y += rows) {
     for (int x = t.x0 & ~3; x <= t.x1; x += 4) {
+      const int block = tile_index(x, y & ~3) >> 4;
+      if (block_max[block] <= t.zmin) continue;  // hidden: nothing here can pass GL_LESS
       const auto e0 = hn::Add(hn::Set(di, t.c[0] + t.a[0] * x + t.b[0] * y), off0);
       const auto e1 = hn::Add(hn::Set(di, t.c[1] + t.a[1] * x + t.b[1] * y), off1);
       const auto e2 = hn::Add(hn::Set(di, t.c[2] + t.a[2] * x + t.b[2] * y), off2);
@@ -190,6 +192,10 @@ bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t
       any = true;
       hn::Store(hn::IfThenElse(pass, d, old), di, dp);
       hn::Store(hn::IfThenElse(pass, id, hn::Load(di, ip)), di, ip);
+      const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(depth) + block * 16;
+      auto m = hn::Load(di, bp);
+      for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
+      block_max[block] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
     }
   }
   return any;
@@ -205,8 +211,8 @@ namespace glint {
 HWY_EXPORT(ShadePoints);
 HWY_EXPORT(RasterizeStamps);
 
-bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids) {
-  return HWY_DYNAMIC_DISPATCH(RasterizeStamps)(t, depth, ids);
+bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeStamps)(t, depth, ids, block_max);
 }
 
 void shade_points(const KernelLights& lights, const KernelMaterial& material, IlluminationModel model,

@@ -63,9 +63,12 @@ struct StampTriangle {
   float zc, za, zb;
   int x0, y0, x1, y1;  // bounding box in the tile, inclusive
   std::uint32_t id;    // written to the triangle buffer where the depth test passes
+  std::uint32_t zmin;  // no pixel of the triangle has a smaller 24-bit depth
 };
 
-// Rasterizes with GL_LESS against 24-bit depth; returns whether any pixel passed.
-bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids);
+// Rasterizes with GL_LESS against 24-bit depth; returns whether any pixel
+// passed. block_max holds the largest depth of each 4 x 4 block of the tile:
+// blocks whose largest depth is at most zmin are skipped, and it is kept up to date.
+bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max);
 
 }  // namespace glint

@@ -434,6 +434,7 @@ private:
   struct TileScratch {
     alignas(64) std::uint32_t depth[tile_size * tile_size];  // 4 x 4 blocks, see tile_index
     alignas(64) std::uint32_t ids[tile_size * tile_size];
+    std::uint32_t block_max[tile_size * tile_size / 16];  // largest depth of each 4 x 4 block
     std::vector<TileTriangle> triangles;
     std::vector<float> soa;
     std::vector<std::uint32_t> pixels;
@@ -461,6 +462,7 @@ private:
   void rasterize_tile(int tile, TileScratch& s) const {
     std::fill(std::begin(s.depth), std::end(s.depth), 0xFFFFFFu);  // cleared to 1.0 in 24-bit depth
     std::fill(std::begin(s.ids), std::end(s.ids), no_triangle);
+    std::fill(std::begin(s.block_max), std::end(s.block_max), 0xFFFFFFu);
     s.triangles.clear();
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
@@ -487,6 +489,20 @@ private:
     const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
     const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
     if (i0 > i1 || j0 > j1) return;
+    // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
+    // smallest vertex depth (less a margin for rounding), so where every block
+    // is already nearer than that, nothing can pass GL_LESS.
+    const float zlow = std::min({t.z[0], t.z[1], t.z[2]});
+    const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
+    const auto zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * 16777215.0f - 2.0f));
+    bool open = false;
+    for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2 && !open; ++by)
+      for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx)
+        if (s.block_max[by * (tile_size / 4) + bx] > zmin) {
+          open = true;
+          break;
+        }
+    if (!open) return;
 
     // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside a
     // counter-clockwise triangle. Samples exactly on an edge belong to it when
@@ -528,7 +544,8 @@ private:
       st.zc = z0 + za * (float(tx0) - fx0) + zb * (float(ty0) - fy0);
       st.x0 = int(i0) - tx0, st.x1 = int(i1) - tx0, st.y0 = int(j0) - ty0, st.y1 = int(j1) - ty0;
       st.id = local;
-      any = rasterize_stamps(st, s.depth, s.ids);
+      st.zmin = zmin;
+      any = rasterize_stamps(st, s.depth, s.ids, s.block_max);
     } else {
       for (std::int64_t j = j0; j <= j1; ++j) {
         std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
@@ -549,6 +566,12 @@ private:
           }
         }
       }
+      if (any)  // the blocks' largest depths, again
+        for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2; ++by)
+          for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx) {
+            const int b = by * (tile_size / 4) + bx;
+            s.block_max[b] = *std::max_element(&s.depth[b * 16], &s.depth[b * 16 + 16]);
+          }
     }
     if (!any) return;
     TileTriangle& tt = s.triangles.emplace_back();
