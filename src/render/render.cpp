@@ -52,11 +52,10 @@ struct VaryingLayout {
 struct Triangle {
   std::int32_t x[3], y[3];  // snapped window positions, 1/256 pixel, pixel centers on integers
   float z[3];               // window depths
-  float oow[3];             // 1/w
   std::uint32_t v[3];   // counter-clockwise in window coordinates
   std::uint32_t face;   // source triangle (flat colors)
-  std::uint32_t object;  // index of the object
-  bool front;            // counter-clockwise in window coordinates
+  std::uint32_t object : 31;  // index of the object
+  std::uint32_t front : 1;    // counter-clockwise in window coordinates
 };
 
 // The triangles of one contiguous range of source triangles, binned by tile.
@@ -402,14 +401,13 @@ private:
     Triangle t;
     t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
     t.face = face;
-    t.object = object;
-    t.front = area > 0;
+    t.object = object & 0x7FFFFFFFu;
+    t.front = area > 0 ? 1u : 0u;
     const int second = t.front ? 1 : 2, third = t.front ? 2 : 1;
     t.x[0] = static_cast<std::int32_t>(x0), t.y[0] = static_cast<std::int32_t>(y0);
     t.x[second] = static_cast<std::int32_t>(x1), t.y[second] = static_cast<std::int32_t>(y1);
     t.x[third] = static_cast<std::int32_t>(x2), t.y[third] = static_cast<std::int32_t>(y2);
     t.z[0] = z0, t.z[second] = z1, t.z[third] = z2;
-    t.oow[0] = s0.oow, t.oow[second] = s1.oow, t.oow[third] = s2.oow;
     if (!t.front) std::swap(t.v[1], t.v[2]);
     const auto id = static_cast<std::uint32_t>(chunk.triangles.size());
     chunk.triangles.push_back(t);
@@ -583,11 +581,12 @@ private:
       out[1] = a1 * (f1 - f0) + a2 * (f2 - f0);
       out[2] = b1 * (f1 - f0) + b2 * (f2 - f0);
     };
-    plane(t.oow[0], t.oow[1], t.oow[2], tt.q);
+    const float oow[3] = {screen_of(chunk, t.v[0]).oow, screen_of(chunk, t.v[1]).oow, screen_of(chunk, t.v[2]).oow};
+    plane(oow[0], oow[1], oow[2], tt.q);
     if (layout_.count) {
       const float *v0 = varyings_of(chunk, t.v[0]), *v1 = varyings_of(chunk, t.v[1]), *v2 = varyings_of(chunk, t.v[2]);
       for (int a = 0; a < layout_.count; ++a)
-        plane(v0[a] * t.oow[0], v1[a] * t.oow[1], v2[a] * t.oow[2], tt.p[a]);
+        plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
     }
   }
 
