@@ -429,13 +429,20 @@ private:
     const Triangle* tri;
   };
 
+  // Visible pixels of one material in a tile, structure of arrays.
+  struct PhongBatch {
+    std::uint32_t key = 0;             // object << 1 | back side
+    std::size_t n = 0;                 // pixels
+    std::vector<float> soa;            // 6 planes of interpolated position and normal, then 6 of color
+    std::vector<std::uint16_t> pixels; // j * tile_size + i
+  };
+
   struct TileScratch {
     alignas(64) std::uint32_t depth[tile_size * tile_size];  // 4 x 4 blocks, see tile_index
     alignas(64) std::uint32_t ids[tile_size * tile_size];
     std::uint32_t block_max[tile_size * tile_size / 16];  // largest depth of each 4 x 4 block
     std::vector<TileTriangle> triangles;
-    std::vector<float> soa;
-    std::vector<std::uint32_t> pixels;
+    std::vector<PhongBatch> batches;
   };
 
   void tile_stage(Image& image, RenderTimings* timings) {
@@ -443,7 +450,9 @@ private:
     image.height = height_;
     image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
     const bool timed = timings != nullptr;
-    tbb::parallel_for(0, tiles_x_ * tiles_y_, [&](int tile) {
+    // One tile per task: tiles differ widely in work (background, silhouettes).
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x_ * tiles_y_, 1), [&](const tbb::blocked_range<int>& range) {
+      for (int tile = range.begin(); tile != range.end(); ++tile) {
       thread_local TileScratch scratch;
       const auto t0 = std::chrono::steady_clock::now();
       rasterize_tile(tile, scratch);
@@ -454,7 +463,8 @@ private:
         raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
         shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
       }
-    });
+      }
+    }, tbb::simple_partitioner());
   }
 
   void rasterize_tile(int tile, TileScratch& s) const {
@@ -601,14 +611,8 @@ private:
       shade_tile_phong(s, tx0, ty0, w, h, out_pixel, bg);
       return;
     }
-    for (int j = 0; j < h; ++j)
-      for (int i = 0; i < w; ++i) {
+    for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
         std::uint8_t* out = out_pixel(i, j);
-        const std::uint32_t id = s.ids[tile_index(i, j)];
-        if (id == no_triangle) {
-          out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
-          continue;
-        }
         const TileTriangle& t = s.triangles[id];
         const bool back = two_sided && !t.tri->front;
         float c[3];
@@ -629,68 +633,92 @@ private:
           }
         }
         out[0] = to_byte(c[0]), out[1] = to_byte(c[1]), out[2] = to_byte(c[2]);
+      });
+  }
+
+  // Calls visit(i, j, id) for each covered pixel of the tile in block order,
+  // and writes the background elsewhere; empty 4 x 4 blocks are filled at once.
+  template <class OutPixel, class Visit>
+  static void for_each_visible(const TileScratch& s, int w, int h, OutPixel out_pixel, const std::uint8_t bg[3],
+                               Visit visit) {
+    for (int by = 0; by < h; by += 4)
+      for (int bx = 0; bx < w; bx += 4) {
+        const std::uint32_t* ids = &s.ids[tile_index(bx, by)];
+        std::uint32_t all = no_triangle;
+        for (int k = 0; k < 16; ++k) all &= ids[k];
+        const int jn = std::min(4, h - by), in = std::min(4, w - bx);
+        for (int j = by; j < by + jn; ++j) {
+          if (all == no_triangle) {  // no triangle in the block
+            std::uint8_t* out = out_pixel(bx, j);
+            for (int i = 0; i < in; ++i, out += 3) out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
+            continue;
+          }
+          for (int i = bx; i < bx + in; ++i) {
+            const std::uint32_t id = ids[(j - by) * 4 + (i - bx)];
+            if (id != no_triangle) {
+              visit(i, j, id);
+            } else {
+              std::uint8_t* out = out_pixel(i, j);
+              out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
+            }
+          }
+        }
       }
   }
 
-  // Phong shading: interpolate position and normal for every visible pixel,
-  // then light them in batches that share a material.
+  // Phong shading: interpolate position and normal for every visible pixel
+  // into batches that share a material (object and side), then light each
+  // batch with the SIMD kernel.
   template <class OutPixel>
   void shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, OutPixel out_pixel,
                         const std::uint8_t bg[3]) const {
     const bool two_sided = scene_.light_model.two_sided;
-    // Visible pixels grouped by (object, side), in order of first appearance.
-    s.pixels.clear();
-    for (int j = 0; j < h; ++j)
-      for (int i = 0; i < w; ++i) {
-        const std::uint32_t id = s.ids[tile_index(i, j)];
-        if (id == no_triangle) {
-          std::uint8_t* out = out_pixel(i, j);
-          out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
-        } else {
-          s.pixels.push_back(static_cast<std::uint32_t>(j * tile_size + i));
-        }
-      }
-    auto key_of = [&](std::uint32_t p) {
-      const Triangle* t = s.triangles[s.ids[tile_index(int(p % tile_size), int(p / tile_size))]].tri;
-      return (t->object << 1) | (two_sided && !t->front ? 1u : 0u);
+    constexpr std::size_t n_max = tile_size * tile_size;
+    std::size_t used = 0;  // batches in use; each holds up to a whole tile
+    auto batch_of = [&](std::uint32_t key) -> PhongBatch& {
+      for (std::size_t b = 0; b < used; ++b)
+        if (s.batches[b].key == key) return s.batches[b];
+      if (s.batches.size() <= used) s.batches.emplace_back();
+      PhongBatch& batch = s.batches[used++];
+      batch.key = key;
+      batch.n = 0;
+      batch.soa.resize(12 * n_max);
+      batch.pixels.resize(n_max);
+      return batch;
     };
-    const bool mixed = std::any_of(s.pixels.begin(), s.pixels.end(),
-                                   [&](std::uint32_t p) { return key_of(p) != key_of(s.pixels.front()); });
-    if (mixed)
-      std::stable_sort(s.pixels.begin(), s.pixels.end(),
-                       [&](std::uint32_t a, std::uint32_t b) { return key_of(a) < key_of(b); });
-    const std::size_t total = s.pixels.size();
-    s.soa.resize(12 * tile_size * tile_size);
-    for (std::size_t start = 0; start < total;) {
-      const std::uint32_t key = key_of(s.pixels[start]);
-      std::size_t end = start;
-      while (end < total && key_of(s.pixels[end]) == key) ++end;
-      const std::size_t n = end - start;
-      float *px = s.soa.data(), *py = px + n, *pz = py + n, *nx = pz + n, *ny = nx + n, *nz = ny + n;
-      float* rgb = nz + n;
-      for (std::size_t q = 0; q < n; ++q) {
-        const std::uint32_t p = s.pixels[start + q];
-        const TileTriangle& t = s.triangles[s.ids[tile_index(int(p % tile_size), int(p / tile_size))]];
-        const float di = float(tx0 + int(p % tile_size)) - t.x0, dj = float(ty0 + int(p / tile_size)) - t.y0;
+    PhongBatch* last = nullptr;
+    for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
+        const TileTriangle& t = s.triangles[id];
+        const std::uint32_t key = (t.tri->object << 1) | (two_sided && !t.tri->front ? 1u : 0u);
+        PhongBatch& batch = last && last->key == key ? *last : batch_of(key);
+        last = &batch;
+        const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
         const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
-        auto at = [&](int a) { return (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv; };
-        px[q] = at(0), py[q] = at(1), pz[q] = at(2), nx[q] = at(3), ny[q] = at(4), nz[q] = at(5);
-      }
-      const Object& object = scene_.objects[key >> 1];
-      const bool back = key & 1u;
+        float* soa = batch.soa.data();
+        const std::size_t q = batch.n++;
+        for (int a = 0; a < 6; ++a) soa[a * n_max + q] = (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv;
+        batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
+      });
+    const bool sep = scene_.light_model.separate_specular;
+    for (std::size_t b = 0; b < used; ++b) {
+      PhongBatch& batch = s.batches[b];
+      const std::size_t n = batch.n;
+      const float* soa = batch.soa.data();
+      float* rgb = batch.soa.data() + 6 * n_max;
+      const Object& object = scene_.objects[batch.key >> 1];
+      const bool back = batch.key & 1u;
       // The kernel renormalizes the interpolated normal and negates it for back faces.
-      KernelInput in{px, py, pz, nx, ny, nz, n, back, true};
+      KernelInput in{soa, soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max,
+                     n, back, true};
       shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
                    scene_.light_model, in, rgb);
       const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
-      const bool sep = scene_.light_model.separate_specular;
       for (std::size_t q = 0; q < n; ++q) {
-        const std::uint32_t p = s.pixels[start + q];
-        std::uint8_t* out = out_pixel(int(p % tile_size), int(p / tile_size));
+        const std::uint16_t p = batch.pixels[q];
+        std::uint8_t* out = out_pixel(p % tile_size, p / tile_size);
         const float cr = sep ? r[q] + sr[q] : r[q], cg = sep ? g[q] + sg[q] : g[q], cb = sep ? bl[q] + sb[q] : bl[q];
         out[0] = to_byte(cr), out[1] = to_byte(cg), out[2] = to_byte(cb);
       }
-      start = end;
     }
   }
 
