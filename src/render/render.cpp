@@ -396,6 +396,8 @@ private:
     const std::int64_t j_lo = std::max<std::int64_t>(ceil_pixel(std::min({y0, y1, y2})), 0);
     const std::int64_t j_hi = std::min<std::int64_t>(floor_pixel(std::max({y0, y1, y2})), height_ - 1);
     if (i_lo > i_hi || j_lo > j_hi) return;
+    if (i_hi - i_lo <= 1 && j_hi - j_lo <= 1 && !covers_a_sample(x0, y0, x1, y1, x2, y2, area, i_lo, i_hi, j_lo, j_hi))
+      return;  // a tiny triangle between the samples draws nothing
     const float z0 = s0.z, z1 = s1.z, z2 = s2.z;
     if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw
     Triangle t;
@@ -414,6 +416,28 @@ private:
     for (std::int64_t ty = j_lo >> tile_shift; ty <= j_hi >> tile_shift; ++ty)
       for (std::int64_t tx = i_lo >> tile_shift; tx <= i_hi >> tile_shift; ++tx)
         chunk.bins[static_cast<std::size_t>(ty * tiles_x_ + tx)].push_back(id);
+  }
+
+  // Whether a triangle covers any sample (i, j) of a box of at most 2 x 2, by
+  // the same edge functions and fill rule as the rasterizer.
+  static bool covers_a_sample(std::int64_t x0, std::int64_t y0, std::int64_t x1, std::int64_t y1, std::int64_t x2,
+                              std::int64_t y2, std::int64_t area, std::int64_t i_lo, std::int64_t i_hi,
+                              std::int64_t j_lo, std::int64_t j_hi) {
+    if (area < 0) std::swap(x1, x2), std::swap(y1, y2);  // counter-clockwise
+    const std::int64_t X[3] = {x0, x1, x2}, Y[3] = {y0, y1, y2};
+    for (std::int64_t j = j_lo; j <= j_hi; ++j)
+      for (std::int64_t i = i_lo; i <= i_hi; ++i) {
+        bool inside = true;
+        for (int k = 0; k < 3 && inside; ++k) {
+          const int a = k, b = (k + 1) % 3;
+          const std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
+          const std::int64_t e = dx * (j * subpixel_one - Y[a]) - dy * (i * subpixel_one - X[a]);
+          const bool owns_edge = dy < 0 || (dy == 0 && dx > 0);
+          inside = e > 0 || (e == 0 && owns_edge);
+        }
+        if (inside) return true;
+      }
+    return false;
   }
 
   // --- tiles: rasterize, then shade the visible pixels --------------------
