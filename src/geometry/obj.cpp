@@ -16,63 +16,31 @@
 #include <map>
 #include <sstream>
 #include <string_view>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 namespace glint {
 namespace {
 
-// A read-only view of a whole file, mapped into memory.
-class MappedFile {
-public:
-  explicit MappedFile(const std::filesystem::path& path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw InputError(path.string(), "cannot open file");
-    struct stat st{};
-    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-      ::close(fd_);
-      throw InputError(path.string(), "not a regular file");
-    }
-    size_ = static_cast<std::size_t>(st.st_size);
-    if (size_ > 0) {
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
-      if (p == MAP_FAILED) {
-        ::close(fd_);
-        throw InputError(path.string(), "cannot read file");
-      }
-      ::madvise(p, size_, MADV_SEQUENTIAL);
-      data_ = static_cast<const char*>(p);
-    }
-  }
-  ~MappedFile() {
-    if (data_) ::munmap(const_cast<char*>(data_), size_);
-    ::close(fd_);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  std::string_view text() const noexcept { return {data_ ? data_ : "", size_}; }
-
-private:
-  int fd_ = -1;
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
-
 bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
 // Parses one OBJ file's statements; numbers via fast_float.
 class ObjParser {
 public:
-  ObjParser(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
+  explicit ObjParser(std::string file) : file_(std::move(file)) {}
 
-  void parse() {
-    // Room for what a typical file of this size holds (a `v` line is about 30
-    // bytes, an `f` line about 40); reserved but untouched memory costs nothing.
-    positions.reserve(text_.size() / 64);
-    normals.reserve(text_.size() / 64);
-    corner_position.reserve(text_.size() / 24);
-    corner_normal.reserve(text_.size() / 24);
+  // Room for what a typical file of this size holds (a `v` line is about 30
+  // bytes, an `f` line about 40); reserved but untouched memory costs nothing.
+  void reserve(std::size_t bytes) {
+    positions.reserve(bytes / 64);
+    normals.reserve(bytes / 64);
+    corner_position.reserve(bytes / 24);
+    corner_normal.reserve(bytes / 24);
+  }
+
+  // Parses whole lines (the last one may lack its newline).
+  void parse(std::string_view text) {
+    text_ = text;
     std::size_t pos = 0;
     while (pos < text_.size()) {
       const char* nl = static_cast<const char*>(std::memchr(text_.data() + pos, '\n', text_.size() - pos));
@@ -212,7 +180,7 @@ private:
     // o, g, s, l, p and the rest carry nothing glint draws.
   }
 
-  std::string_view text_;
+  std::string_view text_;  // the lines being parsed
   std::string file_;
   int line_ = 0;
   std::size_t line_start_ = 0;
@@ -254,10 +222,40 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
 
 Mesh load_obj(const std::filesystem::path& path, Warnings* warnings) {
   const std::string file = path.string();
-  std::optional<MappedFile> mapped(std::in_place, path);
-  ObjParser parser(mapped->text(), file);
-  parser.parse();
-  mapped.reset();  // the text is no longer needed: unmap it before the mesh is built
+  // Read in blocks of whole lines, so the file's text never has to be in memory at once.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(file, "cannot open file");
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st{};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(file, "not a regular file");
+  ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+  ObjParser parser(file);
+  parser.reserve(static_cast<std::size_t>(st.st_size));
+  constexpr std::size_t block = std::size_t{1} << 22;
+  std::vector<char> buffer(block);
+  std::size_t kept = 0;  // bytes of an unfinished line carried to the next block
+  for (;;) {
+    if (kept == buffer.size()) buffer.resize(buffer.size() * 2);  // a very long line
+    const ssize_t got = ::read(fd, buffer.data() + kept, buffer.size() - kept);
+    if (got < 0) throw InputError(file, "cannot read file");
+    const std::size_t have = kept + static_cast<std::size_t>(got);
+    if (got == 0) {
+      if (have > 0) parser.parse(std::string_view(buffer.data(), have));
+      break;
+    }
+    const std::string_view text(buffer.data(), have);
+    const std::size_t last_newline = text.rfind('\n');
+    if (last_newline == std::string_view::npos) {
+      kept = have;
+      continue;
+    }
+    parser.parse(text.substr(0, last_newline + 1));
+    kept = have - (last_newline + 1);
+    std::memmove(buffer.data(), buffer.data() + last_newline + 1, kept);
+  }
   Mesh mesh;
   const std::size_t corners = parser.corner_position.size();
   mesh.indices.resize(corners);
