@@ -50,12 +50,9 @@ struct VaryingLayout {
 // A triangle after setup. Vertex indices below the vertex-stage count refer to
 // the shared arrays; the others to its chunk's clip-generated vertices.
 struct Triangle {
-  std::int32_t x[3], y[3];  // snapped window positions, 1/256 pixel, pixel centers on integers
-  float z[3];               // window depths
-  std::uint32_t v[3];   // counter-clockwise in window coordinates
-  std::uint32_t face;   // source triangle (flat colors)
+  std::uint32_t v[3];         // counter-clockwise in window coordinates
   std::uint32_t object : 31;  // index of the object
-  std::uint32_t front : 1;    // counter-clockwise in window coordinates
+  std::uint32_t front : 1;    // counter-clockwise as given (not flipped)
 };
 
 // The triangles of one contiguous range of source triangles, binned by tile.
@@ -68,6 +65,7 @@ struct Screen {
 
 struct Chunk {
   std::vector<Triangle> triangles;
+  std::vector<std::uint32_t> faces;         // flat shading: each triangle's source triangle
   std::vector<Screen> screen;               // clip-generated vertices
   std::vector<float> varyings;
   std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into triangles
@@ -275,6 +273,7 @@ private:
     tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
       Chunk& chunk = chunks_[c];
       chunk.triangles.clear();
+      chunk.faces.clear();
       chunk.screen.clear();
       chunk.varyings.clear();
       chunk.bins.resize(tiles);
@@ -288,6 +287,13 @@ private:
         const Mesh& mesh = *scene_.objects[object].mesh;
         const std::size_t local = f - face_base_[object];
         const auto base = static_cast<std::uint32_t>(vertex_base_[object]);
+        constexpr std::size_t ahead = 8;  // vertices are scattered: fetch them early
+        if (3 * (local + ahead) + 2 < mesh.indices.size())
+          for (int k = 0; k < 3; ++k) {
+            const std::size_t v = base + mesh.indices[3 * (local + ahead) + k];
+            __builtin_prefetch(&screen_[v]);
+            __builtin_prefetch(&outcodes_[v]);
+          }
         const std::uint32_t idx[3] = {base + mesh.indices[3 * local], base + mesh.indices[3 * local + 1],
                                       base + mesh.indices[3 * local + 2]};
         assemble(chunk, idx, static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(object));
@@ -402,17 +408,12 @@ private:
     if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw
     Triangle t;
     t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
-    t.face = face;
     t.object = object & 0x7FFFFFFFu;
     t.front = area > 0 ? 1u : 0u;
-    const int second = t.front ? 1 : 2, third = t.front ? 2 : 1;
-    t.x[0] = static_cast<std::int32_t>(x0), t.y[0] = static_cast<std::int32_t>(y0);
-    t.x[second] = static_cast<std::int32_t>(x1), t.y[second] = static_cast<std::int32_t>(y1);
-    t.x[third] = static_cast<std::int32_t>(x2), t.y[third] = static_cast<std::int32_t>(y2);
-    t.z[0] = z0, t.z[second] = z1, t.z[third] = z2;
     if (!t.front) std::swap(t.v[1], t.v[2]);
     const auto id = static_cast<std::uint32_t>(chunk.triangles.size());
     chunk.triangles.push_back(t);
+    if (shading_ == Shading::flat) chunk.faces.push_back(face);
     for (std::int64_t ty = j_lo >> tile_shift; ty <= j_hi >> tile_shift; ++ty)
       for (std::int64_t tx = i_lo >> tile_shift; tx <= i_hi >> tile_shift; ++tx)
         chunk.bins[static_cast<std::size_t>(ty * tiles_x_ + tx)].push_back(id);
@@ -451,6 +452,7 @@ private:
     float q[3];         // q = q[0] + q[1] di + q[2] dj
     float p[12][3];     // p_a, the same
     const Triangle* tri;
+    std::uint32_t face;  // flat shading: the source triangle
   };
 
   // Visible pixels of one material in a tile, structure of arrays.
@@ -498,14 +500,16 @@ private:
     s.triangles.clear();
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
-    constexpr std::size_t ahead = 8;  // triangles are scattered in memory: fetch them early
+    // Triangles and their vertices are scattered in memory: fetch them early,
+    // the records two steps ahead of their vertices.
+    constexpr std::size_t ahead = 8;
     for (const Chunk& chunk : chunks_) {
       const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
       for (std::size_t k = 0; k < bin.size(); ++k) {
+        if (k + 2 * ahead < bin.size()) __builtin_prefetch(&chunk.triangles[bin[k + 2 * ahead]]);
         if (k + ahead < bin.size()) {
-          const char* next = reinterpret_cast<const char*>(&chunk.triangles[bin[k + ahead]]);
-          __builtin_prefetch(next);
-          __builtin_prefetch(next + 64);
+          const Triangle& next = chunk.triangles[bin[k + ahead]];
+          for (int v = 0; v < 3; ++v) __builtin_prefetch(&screen_of(chunk, next.v[v]));
         }
         rasterize(chunk, chunk.triangles[bin[k]], tx0, ty0, tx1, ty1, s);
       }
@@ -514,8 +518,9 @@ private:
 
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
                  TileScratch& s) const {
-    const std::int64_t X[3] = {t.x[0], t.x[1], t.x[2]};
-    const std::int64_t Y[3] = {t.y[0], t.y[1], t.y[2]};
+    const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
+    const std::int64_t X[3] = {s0.x, s1.x, s2.x};
+    const std::int64_t Y[3] = {s0.y, s1.y, s2.y};
     const std::int64_t i0 = std::max<std::int64_t>(ceil_pixel(std::min({X[0], X[1], X[2]})), tx0);
     const std::int64_t i1 = std::min<std::int64_t>(floor_pixel(std::max({X[0], X[1], X[2]})), tx1);
     const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
@@ -524,7 +529,7 @@ private:
     // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
     // smallest vertex depth (less a margin for rounding), so where every block
     // is already nearer than that, nothing can pass GL_LESS.
-    const float zlow = std::min({t.z[0], t.z[1], t.z[2]});
+    const float zlow = std::min({s0.z, s1.z, s2.z});
     const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
     const auto zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * 16777215.0f - 2.0f));
     bool open = false;
@@ -557,7 +562,7 @@ private:
     // lambda_1 = a1 (i - x0) + b1 (j - y0), lambda_2 likewise
     const float a1 = dy2 * inv_area, b1 = -dx2 * inv_area;
     const float a2 = -dy1 * inv_area, b2 = dx1 * inv_area;
-    const float z0 = t.z[0], dz1 = t.z[1] - z0, dz2 = t.z[2] - z0;
+    const float z0 = s0.z, dz1 = s1.z - z0, dz2 = s2.z - z0;
     const float za = a1 * dz1 + a2 * dz2, zb = b1 * dz1 + b2 * dz2;
 
     const auto local = static_cast<std::uint32_t>(s.triangles.size());
@@ -609,13 +614,14 @@ private:
     TileTriangle& tt = s.triangles.emplace_back();
     tt.x0 = fx0, tt.y0 = fy0;
     tt.tri = &t;
+    tt.face = shading_ == Shading::flat ? chunk.faces[static_cast<std::size_t>(&t - chunk.triangles.data())] : 0;
     // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
     auto plane = [&](float f0, float f1, float f2, float out[3]) {
       out[0] = f0;
       out[1] = a1 * (f1 - f0) + a2 * (f2 - f0);
       out[2] = b1 * (f1 - f0) + b2 * (f2 - f0);
     };
-    const float oow[3] = {screen_of(chunk, t.v[0]).oow, screen_of(chunk, t.v[1]).oow, screen_of(chunk, t.v[2]).oow};
+    const float oow[3] = {s0.oow, s1.oow, s2.oow};
     plane(oow[0], oow[1], oow[2], tt.q);
     if (layout_.count) {
       const float *v0 = varyings_of(chunk, t.v[0]), *v1 = varyings_of(chunk, t.v[1]), *v2 = varyings_of(chunk, t.v[2]);
@@ -641,7 +647,7 @@ private:
         const bool back = two_sided && !t.tri->front;
         float c[3];
         if (shading_ == Shading::flat) {
-          const float* f = &face_colors_[t.tri->face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
+          const float* f = &face_colors_[t.face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
           c[0] = f[0], c[1] = f[1], c[2] = f[2];
         } else {
           const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
