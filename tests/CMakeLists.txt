@@ -13,8 +13,10 @@ add_executable(glint_tests
   mesh_test.cpp
   render_test.cpp
   cli_test.cpp
+  kernels_test.cpp
   conformance_test.cpp)
-target_link_libraries(glint_tests PRIVATE glint_lib glint_gl_reference GTest::gtest_main)
+target_include_directories(glint_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(glint_tests PRIVATE glint_lib glint_gl_reference GTest::gtest_main PkgConfig::HWY)
 target_compile_definitions(glint_tests PRIVATE
   GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GLINT_BINARY="$<TARGET_FILE:glint_cli>")

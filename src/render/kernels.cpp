@@ -160,6 +160,26 @@ bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t
   const hn::CappedTag<std::int32_t, 16> di;
   const hn::Rebind<float, decltype(di)> df;
   const int lanes = static_cast<int>(hn::Lanes(di));
+  if (lanes < 4) {
+    // Targets narrower than a stamp row (HWY_SCALAR): pixel by pixel.
+    bool drawn = false;
+    for (int y = t.y0; y <= t.y1; ++y)
+      for (int x = t.x0; x <= t.x1; ++x) {
+        const int block = tile_index(x, y & ~3) >> 4;
+        if (block_max[block] <= t.zmin) continue;
+        const std::int32_t e0 = t.c[0] + t.a[0] * x + t.b[0] * y, e1 = t.c[1] + t.a[1] * x + t.b[1] * y,
+                           e2 = t.c[2] + t.a[2] * x + t.b[2] * y;
+        if ((e0 | e1 | e2) < 0) continue;
+        const float z = std::min(std::max(t.zc + t.za * float(x) + t.zb * float(y), 0.0f), 1.0f);
+        const auto d = static_cast<std::uint32_t>(static_cast<std::int32_t>(z * 16777215.0f + 0.5f));
+        const int p = tile_index(x, y);
+        if (d < depth[p]) {
+          depth[p] = d, ids[p] = t.id, drawn = true;
+          block_max[block] = *std::max_element(depth + block * 16, depth + block * 16 + 16);
+        }
+      }
+    return drawn;
+  }
   const int rows = lanes / 4;
   const auto iota = hn::Iota(di, 0);
   const auto lx = hn::And(iota, hn::Set(di, 3)), ly = hn::ShiftRight<2>(iota);
