@@ -35,7 +35,6 @@ public:
     positions.reserve(bytes / 64);
     normals.reserve(bytes / 64);
     corner_position.reserve(bytes / 24);
-    corner_normal.reserve(bytes / 24);
   }
 
   // Parses whole lines (the last one may lack its newline).
@@ -55,8 +54,12 @@ public:
   std::vector<Vec3> positions, normals;
   std::size_t texcoords = 0;
   // Face corners: position, normal (or -1), both 0-based; three per triangle.
-  std::vector<std::int32_t> corner_position, corner_normal;
+  // While every corner names the normal of its position's number (the usual
+  // v//vn pairing), corner_normal stays empty and `paired` true.
+  std::vector<std::uint32_t> corner_position;
+  std::vector<std::int32_t> corner_normal;
   bool all_normals = true;
+  bool paired = true;
   std::vector<std::string> mtllibs;
   std::string first_material;  // the usemtl in force at the first face
   std::string current_material;
@@ -144,8 +147,12 @@ private:
       // A polygon becomes a fan of triangles around its first corner.
       if (corners == 0) first_p = p, first_n = n;
       if (corners >= 2) {
-        corner_position.insert(corner_position.end(), {first_p, prev_p, p});
-        corner_normal.insert(corner_normal.end(), {first_n, prev_n, n});
+        if (paired && (first_n != first_p || prev_n != prev_p || n != p)) {
+          paired = false;
+          corner_normal.assign(corner_position.begin(), corner_position.end());
+        }
+        corner_position.insert(corner_position.end(), {std::uint32_t(first_p), std::uint32_t(prev_p), std::uint32_t(p)});
+        if (!paired) corner_normal.insert(corner_normal.end(), {first_n, prev_n, n});
       }
       prev_p = p, prev_n = n;
       ++corners;
@@ -258,17 +265,23 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings) {
   }
   Mesh mesh;
   const std::size_t corners = parser.corner_position.size();
-  mesh.indices.resize(corners);
-  if (parser.all_normals && corners > 0) {
-    // One glint vertex per distinct (position, normal) pair; most files pair
-    // them one to one, which needs no table.
+  if (parser.all_normals && parser.paired && corners > 0) {
+    // Position i goes with normal i: the parsed arrays are the mesh.
+    mesh.positions = std::move(parser.positions);
+    mesh.normals = std::move(parser.normals);
+    mesh.normals.resize(mesh.positions.size(), Vec3(0.0f, 0.0f, 1.0f));
+    mesh.indices = std::move(parser.corner_position);
+  } else if (parser.all_normals && corners > 0) {
+    // One glint vertex per distinct (position, normal) pair.
     std::vector<std::int32_t> normal_of(parser.positions.size(), -1);
     std::vector<std::uint32_t> vertex_of(parser.positions.size(), 0);
-    std::map<std::pair<std::int32_t, std::int32_t>, std::uint32_t> extra;
+    std::map<std::pair<std::uint32_t, std::int32_t>, std::uint32_t> extra;
+    mesh.indices.resize(corners);
     mesh.positions.reserve(parser.positions.size());
     mesh.normals.reserve(parser.positions.size());
     for (std::size_t c = 0; c < corners; ++c) {
-      const std::int32_t p = parser.corner_position[c], n = parser.corner_normal[c];
+      const std::uint32_t p = parser.corner_position[c];
+      const std::int32_t n = parser.corner_normal[c];
       std::uint32_t v;
       if (normal_of[p] == n) {
         v = vertex_of[p];
@@ -276,25 +289,25 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings) {
         normal_of[p] = n;
         v = vertex_of[p] = static_cast<std::uint32_t>(mesh.positions.size());
         mesh.positions.push_back(parser.positions[p]);
-        mesh.normals.push_back(parser.normals[n]);
+        mesh.normals.push_back(parser.normals[static_cast<std::size_t>(n)]);
       } else {
         auto [it, inserted] = extra.try_emplace({p, n}, static_cast<std::uint32_t>(mesh.positions.size()));
         if (inserted) {
           mesh.positions.push_back(parser.positions[p]);
-          mesh.normals.push_back(parser.normals[n]);
+          mesh.normals.push_back(parser.normals[static_cast<std::size_t>(n)]);
         }
         v = it->second;
       }
       mesh.indices[c] = v;
     }
-    for (Vec3& n : mesh.normals) {
-      const float len = glm::length(n);
-      n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
-    }
   } else {
     mesh.positions = std::move(parser.positions);
-    for (std::size_t c = 0; c < corners; ++c) mesh.indices[c] = static_cast<std::uint32_t>(parser.corner_position[c]);
+    mesh.indices = std::move(parser.corner_position);
     compute_smooth_normals(mesh);
+  }
+  for (Vec3& n : mesh.normals) {
+    const float len = glm::length(n);
+    n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
   }
   if (!parser.first_material.empty())
     mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);

@@ -51,7 +51,7 @@ struct VaryingLayout {
 // the shared arrays; the others to its chunk's clip-generated vertices.
 struct Triangle {
   std::uint32_t v[3];         // counter-clockwise in window coordinates
-  std::uint32_t object : 31;  // index of the object
+  std::uint32_t source : 31;  // the object (gouraud, phong) or the source triangle (flat)
   std::uint32_t front : 1;    // counter-clockwise as given (not flipped)
 };
 
@@ -64,11 +64,9 @@ struct Screen {
 };
 
 struct Chunk {
-  std::vector<Triangle> triangles;
-  std::vector<std::uint32_t> faces;         // flat shading: each triangle's source triangle
   std::vector<Screen> screen;               // clip-generated vertices
   std::vector<float> varyings;
-  std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into triangles
+  std::vector<std::vector<Triangle>> bins;  // per tile, in submission order
 };
 
 }  // namespace
@@ -76,7 +74,7 @@ struct Chunk {
 // Buffers a Renderer keeps from one render to the next.
 struct Renderer::Workspace {
   std::vector<std::size_t> vertex_base, face_base;
-  std::vector<Vec4> clip;
+  std::vector<Mat4> eye_from_object;
   std::vector<Screen> screen;
   std::vector<std::uint8_t> outcodes;
   std::vector<float> varyings;
@@ -99,7 +97,7 @@ public:
         lights_(eye_space_lights(scene)),
         tiles_x_((width_ + tile_size - 1) / tile_size),
         tiles_y_((height_ + tile_size - 1) / tile_size),
-        vertex_base_(w.vertex_base), face_base_(w.face_base), clip_(w.clip), screen_(w.screen),
+        vertex_base_(w.vertex_base), face_base_(w.face_base), eye_from_object_(w.eye_from_object), screen_(w.screen),
         outcodes_(w.outcodes), varyings_(w.varyings), face_colors_(w.face_colors), chunks_(w.chunks) {
     vertex_base_.clear();
     face_base_.clear();
@@ -157,7 +155,7 @@ private:
     }
     vertex_count_ = total;
     face_count_ = faces;
-    clip_.resize(total);
+    eye_from_object_.clear();
     screen_.resize(total);
     outcodes_.resize(total);
     varyings_.resize(total * static_cast<std::size_t>(layout_.count));
@@ -167,6 +165,7 @@ private:
       const Object& object = scene_.objects[o];
       const Mesh& mesh = *object.mesh;
       const Mat4 eye_from_object = eye_from_world_ * object_to_world(object.transform);
+      eye_from_object_.push_back(eye_from_object);
       const Mat3 normals = normal_matrix(eye_from_object);
       const std::size_t base = vertex_base_[o];
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096), [&](const auto& r) {
@@ -191,8 +190,7 @@ private:
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t v = begin + i;
       const Vec4 eye = eye_from_object * Vec4(mesh.positions[v], 1.0f);
-      const Vec4 clip = clip_from_eye_ * eye;
-      clip_[base + v] = clip;
+      const Vec4 clip = clip_from_eye_ * eye;  // as clip_of computes it again
       const unsigned code = outcode(clip);
       outcodes_[base + v] = static_cast<std::uint8_t>(code);
       if (!code) screen_[base + v] = to_screen(clip);  // inside the guard band: snapping fits
@@ -272,14 +270,11 @@ private:
     const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
     tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
       Chunk& chunk = chunks_[c];
-      chunk.triangles.clear();
-      chunk.faces.clear();
       chunk.screen.clear();
       chunk.varyings.clear();
       chunk.bins.resize(tiles);
       for (auto& bin : chunk.bins) bin.clear();
       const std::size_t begin = face_count_ * c / chunks, end = face_count_ * (c + 1) / chunks;
-      chunk.triangles.reserve(end - begin);
       for (auto& bin : chunk.bins) bin.reserve((end - begin) / tiles + 16);
       std::size_t object = std::upper_bound(face_base_.begin(), face_base_.end(), begin) - face_base_.begin() - 1;
       for (std::size_t f = begin; f < end; ++f) {
@@ -338,6 +333,14 @@ private:
     clip_polygon(chunk, idx, c0 | c1 | c2, face, object);
   }
 
+  // A vertex's clip coordinates, computed as the vertex stage computed them
+  // (bit for bit: clipping needs the same values its outcodes came from).
+  Vec4 clip_of(std::uint32_t object, std::uint32_t vertex) const {
+    const Vec3& p = scene_.objects[object].mesh->positions[vertex - vertex_base_[object]];
+    const Vec4 eye = eye_from_object_[object] * Vec4(p, 1.0f);
+    return clip_from_eye_ * eye;
+  }
+
   // Sutherland-Hodgman against each plane the triangle crosses, in homogeneous
   // space; new vertices go to the chunk.
   void clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned planes, std::uint32_t face,
@@ -350,7 +353,7 @@ private:
     const int k = layout_.count;
     std::vector<ClipVertex> polygon, next;
     for (int i = 0; i < 3; ++i) {
-      ClipVertex v{clip_[idx[i]], {}, idx[i]};
+      ClipVertex v{clip_of(object, idx[i]), {}, idx[i]};
       std::copy_n(&varyings_[idx[i] * static_cast<std::size_t>(k)], k, v.varyings);
       polygon.push_back(v);
     }
@@ -408,15 +411,12 @@ private:
     if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw
     Triangle t;
     t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
-    t.object = object & 0x7FFFFFFFu;
+    t.source = (shading_ == Shading::flat ? face : object) & 0x7FFFFFFFu;
     t.front = area > 0 ? 1u : 0u;
     if (!t.front) std::swap(t.v[1], t.v[2]);
-    const auto id = static_cast<std::uint32_t>(chunk.triangles.size());
-    chunk.triangles.push_back(t);
-    if (shading_ == Shading::flat) chunk.faces.push_back(face);
     for (std::int64_t ty = j_lo >> tile_shift; ty <= j_hi >> tile_shift; ++ty)
       for (std::int64_t tx = i_lo >> tile_shift; tx <= i_hi >> tile_shift; ++tx)
-        chunk.bins[static_cast<std::size_t>(ty * tiles_x_ + tx)].push_back(id);
+        chunk.bins[static_cast<std::size_t>(ty * tiles_x_ + tx)].push_back(t);
   }
 
   // Whether a triangle covers any sample (i, j) of a box of at most 2 x 2, by
@@ -500,18 +500,14 @@ private:
     s.triangles.clear();
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
-    // Triangles and their vertices are scattered in memory: fetch them early,
-    // the records two steps ahead of their vertices.
+    // The vertices are scattered in memory: fetch them a few triangles early.
     constexpr std::size_t ahead = 8;
     for (const Chunk& chunk : chunks_) {
       const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
       for (std::size_t k = 0; k < bin.size(); ++k) {
-        if (k + 2 * ahead < bin.size()) __builtin_prefetch(&chunk.triangles[bin[k + 2 * ahead]]);
-        if (k + ahead < bin.size()) {
-          const Triangle& next = chunk.triangles[bin[k + ahead]];
-          for (int v = 0; v < 3; ++v) __builtin_prefetch(&screen_of(chunk, next.v[v]));
-        }
-        rasterize(chunk, chunk.triangles[bin[k]], tx0, ty0, tx1, ty1, s);
+        if (k + ahead < bin.size())
+          for (int v = 0; v < 3; ++v) __builtin_prefetch(&screen_of(chunk, bin[k + ahead].v[v]));
+        rasterize(chunk, bin[k], tx0, ty0, tx1, ty1, s);
       }
     }
   }
@@ -614,7 +610,7 @@ private:
     TileTriangle& tt = s.triangles.emplace_back();
     tt.x0 = fx0, tt.y0 = fy0;
     tt.tri = &t;
-    tt.face = shading_ == Shading::flat ? chunk.faces[static_cast<std::size_t>(&t - chunk.triangles.data())] : 0;
+    tt.face = t.source;
     // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
     auto plane = [&](float f0, float f1, float f2, float out[3]) {
       out[0] = f0;
@@ -719,7 +715,7 @@ private:
     PhongBatch* last = nullptr;
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
         const TileTriangle& t = s.triangles[id];
-        const std::uint32_t key = (t.tri->object << 1) | (two_sided && !t.tri->front ? 1u : 0u);
+        const std::uint32_t key = (t.tri->source << 1) | (two_sided && !t.tri->front ? 1u : 0u);
         PhongBatch& batch = last && last->key == key ? *last : batch_of(key);
         last = &batch;
         const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
@@ -772,7 +768,7 @@ private:
 
   std::vector<std::size_t>&vertex_base_, &face_base_;
   std::size_t vertex_count_ = 0, face_count_ = 0;
-  std::vector<Vec4>& clip_;
+  std::vector<Mat4>& eye_from_object_;
   std::vector<Screen>& screen_;
   std::vector<std::uint8_t>& outcodes_;
   std::vector<float>& varyings_;
