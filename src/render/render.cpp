@@ -75,6 +75,7 @@ struct Chunk {
 struct Renderer::Workspace {
   std::vector<std::size_t> vertex_base, face_base;
   std::vector<Mat4> eye_from_object;
+  std::vector<Mat3> normal_from_object;
   std::vector<Screen> screen;
   std::vector<std::uint8_t> outcodes;
   std::vector<float> varyings;
@@ -97,7 +98,8 @@ public:
         lights_(eye_space_lights(scene)),
         tiles_x_((width_ + tile_size - 1) / tile_size),
         tiles_y_((height_ + tile_size - 1) / tile_size),
-        vertex_base_(w.vertex_base), face_base_(w.face_base), eye_from_object_(w.eye_from_object), screen_(w.screen),
+        vertex_base_(w.vertex_base), face_base_(w.face_base), eye_from_object_(w.eye_from_object),
+        normal_from_object_(w.normal_from_object), screen_(w.screen),
         outcodes_(w.outcodes), varyings_(w.varyings), face_colors_(w.face_colors), chunks_(w.chunks) {
     vertex_base_.clear();
     face_base_.clear();
@@ -156,17 +158,21 @@ private:
     vertex_count_ = total;
     face_count_ = faces;
     eye_from_object_.clear();
+    normal_from_object_.clear();
     screen_.resize(total);
     outcodes_.resize(total);
-    varyings_.resize(total * static_cast<std::size_t>(layout_.count));
+    // Phong's varyings (eye position and normal) are computed from the mesh
+    // when a triangle turns out visible, so they take no memory per vertex.
+    varyings_.resize(shading_ == Shading::gouraud ? total * static_cast<std::size_t>(layout_.count) : 0);
     if (shading_ == Shading::flat) face_colors_.resize(faces * (scene_.light_model.two_sided ? 6 : 3));
 
     for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
       const Object& object = scene_.objects[o];
       const Mesh& mesh = *object.mesh;
       const Mat4 eye_from_object = eye_from_world_ * object_to_world(object.transform);
-      eye_from_object_.push_back(eye_from_object);
       const Mat3 normals = normal_matrix(eye_from_object);
+      eye_from_object_.push_back(eye_from_object);
+      normal_from_object_.push_back(normals);
       const std::size_t base = vertex_base_[o];
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096), [&](const auto& r) {
         transform_vertices(object, eye_from_object, normals, base, r.begin(), r.end());
@@ -194,19 +200,15 @@ private:
       const unsigned code = outcode(clip);
       outcodes_[base + v] = static_cast<std::uint8_t>(code);
       if (!code) screen_[base + v] = to_screen(clip);  // inside the guard band: snapping fits
+      if (shading_ != Shading::gouraud) continue;
       Vec3 normal = normals * mesh.normals[v];
       const float len = glm::length(normal);
       if (len > 0.0f) normal /= len;  // GL_NORMALIZE
       px[i] = eye.x, py[i] = eye.y, pz[i] = eye.z;
       nx[i] = normal.x, ny[i] = normal.y, nz[i] = normal.z;
     }
-    float* out = varyings_.data() + (base + begin) * static_cast<std::size_t>(k);
-    if (shading_ == Shading::phong) {
-      for (std::size_t i = 0; i < n; ++i) {
-        float* o = out + i * 6;
-        o[0] = px[i], o[1] = py[i], o[2] = pz[i], o[3] = nx[i], o[4] = ny[i], o[5] = nz[i];
-      }
-    } else if (shading_ == Shading::gouraud) {
+    if (shading_ == Shading::gouraud) {
+      float* out = varyings_.data() + (base + begin) * static_cast<std::size_t>(k);
       // Lit at each vertex, colors clamped there.
       const int color = layout_.secondary ? 6 : 3;
       light_batch(object.material, n, px, py, pz, nx, ny, nz, false, out, k, color);
@@ -315,7 +317,19 @@ private:
     return code;
   }
 
-  const float* varyings_of(const Chunk& chunk, std::uint32_t v) const {
+  // A vertex's varyings; phong's are computed into `scratch` (6 floats).
+  const float* varyings_of(const Chunk& chunk, std::uint32_t object, std::uint32_t v, float* scratch) const {
+    if (shading_ == Shading::phong && v < vertex_count_) {
+      const Mesh& mesh = *scene_.objects[object].mesh;
+      const std::size_t local = v - vertex_base_[object];
+      const Vec4 eye = eye_from_object_[object] * Vec4(mesh.positions[local], 1.0f);
+      Vec3 normal = normal_from_object_[object] * mesh.normals[local];
+      const float len = glm::length(normal);
+      if (len > 0.0f) normal /= len;  // GL_NORMALIZE
+      scratch[0] = eye.x, scratch[1] = eye.y, scratch[2] = eye.z;
+      scratch[3] = normal.x, scratch[4] = normal.y, scratch[5] = normal.z;
+      return scratch;
+    }
     const std::size_t k = static_cast<std::size_t>(layout_.count);
     return v < vertex_count_ ? &varyings_[v * k] : &chunk.varyings[(v - vertex_count_) * k];
   }
@@ -354,7 +368,8 @@ private:
     std::vector<ClipVertex> polygon, next;
     for (int i = 0; i < 3; ++i) {
       ClipVertex v{clip_of(object, idx[i]), {}, idx[i]};
-      std::copy_n(&varyings_[idx[i] * static_cast<std::size_t>(k)], k, v.varyings);
+      float scratch[6];
+      if (k) std::copy_n(varyings_of(chunk, object, idx[i], scratch), k, v.varyings);
       polygon.push_back(v);
     }
     for (int p = 0; p < 6 && polygon.size() >= 3; ++p) {
@@ -505,8 +520,18 @@ private:
     for (const Chunk& chunk : chunks_) {
       const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
       for (std::size_t k = 0; k < bin.size(); ++k) {
-        if (k + ahead < bin.size())
-          for (int v = 0; v < 3; ++v) __builtin_prefetch(&screen_of(chunk, bin[k + ahead].v[v]));
+        if (k + ahead < bin.size()) {
+          const Triangle& next = bin[k + ahead];
+          for (int v = 0; v < 3; ++v) {
+            __builtin_prefetch(&screen_of(chunk, next.v[v]));
+            if (shading_ == Shading::phong && next.v[v] < vertex_count_) {  // its varyings come from the mesh
+              const Mesh& mesh = *scene_.objects[next.source].mesh;
+              const std::size_t local = next.v[v] - vertex_base_[next.source];
+              __builtin_prefetch(&mesh.positions[local]);
+              __builtin_prefetch(&mesh.normals[local]);
+            }
+          }
+        }
         rasterize(chunk, bin[k], tx0, ty0, tx1, ty1, s);
       }
     }
@@ -620,7 +645,10 @@ private:
     const float oow[3] = {s0.oow, s1.oow, s2.oow};
     plane(oow[0], oow[1], oow[2], tt.q);
     if (layout_.count) {
-      const float *v0 = varyings_of(chunk, t.v[0]), *v1 = varyings_of(chunk, t.v[1]), *v2 = varyings_of(chunk, t.v[2]);
+      float scratch[3][6];
+      const float* v0 = varyings_of(chunk, t.source, t.v[0], scratch[0]);
+      const float* v1 = varyings_of(chunk, t.source, t.v[1], scratch[1]);
+      const float* v2 = varyings_of(chunk, t.source, t.v[2], scratch[2]);
       for (int a = 0; a < layout_.count; ++a)
         plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
     }
@@ -769,6 +797,7 @@ private:
   std::vector<std::size_t>&vertex_base_, &face_base_;
   std::size_t vertex_count_ = 0, face_count_ = 0;
   std::vector<Mat4>& eye_from_object_;
+  std::vector<Mat3>& normal_from_object_;
   std::vector<Screen>& screen_;
   std::vector<std::uint8_t>& outcodes_;
   std::vector<float>& varyings_;
