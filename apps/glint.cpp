@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
@@ -50,12 +52,16 @@ bool is_obj(const std::string& path) {
   return ext == ".obj";
 }
 
+// Set by SIGINT / SIGTERM: the render stops and nothing is written.
+std::atomic<bool> interrupted{false};
+extern "C" void on_signal(int) { interrupted.store(true); }
+
 // The scene an input names: none (the default scene), a scene file or a bare OBJ.
-glint::Scene load_input(const std::string& input, glint::Warnings& warnings) {
+glint::Scene load_input(const std::string& input, glint::Warnings& warnings, std::size_t max_bytes) {
   if (input.empty()) return glint::default_scene();
   if (is_obj(input))
-    return glint::scene_for_model(std::make_shared<const glint::Mesh>(glint::load_obj(input, &warnings)));
-  return glint::load_scene(input, &warnings);
+    return glint::scene_for_model(std::make_shared<const glint::Mesh>(glint::load_obj(input, &warnings, max_bytes)));
+  return glint::load_scene(input, &warnings, max_bytes);
 }
 
 glint::RenderOptions render_options(const Flags& f) {
@@ -72,6 +78,7 @@ glint::RenderOptions render_options(const Flags& f) {
   }
   o.max_memory = parse_bytes(f.max_memory);
   o.threads = f.threads.value_or(0);
+  o.cancel = &interrupted;
   return o;
 }
 
@@ -94,9 +101,10 @@ int run_render(const Flags& f) {
   check_output(output);
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
-  const glint::Scene scene = load_input(f.input, warnings);
+  const glint::Scene scene = load_input(f.input, warnings, options.max_memory);
   print_warnings(warnings);
   const glint::Image image = glint::render(scene, options);
+  if (interrupted) throw glint::Cancelled();
   glint::write_image(image, output);
   if (f.input.empty()) std::cout << "wrote " << output << " (the default scene)\n";
   return 0;
@@ -105,7 +113,7 @@ int run_render(const Flags& f) {
 int run_bench(const Flags& f) {
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
-  const glint::Scene scene = load_input(f.input, warnings);
+  const glint::Scene scene = load_input(f.input, warnings, options.max_memory);
   print_warnings(warnings);
   glint::Renderer renderer;  // keeps its buffers from frame to frame
   glint::Image image = renderer.render(scene, options);  // warm-up
@@ -139,7 +147,8 @@ void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--model", f.model, "illumination model: emissive, ambient, lambert, blinn-phong, phong");
   app->add_option("--shading", f.shading, "shading: flat, gouraud, phong");
   app->add_option("--threads", f.threads, "worker threads (default: one per core)")->check(CLI::Range(1, 1024));
-  app->add_option("--max-memory", f.max_memory, "largest framebuffer allowed, e.g. 512MiB (default 4GiB)");
+  app->add_option("--max-memory", f.max_memory,
+                  "memory allowed for the image and for each mesh, e.g. 512MiB (default 4GiB)");
 }
 
 }  // namespace
@@ -170,9 +179,14 @@ int main(int argc, char** argv) {
     input_error(message);
   }
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     if (bench->parsed()) return run_bench(f);
     return run_render(f);
+  } catch (const glint::Cancelled&) {
+    std::cerr << "glint: interrupted; nothing written\n";
+    return 130;
   } catch (const glint::InputError& e) {
     std::string where = e.file().empty() ? (f.input.empty() ? std::string() : f.input) : std::string();
     std::cerr << "glint: error: " << (where.empty() ? "" : where + ": ") << e.describe() << '\n';

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -120,6 +121,26 @@ TEST_F(Cli, BadInputsExitTwoWithOneLine) {
   expect_bad("render --max-memory 12parsecs", "--max-memory");
   expect_bad("render --width 100000 --height 100000", "over the limit of 4096 MiB (--max-memory)");
   expect_bad("render --width 200 --height 200 --max-memory 100KiB", "--max-memory");
+}
+
+TEST_F(Cli, MeshesOverTheMemoryLimitAreRefused) {
+  expect_bad("render '" + sphere_obj + "' --max-memory 10KiB", "the mesh needs more than the memory limit");
+}
+
+TEST_F(Cli, InterruptEndsPromptlyAndWritesNothing) {
+  // A big render, interrupted a moment after it starts.
+  const fs::path out = dir / "big.png";
+  const std::string cmd = "timeout --preserve-status -s INT 0.3 '" + std::string(GLINT_BINARY) +
+                          "' render --width 12000 --height 12000 -o '" + out.string() + "' 2>'" +
+                          (dir / "err.txt").string() + "'";
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(cmd.c_str());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << slurp(dir / "err.txt");
+  EXPECT_LT(seconds, 5.0);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(slurp(dir / "err.txt").find("interrupted"), std::string::npos);
 }
 
 TEST_F(Cli, BadOutputPathsExitTwoBeforeRendering) {

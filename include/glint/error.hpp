@@ -41,6 +41,12 @@ private:
   std::string json_path_;
 };
 
+// A render or load stopped because its caller asked it to (RenderOptions::cancel).
+class Cancelled : public std::runtime_error {
+public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
 // Non-fatal notes collected during loading or rendering (the library never prints them).
 using Warnings = std::vector<std::string>;
 

@@ -5,6 +5,7 @@
 #include "glint/shading.hpp"
 
 #include <cstdint>
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <vector>
@@ -23,8 +24,10 @@ struct Mesh {
 
 // Loads an OBJ file. `vn` normals are used where every face corner has one;
 // otherwise smooth normals are computed. The first MTL material used by a face
-// becomes `material` (Ke, Ka, Kd, Ks, Ns). Errors name the file and line.
-Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr);
+// becomes `material` (Ke, Ka, Kd, Ks, Ns). Errors name the file and line; a
+// mesh that would take more than max_bytes is refused while it is read.
+Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr,
+              std::size_t max_bytes = SIZE_MAX);
 
 // Replaces the normals by area-weighted averages of the face normals at each vertex.
 void compute_smooth_normals(Mesh& mesh);

@@ -10,6 +10,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -27,6 +28,7 @@ struct RenderOptions {
   std::optional<Shading> shading;             // overrides Scene::shading
   std::size_t max_memory = std::size_t{4} << 30;  // bytes the framebuffers may take
   int threads = 0;                            // 0: one per hardware thread
+  const std::atomic<bool>* cancel = nullptr;  // when it turns true, the render throws Cancelled
 };
 
 // Milliseconds spent in each stage of one render.
@@ -49,7 +51,9 @@ std::vector<Light> eye_space_lights(const Scene& scene);
 // Bytes of framebuffer a render of width x height needs.
 std::size_t framebuffer_bytes(int width, int height) noexcept;
 
-// Renders the scene. Throws InputError when the image would exceed max_memory.
+// Renders the scene. Throws InputError when the image would exceed max_memory
+// or an object's mesh is malformed (normals not one per position, indices out
+// of range), and Cancelled when options.cancel turns true.
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderTimings* timings = nullptr);
 
 // A renderer that keeps its working buffers from one render to the next, for

@@ -76,12 +76,14 @@ struct Scene {
 
 // Reads and validates a scene file, loading the meshes it names (relative to
 // the file). Throws InputError naming the file, line:col or JSON path.
-Scene load_scene(const std::filesystem::path& path, Warnings* warnings = nullptr);
+// Each mesh may take at most max_mesh_bytes.
+Scene load_scene(const std::filesystem::path& path, Warnings* warnings = nullptr,
+                 std::size_t max_mesh_bytes = SIZE_MAX);
 
 // The same from text already in memory; `file` names it in errors and is the
 // base of relative mesh paths.
 Scene parse_scene(const std::string& text, const std::filesystem::path& file,
-                  Warnings* warnings = nullptr);
+                  Warnings* warnings = nullptr, std::size_t max_mesh_bytes = SIZE_MAX);
 
 // The built-in default scene: a torus and a sphere lit the lecture's way.
 Scene default_scene();

@@ -53,6 +53,11 @@ public:
 
   std::vector<Vec3> positions, normals;
   std::size_t texcoords = 0;
+
+  // Bytes the mesh read so far takes.
+  std::size_t bytes() const noexcept {
+    return (positions.size() + normals.size()) * sizeof(Vec3) + corner_position.size() * 4 + corner_normal.size() * 4;
+  }
   // Face corners: position, normal (or -1), both 0-based; three per triangle.
   // While every corner names the normal of its position's number (the usual
   // v//vn pairing), corner_normal stays empty and `paired` true.
@@ -227,7 +232,7 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
 
 }  // namespace
 
-Mesh load_obj(const std::filesystem::path& path, Warnings* warnings) {
+Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t max_bytes) {
   const std::string file = path.string();
   // Read in blocks of whole lines, so the file's text never has to be in memory at once.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -260,6 +265,9 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings) {
       continue;
     }
     parser.parse(text.substr(0, last_newline + 1));
+    if (parser.bytes() > max_bytes)
+      throw InputError(file, "the mesh needs more than the memory limit of " + std::to_string(max_bytes >> 20) +
+                                 " MiB (--max-memory)");
     kept = have - (last_newline + 1);
     std::memmove(buffer.data(), buffer.data() + last_newline + 1, kept);
   }

@@ -96,6 +96,7 @@ public:
         threads_(options.threads > 0 ? options.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         lights_(eye_space_lights(scene)),
+        cancel_(options.cancel),
         tiles_x_((width_ + tile_size - 1) / tile_size),
         tiles_y_((height_ + tile_size - 1) / tile_size),
         vertex_base_(w.vertex_base), face_base_(w.face_base), eye_from_object_(w.eye_from_object),
@@ -145,6 +146,10 @@ public:
   }
 
 private:
+  void check_cancel() const {
+    if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw Cancelled();
+  }
+
   // --- vertex stage -------------------------------------------------------
 
   void vertex_stage() {
@@ -280,6 +285,7 @@ private:
       for (auto& bin : chunk.bins) bin.reserve((end - begin) / tiles + 16);
       std::size_t object = std::upper_bound(face_base_.begin(), face_base_.end(), begin) - face_base_.begin() - 1;
       for (std::size_t f = begin; f < end; ++f) {
+        if ((f & 0xFFFF) == 0) check_cancel();
         while (object + 1 < face_base_.size() && f >= face_base_[object + 1]) ++object;
         const Mesh& mesh = *scene_.objects[object].mesh;
         const std::size_t local = f - face_base_[object];
@@ -412,6 +418,10 @@ private:
              std::uint32_t object) {
     const Screen &s0 = screen_of(chunk, i0), &s1 = screen_of(chunk, i1), &s2 = screen_of(chunk, i2);
     const std::int64_t x0 = s0.x, y0 = s0.y, x1 = s1.x, y1 = s1.y, x2 = s2.x, y2 = s2.y;
+    // Inside the guard band coordinates stay below 2^30; anything else came
+    // from a NaN or infinity and draws nothing (and would overflow below).
+    constexpr std::int64_t limit = std::int64_t{1} << 30;
+    if (std::max({std::abs(x0), std::abs(y0), std::abs(x1), std::abs(y1), std::abs(x2), std::abs(y2)}) > limit) return;
     const std::int64_t area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
     if (area == 0) return;  // degenerate after snapping: draws nothing, as in GL
     // Cull what covers no sample inside the viewport.
@@ -494,6 +504,7 @@ private:
     // One tile per task: tiles differ widely in work (background, silhouettes).
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x_ * tiles_y_, 1), [&](const tbb::blocked_range<int>& range) {
       for (int tile = range.begin(); tile != range.end(); ++tile) {
+      check_cancel();
       thread_local TileScratch scratch;
       const auto t0 = std::chrono::steady_clock::now();
       rasterize_tile(tile, scratch);
@@ -788,6 +799,7 @@ private:
   Shading shading_;
   int threads_;
   std::vector<Light> lights_;
+  const std::atomic<bool>* cancel_;
   KernelLights kernel_lights_;
   int tiles_x_, tiles_y_;
   Mat4 clip_from_eye_{1.0f}, eye_from_world_{1.0f};
@@ -832,6 +844,21 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, Image& i
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
   if (width < 1 || height < 1) throw InputError("", "image size must be at least 1x1");
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const Mesh* mesh = scene.objects[o].mesh.get();
+    const std::string where = "objects[" + std::to_string(o) + "]";
+    if (!mesh) throw InputError("", "has no mesh", 0, 0, where);
+    if (mesh->normals.size() != mesh->positions.size())
+      throw InputError("", "the mesh has " + std::to_string(mesh->positions.size()) + " positions but " +
+                               std::to_string(mesh->normals.size()) + " normals", 0, 0, where);
+    if (mesh->indices.size() % 3 != 0)
+      throw InputError("", "the mesh's index count " + std::to_string(mesh->indices.size()) +
+                               " is not a multiple of 3", 0, 0, where);
+    const auto top = std::max_element(mesh->indices.begin(), mesh->indices.end());
+    if (top != mesh->indices.end() && *top >= mesh->positions.size())
+      throw InputError("", "the mesh refers to vertex " + std::to_string(*top) + " of " +
+                               std::to_string(mesh->positions.size()), 0, 0, where);
+  }
   const std::size_t bytes = framebuffer_bytes(width, height);
   if (bytes > options.max_memory)
     throw InputError("", "a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +

@@ -316,7 +316,8 @@ std::vector<TransformStep> read_transform(const Reader& r, const Json& j, const 
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings) {
+Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings,
+                  std::size_t max_mesh_bytes) {
   const std::string name = file.string();
   Json root;
   try {
@@ -395,7 +396,7 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
       std::error_code ec;
       if (!std::filesystem::is_regular_file(mesh_path, ec))
         r.fail(p + ".mesh", "cannot open mesh file '" + mesh_path.string() + "'");
-      mesh = std::make_shared<const Mesh>(load_obj(mesh_path, warnings));
+      mesh = std::make_shared<const Mesh>(load_obj(mesh_path, warnings, max_mesh_bytes));
     }
     obj.mesh = mesh;
     if (!o.contains("material") && mesh->material) obj.material = *mesh->material;
@@ -407,13 +408,13 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   return scene;
 }
 
-Scene load_scene(const std::filesystem::path& path, Warnings* warnings) {
+Scene load_scene(const std::filesystem::path& path, Warnings* warnings, std::size_t max_mesh_bytes) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
   if (!in || std::filesystem::is_directory(path, ec)) throw InputError(path.string(), "cannot open scene file");
   std::ostringstream s;
   s << in.rdbuf();
-  return parse_scene(s.str(), path, warnings);
+  return parse_scene(s.str(), path, warnings, max_mesh_bytes);
 }
 
 }  // namespace glint
