@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GLINT_WERROR "Treat warnings as errors" OFF)
 option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLINT_TESTS "Build the test suite (needs GoogleTest and OSMesa)" ON)
+option(GLINT_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -29,6 +30,11 @@ target_compile_options(glint_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
   -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${GLINT_WERROR}>:-Werror>
   # GCC 12 reports a false -Wrestrict inside std::string operator+ (GCC bug 105651).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(GLINT_FUZZ)
+  set(GLINT_SANITIZE ON)
+  # Every glint object file is instrumented for coverage; the targets link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(GLINT_SANITIZE)
   target_compile_options(glint_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
@@ -54,6 +60,10 @@ target_link_libraries(glint_lib
 add_executable(glint_cli apps/glint.cpp)
 set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(glint_cli PRIVATE glint_lib PkgConfig::CLI11)
+
+if(GLINT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(GLINT_TESTS)
   enable_testing()

@@ -78,6 +78,11 @@ TEST(Scene, SyntaxErrorsGiveLineAndColumn) {
   EXPECT_NE(e.find("x.json:3:13: invalid JSON"), std::string::npos) << e;
 }
 
+TEST(Scene, NumbersTooLargeForADoubleAreErrorsWithTheirPlace) {
+  const std::string e = error_of("{\n  \"width\": 1e999, \"objects\": []}");
+  EXPECT_NE(e.find("x.json:2:12: invalid JSON: number overflow parsing '1e999'"), std::string::npos) << e;
+}
+
 TEST(Scene, UnknownKeysSuggestTheNearestOne) {
   const std::string e = error_of(R"({"materials": {"m": {"shinyness": 3}}, )" + sphere + "}");
   EXPECT_NE(e.find("unknown key 'shinyness' (did you mean 'shininess'?) at materials.m.shinyness"),

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -247,7 +248,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   ObjParser parser(file);
   parser.reserve(static_cast<std::size_t>(st.st_size));
   constexpr std::size_t block = std::size_t{1} << 22;
-  std::vector<char> buffer(block);
+  std::vector<char> buffer(std::clamp<std::size_t>(static_cast<std::size_t>(st.st_size) + 1, 4096, block));
   std::size_t kept = 0;  // bytes of an unfinished line carried to the next block
   for (;;) {
     if (kept == buffer.size()) buffer.resize(buffer.size() * 2);  // a very long line

@@ -335,6 +335,21 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
     if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     if (what.rfind("syntax error ", 0) == 0) what = what.substr(13);
     throw InputError(name, "invalid JSON: " + what, line, col);
+  } catch (const Json::exception& e) {
+    // Not a syntax error but a value JSON cannot hold, such as a number too
+    // large for a double: "number overflow parsing '1e999'". Find it in the text.
+    std::string what = e.what();
+    if (const auto space = what.find("] "); space != std::string::npos) what = what.substr(space + 2);
+    int line = 0, col = 0;
+    const auto q0 = what.find('\''), q1 = what.rfind('\'');
+    if (q0 != std::string::npos && q1 > q0) {
+      const std::size_t at = text.find(what.substr(q0 + 1, q1 - q0 - 1));
+      if (at != std::string::npos) {
+        line = 1, col = 1;
+        for (std::size_t i = 0; i < at; ++i) text[i] == '\n' ? (++line, col = 1) : ++col;
+      }
+    }
+    throw InputError(name, "invalid JSON: " + what, line, col);
   }
 
   const Reader r(name, file.parent_path());
