@@ -4,12 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <unistd.h>
 
 namespace {
 
@@ -37,11 +37,16 @@ std::size_t parse_bytes(const std::string& text) {
   }
   std::string unit = text.substr(pos);
   double scale = 1;
-  if (unit.empty() || unit == "B") scale = 1;
-  else if (unit == "K" || unit == "KiB" || unit == "k") scale = 1024.0;
-  else if (unit == "M" || unit == "MiB") scale = 1024.0 * 1024;
-  else if (unit == "G" || unit == "GiB") scale = 1024.0 * 1024 * 1024;
-  else input_error("--max-memory: unknown unit '" + unit + "' (use B, KiB, MiB or GiB)");
+  if (unit.empty() || unit == "B")
+    scale = 1;
+  else if (unit == "K" || unit == "KiB" || unit == "k")
+    scale = 1024.0;
+  else if (unit == "M" || unit == "MiB")
+    scale = 1024.0 * 1024;
+  else if (unit == "G" || unit == "GiB")
+    scale = 1024.0 * 1024 * 1024;
+  else
+    input_error("--max-memory: unknown unit '" + unit + "' (use B, KiB, MiB or GiB)");
   if (!(value > 0) || value * scale > 1e18) input_error("--max-memory: must be a positive size");
   return static_cast<std::size_t>(value * scale);
 }
@@ -70,7 +75,8 @@ glint::RenderOptions render_options(const Flags& f) {
   o.height = f.height;
   if (f.model) {
     o.model = glint::illumination_model_from_string(*f.model);
-    if (!o.model) input_error("--model: unknown model '" + *f.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
+    if (!o.model)
+      input_error("--model: unknown model '" + *f.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
   }
   if (f.shading) {
     o.shading = glint::shading_from_string(*f.shading);
@@ -115,7 +121,7 @@ int run_bench(const Flags& f) {
   glint::Warnings warnings;
   const glint::Scene scene = load_input(f.input, warnings, options.max_memory);
   print_warnings(warnings);
-  glint::Renderer renderer;  // keeps its buffers from frame to frame
+  glint::Renderer renderer;                              // keeps its buffers from frame to frame
   glint::Image image = renderer.render(scene, options);  // warm-up
   glint::RenderTimings sum;
   double encode = 0;
@@ -135,9 +141,10 @@ int run_bench(const Flags& f) {
   }
   std::filesystem::remove(scratch);
   const double n = f.frames;
-  std::printf("frames: %d\ngeometry_ms: %.3f\nbinning_ms: %.3f\nraster_ms: %.3f\nshading_ms: %.3f\nencode_ms: %.3f\n"
-              "ms_per_frame: %.3f\n",
-              f.frames, sum.geometry / n, sum.binning / n, sum.raster / n, sum.shading / n, encode / n, total / n);
+  std::printf(
+      "frames: %d\ngeometry_ms: %.3f\nbinning_ms: %.3f\nraster_ms: %.3f\nshading_ms: %.3f\nencode_ms: %.3f\n"
+      "ms_per_frame: %.3f\n",
+      f.frames, sum.geometry / n, sum.binning / n, sum.raster / n, sum.shading / n, encode / n, total / n);
   return 0;
 }
 
@@ -154,8 +161,9 @@ void add_render_flags(CLI::App* app, Flags& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"glint: Phong and Blinn-Phong local illumination, rendered as OpenGL does.\n"
-               "With no command, renders the built-in default scene to default.png."};
+  CLI::App app{
+      "glint: Phong and Blinn-Phong local illumination, rendered as OpenGL does.\n"
+      "With no command, renders the built-in default scene to default.png."};
   app.require_subcommand(0, 1);
   Flags f;
   CLI::App* render = app.add_subcommand("render", "render a scene file or a bare OBJ model to PNG or PPM");

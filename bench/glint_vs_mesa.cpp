@@ -16,7 +16,7 @@
 namespace {
 
 double glint_ms(const glint::Scene& scene, glint::RenderOptions options, int frames, glint::Image* image) {
-  glint::Renderer renderer;  // like the GL context, it keeps its buffers between frames
+  glint::Renderer renderer;                 // like the GL context, it keeps its buffers between frames
   renderer.render(scene, options, *image);  // warm-up
   const auto start = std::chrono::steady_clock::now();
   for (int f = 0; f < frames; ++f) renderer.render(scene, options, *image);
@@ -40,8 +40,10 @@ int main(int argc, char** argv) {
   int frames = 10;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
-    else scenes.emplace_back(argv[i]);
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::max(1, std::atoi(argv[++i]));
+    else
+      scenes.emplace_back(argv[i]);
   }
   if (scenes.empty()) {
     std::fprintf(stderr, "usage: glint_vs_mesa [--frames N] SCENE.json...\n");
@@ -50,8 +52,8 @@ int main(int argc, char** argv) {
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
-  std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio",
-              "1thr_ms", "2thr/1thr", "ppm>2");
+  std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio", "1thr_ms",
+              "2thr/1thr", "ppm>2");
   for (const std::string& path : scenes) {
     try {
       const glint::Scene scene = glint::load_scene(path);

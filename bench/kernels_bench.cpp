@@ -38,8 +38,8 @@ std::vector<glint::Light> three_lights() {
   return {sun, point, spot};
 }
 
-const glint::Material plastic{.diffuse = {0.7f, 0.2f, 0.2f, 1.0f}, .specular = {0.5f, 0.5f, 0.5f, 1.0f},
-                              .shininess = 40.0f};
+const glint::Material plastic{
+    .diffuse = {0.7f, 0.2f, 0.2f, 1.0f}, .specular = {0.5f, 0.5f, 0.5f, 1.0f}, .shininess = 40.0f};
 
 void BM_ShadePointsSimd(benchmark::State& state) {
   const std::size_t count = static_cast<std::size_t>(state.range(0));
@@ -47,7 +47,8 @@ void BM_ShadePointsSimd(benchmark::State& state) {
   const auto lights = glint::make_kernel_lights(three_lights());
   const auto material = glint::make_kernel_material(plastic);
   const glint::KernelInput in{pts.p[0].data(), pts.p[1].data(), pts.p[2].data(),
-                              pts.n[0].data(), pts.n[1].data(), pts.n[2].data(), count, false, true};
+                              pts.n[0].data(), pts.n[1].data(), pts.n[2].data(),
+                              count,           false,           true};
   for (auto _ : state) {
     glint::shade_points(lights, material, glint::IlluminationModel::blinn_phong, glint::LightModel{}, in,
                         pts.out.data());

@@ -3,10 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <chrono>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace {
 
@@ -18,7 +18,7 @@ struct Result {
 };
 
 class Cli : public ::testing::Test {
-protected:
+ protected:
   fs::path dir = fs::temp_directory_path() / ("glint_cli_test_" + std::to_string(::getpid()));
   void SetUp() override { fs::create_directories(dir); }
   void TearDown() override { fs::remove_all(dir); }
@@ -69,11 +69,13 @@ TEST_F(Cli, RendersTheDefaultSceneWithNoArguments) {
 
 TEST_F(Cli, RendersSceneFilesToPngAndPpm) {
   const auto scene = write("s.json", R"({"width": 40, "height": 30, "lights": [{}],
-    "objects": [{"mesh": ")" + sphere_obj + R"("}]})");
+    "objects": [{"mesh": ")" + sphere_obj +
+                                         R"("}]})");
   Result r = run("render '" + scene.string() + "' -o '" + (dir / "a.png").string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(glint::read_png(dir / "a.png").width, 40);
-  r = run("render '" + scene.string() + "' -o '" + (dir / "a.ppm").string() + "' --width 20 --height 10 --model lambert --shading flat");
+  r = run("render '" + scene.string() + "' -o '" + (dir / "a.ppm").string() +
+          "' --width 20 --height 10 --model lambert --shading flat");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(dir / "a.ppm").rfind("P6\n20 10\n255\n", 0), 0u);
 }

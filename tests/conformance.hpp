@@ -10,9 +10,9 @@ namespace glint::testing {
 
 // How two images of the same size differ.
 struct ImageDiff {
-  std::size_t pixels = 0;       // pixels compared
-  std::size_t over = 0;         // pixels differing by more than the tolerance in any channel
-  int max_difference = 0;       // largest channel difference, levels of 255
+  std::size_t pixels = 0;  // pixels compared
+  std::size_t over = 0;    // pixels differing by more than the tolerance in any channel
+  int max_difference = 0;  // largest channel difference, levels of 255
   double ppm() const { return pixels ? 1e6 * double(over) / double(pixels) : 0.0; }
 };
 

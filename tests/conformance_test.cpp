@@ -32,20 +32,20 @@ Image diff_image(const Image& a, const Image& b, int tolerance) {
     int worst = 0;
     for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.rgb[3 * p + c]) - int(b.rgb[3 * p + c])));
     const auto grey = static_cast<std::uint8_t>(std::min(64 + worst * 16, 255));
-    if (worst > tolerance) out.rgb[3 * p] = 255, out.rgb[3 * p + 1] = 0, out.rgb[3 * p + 2] = 0;
-    else out.rgb[3 * p] = out.rgb[3 * p + 1] = out.rgb[3 * p + 2] = grey;
+    if (worst > tolerance)
+      out.rgb[3 * p] = 255, out.rgb[3 * p + 1] = 0, out.rgb[3 * p + 2] = 0;
+    else
+      out.rgb[3 * p] = out.rgb[3 * p + 1] = out.rgb[3 * p + 2] = grey;
   }
   return out;
 }
 
 namespace {
 
-constexpr int tolerance = 2;         // levels of 255
-constexpr double bar_ppm = 100.0;    // pixels per million allowed over the tolerance
+constexpr int tolerance = 2;       // levels of 255
+constexpr double bar_ppm = 100.0;  // pixels per million allowed over the tolerance
 
-std::filesystem::path conformance_dir() {
-  return std::filesystem::path(GLINT_SOURCE_DIR) / "tests" / "conformance";
-}
+std::filesystem::path conformance_dir() { return std::filesystem::path(GLINT_SOURCE_DIR) / "tests" / "conformance"; }
 
 std::vector<std::string> scene_names() {
   std::vector<std::string> names;
@@ -77,8 +77,8 @@ TEST_P(Conformance, MatchesMesa) {
       ASSERT_EQ(ours.width, mesa.width);
       ASSERT_EQ(ours.height, mesa.height);
       const ImageDiff d = compare(ours, mesa, tolerance);
-      const std::string config = std::string(hwy::TargetName(target)) + ", " + std::to_string(threads) + " thread" +
-                                 (threads > 1 ? "s" : "");
+      const std::string config =
+          std::string(hwy::TargetName(target)) + ", " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
       ++configs;
       if (configs == 1 || d.over > worst.over || (d.over == worst.over && d.max_difference > worst.max_difference))
         worst = d, worst_config = config, worst_image = ours;
@@ -102,12 +102,11 @@ TEST_P(Conformance, MatchesMesa) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, ::testing::ValuesIn(scene_names()),
-                         [](const auto& param_info) {
-                           std::string n = param_info.param;
-                           std::replace(n.begin(), n.end(), '-', '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, ::testing::ValuesIn(scene_names()), [](const auto& param_info) {
+  std::string n = param_info.param;
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+});
 
 }  // namespace
 }  // namespace glint::testing

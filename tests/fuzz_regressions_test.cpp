@@ -27,7 +27,8 @@ std::size_t replay(const char* target, void (*one)(const std::uint8_t*, std::siz
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir)) {
       if (!e.is_regular_file() || e.path().filename() == ".gitkeep") continue;
-      if (std::string(target) == "scene" && e.path().extension() != ".json" && dir.filename() == "conformance") continue;
+      if (std::string(target) == "scene" && e.path().extension() != ".json" && dir.filename() == "conformance")
+        continue;
       std::ifstream in(e.path(), std::ios::binary);
       const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       SCOPED_TRACE(e.path().string());

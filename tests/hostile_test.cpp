@@ -62,8 +62,8 @@ TEST_P(Hostile, NanAndInfinitePositionsDrawNothingButSpoilNothing) {
 }
 
 TEST_P(Hostile, NanNormalsAndZeroNormalsDoNotCrash) {
-  const Mesh m = with_good_triangle({{-1, 0, 0.5f}, {1, 0, 0.5f}, {0, 2, 0.5f}},
-                                    {Vec3(nan, 0, 0), Vec3(0), Vec3(inf, 0, 0)});
+  const Mesh m =
+      with_good_triangle({{-1, 0, 0.5f}, {1, 0, 0.5f}, {0, 2, 0.5f}}, {Vec3(nan, 0, 0), Vec3(0), Vec3(inf, 0, 0)});
   const Image img = render(scene_of(m, GetParam()));
   EXPECT_EQ(img.width, 64);
 }

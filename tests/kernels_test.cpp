@@ -2,9 +2,9 @@
 // every SIMD target compiled in.
 #include "render/kernels.hpp"
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
+#include <glm/geometric.hpp>
 
 #include <random>
 
@@ -57,29 +57,33 @@ TEST(Kernels, ShadePointsMatchesTheScalarDefinition) {
   for (const Light& l : lights)
     if (l.enabled) enabled.push_back(l);
   const KernelLights kernel_lights = make_kernel_lights(lights);
-  const Material m{.emission = {0.02f, 0.0f, 0.05f, 1.0f}, .ambient = {0.3f, 0.2f, 0.1f, 1.0f},
-                   .diffuse = {0.6f, 0.5f, 0.4f, 1.0f}, .specular = {0.9f, 0.8f, 0.7f, 1.0f}, .shininess = 30.0f};
+  const Material m{.emission = {0.02f, 0.0f, 0.05f, 1.0f},
+                   .ambient = {0.3f, 0.2f, 0.1f, 1.0f},
+                   .diffuse = {0.6f, 0.5f, 0.4f, 1.0f},
+                   .specular = {0.9f, 0.8f, 0.7f, 1.0f},
+                   .shininess = 30.0f};
   for_each_target([&] {
     for (auto model : {IlluminationModel::emissive, IlluminationModel::ambient, IlluminationModel::lambert,
                        IlluminationModel::blinn_phong, IlluminationModel::phong})
       for (int options = 0; options < 8; ++options) {
-        const LightModel lm{.ambient = {0.2f, 0.2f, 0.2f, 1.0f}, .local_viewer = (options & 1) != 0,
+        const LightModel lm{.ambient = {0.2f, 0.2f, 0.2f, 1.0f},
+                            .local_viewer = (options & 1) != 0,
                             .separate_specular = (options & 2) != 0};
         const bool negate = (options & 4) != 0;
         for (float shininess : {0.0f, 30.0f, 1000.0f}) {
           Material mat = m;
           mat.shininess = shininess;
           std::vector<float> out(6 * n);
-          const KernelInput in{p[0].data(), p[1].data(), p[2].data(), nn[0].data(), nn[1].data(), nn[2].data(),
-                               n, negate, true};
+          const KernelInput in{p[0].data(),  p[1].data(), p[2].data(), nn[0].data(), nn[1].data(),
+                               nn[2].data(), n,           negate,      true};
           shade_points(kernel_lights, make_kernel_material(mat), model, lm, in, out.data());
           for (std::size_t i = 0; i < n; ++i) {
             Vec3 normal = glm::normalize(Vec3(nn[0][i], nn[1][i], nn[2][i]));
             if (negate) normal = -normal;
             const LitColor c = shade(model, mat, enabled, lm, {p[0][i], p[1][i], p[2][i]}, normal);
             for (int ch = 0; ch < 3; ++ch) {
-              ASSERT_NEAR(out[ch * n + i], c.primary[ch], 2e-5f) << "model " << int(model) << " options " << options
-                                                                 << " point " << i << " channel " << ch;
+              ASSERT_NEAR(out[ch * n + i], c.primary[ch], 2e-5f)
+                  << "model " << int(model) << " options " << options << " point " << i << " channel " << ch;
               ASSERT_NEAR(out[(3 + ch) * n + i], c.secondary[ch], 2e-5f);
             }
           }
@@ -111,8 +115,7 @@ TEST(Kernels, StampRasterizerFollowsTheFillRuleOnEveryTarget) {
     std::fill(std::begin(block_max), std::end(block_max), 0xFFFFFFu);
     ASSERT_TRUE(rasterize_stamps(t, depth, ids, block_max));
     for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i)
-        EXPECT_EQ(ids[tile_index(i, j)] == 7, i + j < 8) << i << "," << j;
+      for (int i = 0; i < 10; ++i) EXPECT_EQ(ids[tile_index(i, j)] == 7, i + j < 8) << i << "," << j;
     // Drawn again at the same depth, GL_LESS passes nothing.
     EXPECT_FALSE(rasterize_stamps(t, depth, ids, block_max));
   });

@@ -1,8 +1,8 @@
 // OBJ loading, its errors, and generated meshes with known normals.
 #include "glint/mesh.hpp"
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <fstream>
 
@@ -10,7 +10,7 @@ namespace glint {
 namespace {
 
 class Obj : public ::testing::Test {
-protected:
+ protected:
   std::filesystem::path dir = std::filesystem::temp_directory_path() /
                               ("glint_mesh_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   void SetUp() override { std::filesystem::create_directories(dir); }
@@ -31,8 +31,9 @@ protected:
 };
 
 TEST_F(Obj, UsesVnNormals) {
-  const Mesh m = load_obj(write("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 0 1 0\n"
-                                          "f 1//1 2//1 3//2\n"));
+  const Mesh m = load_obj(write("a.obj",
+                                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 0 1 0\n"
+                                "f 1//1 2//1 3//2\n"));
   ASSERT_EQ(m.triangle_count(), 1u);
   EXPECT_EQ(m.positions.size(), 3u);
   EXPECT_EQ(m.normals[0], Vec3(0, 0, 1));  // renormalized
@@ -71,15 +72,15 @@ TEST_F(Obj, ErrorsNameFileAndLine) {
       << error_of("v 0 0 0\nv 1 x 0\n");
   EXPECT_NE(error_of("v 0 0\n").find("bad.obj:1:1: 'v' needs 3 numbers"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").find("bad.obj:4:7: vertex index 4 is out of range"),
-            std::string::npos) << error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+            std::string::npos)
+      << error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2 3\n").find("normal index 1 is out of range"),
             std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n").find("bad.obj:3:1: a face needs at least 3 vertices"),
             std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 a\n").find("is not a face vertex"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv nan 1 0\n").find("not a finite number"), std::string::npos);
-  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").find("vertex index 0 is out of range"),
-            std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").find("vertex index 0 is out of range"), std::string::npos);
   try {
     load_obj(dir / "missing.obj");
     FAIL();

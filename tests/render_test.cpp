@@ -1,9 +1,9 @@
 // The renderer: GL's matrices, the fill rule, clipping, depth, threads.
 #include "glint/render.hpp"
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <thread>

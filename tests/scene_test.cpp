@@ -85,8 +85,8 @@ TEST(Scene, NumbersTooLargeForADoubleAreErrorsWithTheirPlace) {
 
 TEST(Scene, UnknownKeysSuggestTheNearestOne) {
   const std::string e = error_of(R"({"materials": {"m": {"shinyness": 3}}, )" + sphere + "}");
-  EXPECT_NE(e.find("unknown key 'shinyness' (did you mean 'shininess'?) at materials.m.shinyness"),
-            std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'shinyness' (did you mean 'shininess'?) at materials.m.shinyness"), std::string::npos)
+      << e;
   EXPECT_NE(error_of(R"({"lights": [{"positon": [1,2,3]}], )" + sphere + "}").find("did you mean 'position'"),
             std::string::npos);
 }
@@ -133,7 +133,8 @@ TEST(Scene, EveryBadValueNamesItsPath) {
 
 TEST(Scene, ObjectErrors) {
   EXPECT_NE(error_of("{}").find("missing key 'objects'"), std::string::npos);
-  EXPECT_NE(error_of(R"({"objects": [{}]})").find("missing key 'mesh' (path of an OBJ file) at objects[0]"), std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{}]})").find("missing key 'mesh' (path of an OBJ file) at objects[0]"),
+            std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "nope.obj"}]})").find("cannot open mesh file"), std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "material": "gold"}]})")
                 .find("no material named 'gold' in materials at objects[0].material"),
@@ -144,9 +145,11 @@ TEST(Scene, ObjectErrors) {
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"rotate": [1, 0, 0, 0]}]}]})")
                 .find("axis must not be zero at objects[0].transform[0].rotate"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"translate": [1, 0, 0], "scale": [1, 1, 1]}]}]})")
-                .find("exactly one of"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"translate": [1, 0, 0], "scale": [1, 1, 1]}]}]})")
+          .find("exactly one of"),
+      std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "transform": [{"matrix": [1, 2, 3]}]}]})")
                 .find("expected 16 numbers"),
             std::string::npos);
@@ -158,8 +161,7 @@ TEST(Scene, MeshesAreSharedAndMtlMaterialsUsed) {
   std::filesystem::create_directories(tmp);
   std::ofstream(tmp / "m.mtl") << "newmtl red\nKa 0.1 0 0\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nKe 0.05 0 0\nNs 42\n";
   std::ofstream(tmp / "t.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
-  const Scene s = parse_scene(R"({"objects": [{"mesh": "t.obj"}, {"mesh": "t.obj", "material": {}}]})",
-                              tmp / "s.json");
+  const Scene s = parse_scene(R"({"objects": [{"mesh": "t.obj"}, {"mesh": "t.obj", "material": {}}]})", tmp / "s.json");
   EXPECT_EQ(s.objects[0].mesh, s.objects[1].mesh);
   EXPECT_EQ(s.objects[0].material.diffuse, Color(0.9f, 0.1f, 0.1f, 1.0f));
   EXPECT_EQ(s.objects[0].material.emission, Color(0.05f, 0.0f, 0.0f, 1.0f));

@@ -1,9 +1,9 @@
 // Each term of the lighting equation against its closed form.
 #include "glint/shading.hpp"
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
-#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -25,8 +25,7 @@ TEST(Shading, PowOfZeroExponentIsOne) {
 }
 
 TEST(Shading, LambertIsCosineAndZeroFromBehind) {
-  for (float a = 0.0f; a < 90.0f; a += 7.5f)
-    EXPECT_NEAR(lambert(up, direction(a)), std::cos(glm::radians(a)), 1e-6f);
+  for (float a = 0.0f; a < 90.0f; a += 7.5f) EXPECT_NEAR(lambert(up, direction(a)), std::cos(glm::radians(a)), 1e-6f);
   EXPECT_EQ(lambert(up, direction(120.0f)), 0.0f);
   EXPECT_EQ(lambert(up, -up), 0.0f);
 }
@@ -91,8 +90,7 @@ TEST(Shading, AttenuationAtKnownDistance) {
   // The whole diffuse term scales by it: N.L = 1 at distance 4.
   const Material m{.ambient = {0, 0, 0, 1}, .diffuse = {1, 1, 1, 1}};
   const LightModel no_ambient{.ambient = {0, 0, 0, 1}};
-  const ShadeTerms t = shade_terms(IlluminationModel::lambert, m, std::span(&point, 1), no_ambient,
-                                   Vec3(0.0f), up);
+  const ShadeTerms t = shade_terms(IlluminationModel::lambert, m, std::span(&point, 1), no_ambient, Vec3(0.0f), up);
   EXPECT_NEAR(t.diffuse.r, 1.0f / 3.5f, 1e-6f);
 }
 
@@ -106,8 +104,8 @@ TEST(Shading, DirectionalLightsIgnoreAttenuationAndSpot) {
   EXPECT_EQ(attenuation(sun, 100.0f), 1.0f);
   EXPECT_EQ(spot_factor(sun, up), 1.0f);
   const Material m{.diffuse = {0.5f, 0.5f, 0.5f, 1.0f}};
-  const ShadeTerms t = shade_terms(IlluminationModel::lambert, m, std::span(&sun, 1), LightModel{},
-                                   Vec3(0.0f, 0.0f, -50.0f), up);
+  const ShadeTerms t =
+      shade_terms(IlluminationModel::lambert, m, std::span(&sun, 1), LightModel{}, Vec3(0.0f, 0.0f, -50.0f), up);
   EXPECT_FLOAT_EQ(t.diffuse.g, 0.5f);
 }
 
@@ -118,8 +116,10 @@ TEST(Shading, TermsSumToTheColorBeforeClamping) {
   b.position = {-1.0f, 0.5f, 1.0f, 0.0f};
   b.diffuse = {0.3f, 0.6f, 0.9f, 1.0f};
   const Light lights[] = {a, b};
-  const Material m{.emission = {0.05f, 0.0f, 0.1f, 1.0f}, .ambient = {0.3f, 0.2f, 0.1f, 1.0f},
-                   .diffuse = {0.4f, 0.5f, 0.6f, 0.7f}, .specular = {0.9f, 0.8f, 0.7f, 1.0f},
+  const Material m{.emission = {0.05f, 0.0f, 0.1f, 1.0f},
+                   .ambient = {0.3f, 0.2f, 0.1f, 1.0f},
+                   .diffuse = {0.4f, 0.5f, 0.6f, 0.7f},
+                   .specular = {0.9f, 0.8f, 0.7f, 1.0f},
                    .shininess = 16.0f};
   const LightModel lm{.ambient = {0.2f, 0.2f, 0.2f, 1.0f}, .local_viewer = true};
   const Vec3 p{0.1f, -0.2f, -3.0f}, n = glm::normalize(Vec3(0.2f, 0.3f, 1.0f));
@@ -169,8 +169,7 @@ TEST(Shading, DisabledLightsContributeNothing) {
 }
 
 TEST(Shading, BrdfIsTheDiffuseAndSpecularPart) {
-  const Material m{.diffuse = {0.5f, 0.4f, 0.3f, 1.0f}, .specular = {0.2f, 0.2f, 0.2f, 1.0f},
-                   .shininess = 10.0f};
+  const Material m{.diffuse = {0.5f, 0.4f, 0.3f, 1.0f}, .specular = {0.2f, 0.2f, 0.2f, 1.0f}, .shininess = 10.0f};
   const Vec3 in = direction(30.0f), out = direction(30.0f, 180.0f);
   const Vec3 f = brdf(IlluminationModel::blinn_phong, m, up, in, out);
   EXPECT_NEAR(f.r, 0.5f * std::cos(glm::radians(30.0f)) + 0.2f, 1e-5f);

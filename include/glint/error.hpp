@@ -12,15 +12,17 @@ namespace glint {
 // The library throws it and never prints; the CLI formats it as
 // `FILE[:LINE:COL]: message [at PATH]`.
 class InputError : public std::runtime_error {
-public:
-  InputError(std::string file, std::string message, int line = 0, int column = 0,
-             std::string json_path = {})
-      : std::runtime_error(message), file_(std::move(file)), line_(line), column_(column),
+ public:
+  InputError(std::string file, std::string message, int line = 0, int column = 0, std::string json_path = {})
+      : std::runtime_error(message),
+        file_(std::move(file)),
+        line_(line),
+        column_(column),
         json_path_(std::move(json_path)) {}
 
-  const std::string& file() const noexcept { return file_; }  // file named by the error, may be empty
-  int line() const noexcept { return line_; }                 // 1-based line, 0 when unknown
-  int column() const noexcept { return column_; }             // 1-based column, 0 when unknown
+  const std::string& file() const noexcept { return file_; }            // file named by the error, may be empty
+  int line() const noexcept { return line_; }                           // 1-based line, 0 when unknown
+  int column() const noexcept { return column_; }                       // 1-based column, 0 when unknown
   const std::string& json_path() const noexcept { return json_path_; }  // `lights[1].spotCutoff`, may be empty
 
   // `FILE:LINE:COL: message at PATH`, the parts that are known.
@@ -34,7 +36,7 @@ public:
     return out.str();
   }
 
-private:
+ private:
   std::string file_;
   int line_;
   int column_;
@@ -43,7 +45,7 @@ private:
 
 // A render or load stopped because its caller asked it to (RenderOptions::cancel).
 class Cancelled : public std::runtime_error {
-public:
+ public:
   Cancelled() : std::runtime_error("cancelled") {}
 };
 

@@ -14,9 +14,7 @@ struct Image {
   std::vector<std::uint8_t> rgb;  // width * height * 3 bytes
 
   std::uint8_t* pixel(int x, int y) noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
-  const std::uint8_t* pixel(int x, int y) const noexcept {
-    return &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
-  }
+  const std::uint8_t* pixel(int x, int y) const noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
 };
 
 // Writes PNG or PPM, chosen by the extension (.png, .ppm). The image is written

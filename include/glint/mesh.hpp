@@ -4,8 +4,8 @@
 #include "glint/error.hpp"
 #include "glint/shading.hpp"
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <vector>
@@ -14,10 +14,10 @@ namespace glint {
 
 // An indexed triangle mesh in object space; normals are per vertex, unit length.
 struct Mesh {
-  std::vector<Vec3> positions;               // object-space vertex positions
-  std::vector<Vec3> normals;                 // one per position
-  std::vector<std::uint32_t> indices;        // three per triangle, counter-clockwise front faces
-  std::optional<Material> material;          // the OBJ's MTL material, when it has one
+  std::vector<Vec3> positions;         // object-space vertex positions
+  std::vector<Vec3> normals;           // one per position
+  std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise front faces
+  std::optional<Material> material;    // the OBJ's MTL material, when it has one
 
   std::size_t triangle_count() const noexcept { return indices.size() / 3; }
 };
@@ -26,8 +26,7 @@ struct Mesh {
 // otherwise smooth normals are computed. The first MTL material used by a face
 // becomes `material` (Ke, Ka, Kd, Ks, Ns). Errors name the file and line; a
 // mesh that would take more than max_bytes is refused while it is read.
-Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr,
-              std::size_t max_bytes = SIZE_MAX);
+Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr, std::size_t max_bytes = SIZE_MAX);
 
 // Replaces the normals by area-weighted averages of the face normals at each vertex.
 void compute_smooth_normals(Mesh& mesh);

@@ -22,13 +22,13 @@ using Mat4 = glm::mat4;
 
 // What a render may override in its scene, and its limits.
 struct RenderOptions {
-  std::optional<int> width;                   // overrides Scene::width
-  std::optional<int> height;                  // overrides Scene::height
-  std::optional<IlluminationModel> model;     // overrides Scene::model
-  std::optional<Shading> shading;             // overrides Scene::shading
+  std::optional<int> width;                       // overrides Scene::width
+  std::optional<int> height;                      // overrides Scene::height
+  std::optional<IlluminationModel> model;         // overrides Scene::model
+  std::optional<Shading> shading;                 // overrides Scene::shading
   std::size_t max_memory = std::size_t{4} << 30;  // bytes the framebuffers may take
-  int threads = 0;                            // 0: one per hardware thread
-  const std::atomic<bool>* cancel = nullptr;  // when it turns true, the render throws Cancelled
+  int threads = 0;                                // 0: one per hardware thread
+  const std::atomic<bool>* cancel = nullptr;      // when it turns true, the render throws Cancelled
 };
 
 // Milliseconds spent in each stage of one render.
@@ -40,10 +40,10 @@ struct RenderTimings {
 };
 
 // The matrices of a scene's camera, as the GL calls build them.
-Mat4 eye_from_world(const Camera& camera);                    // gluLookAt
-Mat4 clip_from_eye(const Camera& camera, float aspect);       // gluPerspective or glOrtho
+Mat4 eye_from_world(const Camera& camera);                      // gluLookAt
+Mat4 clip_from_eye(const Camera& camera, float aspect);         // gluPerspective or glOrtho
 Mat4 object_to_world(const std::vector<TransformStep>& steps);  // glTranslate/... in order
-Mat3 normal_matrix(const Mat4& eye_from_object);              // inverse transpose of the upper 3x3
+Mat3 normal_matrix(const Mat4& eye_from_object);                // inverse transpose of the upper 3x3
 
 // The lights of a scene in eye space, as glLight stores them.
 std::vector<Light> eye_space_lights(const Scene& scene);
@@ -60,7 +60,7 @@ Image render(const Scene& scene, const RenderOptions& options = {}, RenderTiming
 // many frames or many scenes in a row. One Renderer renders one scene at a
 // time; separate Renderers may run at once.
 class Renderer {
-public:
+ public:
   Renderer();
   ~Renderer();
   Renderer(Renderer&&) noexcept;
@@ -73,7 +73,7 @@ public:
 
   struct Workspace;
 
-private:
+ private:
   std::unique_ptr<Workspace> workspace_;
 };
 

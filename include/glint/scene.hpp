@@ -17,13 +17,13 @@ namespace glint {
 
 // The camera: gluLookAt, then gluPerspective or glOrtho.
 struct Camera {
-  Vec3 eye{0.0f, 0.0f, 5.0f};     // gluLookAt eye, world space
-  Vec3 target{0.0f, 0.0f, 0.0f};  // gluLookAt center
-  Vec3 up{0.0f, 1.0f, 0.0f};      // gluLookAt up, not parallel to target - eye
-  float fovy = 45.0f;             // vertical field of view, degrees, (0, 180)
+  Vec3 eye{0.0f, 0.0f, 5.0f};                // gluLookAt eye, world space
+  Vec3 target{0.0f, 0.0f, 0.0f};             // gluLookAt center
+  Vec3 up{0.0f, 1.0f, 0.0f};                 // gluLookAt up, not parallel to target - eye
+  float fovy = 45.0f;                        // vertical field of view, degrees, (0, 180)
   std::optional<float> orthographic_height;  // set: glOrtho with this height instead
-  float near_plane = 0.1f;        // clip distance > 0 (perspective)
-  float far_plane = 100.0f;       // clip distance > near
+  float near_plane = 0.1f;                   // clip distance > 0 (perspective)
+  float far_plane = 100.0f;                  // clip distance > near
 };
 
 // How colors are interpolated across a triangle.
@@ -43,7 +43,7 @@ enum class LightSpace {
 
 // A light as the scene file gives it.
 struct SceneLight {
-  Light light;                          // position and spot direction in `space`
+  Light light;  // position and spot direction in `space`
   LightSpace space = LightSpace::world;
 };
 
@@ -55,22 +55,22 @@ struct TransformStep {
 
 // One drawn object.
 struct Object {
-  std::shared_ptr<const Mesh> mesh;       // object-space geometry
-  Material material;                      // front material
-  Material back_material;                 // used for back faces with two-sided lighting
-  std::vector<TransformStep> transform;   // glTranslate/glRotate/glScale/glMultMatrix, in order
+  std::shared_ptr<const Mesh> mesh;      // object-space geometry
+  Material material;                     // front material
+  Material back_material;                // used for back faces with two-sided lighting
+  std::vector<TransformStep> transform;  // glTranslate/glRotate/glScale/glMultMatrix, in order
 };
 
 // A whole scene, everything a render needs.
 struct Scene {
-  int width = 640;                        // image width, pixels >= 1
-  int height = 480;                       // image height, pixels >= 1
+  int width = 640;                           // image width, pixels >= 1
+  int height = 480;                          // image height, pixels >= 1
   Color background{0.0f, 0.0f, 0.0f, 1.0f};  // clear color
   Camera camera;
   IlluminationModel model = IlluminationModel::blinn_phong;
   Shading shading = Shading::phong;
   LightModel light_model;
-  std::vector<SceneLight> lights;         // any number
+  std::vector<SceneLight> lights;  // any number
   std::vector<Object> objects;
 };
 
@@ -82,8 +82,8 @@ Scene load_scene(const std::filesystem::path& path, Warnings* warnings = nullptr
 
 // The same from text already in memory; `file` names it in errors and is the
 // base of relative mesh paths.
-Scene parse_scene(const std::string& text, const std::filesystem::path& file,
-                  Warnings* warnings = nullptr, std::size_t max_mesh_bytes = SIZE_MAX);
+Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings = nullptr,
+                  std::size_t max_mesh_bytes = SIZE_MAX);
 
 // The built-in default scene: a torus and a sphere lit the lecture's way.
 Scene default_scene();

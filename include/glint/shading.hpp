@@ -11,9 +11,9 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <optional>
 #include <span>
 #include <string_view>
-#include <optional>
 
 namespace glint {
 
@@ -46,17 +46,17 @@ struct Material {
 // glLight: one light, with GL_LIGHT0's defaults. Position and spot direction are
 // in eye space here (the renderer transforms scene lights, as glLight does).
 struct Light {
-  Vec4 position{0.0f, 0.0f, 1.0f, 0.0f};    // w = 0: directional, (x,y,z) points towards the light
-  Color ambient{0.0f, 0.0f, 0.0f, 1.0f};    // I_La,j
-  Color diffuse{1.0f, 1.0f, 1.0f, 1.0f};    // I_Ld,j
-  Color specular{1.0f, 1.0f, 1.0f, 1.0f};   // I_Ls,j
-  Vec3 spot_direction{0.0f, 0.0f, -1.0f};   // S, the spot axis (need not be unit)
-  float spot_exponent = 0.0f;               // e >= 0
-  float spot_cutoff = 180.0f;               // degrees, [0,90] or 180 (no spotlight)
-  float constant_attenuation = 1.0f;        // a_j >= 0
-  float linear_attenuation = 0.0f;          // b_j >= 0, per unit of distance
-  float quadratic_attenuation = 0.0f;       // c_j >= 0, per unit of distance squared
-  bool enabled = true;                      // a disabled light contributes nothing
+  Vec4 position{0.0f, 0.0f, 1.0f, 0.0f};   // w = 0: directional, (x,y,z) points towards the light
+  Color ambient{0.0f, 0.0f, 0.0f, 1.0f};   // I_La,j
+  Color diffuse{1.0f, 1.0f, 1.0f, 1.0f};   // I_Ld,j
+  Color specular{1.0f, 1.0f, 1.0f, 1.0f};  // I_Ls,j
+  Vec3 spot_direction{0.0f, 0.0f, -1.0f};  // S, the spot axis (need not be unit)
+  float spot_exponent = 0.0f;              // e >= 0
+  float spot_cutoff = 180.0f;              // degrees, [0,90] or 180 (no spotlight)
+  float constant_attenuation = 1.0f;       // a_j >= 0
+  float linear_attenuation = 0.0f;         // b_j >= 0, per unit of distance
+  float quadratic_attenuation = 0.0f;      // c_j >= 0, per unit of distance squared
+  bool enabled = true;                     // a disabled light contributes nothing
 };
 
 // glLightModel, with OpenGL's defaults.
@@ -112,9 +112,8 @@ float phong_specular(Vec3 normal, Vec3 to_light, Vec3 to_viewer, float shininess
 Vec3 to_viewer(Vec3 position, const LightModel& light_model) noexcept;
 
 // Every term of the equation at an eye-space point with unit normal N.
-ShadeTerms shade_terms(IlluminationModel model, const Material& material,
-                       std::span<const Light> lights, const LightModel& light_model,
-                       Vec3 position, Vec3 normal) noexcept;
+ShadeTerms shade_terms(IlluminationModel model, const Material& material, std::span<const Light> lights,
+                       const LightModel& light_model, Vec3 position, Vec3 normal) noexcept;
 
 // The terms made into OpenGL's clamped color(s).
 LitColor lit_color(const ShadeTerms& terms, const LightModel& light_model) noexcept;
@@ -126,7 +125,6 @@ LitColor shade(IlluminationModel model, const Material& material, std::span<cons
 // The BRDF of the diffuse + specular part, as the lecture writes it:
 // I = I_L f_r(w_in, w_out), f_r = B [k_d (N.L) + k_s f_s(L, V)], per channel.
 // w_in points to the light, w_out to the viewer, N is the unit normal.
-Vec3 brdf(IlluminationModel model, const Material& material, Vec3 normal, Vec3 w_in,
-          Vec3 w_out) noexcept;
+Vec3 brdf(IlluminationModel model, const Material& material, Vec3 normal, Vec3 w_in, Vec3 w_out) noexcept;
 
 }  // namespace glint

@@ -13,8 +13,7 @@ void compute_smooth_normals(Mesh& mesh) {
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     const auto i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
     // The cross product's length is twice the area: an area-weighted sum.
-    const Vec3 n = glm::cross(mesh.positions[i1] - mesh.positions[i0],
-                              mesh.positions[i2] - mesh.positions[i0]);
+    const Vec3 n = glm::cross(mesh.positions[i1] - mesh.positions[i0], mesh.positions[i2] - mesh.positions[i0]);
     if (!std::isfinite(n.x + n.y + n.z)) continue;
     mesh.normals[i0] += n;
     mesh.normals[i1] += n;
@@ -62,8 +61,7 @@ Mesh make_sphere(float radius, int slices, int stacks) {
     const float theta = pi * static_cast<float>(j) / static_cast<float>(stacks) - pi / 2;
     for (int i = 0; i <= slices; ++i) {
       const float phi = 2.0f * pi * static_cast<float>(i) / static_cast<float>(slices);
-      const Vec3 n{std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi),
-                   std::sin(theta)};
+      const Vec3 n{std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi), std::sin(theta)};
       mesh.positions.push_back(radius * n);
       mesh.normals.push_back(n);
     }

@@ -4,21 +4,21 @@
 #include "glint/mesh.hpp"
 
 #include <fast_float/fast_float.h>
-#include <glm/geometric.hpp>
 #include <tiny_obj_loader.h>
+#include <glm/geometric.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <optional>
 #include <cstring>
-#include <fcntl.h>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string_view>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace glint {
 namespace {
@@ -27,7 +27,7 @@ bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c 
 
 // Parses one OBJ file's statements; numbers via fast_float.
 class ObjParser {
-public:
+ public:
   explicit ObjParser(std::string file) : file_(std::move(file)) {}
 
   // Room for what a typical file of this size holds (a `v` line is about 30
@@ -70,7 +70,7 @@ public:
   std::string first_material;  // the usemtl in force at the first face
   std::string current_material;
 
-private:
+ private:
   [[noreturn]] void fail(std::size_t at, const std::string& what) const {
     throw InputError(file_, what, line_, static_cast<int>(at - line_start_) + 1);
   }
@@ -91,14 +91,13 @@ private:
     if (!tok.empty() && *first == '+') ++first;  // fast_float, like from_chars, takes no '+'
     const auto r = fast_float::from_chars(first, tok.data() + tok.size(), value);
     const std::size_t at = static_cast<std::size_t>(tok.data() - text_.data());
-    if (r.ec != std::errc() || r.ptr != tok.data() + tok.size())
-      fail(at, "'" + std::string(tok) + "' is not a number");
+    if (r.ec != std::errc() || r.ptr != tok.data() + tok.size()) fail(at, "'" + std::string(tok) + "' is not a number");
     if (!std::isfinite(value)) fail(at, "'" + std::string(tok) + "' is not a finite number");
     return value;
   }
 
-  void vector3(std::size_t pos, std::size_t end, std::size_t kind_at, std::string_view kind,
-               std::vector<Vec3>& out, std::size_t min) {
+  void vector3(std::size_t pos, std::size_t end, std::size_t kind_at, std::string_view kind, std::vector<Vec3>& out,
+               std::size_t min) {
     float v[3] = {0, 0, 0};
     std::size_t n = 0;
     std::string_view tok;
@@ -108,7 +107,8 @@ private:
       ++n;
     }
     if (n < min)
-      fail(kind_at, "'" + std::string(kind) + "' needs " + std::to_string(min) + " numbers, found " + std::to_string(n));
+      fail(kind_at,
+           "'" + std::string(kind) + "' needs " + std::to_string(min) + " numbers, found " + std::to_string(n));
     out.emplace_back(v[0], v[1], v[2]);
   }
 
@@ -134,12 +134,15 @@ private:
     while (token(pos, end, tok)) {
       const std::size_t s1 = tok.find('/');
       const std::string_view vpart = tok.substr(0, s1);
-      if (vpart.empty()) fail(static_cast<std::size_t>(tok.data() - text_.data()), "face vertex '" + std::string(tok) + "' has no position index");
+      if (vpart.empty())
+        fail(static_cast<std::size_t>(tok.data() - text_.data()),
+             "face vertex '" + std::string(tok) + "' has no position index");
       const std::int32_t p = index(vpart, tok, positions.size(), "vertex");
       std::int32_t n = -1;
       if (s1 != std::string_view::npos) {
         const std::size_t s2 = tok.find('/', s1 + 1);
-        const std::string_view tpart = tok.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+        const std::string_view tpart =
+            tok.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
         if (!tpart.empty()) index(tpart, tok, texcoords, "texture coordinate");
         if (s2 != std::string_view::npos) {
           const std::string_view npart = tok.substr(s2 + 1);
@@ -157,7 +160,8 @@ private:
           paired = false;
           corner_normal.assign(corner_position.begin(), corner_position.end());
         }
-        corner_position.insert(corner_position.end(), {std::uint32_t(first_p), std::uint32_t(prev_p), std::uint32_t(p)});
+        corner_position.insert(corner_position.end(),
+                               {std::uint32_t(first_p), std::uint32_t(prev_p), std::uint32_t(p)});
         if (!paired) corner_normal.insert(corner_normal.end(), {first_n, prev_n, n});
       }
       prev_p = p, prev_n = n;
@@ -187,8 +191,10 @@ private:
       while (stop > pos && is_space(text_[stop - 1])) --stop;
       const std::string name(text_.substr(pos, stop - pos));
       if (name.empty()) fail(kind_at, "'" + std::string(kind) + "' needs a name");
-      if (kind == "mtllib") mtllibs.push_back(name);
-      else current_material = name;
+      if (kind == "mtllib")
+        mtllibs.push_back(name);
+      else
+        current_material = name;
     }
     // o, g, s, l, p and the rest carry nothing glint draws.
   }
@@ -242,7 +248,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     int fd;
     ~FdCloser() { ::close(fd); }
   } closer{fd};
-  struct stat st{};
+  struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(file, "not a regular file");
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
   ObjParser parser(file);

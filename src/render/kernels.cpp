@@ -3,8 +3,8 @@
 #define HWY_TARGET_INCLUDE "render/kernels.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 
-#include <hwy/highway.h>
 #include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
 
 #include "render/kernels.hpp"
 
@@ -32,9 +32,9 @@ HWY_INLINE V Clamp01(D d, V x) { return hn::Min(hn::Max(x, hn::Zero(d)), hn::Set
 
 // One vector of points.
 HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMaterial& m, IlluminationModel model,
-                            const LightModel& lm, const float* px, const float* py, const float* pz,
-                            const float* nx, const float* ny, const float* nz, bool negate, bool normalize,
-                            float* r, float* g, float* b, float* sr, float* sg, float* sb) {
+                            const LightModel& lm, const float* px, const float* py, const float* pz, const float* nx,
+                            const float* ny, const float* nz, bool negate, bool normalize, float* r, float* g, float* b,
+                            float* sr, float* sg, float* sb) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const V Px = hn::LoadU(d, px), Py = hn::LoadU(d, py), Pz = hn::LoadU(d, pz);
   V Nx = hn::LoadU(d, nx), Ny = hn::LoadU(d, ny), Nz = hn::LoadU(d, nz);
@@ -80,7 +80,8 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
                                         hn::MulAdd(hn::Set(d, l.linear), dist, hn::Set(d, l.constant))));
         if (l.spot) {
           // (max(-L.S, 0))^e inside the cone, 0 outside
-          const V c = hn::Neg(hn::MulAdd(Lx, hn::Set(d, l.sx), hn::MulAdd(Ly, hn::Set(d, l.sy), hn::Mul(Lz, hn::Set(d, l.sz)))));
+          const V c = hn::Neg(
+              hn::MulAdd(Lx, hn::Set(d, l.sx), hn::MulAdd(Ly, hn::Set(d, l.sy), hn::Mul(Lz, hn::Set(d, l.sz)))));
           const auto inside = hn::Ge(c, hn::Set(d, l.cos_cutoff));
           const V f = l.exponent == 0.0f ? one : Power(d, c, l.exponent);
           scale = hn::IfThenElseZero(inside, hn::Mul(scale, f));
@@ -134,23 +135,23 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
   }
 }
 
-void ShadePoints(const KernelLights& lights, const KernelMaterial& m, IlluminationModel model,
-                 const LightModel& lm, const KernelInput& in, float* out) {
+void ShadePoints(const KernelLights& lights, const KernelMaterial& m, IlluminationModel model, const LightModel& lm,
+                 const KernelInput& in, float* out) {
   const D d;
   const std::size_t lanes = hn::Lanes(d), n = in.n;
   float *r = out, *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
   std::size_t i = 0;
   for (; i + lanes <= n; i += lanes)
-    ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i,
-                in.negate, in.normalize, r + i, g + i, b + i, sr + i, sg + i, sb + i);
+    ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i, in.negate,
+                in.normalize, r + i, g + i, b + i, sr + i, sg + i, sb + i);
   if (i == n) return;
   // The tail, through padded buffers.
   constexpr std::size_t max_lanes = 64;
   HWY_ALIGN float buf[12][max_lanes] = {};
   const float* src[6] = {in.px, in.py, in.pz, in.nx, in.ny, in.nz};
   for (int k = 0; k < 6; ++k) std::copy(src[k] + i, src[k] + n, buf[k]);
-  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], in.negate, in.normalize,
-              buf[6], buf[7], buf[8], buf[9], buf[10], buf[11]);
+  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], in.negate, in.normalize, buf[6],
+              buf[7], buf[8], buf[9], buf[10], buf[11]);
   float* dst[6] = {r, g, b, sr, sg, sb};
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);
 }
@@ -248,11 +249,14 @@ KernelLights make_kernel_lights(const std::vector<Light>& eye_lights) {
     k.directional = l.position.w == 0.0f;
     for (int c = 0; c < 3; ++c) k.ambient[c] = l.ambient[c], k.diffuse[c] = l.diffuse[c], k.specular[c] = l.specular[c];
     if (k.directional) {
-      const float len = std::sqrt(l.position.x * l.position.x + l.position.y * l.position.y + l.position.z * l.position.z);
+      const float len =
+          std::sqrt(l.position.x * l.position.x + l.position.y * l.position.y + l.position.z * l.position.z);
       if (len > 0.0f) k.x = l.position.x / len, k.y = l.position.y / len, k.z = l.position.z / len;
       const float hx = k.x, hy = k.y, hz = k.z + 1.0f, hl = std::sqrt(hx * hx + hy * hy + hz * hz);
-      if (hl > 0.0f) k.hx = hx / hl, k.hy = hy / hl, k.hz = hz / hl;
-      else k.hx = k.hy = k.hz = 0.0f;
+      if (hl > 0.0f)
+        k.hx = hx / hl, k.hy = hy / hl, k.hz = hz / hl;
+      else
+        k.hx = k.hy = k.hz = 0.0f;
     } else {
       k.x = l.position.x / l.position.w, k.y = l.position.y / l.position.w, k.z = l.position.z / l.position.w;
       k.constant = l.constant_attenuation, k.linear = l.linear_attenuation, k.quadratic = l.quadratic_attenuation;
@@ -273,7 +277,8 @@ KernelLights make_kernel_lights(const std::vector<Light>& eye_lights) {
 KernelMaterial make_kernel_material(const Material& m) {
   KernelMaterial k;
   for (int c = 0; c < 3; ++c)
-    k.emission[c] = m.emission[c], k.ambient[c] = m.ambient[c], k.diffuse[c] = m.diffuse[c], k.specular[c] = m.specular[c];
+    k.emission[c] = m.emission[c], k.ambient[c] = m.ambient[c], k.diffuse[c] = m.diffuse[c],
+    k.specular[c] = m.specular[c];
   k.shininess = m.shininess;
   return k;
 }

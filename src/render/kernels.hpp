@@ -13,9 +13,9 @@ namespace glint {
 // The enabled eye-space lights, with what depends only on the light precomputed.
 struct KernelLight {
   bool directional = true;
-  bool spot = false;              // a positional light with cutoff < 180
-  float x = 0, y = 0, z = 1;      // unit L (directional) or the position (positional)
-  float hx = 0, hy = 0, hz = 1;   // directional, non-local viewer: unit H = normalize(L + (0,0,1))
+  bool spot = false;             // a positional light with cutoff < 180
+  float x = 0, y = 0, z = 1;     // unit L (directional) or the position (positional)
+  float hx = 0, hy = 0, hz = 1;  // directional, non-local viewer: unit H = normalize(L + (0,0,1))
   float ambient[3]{}, diffuse[3]{}, specular[3]{};
   float sx = 0, sy = 0, sz = -1;  // unit spot direction
   float cos_cutoff = -1, exponent = 0;

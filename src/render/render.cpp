@@ -9,10 +9,10 @@
 
 #include "render/kernels.hpp"
 
-#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -64,7 +64,7 @@ struct Screen {
 };
 
 struct Chunk {
-  std::vector<Screen> screen;               // clip-generated vertices
+  std::vector<Screen> screen;  // clip-generated vertices
   std::vector<float> varyings;
   std::vector<std::vector<Triangle>> bins;  // per tile, in submission order
 };
@@ -86,7 +86,7 @@ struct Renderer::Workspace {
 namespace {
 
 class Pipeline {
-public:
+ public:
   Pipeline(const Scene& scene, const RenderOptions& options, Renderer::Workspace& w)
       : scene_(scene),
         width_(options.width.value_or(scene.width)),
@@ -99,9 +99,15 @@ public:
         cancel_(options.cancel),
         tiles_x_((width_ + tile_size - 1) / tile_size),
         tiles_y_((height_ + tile_size - 1) / tile_size),
-        vertex_base_(w.vertex_base), face_base_(w.face_base), eye_from_object_(w.eye_from_object),
-        normal_from_object_(w.normal_from_object), screen_(w.screen),
-        outcodes_(w.outcodes), varyings_(w.varyings), face_colors_(w.face_colors), chunks_(w.chunks) {
+        vertex_base_(w.vertex_base),
+        face_base_(w.face_base),
+        eye_from_object_(w.eye_from_object),
+        normal_from_object_(w.normal_from_object),
+        screen_(w.screen),
+        outcodes_(w.outcodes),
+        varyings_(w.varyings),
+        face_colors_(w.face_colors),
+        chunks_(w.chunks) {
     vertex_base_.clear();
     face_base_.clear();
     const float aspect = static_cast<float>(width_) / static_cast<float>(height_);
@@ -145,7 +151,7 @@ public:
     });
   }
 
-private:
+ private:
   void check_cancel() const {
     if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw Cancelled();
   }
@@ -189,8 +195,8 @@ private:
     }
   }
 
-  void transform_vertices(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
-                          std::size_t base, std::size_t begin, std::size_t end) {
+  void transform_vertices(const Object& object, const Mat4& eye_from_object, const Mat3& normals, std::size_t base,
+                          std::size_t begin, std::size_t end) {
     const Mesh& mesh = *object.mesh;
     const int k = layout_.count;
     const std::size_t n = end - begin;
@@ -223,9 +229,8 @@ private:
   }
 
   // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
-  void light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz,
-                   const float* nx, const float* ny, const float* nz, bool negate, float* out,
-                   int stride, int color) const {
+  void light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz, const float* nx,
+                   const float* ny, const float* nz, bool negate, float* out, int stride, int color) const {
     KernelInput in{px, py, pz, nx, ny, nz, n, negate};
     thread_local std::vector<float> rgb;
     rgb.resize(6 * n);
@@ -238,8 +243,8 @@ private:
     }
   }
 
-  void light_faces(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
-                   std::size_t face_base, std::size_t begin, std::size_t end) {
+  void light_faces(const Object& object, const Mat4& eye_from_object, const Mat3& normals, std::size_t face_base,
+                   std::size_t begin, std::size_t end) {
     const Mesh& mesh = *object.mesh;
     const bool two_sided = scene_.light_model.two_sided;
     const std::size_t stride = two_sided ? 6 : 3;
@@ -256,7 +261,8 @@ private:
       const Color c = glint::shade(model_, object.material, lights_, scene_.light_model, centroid, normal).combined();
       out[0] = c.r, out[1] = c.g, out[2] = c.b;
       if (two_sided) {
-        const Color b = glint::shade(model_, object.back_material, lights_, scene_.light_model, centroid, -normal).combined();
+        const Color b =
+            glint::shade(model_, object.back_material, lights_, scene_.light_model, centroid, -normal).combined();
         out[3] = b.r, out[4] = b.g, out[5] = b.b;
       }
     }
@@ -307,12 +313,18 @@ private:
   // Signed distance of a clip-space point to clip plane p (inside >= 0).
   float plane_distance(const Vec4& c, int plane) const {
     switch (plane) {
-      case 0: return c.w + c.z;           // near
-      case 1: return c.w - c.z;           // far
-      case 2: return guard_ * c.w + c.x;  // left (guard band)
-      case 3: return guard_ * c.w - c.x;  // right
-      case 4: return guard_ * c.w + c.y;  // bottom
-      default: return guard_ * c.w - c.y; // top
+      case 0:
+        return c.w + c.z;  // near
+      case 1:
+        return c.w - c.z;  // far
+      case 2:
+        return guard_ * c.w + c.x;  // left (guard band)
+      case 3:
+        return guard_ * c.w - c.x;  // right
+      case 4:
+        return guard_ * c.w + c.y;  // bottom
+      default:
+        return guard_ * c.w - c.y;  // top
     }
   }
 
@@ -473,19 +485,19 @@ private:
   // to vertex 0: q = 1/w and p_a = attribute_a / w are linear in screen space,
   // and attribute_a = p_a / q.
   struct TileTriangle {
-    float x0, y0;       // vertex 0, in pixel indices
-    float q[3];         // q = q[0] + q[1] di + q[2] dj
-    float p[12][3];     // p_a, the same
+    float x0, y0;    // vertex 0, in pixel indices
+    float q[3];      // q = q[0] + q[1] di + q[2] dj
+    float p[12][3];  // p_a, the same
     const Triangle* tri;
     std::uint32_t face;  // flat shading: the source triangle
   };
 
   // Visible pixels of one material in a tile, structure of arrays.
   struct PhongBatch {
-    std::uint32_t key = 0;             // object << 1 | back side
-    std::size_t n = 0;                 // pixels
-    std::vector<float> soa;            // 6 planes of interpolated position and normal, then 6 of color
-    std::vector<std::uint16_t> pixels; // j * tile_size + i
+    std::uint32_t key = 0;              // object << 1 | back side
+    std::size_t n = 0;                  // pixels
+    std::vector<float> soa;             // 6 planes of interpolated position and normal, then 6 of color
+    std::vector<std::uint16_t> pixels;  // j * tile_size + i
   };
 
   struct TileScratch {
@@ -502,21 +514,24 @@ private:
     image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
     const bool timed = timings != nullptr;
     // One tile per task: tiles differ widely in work (background, silhouettes).
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x_ * tiles_y_, 1), [&](const tbb::blocked_range<int>& range) {
-      for (int tile = range.begin(); tile != range.end(); ++tile) {
-      check_cancel();
-      thread_local TileScratch scratch;
-      const auto t0 = std::chrono::steady_clock::now();
-      rasterize_tile(tile, scratch);
-      const auto t1 = std::chrono::steady_clock::now();
-      shade_tile(tile, scratch, image);
-      if (timed) {
-        const auto t2 = std::chrono::steady_clock::now();
-        raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
-        shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
-      }
-      }
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, tiles_x_ * tiles_y_, 1),
+        [&](const tbb::blocked_range<int>& range) {
+          for (int tile = range.begin(); tile != range.end(); ++tile) {
+            check_cancel();
+            thread_local TileScratch scratch;
+            const auto t0 = std::chrono::steady_clock::now();
+            rasterize_tile(tile, scratch);
+            const auto t1 = std::chrono::steady_clock::now();
+            shade_tile(tile, scratch, image);
+            if (timed) {
+              const auto t2 = std::chrono::steady_clock::now();
+              raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+              shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+            }
+          }
+        },
+        tbb::simple_partitioner());
   }
 
   void rasterize_tile(int tile, TileScratch& s) const {
@@ -548,8 +563,7 @@ private:
     }
   }
 
-  void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
-                 TileScratch& s) const {
+  void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s) const {
     const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
     const std::int64_t X[3] = {s0.x, s1.x, s2.x};
     const std::int64_t Y[3] = {s0.y, s1.y, s2.y};
@@ -660,15 +674,15 @@ private:
       const float* v0 = varyings_of(chunk, t.source, t.v[0], scratch[0]);
       const float* v1 = varyings_of(chunk, t.source, t.v[1], scratch[1]);
       const float* v2 = varyings_of(chunk, t.source, t.v[2], scratch[2]);
-      for (int a = 0; a < layout_.count; ++a)
-        plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
+      for (int a = 0; a < layout_.count; ++a) plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
     }
   }
 
   void shade_tile(int tile, TileScratch& s, Image& image) const {
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
-    const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
+    const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g),
+                                to_byte(scene_.background.b)};
     const bool two_sided = scene_.light_model.two_sided;
     auto out_pixel = [&](int i, int j) { return image.pixel(tx0 + i, height_ - 1 - (ty0 + j)); };
 
@@ -677,28 +691,28 @@ private:
       return;
     }
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
-        std::uint8_t* out = out_pixel(i, j);
-        const TileTriangle& t = s.triangles[id];
-        const bool back = two_sided && !t.tri->front;
-        float c[3];
-        if (shading_ == Shading::flat) {
-          const float* f = &face_colors_[t.face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
-          c[0] = f[0], c[1] = f[1], c[2] = f[2];
-        } else {
-          const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
-          const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
-          const int offset = back ? layout_.back : 0;
-          for (int ch = 0; ch < 3; ++ch) {
-            const float* pa = t.p[offset + ch];
-            c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
-            if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
-              const float* ps = t.p[offset + ch + 3];
-              c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
-            }
+      std::uint8_t* out = out_pixel(i, j);
+      const TileTriangle& t = s.triangles[id];
+      const bool back = two_sided && !t.tri->front;
+      float c[3];
+      if (shading_ == Shading::flat) {
+        const float* f = &face_colors_[t.face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
+        c[0] = f[0], c[1] = f[1], c[2] = f[2];
+      } else {
+        const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
+        const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
+        const int offset = back ? layout_.back : 0;
+        for (int ch = 0; ch < 3; ++ch) {
+          const float* pa = t.p[offset + ch];
+          c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+          if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
+            const float* ps = t.p[offset + ch + 3];
+            c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
           }
         }
-        out[0] = to_byte(c[0]), out[1] = to_byte(c[1]), out[2] = to_byte(c[2]);
-      });
+      }
+      out[0] = to_byte(c[0]), out[1] = to_byte(c[1]), out[2] = to_byte(c[2]);
+    });
   }
 
   // Calls visit(i, j, id) for each covered pixel of the tile in block order,
@@ -753,17 +767,17 @@ private:
     };
     PhongBatch* last = nullptr;
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
-        const TileTriangle& t = s.triangles[id];
-        const std::uint32_t key = (t.tri->source << 1) | (two_sided && !t.tri->front ? 1u : 0u);
-        PhongBatch& batch = last && last->key == key ? *last : batch_of(key);
-        last = &batch;
-        const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
-        const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
-        float* soa = batch.soa.data();
-        const std::size_t q = batch.n++;
-        for (int a = 0; a < 6; ++a) soa[a * n_max + q] = (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv;
-        batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
-      });
+      const TileTriangle& t = s.triangles[id];
+      const std::uint32_t key = (t.tri->source << 1) | (two_sided && !t.tri->front ? 1u : 0u);
+      PhongBatch& batch = last && last->key == key ? *last : batch_of(key);
+      last = &batch;
+      const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
+      const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
+      float* soa = batch.soa.data();
+      const std::size_t q = batch.n++;
+      for (int a = 0; a < 6; ++a) soa[a * n_max + q] = (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv;
+      batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
+    });
     const bool sep = scene_.light_model.separate_specular;
     for (std::size_t b = 0; b < used; ++b) {
       PhongBatch& batch = s.batches[b];
@@ -773,8 +787,8 @@ private:
       const Object& object = scene_.objects[batch.key >> 1];
       const bool back = batch.key & 1u;
       // The kernel renormalizes the interpolated normal and negates it for back faces.
-      KernelInput in{soa, soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max,
-                     n, back, true};
+      KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
+                     back, true};
       shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
                    scene_.light_model, in, rgb);
       const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
@@ -849,15 +863,18 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, Image& i
     const std::string where = "objects[" + std::to_string(o) + "]";
     if (!mesh) throw InputError("", "has no mesh", 0, 0, where);
     if (mesh->normals.size() != mesh->positions.size())
-      throw InputError("", "the mesh has " + std::to_string(mesh->positions.size()) + " positions but " +
-                               std::to_string(mesh->normals.size()) + " normals", 0, 0, where);
+      throw InputError("",
+                       "the mesh has " + std::to_string(mesh->positions.size()) + " positions but " +
+                           std::to_string(mesh->normals.size()) + " normals",
+                       0, 0, where);
     if (mesh->indices.size() % 3 != 0)
-      throw InputError("", "the mesh's index count " + std::to_string(mesh->indices.size()) +
-                               " is not a multiple of 3", 0, 0, where);
+      throw InputError("", "the mesh's index count " + std::to_string(mesh->indices.size()) + " is not a multiple of 3",
+                       0, 0, where);
     const auto top = std::max_element(mesh->indices.begin(), mesh->indices.end());
     if (top != mesh->indices.end() && *top >= mesh->positions.size())
-      throw InputError("", "the mesh refers to vertex " + std::to_string(*top) + " of " +
-                               std::to_string(mesh->positions.size()), 0, 0, where);
+      throw InputError(
+          "", "the mesh refers to vertex " + std::to_string(*top) + " of " + std::to_string(mesh->positions.size()), 0,
+          0, where);
   }
   const std::size_t bytes = framebuffer_bytes(width, height);
   if (bytes > options.max_memory)

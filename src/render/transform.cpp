@@ -2,8 +2,8 @@
 // glTranslate, glRotate, glScale, glMultMatrix.
 #include "glint/render.hpp"
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace glint {
 
@@ -26,8 +26,12 @@ Mat4 object_to_world(const std::vector<TransformStep>& steps) {
   for (const TransformStep& s : steps) {
     const auto& v = s.values;
     switch (s.kind) {
-      case TransformStep::Kind::translate: m = glm::translate(m, Vec3(v[0], v[1], v[2])); break;
-      case TransformStep::Kind::scale: m = glm::scale(m, Vec3(v[0], v[1], v[2])); break;
+      case TransformStep::Kind::translate:
+        m = glm::translate(m, Vec3(v[0], v[1], v[2]));
+        break;
+      case TransformStep::Kind::scale:
+        m = glm::scale(m, Vec3(v[0], v[1], v[2]));
+        break;
       case TransformStep::Kind::rotate:  // glRotate normalizes its axis
         m = glm::rotate(m, glm::radians(v[0]), glm::normalize(Vec3(v[1], v[2], v[3])));
         break;
@@ -43,9 +47,7 @@ Mat4 object_to_world(const std::vector<TransformStep>& steps) {
   return m;
 }
 
-Mat3 normal_matrix(const Mat4& eye_from_object) {
-  return glm::inverseTranspose(Mat3(eye_from_object));
-}
+Mat3 normal_matrix(const Mat4& eye_from_object) { return glm::inverseTranspose(Mat3(eye_from_object)); }
 
 std::vector<Light> eye_space_lights(const Scene& scene) {
   const Mat4 view = eye_from_world(scene.camera);

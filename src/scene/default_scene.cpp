@@ -43,15 +43,19 @@ Scene default_scene() {
   // k_d and large k_s, both in the metal's color.
   Object torus;
   torus.mesh = std::make_shared<const Mesh>(make_torus(1.0f, 0.35f, 96, 48));
-  torus.material = {.ambient = {0.6f, 0.1f, 0.1f, 1.0f}, .diffuse = {0.7f, 0.12f, 0.1f, 1.0f},
-                    .specular = {0.5f, 0.5f, 0.5f, 1.0f}, .shininess = 40.0f};
+  torus.material = {.ambient = {0.6f, 0.1f, 0.1f, 1.0f},
+                    .diffuse = {0.7f, 0.12f, 0.1f, 1.0f},
+                    .specular = {0.5f, 0.5f, 0.5f, 1.0f},
+                    .shininess = 40.0f};
   torus.back_material = torus.material;
   torus.transform = {{TransformStep::Kind::translate, {-1.0f, 0.3f, 0.35f}},
                      {TransformStep::Kind::rotate, {30.0f, 1.0f, 0.0f, 0.0f}}};
   Object sphere;
   sphere.mesh = std::make_shared<const Mesh>(make_sphere(0.9f, 96, 48));
-  sphere.material = {.ambient = {0.25f, 0.2f, 0.07f, 1.0f}, .diffuse = {0.35f, 0.28f, 0.1f, 1.0f},
-                     .specular = {0.8f, 0.7f, 0.35f, 1.0f}, .shininess = 90.0f};
+  sphere.material = {.ambient = {0.25f, 0.2f, 0.07f, 1.0f},
+                     .diffuse = {0.35f, 0.28f, 0.1f, 1.0f},
+                     .specular = {0.8f, 0.7f, 0.35f, 1.0f},
+                     .shininess = 90.0f};
   sphere.back_material = sphere.material;
   sphere.transform = {{TransformStep::Kind::translate, {1.4f, 0.6f, 0.9f}}};
   scene.objects = {torus, sphere};

@@ -14,9 +14,12 @@ namespace glint {
 
 std::string_view to_string(Shading shading) noexcept {
   switch (shading) {
-    case Shading::flat: return "flat";
-    case Shading::gouraud: return "gouraud";
-    case Shading::phong: return "phong";
+    case Shading::flat:
+      return "flat";
+    case Shading::gouraud:
+      return "gouraud";
+    case Shading::phong:
+      return "phong";
   }
   return "phong";
 }
@@ -39,8 +42,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const std::size_t up = row[j];
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      const bool same =
+          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
       diagonal = up;
     }
@@ -61,27 +64,33 @@ std::string suggestion(std::string_view word, std::initializer_list<std::string_
 
 const char* type_name(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::object: return "an object";
-    case Json::value_t::discarded: return "nothing";
-    default: return "a number";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return "a boolean";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::array:
+      return "an array";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::discarded:
+      return "nothing";
+    default:
+      return "a number";
   }
 }
 
 // Reads one JSON value, knowing where it is; every failure names the file and path.
 class Reader {
-public:
+ public:
   Reader(std::string file, const std::filesystem::path& base) : file_(std::move(file)), base_(base) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& message) const {
     throw InputError(file_, message, 0, 0, path);
   }
 
-  void expect_object(const Json& j, const std::string& path,
-                     std::initializer_list<std::string_view> keys) const {
+  void expect_object(const Json& j, const std::string& path, std::initializer_list<std::string_view> keys) const {
     if (!j.is_object()) fail(path, std::string("expected an object, found ") + type_name(j));
     for (auto it = j.begin(); it != j.end(); ++it) {
       if (std::find(keys.begin(), keys.end(), it.key()) != keys.end()) continue;
@@ -92,9 +101,7 @@ public:
   static std::string join(const std::string& path, std::string_view key) {
     return path.empty() ? std::string(key) : path + "." + std::string(key);
   }
-  static std::string index(const std::string& path, std::size_t i) {
-    return path + "[" + std::to_string(i) + "]";
-  }
+  static std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
   float number(const Json& j, const std::string& path) const {
     if (!j.is_number()) fail(path, std::string("expected a number, found ") + type_name(j));
@@ -114,8 +121,7 @@ public:
     const long v = j.is_number_unsigned() ? static_cast<long>(std::min<std::uint64_t>(j.get<std::uint64_t>(), 1u << 31))
                                           : j.get<long>();
     if (v < min || v > max)
-      fail(path, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], found " +
-                     std::to_string(v));
+      fail(path, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], found " + std::to_string(v));
     return static_cast<int>(v);
   }
 
@@ -130,8 +136,7 @@ public:
   }
 
   // An array of `min`..`max` numbers.
-  std::vector<float> numbers(const Json& j, const std::string& path, std::size_t min,
-                             std::size_t max) const {
+  std::vector<float> numbers(const Json& j, const std::string& path, std::size_t min, std::size_t max) const {
     const std::string want = min == max ? std::to_string(min) : std::to_string(min) + " or " + std::to_string(max);
     if (!j.is_array()) fail(path, "expected an array of " + want + " numbers, found " + type_name(j));
     if (j.size() < min || j.size() > max)
@@ -162,7 +167,7 @@ public:
     return s.str();
   }
 
-private:
+ private:
   std::string file_;
   std::filesystem::path base_;
 };
@@ -191,8 +196,8 @@ Camera read_camera(const Reader& r, const Json& j, const std::string& path) {
   if (!c.orthographic_height && !(c.near_plane > 0.0f))
     r.fail(path + ".near", "must be > 0 for a perspective camera, found " + Reader::format(c.near_plane));
   if (!(c.far_plane > c.near_plane))
-    r.fail(path + ".far", "must be greater than near (" + Reader::format(c.near_plane) + "), found " +
-                              Reader::format(c.far_plane));
+    r.fail(path + ".far",
+           "must be greater than near (" + Reader::format(c.near_plane) + "), found " + Reader::format(c.far_plane));
   const Vec3 view = c.target - c.eye;
   if (glm::length(view) == 0.0f) r.fail(path + ".target", "must differ from eye");
   const Vec3 side = glm::cross(view, c.up);
@@ -213,8 +218,9 @@ LightModel read_light_model(const Reader& r, const Json& j, const std::string& p
 }
 
 SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
-  r.expect_object(j, path, {"position", "space", "ambient", "diffuse", "specular", "attenuation",
-                            "spotDirection", "spotCutoff", "spotExponent", "enabled"});
+  r.expect_object(j, path,
+                  {"position", "space", "ambient", "diffuse", "specular", "attenuation", "spotDirection", "spotCutoff",
+                   "spotExponent", "enabled"});
   SceneLight s;
   Light& l = s.light;
   if (j.contains("position")) {
@@ -223,10 +229,13 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
   }
   if (j.contains("space")) {
     const std::string& space = r.string(j["space"], path + ".space");
-    if (space == "world") s.space = LightSpace::world;
-    else if (space == "eye") s.space = LightSpace::eye;
-    else r.fail(path + ".space", "must be \"world\" or \"eye\", found \"" + space + "\"" +
-                                     suggestion(space, {"world", "eye"}));
+    if (space == "world")
+      s.space = LightSpace::world;
+    else if (space == "eye")
+      s.space = LightSpace::eye;
+    else
+      r.fail(path + ".space",
+             "must be \"world\" or \"eye\", found \"" + space + "\"" + suggestion(space, {"world", "eye"}));
   }
   if (j.contains("ambient")) l.ambient = r.color(j["ambient"], path + ".ambient");
   if (j.contains("diffuse")) l.diffuse = r.color(j["diffuse"], path + ".diffuse");
@@ -246,11 +255,9 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
   if (j.contains("spotCutoff")) {
     l.spot_cutoff = r.number(j["spotCutoff"], path + ".spotCutoff");
     if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f))
-      r.fail(path + ".spotCutoff",
-             "must be in [0, 90] or exactly 180, found " + Reader::format(l.spot_cutoff));
+      r.fail(path + ".spotCutoff", "must be in [0, 90] or exactly 180, found " + Reader::format(l.spot_cutoff));
   }
-  if (j.contains("spotExponent"))
-    l.spot_exponent = r.number_at_least(j["spotExponent"], path + ".spotExponent", 0.0f);
+  if (j.contains("spotExponent")) l.spot_exponent = r.number_at_least(j["spotExponent"], path + ".spotExponent", 0.0f);
   if (j.contains("enabled")) l.enabled = r.boolean(j["enabled"], path + ".enabled");
   return s;
 }
@@ -292,14 +299,16 @@ std::vector<TransformStep> read_transform(const Reader& r, const Json& j, const 
     const Json& step = j[i];
     r.expect_object(step, p, {"translate", "rotate", "scale", "matrix"});
     if (step.size() != 1)
-      r.fail(p, "each step has exactly one of translate, rotate, scale, matrix; found " +
-                    std::to_string(step.size()) + " keys");
+      r.fail(p, "each step has exactly one of translate, rotate, scale, matrix; found " + std::to_string(step.size()) +
+                    " keys");
     TransformStep t;
     const std::string& key = step.begin().key();
     const std::string kp = p + "." + key;
     std::vector<float> v;
-    if (key == "translate") t.kind = TransformStep::Kind::translate, v = r.numbers(step[key], kp, 3, 3);
-    else if (key == "scale") t.kind = TransformStep::Kind::scale, v = r.numbers(step[key], kp, 3, 3);
+    if (key == "translate")
+      t.kind = TransformStep::Kind::translate, v = r.numbers(step[key], kp, 3, 3);
+    else if (key == "scale")
+      t.kind = TransformStep::Kind::scale, v = r.numbers(step[key], kp, 3, 3);
     else if (key == "rotate") {
       t.kind = TransformStep::Kind::rotate;
       v = r.numbers(step[key], kp, 4, 4);
@@ -327,8 +336,10 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
     const std::size_t end = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     int line = 1, col = 1;
     for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') ++line, col = 1;
-      else ++col;
+      if (text[i] == '\n')
+        ++line, col = 1;
+      else
+        ++col;
     }
     std::string what = e.what();
     // "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error while parsing value - ..."
@@ -353,8 +364,9 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   }
 
   const Reader r(name, file.parent_path());
-  r.expect_object(root, "", {"width", "height", "background", "camera", "model", "shading",
-                             "lightModel", "lights", "materials", "objects"});
+  r.expect_object(
+      root, "",
+      {"width", "height", "background", "camera", "model", "shading", "lightModel", "lights", "materials", "objects"});
   Scene scene;
   if (root.contains("width")) scene.width = r.integer(root["width"], "width", 1, 1 << 20);
   if (root.contains("height")) scene.height = r.integer(root["height"], "height", 1, 1 << 20);
@@ -415,9 +427,8 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
     }
     obj.mesh = mesh;
     if (!o.contains("material") && mesh->material) obj.material = *mesh->material;
-    obj.back_material = o.contains("backMaterial")
-                            ? material_ref(r, o["backMaterial"], p + ".backMaterial", named)
-                            : obj.material;
+    obj.back_material =
+        o.contains("backMaterial") ? material_ref(r, o["backMaterial"], p + ".backMaterial", named) : obj.material;
     scene.objects.push_back(std::move(obj));
   }
   return scene;

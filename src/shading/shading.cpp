@@ -1,7 +1,7 @@
 #include "glint/shading.hpp"
 
-#include <glm/geometric.hpp>
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -10,11 +10,16 @@ namespace glint {
 
 std::string_view to_string(IlluminationModel model) noexcept {
   switch (model) {
-    case IlluminationModel::emissive: return "emissive";
-    case IlluminationModel::ambient: return "ambient";
-    case IlluminationModel::lambert: return "lambert";
-    case IlluminationModel::blinn_phong: return "blinn-phong";
-    case IlluminationModel::phong: return "phong";
+    case IlluminationModel::emissive:
+      return "emissive";
+    case IlluminationModel::ambient:
+      return "ambient";
+    case IlluminationModel::lambert:
+      return "lambert";
+    case IlluminationModel::blinn_phong:
+      return "blinn-phong";
+    case IlluminationModel::phong:
+      return "phong";
   }
   return "blinn-phong";
 }
@@ -31,9 +36,7 @@ Vec3 clamp01(Vec3 c) noexcept { return glm::clamp(c, Vec3(0.0f), Vec3(1.0f)); }
 float clamp01(float c) noexcept { return std::fmin(std::fmax(c, 0.0f), 1.0f); }
 }  // namespace
 
-Color LitColor::combined() const noexcept {
-  return {clamp01(Vec3(primary) + secondary), primary.a};
-}
+Color LitColor::combined() const noexcept { return {clamp01(Vec3(primary) + secondary), primary.a}; }
 
 float gl_pow(float x, float y) noexcept {
   if (y == 0.0f) return 1.0f;  // (x)^0 = 1, as GL's LIT defines it
@@ -49,8 +52,7 @@ float attenuation(const Light& light, float distance) noexcept {
 
 float spot_factor(const Light& light, Vec3 to_light) noexcept {
   if (light.spot_cutoff == 180.0f || light.position.w == 0.0f) return 1.0f;
-  const float cos_cutoff =
-      std::cos(light.spot_cutoff * std::numbers::pi_v<float> / 180.0f);
+  const float cos_cutoff = std::cos(light.spot_cutoff * std::numbers::pi_v<float> / 180.0f);
   const float len = glm::length(light.spot_direction);
   if (!(len > 0.0f)) return 0.0f;
   const float cos_angle = glm::dot(-to_light, light.spot_direction / len);  // -L.S
@@ -58,9 +60,7 @@ float spot_factor(const Light& light, Vec3 to_light) noexcept {
   return gl_pow(std::fmax(cos_angle, 0.0f), light.spot_exponent);
 }
 
-float lambert(Vec3 normal, Vec3 to_light) noexcept {
-  return std::fmax(glm::dot(normal, to_light), 0.0f);
-}
+float lambert(Vec3 normal, Vec3 to_light) noexcept { return std::fmax(glm::dot(normal, to_light), 0.0f); }
 
 float blinn_phong_specular(Vec3 normal, Vec3 to_light, Vec3 to_viewer, float shininess) noexcept {
   if (!(glm::dot(normal, to_light) > 0.0f)) return 0.0f;  // B
@@ -72,7 +72,7 @@ float blinn_phong_specular(Vec3 normal, Vec3 to_light, Vec3 to_viewer, float shi
 
 float phong_specular(Vec3 normal, Vec3 to_light, Vec3 to_viewer, float shininess) noexcept {
   const float n_dot_l = glm::dot(normal, to_light);
-  if (!(n_dot_l > 0.0f)) return 0.0f;  // B
+  if (!(n_dot_l > 0.0f)) return 0.0f;                         // B
   const Vec3 reflected = 2.0f * n_dot_l * normal - to_light;  // R = 2(N.L)N - L
   return gl_pow(std::fmax(glm::dot(reflected, to_viewer), 0.0f), shininess);
 }
@@ -83,9 +83,8 @@ Vec3 to_viewer(Vec3 position, const LightModel& light_model) noexcept {
   return len > 0.0f ? -position / len : Vec3(0.0f, 0.0f, 1.0f);
 }
 
-ShadeTerms shade_terms(IlluminationModel model, const Material& material,
-                       std::span<const Light> lights, const LightModel& light_model,
-                       Vec3 position, Vec3 normal) noexcept {
+ShadeTerms shade_terms(IlluminationModel model, const Material& material, std::span<const Light> lights,
+                       const LightModel& light_model, Vec3 position, Vec3 normal) noexcept {
   ShadeTerms t;
   t.alpha = material.diffuse.a;
   t.emission = Vec3(material.emission);  // I = k_e
@@ -135,18 +134,15 @@ LitColor lit_color(const ShadeTerms& terms, const LightModel& light_model) noexc
 
 LitColor shade(IlluminationModel model, const Material& material, std::span<const Light> lights,
                const LightModel& light_model, Vec3 position, Vec3 normal) noexcept {
-  return lit_color(shade_terms(model, material, lights, light_model, position, normal),
-                   light_model);
+  return lit_color(shade_terms(model, material, lights, light_model, position, normal), light_model);
 }
 
-Vec3 brdf(IlluminationModel model, const Material& material, Vec3 normal, Vec3 w_in,
-          Vec3 w_out) noexcept {
+Vec3 brdf(IlluminationModel model, const Material& material, Vec3 normal, Vec3 w_in, Vec3 w_out) noexcept {
   if (model == IlluminationModel::emissive || model == IlluminationModel::ambient) return Vec3(0.0f);
   Vec3 f = lambert(normal, w_in) * Vec3(material.diffuse);
   if (model == IlluminationModel::lambert) return f;
-  const float fs = model == IlluminationModel::phong
-                       ? phong_specular(normal, w_in, w_out, material.shininess)
-                       : blinn_phong_specular(normal, w_in, w_out, material.shininess);
+  const float fs = model == IlluminationModel::phong ? phong_specular(normal, w_in, w_out, material.shininess)
+                                                     : blinn_phong_specular(normal, w_in, w_out, material.shininess);
   return f + fs * Vec3(material.specular);
 }
 

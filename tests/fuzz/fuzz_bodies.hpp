@@ -4,15 +4,16 @@
 
 #include "glint/render.hpp"
 
+#include <unistd.h>
 #include <cstdint>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 namespace glint::fuzz {
 
 inline std::filesystem::path scratch_dir(const char* name) {
-  auto d = std::filesystem::temp_directory_path() / ("glint-fuzz-" + std::string(name) + "-" + std::to_string(getpid()));
+  auto d =
+      std::filesystem::temp_directory_path() / ("glint-fuzz-" + std::string(name) + "-" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
   return d;
 }

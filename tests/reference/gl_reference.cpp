@@ -1,9 +1,9 @@
 #include "reference/gl_reference.hpp"
 
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <GL/glu.h>
+#include <GL/osmesa.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,10 +15,14 @@ namespace glint::reference {
 
 std::string to_string(GlPath path) {
   switch (path) {
-    case GlPath::fixed_function: return "fixed-function";
-    case GlPath::glsl_per_vertex: return "glsl-per-vertex";
-    case GlPath::glsl_per_fragment: return "glsl-per-fragment";
-    case GlPath::glsl_flat: return "glsl-flat";
+    case GlPath::fixed_function:
+      return "fixed-function";
+    case GlPath::glsl_per_vertex:
+      return "glsl-per-vertex";
+    case GlPath::glsl_per_fragment:
+      return "glsl-per-fragment";
+    case GlPath::glsl_flat:
+      return "glsl-flat";
   }
   return "?";
 }
@@ -52,11 +56,22 @@ struct Gl20 {
       return p;
     };
 #define GLINT_LOAD(name) name = reinterpret_cast<decltype(name)>(get("gl" #name))
-    GLINT_LOAD(CreateShader); GLINT_LOAD(ShaderSource); GLINT_LOAD(CompileShader);
-    GLINT_LOAD(GetShaderiv); GLINT_LOAD(GetShaderInfoLog); GLINT_LOAD(CreateProgram);
-    GLINT_LOAD(AttachShader); GLINT_LOAD(LinkProgram); GLINT_LOAD(GetProgramiv);
-    GLINT_LOAD(GetProgramInfoLog); GLINT_LOAD(UseProgram); GLINT_LOAD(GetUniformLocation);
-    GLINT_LOAD(Uniform1i); GLINT_LOAD(Uniform1f); GLINT_LOAD(Uniform3fv); GLINT_LOAD(Uniform4fv);
+    GLINT_LOAD(CreateShader);
+    GLINT_LOAD(ShaderSource);
+    GLINT_LOAD(CompileShader);
+    GLINT_LOAD(GetShaderiv);
+    GLINT_LOAD(GetShaderInfoLog);
+    GLINT_LOAD(CreateProgram);
+    GLINT_LOAD(AttachShader);
+    GLINT_LOAD(LinkProgram);
+    GLINT_LOAD(GetProgramiv);
+    GLINT_LOAD(GetProgramInfoLog);
+    GLINT_LOAD(UseProgram);
+    GLINT_LOAD(GetUniformLocation);
+    GLINT_LOAD(Uniform1i);
+    GLINT_LOAD(Uniform1f);
+    GLINT_LOAD(Uniform3fv);
+    GLINT_LOAD(Uniform4fv);
     GLINT_LOAD(Uniform1fv);
 #undef GLINT_LOAD
   }
@@ -228,10 +243,18 @@ void apply_transform(const std::vector<TransformStep>& steps) {
   for (const TransformStep& s : steps) {
     const auto& v = s.values;
     switch (s.kind) {
-      case TransformStep::Kind::translate: glTranslatef(v[0], v[1], v[2]); break;
-      case TransformStep::Kind::rotate: glRotatef(v[0], v[1], v[2], v[3]); break;
-      case TransformStep::Kind::scale: glScalef(v[0], v[1], v[2]); break;
-      case TransformStep::Kind::matrix: glMultTransposeMatrixf(v.data()); break;  // row-major
+      case TransformStep::Kind::translate:
+        glTranslatef(v[0], v[1], v[2]);
+        break;
+      case TransformStep::Kind::rotate:
+        glRotatef(v[0], v[1], v[2], v[3]);
+        break;
+      case TransformStep::Kind::scale:
+        glScalef(v[0], v[1], v[2]);
+        break;
+      case TransformStep::Kind::matrix:
+        glMultTransposeMatrixf(v.data());
+        break;  // row-major
     }
   }
 }
@@ -273,15 +296,23 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   for (const SceneLight* l : lights) fixed_ok = fixed_ok && l->light.spot_exponent <= 128.0f;
   for (const Object& o : scene.objects)
     fixed_ok = fixed_ok && o.material.shininess <= 128.0f && o.back_material.shininess <= 128.0f;
-  const GlPath path = fixed_ok ? GlPath::fixed_function
+  const GlPath path = fixed_ok                    ? GlPath::fixed_function
                       : shading == Shading::phong ? GlPath::glsl_per_fragment
                       : shading == Shading::flat  ? GlPath::glsl_flat
                                                   : GlPath::glsl_per_vertex;
   if (path_out) *path_out = path;
 
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE,
-                         OSMESA_COMPAT_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 2,
-                         OSMESA_CONTEXT_MINOR_VERSION, 1, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         2,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         1,
+                         0};
   std::unique_ptr<osmesa_context, ContextDeleter> context(OSMesaCreateContextAttribs(attribs, nullptr));
   if (!context) throw std::runtime_error("OSMesaCreateContextAttribs failed");
   std::vector<std::uint8_t> buffer(static_cast<std::size_t>(width) * height * 4);
@@ -334,8 +365,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   eye_lights.resize(lights.size());
   const GLfloat identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   set_lights(LightSpace::eye, identity);
-  gluLookAt(cam.eye.x, cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x,
-            cam.up.y, cam.up.z);
+  gluLookAt(cam.eye.x, cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z);
   glGetFloatv(GL_MODELVIEW_MATRIX, view);
   set_lights(LightSpace::world, view);
 
@@ -353,12 +383,12 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       for (std::size_t i = 0; i < lights.size(); ++i) glDisable(GL_LIGHT0 + static_cast<GLenum>(i));
   } else {
     const std::string header = "#version 120\n#define NUM_LIGHTS " +
-                               std::to_string(std::max<std::size_t>(lights.size(), 1)) + "\n" +
-                               lighting_glsl;
+                               std::to_string(std::max<std::size_t>(lights.size(), 1)) + "\n" + lighting_glsl;
     const bool per_fragment = path == GlPath::glsl_per_fragment;
     program = gl.CreateProgram();
     gl.AttachShader(program, compile(gl, GL_VERTEX_SHADER, header + (per_fragment ? per_fragment_vs : per_vertex_vs)));
-    gl.AttachShader(program, compile(gl, GL_FRAGMENT_SHADER, header + (per_fragment ? per_fragment_fs : per_vertex_fs)));
+    gl.AttachShader(program,
+                    compile(gl, GL_FRAGMENT_SHADER, header + (per_fragment ? per_fragment_fs : per_vertex_fs)));
     gl.LinkProgram(program);
     GLint ok = 0;
     gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
@@ -457,8 +487,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       } else {
         glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
         glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
-        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT,
-                       mesh.indices.data());
+        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, mesh.indices.data());
       }
       glPopMatrix();
     }
