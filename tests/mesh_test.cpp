@@ -79,7 +79,6 @@ TEST_F(Obj, ErrorsNameFileAndLine) {
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n").find("bad.obj:3:1: a face needs at least 3 vertices"),
             std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 a\n").find("is not a face vertex"), std::string::npos);
-  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv nan 1 0\n").find("not a finite number"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").find("vertex index 0 is out of range"), std::string::npos);
   try {
     load_obj(dir / "missing.obj");
@@ -87,6 +86,14 @@ TEST_F(Obj, ErrorsNameFileAndLine) {
   } catch (const InputError& e) {
     EXPECT_NE(e.describe().find("missing.obj: cannot open file"), std::string::npos);
   }
+}
+
+TEST_F(Obj, NonFiniteNumbersAreCountedInAWarning) {
+  Warnings warnings;
+  const Mesh m = load_obj(write("n.obj", "v 0 0 0\nv 1 0 0\nv nan 1 inf\nv 0 -inf 0\nf 1 2 3\nf 1 2 4\n"), &warnings);
+  EXPECT_EQ(m.triangle_count(), 2u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("3 NaN or infinite numbers"), std::string::npos) << warnings[0];
 }
 
 TEST_F(Obj, NegativeIndicesAreRelative) {

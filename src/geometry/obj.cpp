@@ -54,6 +54,7 @@ class ObjParser {
 
   std::vector<Vec3> positions, normals;
   std::size_t texcoords = 0;
+  mutable std::size_t non_finite = 0;  // NaN or infinite numbers seen
 
   // Bytes the mesh read so far takes.
   std::size_t bytes() const noexcept {
@@ -92,7 +93,7 @@ class ObjParser {
     const auto r = fast_float::from_chars(first, tok.data() + tok.size(), value);
     const std::size_t at = static_cast<std::size_t>(tok.data() - text_.data());
     if (r.ec != std::errc() || r.ptr != tok.data() + tok.size()) fail(at, "'" + std::string(tok) + "' is not a number");
-    if (!std::isfinite(value)) fail(at, "'" + std::string(tok) + "' is not a finite number");
+    if (!std::isfinite(value)) ++non_finite;  // drawn as GL would: its triangles are skipped
     return value;
   }
 
@@ -327,6 +328,9 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   if (!parser.first_material.empty())
     mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);
   if (mesh.indices.empty() && warnings) warnings->push_back(file + ": the OBJ file has no faces");
+  if (parser.non_finite && warnings)
+    warnings->push_back(file + ": " + std::to_string(parser.non_finite) +
+                        " NaN or infinite numbers; triangles with such vertices are not drawn");
   return mesh;
 }
 
