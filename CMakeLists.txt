@@ -43,6 +43,7 @@ endif()
 
 add_library(glint_lib
   src/shading/shading.cpp
+  src/shading/presets.cpp
   src/geometry/mesh.cpp
   src/geometry/obj.cpp
   src/scene/scene.cpp

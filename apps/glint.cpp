@@ -1,4 +1,5 @@
 // glint's command line: parse flags, call the library, print.
+#include "glint/presets.hpp"
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
 
@@ -148,6 +149,21 @@ int run_bench(const Flags& f) {
   return 0;
 }
 
+int run_materials() {
+  std::printf("%-16s %-26s %-26s %-26s %8s  %s\n", "preset:NAME", "ambient k_a", "diffuse k_d", "specular k_s", "n_s",
+              "");
+  auto rgb = [](const glint::Color& c) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4f %.4f %.4f", c.r, c.g, c.b);
+    return std::string(buf);
+  };
+  for (const glint::MaterialPreset& p : glint::material_presets())
+    std::printf("%-16.*s %-26s %-26s %-26s %8.3f  %.*s\n", int(p.name.size()), p.name.data(),
+                rgb(p.material.ambient).c_str(), rgb(p.material.diffuse).c_str(), rgb(p.material.specular).c_str(),
+                p.material.shininess, int(p.description.size()), p.description.data());
+  return 0;
+}
+
 void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--width", f.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--height", f.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
@@ -170,6 +186,7 @@ int main(int argc, char** argv) {
   render->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
   render->add_option("-o,--output", f.output, "output image, .png or .ppm (default: default.png)");
   add_render_flags(render, f);
+  CLI::App* materials = app.add_subcommand("materials", "list the material presets (\"material\": \"preset:NAME\")");
   CLI::App* bench = app.add_subcommand("bench", "time N frames after one warm-up; last line ms_per_frame: X");
   bench->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
   bench->add_option("--frames", f.frames, "frames to time (default 10)")->check(CLI::Range(1, 100000));
@@ -191,6 +208,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     if (bench->parsed()) return run_bench(f);
+    if (materials->parsed()) return run_materials();
     return run_render(f);
   } catch (const glint::Cancelled&) {
     std::cerr << "glint: interrupted; nothing written\n";

@@ -97,8 +97,15 @@ TEST_F(Cli, BenchPrintsMsPerFrameLast) {
   EXPECT_NE(r.out.find("raster_ms: "), std::string::npos);
 }
 
+TEST_F(Cli, MaterialsListsThePresets) {
+  const Result r = run("materials");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"brass", "polished-gold", "yellow-rubber", "metal", "plastic", "planet"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+}
+
 TEST_F(Cli, HelpForEachCommand) {
-  for (const char* args : {"--help", "render --help", "bench --help"}) {
+  for (const char* args : {"--help", "render --help", "bench --help", "materials --help"}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 0) << args;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;

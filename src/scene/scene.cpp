@@ -1,6 +1,8 @@
 // Scene file parsing and validation (contract version 1).
 #include "glint/scene.hpp"
 
+#include "glint/presets.hpp"
+
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
@@ -276,6 +278,16 @@ Material read_material(const Reader& r, const Json& j, const std::string& path) 
 // A material reference: a name from `materials`, or an inline material.
 Material material_ref(const Reader& r, const Json& j, const std::string& path,
                       const std::map<std::string, Material>& named) {
+  if (j.is_string() && j.get_ref<const std::string&>().rfind("preset:", 0) == 0) {
+    const std::string preset = j.get_ref<const std::string&>().substr(7);
+    if (const auto m = find_material_preset(preset)) return *m;
+    std::string hint;
+    std::size_t best = std::max<std::size_t>(2, preset.size() / 3) + 1;
+    for (const MaterialPreset& p : material_presets())
+      if (const auto d = edit_distance(preset, p.name); d < best)
+        best = d, hint = " (did you mean 'preset:" + std::string(p.name) + "'?)";
+    r.fail(path, "no material preset named '" + preset + "'" + hint + "; `glint materials` lists them");
+  }
   if (j.is_string()) {
     const std::string& name = j.get_ref<const std::string&>();
     const auto it = named.find(name);
