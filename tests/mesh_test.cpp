@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include <fstream>
 
 namespace glint {
 namespace {
+
+using Vec2 = glm::vec2;
 
 class Obj : public ::testing::Test {
  protected:
@@ -116,8 +119,40 @@ TEST(Generated, SphereNormalsAreRadial) {
   }
 }
 
+TEST(Generated, CylinderAndConeNormalsAreAnalytic) {
+  const Mesh c = make_cylinder(2.0f, 3.0f, 12, true);
+  for (std::size_t i = 0; i < c.positions.size(); ++i) {
+    const Vec3 p = c.positions[i], n = c.normals[i];
+    if (n.z == 0.0f) {  // the side: radial
+      EXPECT_NEAR(glm::distance(n, Vec3(p.x, p.y, 0) / 2.0f), 0.0f, 1e-5f);
+    } else {  // the caps: along the axis, away from the middle
+      EXPECT_EQ(std::abs(n.z), 1.0f);
+      EXPECT_GT(n.z * p.z, 0.0f);
+    }
+  }
+  // A cone of radius 1, height 2: the side's normal is (2 cos u, 2 sin u, 1) / sqrt(5).
+  const Mesh k = make_cone(1.0f, 2.0f, 16, false);
+  for (std::size_t i = 0; i < k.positions.size(); ++i) {
+    const float u = std::atan2(k.positions[i].y, k.positions[i].x);
+    if (glm::length(Vec2(k.positions[i])) < 1e-6f) continue;  // the apex ring: checked by winding below
+    EXPECT_NEAR(glm::distance(k.normals[i], Vec3(2 * std::cos(u), 2 * std::sin(u), 1) / std::sqrt(5.0f)), 0.0f, 1e-5f);
+  }
+}
+
+TEST(Generated, CubeAndPlane) {
+  const Mesh cube = make_cube(2.0f);
+  EXPECT_EQ(cube.positions.size(), 24u);
+  for (std::size_t i = 0; i < cube.positions.size(); ++i)
+    EXPECT_NEAR(glm::dot(cube.positions[i], cube.normals[i]), 1.0f, 1e-6f);  // each face at distance 1
+  const Mesh plane = make_plane(4.0f, 3);
+  EXPECT_EQ(plane.positions.size(), 16u);
+  EXPECT_EQ(plane.positions.front(), Vec3(-2, -2, 0));
+  EXPECT_EQ(plane.positions.back(), Vec3(2, 2, 0));
+}
+
 TEST(Generated, WindingAgreesWithNormals) {
-  for (const Mesh& m : {make_sphere(1.0f, 16, 8), make_torus(1.0f, 0.3f, 16, 8)})
+  for (const Mesh& m : {make_sphere(1.0f, 16, 8), make_torus(1.0f, 0.3f, 16, 8), make_cube(1.0f), make_plane(1.0f, 4),
+                        make_cylinder(1.0f, 2.0f, 9, true), make_cone(1.0f, 2.0f, 9, true)})
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
       const auto a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
       const Vec3 face = glm::cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);

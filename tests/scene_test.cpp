@@ -133,8 +133,11 @@ TEST(Scene, EveryBadValueNamesItsPath) {
 
 TEST(Scene, ObjectErrors) {
   EXPECT_NE(error_of("{}").find("missing key 'objects'"), std::string::npos);
-  EXPECT_NE(error_of(R"({"objects": [{}]})").find("missing key 'mesh' (path of an OBJ file) at objects[0]"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"objects": [{}]})")
+          .find("missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, "
+                "torus) at objects[0]"),
+      std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "nope.obj"}]})").find("cannot open mesh file"), std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "material": "gold"}]})")
                 .find("no material named 'gold' in materials at objects[0].material"),
@@ -154,6 +157,32 @@ TEST(Scene, ObjectErrors) {
                 .find("expected 16 numbers"),
             std::string::npos);
   EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
+}
+
+TEST(Scene, GeneratedShapes) {
+  const Scene s = parse(R"({"objects": [{"sphere": {"radius": 2, "slices": 8, "stacks": 4}}, {"cube": {}},
+    {"plane": {"size": 3, "subdivisions": 2}}, {"cylinder": {"caps": false}}, {"cone": {"slices": 5}},
+    {"torus": {"major": 2, "minor": 0.5, "slices": 6, "rings": 4}}]})");
+  ASSERT_EQ(s.objects.size(), 6u);
+  EXPECT_EQ(s.objects[0].mesh->triangle_count(), 2u * 8 * 4);
+  EXPECT_EQ(s.objects[1].mesh->triangle_count(), 12u);
+  EXPECT_EQ(s.objects[2].mesh->triangle_count(), 8u);
+  EXPECT_EQ(s.objects[3].mesh->triangle_count(), 2u * 32);  // no caps
+  EXPECT_EQ(s.objects[4].mesh->triangle_count(), 2u * 5 + 5);
+  EXPECT_EQ(s.objects[5].mesh->triangle_count(), 2u * 6 * 4);
+  EXPECT_NE(error_of(R"({"objects": [{"sphere": {"radius": -1}}]})")
+                .find("must be > 0, found -1 at objects[0].sphere.radius"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"torus": {"slices": 2}}]})").find("at objects[0].torus.slices"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"cube": {"sixe": 1}}]})").find("did you mean 'size'"), std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"cube": {}, "sphere": {}}]})").find("has both"), std::string::npos);
+  try {  // refused before anything is allocated
+    parse_scene(R"({"objects": [{"sphere": {"slices": 65536, "stacks": 65536}}]})", dir, nullptr, std::size_t{1} << 30);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.describe().find("the shape needs more than the memory limit of 1024 MiB"), std::string::npos);
+  }
 }
 
 TEST(Scene, MeshesAreSharedAndMtlMaterialsUsed) {

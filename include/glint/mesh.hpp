@@ -31,6 +31,18 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr, s
 // Replaces the normals by area-weighted averages of the face normals at each vertex.
 void compute_smooth_normals(Mesh& mesh);
 
+// A cube centred at the origin, edges `size` long, one flat normal per face.
+Mesh make_cube(float size);
+
+// A square in z = 0, `size` wide, facing +z, cut into subdivisions^2 quads.
+Mesh make_plane(float size, int subdivisions);
+
+// A cylinder about the z axis from -height/2 to height/2; caps close its ends.
+Mesh make_cylinder(float radius, float height, int slices, bool caps);
+
+// A cone about the z axis, base at -height/2, apex at height/2; caps close its base.
+Mesh make_cone(float radius, float height, int slices, bool caps);
+
 // A torus around the z axis: `major` radius of the ring, `minor` of the tube.
 Mesh make_torus(float major, float minor, int slices, int rings);
 

@@ -6,6 +6,12 @@
 #include <fstream>
 #include <numbers>
 
+namespace {
+struct Vec2i {
+  int x, y;
+};
+}  // namespace
+
 namespace glint {
 
 void compute_smooth_normals(Mesh& mesh) {
@@ -26,16 +32,105 @@ void compute_smooth_normals(Mesh& mesh) {
 }
 
 namespace {
-// Indices of a (u x v) grid of vertices laid out row by row, closed in u when `wrap_u`.
-void add_grid(Mesh& mesh, int columns, int rows) {
+// Indices of a grid of (columns + 1) x (rows + 1) vertices laid out row by
+// row from `base`, two counter-clockwise triangles per cell.
+void add_grid(Mesh& mesh, int columns, int rows, std::size_t base = 0) {
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < columns; ++c) {
-      const auto a = static_cast<std::uint32_t>(r * (columns + 1) + c);
+      const auto a = static_cast<std::uint32_t>(base + static_cast<std::size_t>(r * (columns + 1) + c));
       const auto b = a + static_cast<std::uint32_t>(columns + 1);
       mesh.indices.insert(mesh.indices.end(), {a, a + 1, b + 1, a, b + 1, b});
     }
 }
+// A disc of `slices` triangles around (0, 0, z), facing +z or -z.
+void add_disc(Mesh& mesh, float radius, float z, int slices, bool up) {
+  constexpr float two_pi = 2.0f * std::numbers::pi_v<float>;
+  const Vec3 n(0.0f, 0.0f, up ? 1.0f : -1.0f);
+  const auto center = static_cast<std::uint32_t>(mesh.positions.size());
+  mesh.positions.emplace_back(0.0f, 0.0f, z);
+  mesh.normals.push_back(n);
+  for (int i = 0; i <= slices; ++i) {
+    const float u = two_pi * static_cast<float>(i) / static_cast<float>(slices);
+    mesh.positions.emplace_back(radius * std::cos(u), radius * std::sin(u), z);
+    mesh.normals.push_back(n);
+  }
+  for (int i = 0; i < slices; ++i) {
+    const auto a = center + 1 + static_cast<std::uint32_t>(i), b = a + 1;
+    if (up)
+      mesh.indices.insert(mesh.indices.end(), {center, a, b});
+    else
+      mesh.indices.insert(mesh.indices.end(), {center, b, a});
+  }
+}
+
+// The side of a cone frustum about z from radius r0 at z0 to r1 at z1, with
+// the analytic normals of the surface of revolution.
+void add_side(Mesh& mesh, float r0, float z0, float r1, float z1, int slices) {
+  constexpr float two_pi = 2.0f * std::numbers::pi_v<float>;
+  // The profile's 2D normal (z', -r') rotated about the axis, outward.
+  const float dr = r1 - r0, dz = z1 - z0, len = std::sqrt(dr * dr + dz * dz);
+  const float nr = dz / len, nz = -dr / len;
+  const std::size_t base = mesh.positions.size();
+  for (int j = 0; j <= 1; ++j)
+    for (int i = 0; i <= slices; ++i) {
+      const float u = two_pi * static_cast<float>(i) / static_cast<float>(slices);
+      const float r = j ? r1 : r0;
+      mesh.positions.emplace_back(r * std::cos(u), r * std::sin(u), j ? z1 : z0);
+      mesh.normals.emplace_back(nr * std::cos(u), nr * std::sin(u), nz);
+    }
+  add_grid(mesh, slices, 1, base);
+}
+
 }  // namespace
+
+Mesh make_cube(float size) {
+  Mesh mesh;
+  const float h = size / 2;
+  // Each face: its normal and two axes spanning it, counter-clockwise seen from outside.
+  const Vec3 faces[6][3] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+                            {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+                            {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
+  for (const auto& f : faces) {
+    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (const Vec2i corner : {Vec2i{-1, -1}, Vec2i{1, -1}, Vec2i{1, 1}, Vec2i{-1, 1}}) {
+      mesh.positions.push_back(h * (f[0] + float(corner.x) * f[1] + float(corner.y) * f[2]));
+      mesh.normals.push_back(f[0]);
+    }
+    mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  return mesh;
+}
+
+Mesh make_plane(float size, int subdivisions) {
+  Mesh mesh;
+  for (int j = 0; j <= subdivisions; ++j)
+    for (int i = 0; i <= subdivisions; ++i) {
+      const float x = size * (static_cast<float>(i) / static_cast<float>(subdivisions) - 0.5f);
+      const float y = size * (static_cast<float>(j) / static_cast<float>(subdivisions) - 0.5f);
+      mesh.positions.emplace_back(x, y, 0.0f);
+      mesh.normals.emplace_back(0.0f, 0.0f, 1.0f);
+    }
+  add_grid(mesh, subdivisions, subdivisions);
+  return mesh;
+}
+
+Mesh make_cylinder(float radius, float height, int slices, bool caps) {
+  Mesh mesh;
+  add_side(mesh, radius, -height / 2, radius, height / 2, slices);
+  if (caps) {
+    add_disc(mesh, radius, -height / 2, slices, false);
+    add_disc(mesh, radius, height / 2, slices, true);
+  }
+  return mesh;
+}
+
+Mesh make_cone(float radius, float height, int slices, bool caps) {
+  Mesh mesh;
+  // The apex is a ring of coincident vertices, each with its slice's normal.
+  add_side(mesh, radius, -height / 2, 0.0f, height / 2, slices);
+  if (caps) add_disc(mesh, radius, -height / 2, slices, false);
+  return mesh;
+}
 
 Mesh make_torus(float major, float minor, int slices, int rings) {
   Mesh mesh;

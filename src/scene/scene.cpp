@@ -335,6 +335,61 @@ std::vector<TransformStep> read_transform(const Reader& r, const Json& j, const 
   return steps;
 }
 
+// A generated shape: its parameters, each optional with a default.
+Mesh read_shape(const Reader& r, const std::string& kind, const Json& j, const std::string& path,
+                std::size_t max_mesh_bytes) {
+  auto keys = [&](std::initializer_list<std::string_view> k) { r.expect_object(j, path, k); };
+  auto positive = [&](const char* key, float fallback) {
+    if (!j.contains(key)) return fallback;
+    const float v = r.number(j[key], path + "." + key);
+    if (!(v > 0.0f)) r.fail(path + "." + key, "must be > 0, found " + Reader::format(v));
+    return v;
+  };
+  auto count = [&](const char* key, int fallback, int min) {
+    return j.contains(key) ? r.integer(j[key], path + "." + key, min, 1 << 16) : fallback;
+  };
+  auto flag = [&](const char* key, bool fallback) {
+    return j.contains(key) ? r.boolean(j[key], path + "." + key) : fallback;
+  };
+  // Refused before it is made when it would exceed the memory limit.
+  auto check = [&](double vertices, double triangles) {
+    if (vertices * 24.0 + triangles * 12.0 > double(max_mesh_bytes))
+      r.fail(path, "the shape needs more than the memory limit of " + std::to_string(max_mesh_bytes >> 20) +
+                       " MiB (--max-memory)");
+  };
+  if (kind == "sphere") {
+    keys({"radius", "slices", "stacks"});
+    const float radius = positive("radius", 1.0f);
+    const int slices = count("slices", 32, 3), stacks = count("stacks", 16, 2);
+    check(double(slices + 1) * (stacks + 1), 2.0 * slices * stacks);
+    return make_sphere(radius, slices, stacks);
+  }
+  if (kind == "cube") {
+    keys({"size"});
+    return make_cube(positive("size", 1.0f));
+  }
+  if (kind == "plane") {
+    keys({"size", "subdivisions"});
+    const float size = positive("size", 2.0f);
+    const int n = count("subdivisions", 1, 1);
+    check(double(n + 1) * (n + 1), 2.0 * n * n);
+    return make_plane(size, n);
+  }
+  if (kind == "torus") {
+    keys({"major", "minor", "slices", "rings"});
+    const float major = positive("major", 1.0f), minor = positive("minor", 0.25f);
+    const int slices = count("slices", 48, 3), rings = count("rings", 24, 3);
+    check(double(slices + 1) * (rings + 1), 2.0 * slices * rings);
+    return make_torus(major, minor, slices, rings);
+  }
+  keys({"radius", "height", "slices", "caps"});  // cylinder, cone
+  const float radius = positive("radius", 1.0f), height = positive("height", 2.0f);
+  const int slices = count("slices", 32, 3);
+  const bool caps = flag("caps", true);
+  check(4.0 * (slices + 2), 4.0 * slices);
+  return kind == "cylinder" ? make_cylinder(radius, height, slices, caps) : make_cone(radius, height, slices, caps);
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings,
@@ -422,11 +477,28 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string p = Reader::index("objects", i);
     const Json& o = objects[i];
-    r.expect_object(o, p, {"mesh", "material", "backMaterial", "transform"});
-    if (!o.contains("mesh")) r.fail(p, "missing key 'mesh' (path of an OBJ file)");
+    r.expect_object(
+        o, p,
+        {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "material", "backMaterial", "transform"});
+    std::vector<std::string> shapes;
+    for (const char* key : {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus"})
+      if (o.contains(key)) shapes.emplace_back(key);
+    if (shapes.empty())
+      r.fail(
+          p,
+          "missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, torus)");
+    if (shapes.size() > 1) r.fail(p, "has both '" + shapes[0] + "' and '" + shapes[1] + "'; an object has one shape");
     Object obj;
     if (o.contains("material")) obj.material = material_ref(r, o["material"], p + ".material", named);
     if (o.contains("transform")) obj.transform = read_transform(r, o["transform"], p + ".transform");
+    if (shapes[0] != "mesh") {
+      obj.mesh =
+          std::make_shared<const Mesh>(read_shape(r, shapes[0], o[shapes[0]], p + "." + shapes[0], max_mesh_bytes));
+      obj.back_material =
+          o.contains("backMaterial") ? material_ref(r, o["backMaterial"], p + ".backMaterial", named) : obj.material;
+      scene.objects.push_back(std::move(obj));
+      continue;
+    }
     const std::string& mesh_name = r.string(o["mesh"], p + ".mesh");
     if (mesh_name.empty()) r.fail(p + ".mesh", "must name an OBJ file");
     const std::filesystem::path mesh_path = r.resolve(mesh_name);
