@@ -46,6 +46,7 @@ add_library(glint_lib
   src/shading/presets.cpp
   src/geometry/mesh.cpp
   src/geometry/obj.cpp
+  src/geometry/revolve.cpp
   src/scene/scene.cpp
   src/scene/default_scene.cpp
   src/render/transform.cpp

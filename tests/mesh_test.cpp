@@ -6,6 +6,8 @@
 #include <glm/vec2.hpp>
 
 #include <fstream>
+#include <map>
+#include <numbers>
 
 namespace glint {
 namespace {
@@ -159,6 +161,111 @@ TEST(Generated, WindingAgreesWithNormals) {
       if (glm::length(face) < 1e-7f) continue;  // the sphere's pole triangles are degenerate
       EXPECT_GT(glm::dot(face, m.normals[a] + m.normals[b] + m.normals[c]), 0.0f);
     }
+}
+
+}  // namespace
+}  // namespace glint
+
+namespace glint {
+namespace {
+
+// Positions welded within 1e-5: every edge of a closed surface then borders
+// exactly two non-degenerate triangles.
+bool watertight(const Mesh& m) {
+  std::vector<std::uint32_t> id(m.positions.size());
+  std::vector<Vec3> unique;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    std::size_t k = 0;
+    while (k < unique.size() && glm::distance(unique[k], m.positions[i]) > 1e-5f) ++k;
+    if (k == unique.size()) unique.push_back(m.positions[i]);
+    id[i] = static_cast<std::uint32_t>(k);
+  }
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    const std::uint32_t v[3] = {id[m.indices[3 * t]], id[m.indices[3 * t + 1]], id[m.indices[3 * t + 2]]};
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(v[k], v[(k + 1) % 3])];
+  }
+  for (const auto& [edge, count] : edges)
+    if (count != 2) return false;
+  return !edges.empty();
+}
+
+Profile semicircle(int n) {
+  Profile p;
+  for (int i = 0; i <= n; ++i) {
+    const float t = std::numbers::pi_v<float> * float(i) / float(n);
+    p.points.emplace_back(std::sin(t), -std::cos(t));
+  }
+  p.points.front().x = p.points.back().x = 0.0f;
+  return p;
+}
+
+TEST(Revolve, ASemicircleGivesTheSpheresNormals) {
+  const Mesh m = make_revolve(semicircle(24), 32);
+  for (std::size_t i = 0; i < m.positions.size(); ++i)
+    EXPECT_NEAR(glm::distance(m.normals[i], glm::normalize(m.positions[i])), 0.0f, 1e-5f) << i;
+  EXPECT_TRUE(watertight(m));
+}
+
+TEST(Revolve, ALineGivesTheConesNormals) {
+  Profile p;
+  p.points = {{1.0f, 0.0f}, {0.0f, 2.0f}};
+  const Mesh m = make_revolve(p, 16);
+  const Mesh cone = make_cone(1.0f, 2.0f, 16, false);
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    if (m.positions[i].z > 1.99f) {  // the apex, a pole: along the axis
+      EXPECT_EQ(m.normals[i], Vec3(0, 0, 1));
+      continue;
+    }
+    const float u = std::atan2(m.positions[i].y, m.positions[i].x);
+    EXPECT_NEAR(glm::distance(m.normals[i], Vec3(2 * std::cos(u), 2 * std::sin(u), 1) / std::sqrt(5.0f)), 0.0f, 1e-5f);
+  }
+  (void)cone;
+}
+
+TEST(Revolve, NormalsAgreeWithFiniteDifferencesOfTheSurface) {
+  for (auto curve : {Profile::Curve::bezier, Profile::Curve::bspline}) {
+    Profile p;
+    p.curve = curve;
+    p.samples = 64;
+    p.points = {{0.5f, -1.0f}, {1.5f, -0.5f}, {0.3f, 0.3f}, {0.8f, 1.2f}};  // a vase
+    const int segments = 128;
+    const Mesh m = make_revolve(p, segments);
+    const int cols = segments + 1;
+    const int rows = static_cast<int>(m.positions.size()) / cols;
+    for (int i = 1; i + 1 < rows; ++i)
+      for (int j = 1; j < segments; ++j) {
+        const Vec3 dt = m.positions[(i + 1) * cols + j] - m.positions[(i - 1) * cols + j];
+        const Vec3 dth = m.positions[i * cols + j + 1] - m.positions[i * cols + j - 1];
+        const Vec3 fd = glm::normalize(glm::cross(dth, dt));
+        EXPECT_GT(glm::dot(fd, m.normals[i * cols + j]), 0.999f) << int(curve) << " " << i << "," << j;
+      }
+  }
+}
+
+TEST(Revolve, AClosedProfileIsWatertightAndCornersAreCreased) {
+  Profile circle;  // a torus from a closed polyline
+  for (int i = 0; i <= 16; ++i) {
+    const float t = 2 * std::numbers::pi_v<float> * float(i % 16) / 16.0f;
+    circle.points.emplace_back(2.0f + 0.5f * std::cos(t), 0.5f * std::sin(t));
+  }
+  EXPECT_TRUE(watertight(make_revolve(circle, 24)));
+  // A cylinder with caps from a polyline: its corners are split, so the side
+  // normals are horizontal and the cap normals vertical.
+  Profile can;
+  can.points = {{0, -1}, {1, -1}, {1, 1}, {0, 1}};
+  const Mesh m = make_revolve(can, 12);
+  EXPECT_TRUE(watertight(m));
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    const Vec3 n = m.normals[i];
+    EXPECT_TRUE(std::abs(n.z) == 1.0f || std::abs(n.z) < 1e-6f) << i;
+  }
+  // Partial sweeps are open.
+  EXPECT_FALSE(watertight(make_revolve(can, 6, 180.0f)));
+  Profile too_short;
+  too_short.points = {{1, 0}};
+  EXPECT_THROW(make_revolve(too_short, 8), std::invalid_argument);
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ TEST(Scene, ObjectErrors) {
   EXPECT_NE(
       error_of(R"({"objects": [{}]})")
           .find("missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, "
-                "torus) at objects[0]"),
+                "torus, revolve) at objects[0]"),
       std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "nope.obj"}]})").find("cannot open mesh file"), std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "material": "gold"}]})")
@@ -177,6 +177,17 @@ TEST(Scene, GeneratedShapes) {
             std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"cube": {"sixe": 1}}]})").find("did you mean 'size'"), std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"cube": {}, "sphere": {}}]})").find("has both"), std::string::npos);
+  const Scene v = parse(R"({"objects": [{"revolve": {"curve": "bezier", "profile": [[0.5, -1], [1.5, -0.5], [0.3, 0.3],
+    [0.8, 1.2]], "segments": 12, "samples": 8, "angle": 270}}]})");
+  EXPECT_EQ(v.objects[0].mesh->triangle_count(), 2u * 12 * 8);
+  EXPECT_NE(error_of(R"({"objects": [{"revolve": {"profile": [[-1, 0], [1, 1]]}}]})").find("r must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"revolve": {"curve": "bezier", "profile": [[1, 0], [1, 1]]}}]})")
+                .find("3k + 1 control points at objects[0].revolve.profile"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"revolve": {"curve": "spline", "profile": [[1, 0], [1, 1]]}}]})")
+                .find("did you mean 'bspline'"),
+            std::string::npos);
   try {  // refused before anything is allocated
     parse_scene(R"({"objects": [{"sphere": {"slices": 65536, "stacks": 65536}}]})", dir, nullptr, std::size_t{1} << 30);
     FAIL();

@@ -53,3 +53,25 @@ Mesh make_sphere(float radius, int slices, int stacks);
 void save_obj(const Mesh& mesh, const std::filesystem::path& path);
 
 }  // namespace glint
+
+namespace glint {
+
+// A profile curve in the (r, z) half-plane, r >= 0, for surfaces of revolution.
+struct Profile {
+  enum class Curve {
+    polyline,  // the points themselves
+    bezier,    // cubic Bezier pieces: 3k + 1 control points
+    bspline,   // uniform cubic B-spline: at least 4 control points
+  } curve = Curve::polyline;
+  std::vector<glm::vec2> points;  // (r, z)
+  int samples = 16;               // points per Bezier piece or B-spline span
+  float crease_angle = 30.0f;     // degrees: sharper profile corners get split normals
+};
+
+// The surface of revolution of `profile` about the z axis: `segments` steps
+// over `angle` degrees (360: closed). Normals come from the profile's tangent:
+// N is along (z' cos theta, z' sin theta, -r'), oriented outward, and along the
+// axis where r = 0. Throws std::invalid_argument for a profile that is too short.
+Mesh make_revolve(const Profile& profile, int segments, float angle = 360.0f);
+
+}  // namespace glint

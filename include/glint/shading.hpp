@@ -8,6 +8,7 @@
 // Everything here is in eye space: the camera at the origin looking down -z.
 #pragma once
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 

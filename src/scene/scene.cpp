@@ -382,6 +382,49 @@ Mesh read_shape(const Reader& r, const std::string& kind, const Json& j, const s
     check(double(slices + 1) * (rings + 1), 2.0 * slices * rings);
     return make_torus(major, minor, slices, rings);
   }
+  if (kind == "revolve") {
+    keys({"profile", "curve", "segments", "samples", "angle", "creaseAngle"});
+    Profile profile;
+    if (j.contains("curve")) {
+      const std::string& curve = r.string(j["curve"], path + ".curve");
+      if (curve == "polyline")
+        profile.curve = Profile::Curve::polyline;
+      else if (curve == "bezier")
+        profile.curve = Profile::Curve::bezier;
+      else if (curve == "bspline")
+        profile.curve = Profile::Curve::bspline;
+      else
+        r.fail(path + ".curve", "must be \"polyline\", \"bezier\" or \"bspline\", found \"" + curve + "\"" +
+                                    suggestion(curve, {"polyline", "bezier", "bspline"}));
+    }
+    if (!j.contains("profile")) r.fail(path, "missing key 'profile' (a list of [r, z] points)");
+    const Json& points = j["profile"];
+    const std::string pp = path + ".profile";
+    if (!points.is_array()) r.fail(pp, std::string("expected an array of [r, z] points, found ") + type_name(points));
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto v = r.numbers(points[i], Reader::index(pp, i), 2, 2);
+      if (v[0] < 0.0f)
+        r.fail(Reader::index(pp, i) + "[0]", "r must be >= 0 (the half-plane), found " + Reader::format(v[0]));
+      profile.points.emplace_back(v[0], v[1]);
+    }
+    const int segments = count("segments", 32, 1);
+    profile.samples = count("samples", 16, 1);
+    const float angle = j.contains("angle") ? r.number(j["angle"], path + ".angle") : 360.0f;
+    if (!(angle > 0.0f && angle <= 360.0f))
+      r.fail(path + ".angle", "must be in (0, 360], found " + Reader::format(angle));
+    if (j.contains("creaseAngle")) {
+      profile.crease_angle = r.number(j["creaseAngle"], path + ".creaseAngle");
+      if (!(profile.crease_angle >= 0.0f && profile.crease_angle <= 180.0f))
+        r.fail(path + ".creaseAngle", "must be in [0, 180] degrees, found " + Reader::format(profile.crease_angle));
+    }
+    check(2.0 * double(profile.points.size()) * profile.samples * (segments + 1),
+          4.0 * double(profile.points.size()) * profile.samples * segments);
+    try {
+      return make_revolve(profile, segments, angle);
+    } catch (const std::invalid_argument& e) {
+      r.fail(pp, e.what());
+    }
+  }
   keys({"radius", "height", "slices", "caps"});  // cylinder, cone
   const float radius = positive("radius", 1.0f), height = positive("height", 2.0f);
   const int slices = count("slices", 32, 3);
@@ -477,16 +520,16 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string p = Reader::index("objects", i);
     const Json& o = objects[i];
-    r.expect_object(
-        o, p,
-        {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "material", "backMaterial", "transform"});
+    r.expect_object(o, p,
+                    {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve", "material",
+                     "backMaterial", "transform"});
     std::vector<std::string> shapes;
-    for (const char* key : {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus"})
+    for (const char* key : {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve"})
       if (o.contains(key)) shapes.emplace_back(key);
     if (shapes.empty())
-      r.fail(
-          p,
-          "missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, torus)");
+      r.fail(p,
+             "missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, "
+             "torus, revolve)");
     if (shapes.size() > 1) r.fail(p, "has both '" + shapes[0] + "' and '" + shapes[1] + "'; an object has one shape");
     Object obj;
     if (o.contains("material")) obj.material = material_ref(r, o["material"], p + ".material", named);
