@@ -54,14 +54,20 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 // The closest of `choices` to `word`, when it is close enough to be a typo.
-std::string suggestion(std::string_view word, std::initializer_list<std::string_view> choices) {
+// `prefix` is written before the suggested name ("preset:").
+template <class Names>
+std::string suggestion(std::string_view word, const Names& choices, std::string_view prefix = {}) {
   std::string_view best;
   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
-  for (std::string_view c : choices) {
+  for (const auto& choice : choices) {
+    const std::string_view c(choice);
     const std::size_t d = edit_distance(word, c);
     if (d < best_distance) best_distance = d, best = c;
   }
-  return best.empty() ? std::string() : " (did you mean '" + std::string(best) + "'?)";
+  return best.empty() ? std::string() : " (did you mean '" + std::string(prefix) + std::string(best) + "'?)";
+}
+std::string suggestion(std::string_view word, std::initializer_list<std::string_view> choices) {
+  return suggestion<std::initializer_list<std::string_view>>(word, choices);
 }
 
 const char* type_name(const Json& j) {
@@ -281,22 +287,18 @@ Material material_ref(const Reader& r, const Json& j, const std::string& path,
   if (j.is_string() && j.get_ref<const std::string&>().rfind("preset:", 0) == 0) {
     const std::string preset = j.get_ref<const std::string&>().substr(7);
     if (const auto m = find_material_preset(preset)) return *m;
-    std::string hint;
-    std::size_t best = std::max<std::size_t>(2, preset.size() / 3) + 1;
-    for (const MaterialPreset& p : material_presets())
-      if (const auto d = edit_distance(preset, p.name); d < best)
-        best = d, hint = " (did you mean 'preset:" + std::string(p.name) + "'?)";
-    r.fail(path, "no material preset named '" + preset + "'" + hint + "; `glint materials` lists them");
+    std::vector<std::string_view> names;
+    for (const MaterialPreset& p : material_presets()) names.push_back(p.name);
+    r.fail(path, "no material preset named '" + preset + "'" + suggestion(preset, names, "preset:") +
+                     "; `glint materials` lists them");
   }
   if (j.is_string()) {
     const std::string& name = j.get_ref<const std::string&>();
     const auto it = named.find(name);
     if (it != named.end()) return it->second;
-    std::string hint;
-    std::size_t best = std::max<std::size_t>(2, name.size() / 3) + 1;
-    for (const auto& [n, m] : named)
-      if (const auto d = edit_distance(name, n); d < best) best = d, hint = " (did you mean '" + n + "'?)";
-    r.fail(path, "no material named '" + name + "' in materials" + hint);
+    std::vector<std::string_view> names;
+    for (const auto& entry : named) names.push_back(entry.first);
+    r.fail(path, "no material named '" + name + "' in materials" + suggestion(name, names));
   }
   if (!j.is_object())
     r.fail(path, std::string("expected a material name or an inline material, found ") + type_name(j));
