@@ -61,6 +61,46 @@ TEST_F(Obj, SmoothNormalsAreAreaWeighted) {
   compute_smooth_normals(m);
   const Vec3 expected = glm::normalize(Vec3(-1.0f, 0.0f, 16.0f));  // areas 8 and 0.5
   EXPECT_NEAR(glm::distance(m.normals[0], expected), 0.0f, 1e-6f);
+  // Angle-weighted: both faces meet vertex 0 at 90 degrees, so they count alike.
+  Mesh a = m;
+  compute_normals(a, {.weighting = NormalOptions::Weighting::angle});
+  EXPECT_NEAR(glm::distance(a.normals[a.indices[0]], glm::normalize(Vec3(-1.0f, 0.0f, 1.0f))), 0.0f, 1e-6f);
+}
+
+// A unit cube with shared corners and no normals, as many OBJ files have it.
+const char* cube_obj =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+TEST_F(Obj, NormalOptionsCreaseAndFacet) {
+  // Area weighting leans towards the faces whose two triangles both meet a
+  // corner; angle weighting counts each face's 90 degrees: the diagonal.
+  const Mesh smooth = load_obj(write("c1.obj", cube_obj));
+  EXPECT_EQ(smooth.positions.size(), 8u);
+  const Mesh angled =
+      load_obj(write("c0.obj", cube_obj), nullptr, SIZE_MAX, {.weighting = NormalOptions::Weighting::angle});
+  ASSERT_EQ(angled.positions.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_GT(glm::dot(smooth.normals[i], glm::normalize(smooth.positions[i] - Vec3(0.5f))), 0.9f);
+    EXPECT_NEAR(glm::dot(angled.normals[i], glm::normalize(angled.positions[i] - Vec3(0.5f))), 1.0f, 1e-5f);
+  }
+  const Mesh creased = load_obj(write("c2.obj", cube_obj), nullptr, SIZE_MAX, {.crease_angle = 30.0f});
+  EXPECT_EQ(creased.positions.size(), 24u);
+  for (const Vec3& n : creased.normals)
+    EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1.0f, 1e-6f);
+  const Mesh faceted = load_obj(write("c3.obj", cube_obj), nullptr, SIZE_MAX, {.faceted = true});
+  EXPECT_EQ(faceted.positions.size(), 24u);
+}
+
+TEST_F(Obj, SmoothingGroupsAreHonoured) {
+  EXPECT_EQ(load_obj(write("g1.obj", std::string("s off\n") + cube_obj)).positions.size(), 24u);
+  EXPECT_EQ(load_obj(write("g2.obj", std::string("s 1\n") + cube_obj)).positions.size(), 8u);
+  // Two groups: the top face smooth on its own, the rest smooth together.
+  const std::string two = std::string(cube_obj).insert(std::string(cube_obj).find("f 5 6 7 8"), "s 2\n");
+  const Mesh m = load_obj(
+      write("g3.obj", "s 1\n" + two.substr(0, two.find("f 1 2 6 5")) + "s 1\n" + two.substr(two.find("f 1 2 6 5"))));
+  EXPECT_EQ(m.positions.size(), 12u);  // the top's 4 corners apart from the other 8
+  EXPECT_NE(error_of("v 0 0 0\ns smooth\n").find("is not a smoothing group"), std::string::npos);
 }
 
 TEST_F(Obj, UsesTheMtlMaterial) {

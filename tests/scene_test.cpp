@@ -196,6 +196,27 @@ TEST(Scene, GeneratedShapes) {
   }
 }
 
+TEST(Scene, NormalOptionsForMeshesWithoutNormals) {
+  const auto tmp = std::filesystem::temp_directory_path() / "glint_scene_normals";
+  std::filesystem::create_directories(tmp);
+  std::ofstream(tmp / "q.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0\nf 1 2 3\nf 1 3 4\n";
+  const Scene s = parse_scene(R"({"objects": [{"mesh": "q.obj"}, {"mesh": "q.obj", "normals": {"faceted": true}},
+    {"mesh": "q.obj", "normals": {"weighting": "angle", "creaseAngle": 10}}, {"mesh": "q.obj"}]})",
+                              tmp / "s.json");
+  EXPECT_EQ(s.objects[0].mesh->positions.size(), 4u);
+  EXPECT_EQ(s.objects[1].mesh->positions.size(), 6u);  // the two faces apart
+  EXPECT_EQ(s.objects[2].mesh->positions.size(), 6u);  // they meet at more than 10 degrees
+  EXPECT_EQ(s.objects[0].mesh, s.objects[3].mesh);
+  EXPECT_NE(s.objects[0].mesh, s.objects[1].mesh);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/plane.obj", "normals": {"weighting": "angel"}}]})")
+                .find("did you mean 'angle'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/plane.obj", "normals": {"creaseAngle": 200}}]})")
+                .find("at objects[0].normals.creaseAngle"),
+            std::string::npos);
+  std::filesystem::remove_all(tmp);
+}
+
 TEST(Scene, MeshesAreSharedAndMtlMaterialsUsed) {
   const auto tmp = std::filesystem::temp_directory_path() / "glint_scene_test";
   std::filesystem::create_directories(tmp);

@@ -22,14 +22,33 @@ struct Mesh {
   std::size_t triangle_count() const noexcept { return indices.size() / 3; }
 };
 
+// How normals are made for a mesh that has none.
+struct NormalOptions {
+  enum class Weighting {
+    area,   // each face counts by its area
+    angle,  // each face counts by its angle at the vertex
+  } weighting = Weighting::area;
+  float crease_angle = 180.0f;  // degrees: faces meeting at a sharper angle do not share normals
+  bool faceted = false;         // every face its own normal (flat look under any shading)
+};
+
 // Loads an OBJ file. `vn` normals are used where every face corner has one;
 // otherwise smooth normals are computed. The first MTL material used by a face
 // becomes `material` (Ke, Ka, Kd, Ks, Ns). Errors name the file and line; a
 // mesh that would take more than max_bytes is refused while it is read.
-Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr, std::size_t max_bytes = SIZE_MAX);
+// Without `vn` normals, they are made with `normals` (default: area-weighted,
+// smooth) and the file's smoothing groups, when it has `s` statements.
+Mesh load_obj(const std::filesystem::path& path, Warnings* warnings = nullptr, std::size_t max_bytes = SIZE_MAX,
+              const NormalOptions& normals = {});
 
 // Replaces the normals by area-weighted averages of the face normals at each vertex.
 void compute_smooth_normals(Mesh& mesh);
+
+// Normals from the faces, splitting vertices where faces do not share a
+// normal (crease angle, faceted, or different smoothing groups). `groups`, if
+// given, holds each triangle's OBJ smoothing group: faces share normals only
+// within a nonzero group; group 0 ("s off") is faceted.
+void compute_normals(Mesh& mesh, const NormalOptions& options, const std::vector<std::uint32_t>* groups = nullptr);
 
 // A cube centred at the origin, edges `size` long, one flat normal per face.
 Mesh make_cube(float size);

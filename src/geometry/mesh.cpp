@@ -1,7 +1,9 @@
 #include "glint/mesh.hpp"
 
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -29,6 +31,72 @@ void compute_smooth_normals(Mesh& mesh) {
     const float len = glm::length(n);
     n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
   }
+}
+
+void compute_normals(Mesh& mesh, const NormalOptions& options, const std::vector<std::uint32_t>* groups) {
+  const std::size_t triangles = mesh.triangle_count();
+  const std::size_t vertices = mesh.positions.size();
+  // Face normals: the cross product, twice the area long; and the unit ones.
+  std::vector<Vec3> face(triangles), unit(triangles);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const Vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
+               c = mesh.positions[mesh.indices[3 * t + 2]];
+    face[t] = glm::cross(b - a, c - a);
+    if (!std::isfinite(face[t].x + face[t].y + face[t].z)) face[t] = Vec3(0.0f);
+    const float len = glm::length(face[t]);
+    unit[t] = len > 0.0f ? face[t] / len : Vec3(0.0f);
+  }
+  // The corners around each vertex.
+  std::vector<std::uint32_t> start(vertices + 1, 0), corners(3 * triangles);
+  for (std::size_t c = 0; c < 3 * triangles; ++c) ++start[mesh.indices[c] + 1];
+  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t c = 0; c < 3 * triangles; ++c) corners[fill[mesh.indices[c]]++] = static_cast<std::uint32_t>(c);
+  }
+  const float crease = std::cos(glm::radians(std::clamp(options.crease_angle, 0.0f, 180.0f)));
+  auto weight = [&](std::size_t corner) {
+    const std::size_t t = corner / 3;
+    if (options.weighting == NormalOptions::Weighting::area) return face[t];
+    // The face's angle at this corner.
+    const std::size_t k = corner % 3;
+    const Vec3 p = mesh.positions[mesh.indices[corner]];
+    const Vec3 e1 = mesh.positions[mesh.indices[3 * t + (k + 1) % 3]] - p;
+    const Vec3 e2 = mesh.positions[mesh.indices[3 * t + (k + 2) % 3]] - p;
+    const float l = glm::length(e1) * glm::length(e2);
+    const float angle = l > 0.0f ? std::acos(std::clamp(glm::dot(e1, e2) / l, -1.0f, 1.0f)) : 0.0f;
+    return angle * unit[t];
+  };
+  Mesh out;
+  out.material = mesh.material;
+  out.indices.resize(3 * triangles);
+  std::vector<std::vector<std::pair<Vec3, std::uint32_t>>> made(vertices);  // per vertex: the normals made so far
+  for (std::size_t c = 0; c < 3 * triangles; ++c) {
+    const std::uint32_t v = mesh.indices[c];
+    const std::size_t t = c / 3;
+    const std::uint32_t group = groups ? (*groups)[t] : 1u;
+    Vec3 sum(0.0f);
+    for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+      const std::size_t other = corners[i], u = other / 3;
+      const bool shared = u == t || (!options.faceted && group != 0 && (!groups || (*groups)[u] == group) &&
+                                     glm::dot(unit[t], unit[u]) >= crease);
+      if (shared) sum += weight(other);
+    }
+    const float len = glm::length(sum);
+    const Vec3 normal = len > 0.0f ? sum / len : (glm::length(unit[t]) > 0.0f ? unit[t] : Vec3(0.0f, 0.0f, 1.0f));
+    std::uint32_t index = 0;
+    bool found = false;
+    for (const auto& [n, i] : made[v])
+      if (n == normal) index = i, found = true;
+    if (!found) {
+      index = static_cast<std::uint32_t>(out.positions.size());
+      out.positions.push_back(mesh.positions[v]);
+      out.normals.push_back(normal);
+      made[v].emplace_back(normal, index);
+    }
+    out.indices[c] = index;
+  }
+  mesh = std::move(out);
 }
 
 namespace {

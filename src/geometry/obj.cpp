@@ -67,6 +67,9 @@ class ObjParser {
   std::vector<std::int32_t> corner_normal;
   bool all_normals = true;
   bool paired = true;
+  bool has_groups = false;                 // the file has `s` statements
+  std::uint32_t group = 0;                 // the smoothing group in force (0: off)
+  std::vector<std::uint32_t> face_groups;  // each triangle's group
   std::vector<std::string> mtllibs;
   std::string first_material;  // the usemtl in force at the first face
   std::string current_material;
@@ -164,6 +167,7 @@ class ObjParser {
         corner_position.insert(corner_position.end(),
                                {std::uint32_t(first_p), std::uint32_t(prev_p), std::uint32_t(p)});
         if (!paired) corner_normal.insert(corner_normal.end(), {first_n, prev_n, n});
+        if (has_groups) face_groups.push_back(group);
       }
       prev_p = p, prev_n = n;
       ++corners;
@@ -186,6 +190,19 @@ class ObjParser {
       ++texcoords;
     } else if (kind == "f") {
       face(pos, end, kind_at);
+    } else if (kind == "s") {
+      std::string_view value;
+      if (!token(pos, end, value)) fail(kind_at, "'s' needs a smoothing group (a number or off)");
+      if (!has_groups) face_groups.assign(corner_position.size() / 3, 0);  // faces so far: no group
+      has_groups = true;
+      if (value == "off") {
+        group = 0;
+      } else {
+        const auto r = std::from_chars(value.data(), value.data() + value.size(), group);
+        if (r.ec != std::errc() || r.ptr != value.data() + value.size())
+          fail(static_cast<std::size_t>(value.data() - text_.data()),
+               "'" + std::string(value) + "' is not a smoothing group (a number or off)");
+      }
     } else if (kind == "mtllib" || kind == "usemtl") {
       while (pos < end && is_space(text_[pos])) ++pos;
       std::size_t stop = end;
@@ -240,7 +257,8 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
 
 }  // namespace
 
-Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t max_bytes) {
+Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t max_bytes,
+              const NormalOptions& normal_options) {
   const std::string file = path.string();
   // Read in blocks of whole lines, so the file's text never has to be in memory at once.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -319,7 +337,13 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   } else {
     mesh.positions = std::move(parser.positions);
     mesh.indices = std::move(parser.corner_position);
-    compute_smooth_normals(mesh);
+    const NormalOptions defaults;
+    const bool plain = !parser.has_groups && !normal_options.faceted &&
+                       normal_options.weighting == defaults.weighting && normal_options.crease_angle >= 180.0f;
+    if (plain)
+      compute_smooth_normals(mesh);  // one normal per vertex, no splitting
+    else
+      compute_normals(mesh, normal_options, parser.has_groups ? &parser.face_groups : nullptr);
   }
   for (Vec3& n : mesh.normals) {
     const float len = glm::length(n);

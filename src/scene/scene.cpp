@@ -337,6 +337,29 @@ std::vector<TransformStep> read_transform(const Reader& r, const Json& j, const 
   return steps;
 }
 
+// How normals are made for an OBJ without `vn`.
+NormalOptions read_normal_options(const Reader& r, const Json& j, const std::string& path) {
+  r.expect_object(j, path, {"weighting", "creaseAngle", "faceted"});
+  NormalOptions n;
+  if (j.contains("weighting")) {
+    const std::string& w = r.string(j["weighting"], path + ".weighting");
+    if (w == "area")
+      n.weighting = NormalOptions::Weighting::area;
+    else if (w == "angle")
+      n.weighting = NormalOptions::Weighting::angle;
+    else
+      r.fail(path + ".weighting",
+             "must be \"area\" or \"angle\", found \"" + w + "\"" + suggestion(w, {"area", "angle"}));
+  }
+  if (j.contains("creaseAngle")) {
+    n.crease_angle = r.number(j["creaseAngle"], path + ".creaseAngle");
+    if (!(n.crease_angle >= 0.0f && n.crease_angle <= 180.0f))
+      r.fail(path + ".creaseAngle", "must be in [0, 180] degrees, found " + Reader::format(n.crease_angle));
+  }
+  if (j.contains("faceted")) n.faceted = r.boolean(j["faceted"], path + ".faceted");
+  return n;
+}
+
 // A generated shape: its parameters, each optional with a default.
 Mesh read_shape(const Reader& r, const std::string& kind, const Json& j, const std::string& path,
                 std::size_t max_mesh_bytes) {
@@ -518,12 +541,13 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   const Json& objects = root["objects"];
   if (!objects.is_array()) r.fail("objects", std::string("expected an array, found ") + type_name(objects));
 
-  std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes;
+  // Meshes by file and normal options: objects that name the same ones share them.
+  std::map<std::pair<std::filesystem::path, std::string>, std::shared_ptr<const Mesh>> meshes;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string p = Reader::index("objects", i);
     const Json& o = objects[i];
     r.expect_object(o, p,
-                    {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve", "material",
+                    {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve", "normals", "material",
                      "backMaterial", "transform"});
     std::vector<std::string> shapes;
     for (const char* key : {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve"})
@@ -547,12 +571,17 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
     const std::string& mesh_name = r.string(o["mesh"], p + ".mesh");
     if (mesh_name.empty()) r.fail(p + ".mesh", "must name an OBJ file");
     const std::filesystem::path mesh_path = r.resolve(mesh_name);
-    auto& mesh = meshes[mesh_path];
+    NormalOptions normal_options;
+    if (o.contains("normals")) normal_options = read_normal_options(r, o["normals"], p + ".normals");
+    const std::string options_key = std::to_string(int(normal_options.weighting)) + "/" +
+                                    std::to_string(normal_options.crease_angle) + "/" +
+                                    std::to_string(normal_options.faceted);
+    auto& mesh = meshes[{mesh_path, options_key}];
     if (!mesh) {
       std::error_code ec;
       if (!std::filesystem::is_regular_file(mesh_path, ec))
         r.fail(p + ".mesh", "cannot open mesh file '" + mesh_path.string() + "'");
-      mesh = std::make_shared<const Mesh>(load_obj(mesh_path, warnings, max_mesh_bytes));
+      mesh = std::make_shared<const Mesh>(load_obj(mesh_path, warnings, max_mesh_bytes, normal_options));
     }
     obj.mesh = mesh;
     if (!o.contains("material") && mesh->material) obj.material = *mesh->material;
