@@ -81,7 +81,7 @@ glint::RenderOptions render_options(const Flags& f) {
   }
   if (f.shading) {
     o.shading = glint::shading_from_string(*f.shading);
-    if (!o.shading) input_error("--shading: unknown shading '" + *f.shading + "' (flat, gouraud, phong)");
+    if (!o.shading) input_error("--shading: unknown shading '" + *f.shading + "' (flat, gouraud, phong, normals)");
   }
   o.max_memory = parse_bytes(f.max_memory);
   o.threads = f.threads.value_or(0);
@@ -168,7 +168,7 @@ void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--width", f.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--height", f.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--model", f.model, "illumination model: emissive, ambient, lambert, blinn-phong, phong");
-  app->add_option("--shading", f.shading, "shading: flat, gouraud, phong");
+  app->add_option("--shading", f.shading, "shading: flat, gouraud, phong, or normals (N as RGB)");
   app->add_option("--threads", f.threads, "worker threads (default: one per core)")->check(CLI::Range(1, 1024));
   app->add_option("--max-memory", f.max_memory,
                   "memory allowed for the image and for each mesh, e.g. 512MiB (default 4GiB)");

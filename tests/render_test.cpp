@@ -202,6 +202,23 @@ TEST(Raster, FlatShadingGivesOneColorPerTriangle) {
   EXPECT_EQ(img.pixel(40, 25)[0], c[0]);
 }
 
+TEST(Render, TheNormalsViewShowsNAsRgb) {
+  Scene s;
+  s.width = s.height = 33;
+  s.shading = Shading::normals;
+  Object o;
+  o.mesh = std::make_shared<Mesh>(make_sphere(1.0f, 64, 32));
+  o.back_material = o.material;
+  s.objects = {o};
+  const Image img = render(s);
+  const std::uint8_t* centre = img.pixel(16, 16);  // N = (0, 0, 1) in eye space
+  EXPECT_NEAR(centre[0], 128, 2);
+  EXPECT_NEAR(centre[1], 128, 2);
+  EXPECT_EQ(centre[2], 255);
+  EXPECT_GT(img.pixel(16, 8)[1], 160);   // above the centre N leans up: more green
+  EXPECT_GT(img.pixel(24, 16)[0], 160);  // to the right: more red
+}
+
 TEST(Render, ThreadCountsAndConcurrentRendersAgree) {
   Scene s = default_scene();
   s.width = 200;

@@ -31,6 +31,7 @@ enum class Shading {
   flat,     // one color per triangle: the face normal lit at the centroid
   gouraud,  // lit at the vertices, clamped colors interpolated
   phong,    // position and normal interpolated, normal renormalized, lit per pixel
+  normals,  // a debug view: phong's per-pixel normal N (eye space) shown as RGB = (N + 1) / 2
 };
 std::string_view to_string(Shading shading) noexcept;
 std::optional<Shading> shading_from_string(std::string_view name) noexcept;

@@ -92,7 +92,9 @@ class Pipeline {
         width_(options.width.value_or(scene.width)),
         height_(options.height.value_or(scene.height)),
         model_(options.model.value_or(scene.model)),
-        shading_(options.shading.value_or(scene.shading)),
+        shading_(options.shading.value_or(scene.shading) == Shading::normals ? Shading::phong
+                                                                             : options.shading.value_or(scene.shading)),
+        show_normals_(options.shading.value_or(scene.shading) == Shading::normals),
         threads_(options.threads > 0 ? options.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         lights_(eye_space_lights(scene)),
@@ -789,8 +791,18 @@ class Pipeline {
       // The kernel renormalizes the interpolated normal and negates it for back faces.
       KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
                      back, true};
-      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
-                   scene_.light_model, in, rgb);
+      if (show_normals_) {
+        // RGB = (N + 1) / 2 for the unit normal lighting would use.
+        for (std::size_t q = 0; q < n; ++q) {
+          Vec3 normal(in.nx[q], in.ny[q], in.nz[q]);
+          const float len = glm::length(normal);
+          normal = (len > 0.0f ? normal / len : normal) * (back ? -1.0f : 1.0f);
+          for (int c = 0; c < 3; ++c) rgb[c * n + q] = 0.5f * normal[c] + 0.5f, rgb[(3 + c) * n + q] = 0.0f;
+        }
+      } else {
+        shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                     scene_.light_model, in, rgb);
+      }
       const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
       for (std::size_t q = 0; q < n; ++q) {
         const std::uint16_t p = batch.pixels[q];
@@ -810,7 +822,8 @@ class Pipeline {
   const Scene& scene_;
   int width_, height_;
   IlluminationModel model_;
-  Shading shading_;
+  Shading shading_;    // normals is drawn as phong, with show_normals_
+  bool show_normals_;  // the normals debug view: N as RGB instead of lighting
   int threads_;
   std::vector<Light> lights_;
   const std::atomic<bool>* cancel_;

@@ -22,12 +22,14 @@ std::string_view to_string(Shading shading) noexcept {
       return "gouraud";
     case Shading::phong:
       return "phong";
+    case Shading::normals:
+      return "normals";
   }
   return "phong";
 }
 
 std::optional<Shading> shading_from_string(std::string_view name) noexcept {
-  for (auto s : {Shading::flat, Shading::gouraud, Shading::phong})
+  for (auto s : {Shading::flat, Shading::gouraud, Shading::phong, Shading::normals})
     if (to_string(s) == name) return s;
   return std::nullopt;
 }
@@ -519,8 +521,8 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
     const std::string& s = r.string(root["shading"], "shading");
     const auto shading = shading_from_string(s);
     if (!shading)
-      r.fail("shading", "unknown shading \"" + s + "\"; expected flat, gouraud or phong" +
-                            suggestion(s, {"flat", "gouraud", "phong"}));
+      r.fail("shading", "unknown shading \"" + s + "\"; expected flat, gouraud, phong or normals" +
+                            suggestion(s, {"flat", "gouraud", "phong", "normals"}));
     scene.shading = *shading;
   }
   if (root.contains("lightModel")) scene.light_model = read_light_model(r, root["lightModel"], "lightModel");
