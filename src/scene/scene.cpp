@@ -145,6 +145,23 @@ class Reader {
     return j.get_ref<const std::string&>();
   }
 
+  // One of the named values; otherwise an error that lists them, with a suggestion.
+  template <class E>
+  E choice(const Json& j, const std::string& path, std::initializer_list<std::pair<std::string_view, E>> values) const {
+    const std::string& given = string(j, path);
+    std::vector<std::string_view> names;
+    std::string list;
+    for (const auto& [name, value] : values) {
+      if (name == given) return value;
+      list += (names.empty()                       ? ""
+               : names.size() + 1 == values.size() ? " or "
+                                                   : ", ") +
+              ("\"" + std::string(name) + "\"");
+      names.push_back(name);
+    }
+    fail(path, "must be " + list + ", found \"" + given + "\"" + suggestion(given, names));
+  }
+
   // An array of `min`..`max` numbers.
   std::vector<float> numbers(const Json& j, const std::string& path, std::size_t min, std::size_t max) const {
     const std::string want = min == max ? std::to_string(min) : std::to_string(min) + " or " + std::to_string(max);
@@ -237,16 +254,9 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
     const auto p = r.numbers(j["position"], path + ".position", 3, 4);
     l.position = {p[0], p[1], p[2], p.size() == 4 ? p[3] : 1.0f};
   }
-  if (j.contains("space")) {
-    const std::string& space = r.string(j["space"], path + ".space");
-    if (space == "world")
-      s.space = LightSpace::world;
-    else if (space == "eye")
-      s.space = LightSpace::eye;
-    else
-      r.fail(path + ".space",
-             "must be \"world\" or \"eye\", found \"" + space + "\"" + suggestion(space, {"world", "eye"}));
-  }
+  if (j.contains("space"))
+    s.space =
+        r.choice<LightSpace>(j["space"], path + ".space", {{"world", LightSpace::world}, {"eye", LightSpace::eye}});
   if (j.contains("ambient")) l.ambient = r.color(j["ambient"], path + ".ambient");
   if (j.contains("diffuse")) l.diffuse = r.color(j["diffuse"], path + ".diffuse");
   if (j.contains("specular")) l.specular = r.color(j["specular"], path + ".specular");
@@ -343,16 +353,10 @@ std::vector<TransformStep> read_transform(const Reader& r, const Json& j, const 
 NormalOptions read_normal_options(const Reader& r, const Json& j, const std::string& path) {
   r.expect_object(j, path, {"weighting", "creaseAngle", "faceted"});
   NormalOptions n;
-  if (j.contains("weighting")) {
-    const std::string& w = r.string(j["weighting"], path + ".weighting");
-    if (w == "area")
-      n.weighting = NormalOptions::Weighting::area;
-    else if (w == "angle")
-      n.weighting = NormalOptions::Weighting::angle;
-    else
-      r.fail(path + ".weighting",
-             "must be \"area\" or \"angle\", found \"" + w + "\"" + suggestion(w, {"area", "angle"}));
-  }
+  if (j.contains("weighting"))
+    n.weighting = r.choice<NormalOptions::Weighting>(
+        j["weighting"], path + ".weighting",
+        {{"area", NormalOptions::Weighting::area}, {"angle", NormalOptions::Weighting::angle}});
   if (j.contains("creaseAngle")) {
     n.crease_angle = r.number(j["creaseAngle"], path + ".creaseAngle");
     if (!(n.crease_angle >= 0.0f && n.crease_angle <= 180.0f))
@@ -412,18 +416,11 @@ Mesh read_shape(const Reader& r, const std::string& kind, const Json& j, const s
   if (kind == "revolve") {
     keys({"profile", "curve", "segments", "samples", "angle", "creaseAngle"});
     Profile profile;
-    if (j.contains("curve")) {
-      const std::string& curve = r.string(j["curve"], path + ".curve");
-      if (curve == "polyline")
-        profile.curve = Profile::Curve::polyline;
-      else if (curve == "bezier")
-        profile.curve = Profile::Curve::bezier;
-      else if (curve == "bspline")
-        profile.curve = Profile::Curve::bspline;
-      else
-        r.fail(path + ".curve", "must be \"polyline\", \"bezier\" or \"bspline\", found \"" + curve + "\"" +
-                                    suggestion(curve, {"polyline", "bezier", "bspline"}));
-    }
+    if (j.contains("curve"))
+      profile.curve = r.choice<Profile::Curve>(j["curve"], path + ".curve",
+                                               {{"polyline", Profile::Curve::polyline},
+                                                {"bezier", Profile::Curve::bezier},
+                                                {"bspline", Profile::Curve::bspline}});
     if (!j.contains("profile")) r.fail(path, "missing key 'profile' (a list of [r, z] points)");
     const Json& points = j["profile"];
     const std::string pp = path + ".profile";
