@@ -22,6 +22,7 @@ pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
 pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
 pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-ft freetype2)
 find_package(TBB REQUIRED)
 
 # Warnings and sanitizers travel on an INTERFACE target.
@@ -52,12 +53,18 @@ add_library(glint_lib
   src/render/transform.cpp
   src/render/render.cpp
   src/render/kernels.cpp
-  src/image/image.cpp)
+  src/image/image.cpp
+  src/teach/canvas.cpp
+  src/teach/sheet.cpp
+  src/teach/terms.cpp
+  src/teach/lobe.cpp
+  src/teach/sweep.cpp)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib
   PUBLIC PkgConfig::GLM glint_warnings
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads PkgConfig::HWY TBB::tbb)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads PkgConfig::HWY TBB::tbb
+  PkgConfig::CAIRO)
 
 add_executable(glint_cli apps/glint.cpp)
 set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

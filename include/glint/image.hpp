@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 namespace glint {
@@ -17,6 +18,19 @@ struct Image {
   const std::uint8_t* pixel(int x, int y) const noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
 };
 
+// Linear RGB floats, first row at the top: a render before clamping.
+struct FloatImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgb;  // width * height * 3 floats
+
+  float* pixel(int x, int y) noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
+  const float* pixel(int x, int y) const noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
+};
+
+// Bytes as OpenGL writes a color to an 8-bit framebuffer: round(clamp(c, 0, 1) * 255).
+Image to_bytes(const FloatImage& image);
+
 // Writes PNG or PPM, chosen by the extension (.png, .ppm). The image is written
 // to a temporary file beside `path` and renamed into place, so a failure never
 // leaves a partial image. Throws InputError when the path cannot be written.
@@ -24,6 +38,16 @@ void write_image(const Image& image, const std::filesystem::path& path);
 
 // True when `path` ends in an extension write_image knows.
 bool is_image_path(const std::filesystem::path& path);
+
+// Writes a float image as PFM (Portable Float Map, little-endian, rows from
+// the bottom as the format has them), atomically as write_image.
+void write_pfm(const FloatImage& image, const std::filesystem::path& path);
+
+// Reads a PFM written by write_pfm (RGB, either byte order).
+FloatImage read_pfm(const std::filesystem::path& path);
+
+// Writes bytes to a file atomically as write_image does (for SVG and the like).
+void write_file(const std::filesystem::path& path, std::string_view bytes);
 
 // Reads a PNG written by write_image (or any 8-bit RGB/RGBA PNG).
 Image read_png(const std::filesystem::path& path);

@@ -56,6 +56,12 @@ std::size_t framebuffer_bytes(int width, int height) noexcept;
 // of range), and Cancelled when options.cancel turns true.
 Image render(const Scene& scene, const RenderOptions& options = {}, RenderTimings* timings = nullptr);
 
+// Renders the scene as `render` does but without clamping: every color is the
+// lighting equation's unclamped sum (per pixel for phong, per vertex then
+// interpolated for gouraud, per face for flat), in linear floats. Where no
+// color of the render clamps, rounding it to bytes gives `render`'s image.
+FloatImage render_unclamped(const Scene& scene, const RenderOptions& options = {});
+
 // A renderer that keeps its working buffers from one render to the next, for
 // many frames or many scenes in a row. One Renderer renders one scene at a
 // time; separate Renderers may run at once.
@@ -70,6 +76,8 @@ class Renderer {
   Image render(const Scene& scene, const RenderOptions& options = {}, RenderTimings* timings = nullptr);
   // The same into `image`, reusing its memory.
   void render(const Scene& scene, const RenderOptions& options, Image& image, RenderTimings* timings = nullptr);
+  // As glint::render_unclamped.
+  FloatImage render_unclamped(const Scene& scene, const RenderOptions& options = {});
 
   struct Workspace;
 

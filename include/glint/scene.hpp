@@ -8,8 +8,10 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -85,6 +87,35 @@ Scene load_scene(const std::filesystem::path& path, Warnings* warnings = nullptr
 // base of relative mesh paths.
 Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings = nullptr,
                   std::size_t max_mesh_bytes = SIZE_MAX);
+
+// A change to a scene file before it is read: the value at a JSON path
+// (`objects[0].material.shininess`, `lights[1].spotCutoff`, `model`) replaced.
+struct SceneOverride {
+  std::string path;   // keys joined by '.', array elements as [i]; missing object keys are created
+  std::string value;  // JSON text (40, [1,0,0], true, "x"), or else taken as a bare string (phong)
+};
+
+// `PATH=VALUE` as a SceneOverride; throws InputError when there is no '='.
+SceneOverride parse_override(const std::string& assignment);
+
+// Meshes already loaded, by file and normal options, for reading many
+// variants of one scene without loading its meshes again.
+struct MeshCache {
+  std::map<std::pair<std::filesystem::path, std::string>, std::shared_ptr<const Mesh>> meshes;
+};
+
+// load_scene and parse_scene with overrides applied, in order, to the file's
+// JSON before validation: the result is exactly the scene of a file written
+// with those values. A path that cannot be set (an index past the end, a key
+// of a number) throws InputError naming it; a value the scene cannot take is
+// reported by validation at its path, as in a file.
+Scene load_scene(const std::filesystem::path& path, std::span<const SceneOverride> overrides,
+                 Warnings* warnings = nullptr, std::size_t max_mesh_bytes = SIZE_MAX, MeshCache* cache = nullptr);
+Scene parse_scene(const std::string& text, const std::filesystem::path& file, std::span<const SceneOverride> overrides,
+                  Warnings* warnings = nullptr, std::size_t max_mesh_bytes = SIZE_MAX, MeshCache* cache = nullptr);
+
+// A scene file's text; throws InputError when it cannot be read.
+std::string read_scene_text(const std::filesystem::path& path);
 
 // The built-in default scene: a torus and a sphere lit the lecture's way.
 Scene default_scene();

@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -61,9 +62,12 @@ bool is_image_path(const std::filesystem::path& path) {
   return ext == ".png" || ext == ".ppm";
 }
 
-void write_image(const Image& image, const std::filesystem::path& path) {
+namespace {
+
+// Writes through `body` to a temporary file beside `path`, then renames it into place.
+template <class Body>
+void write_atomically(const std::filesystem::path& path, const char* what, Body body) {
   const std::string file = path.string();
-  if (!is_image_path(path)) throw InputError(file, "unknown image format (use .png or .ppm)");
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw InputError(file, "directory does not exist");
@@ -72,18 +76,79 @@ void write_image(const Image& image, const std::filesystem::path& path) {
   if (fd < 0) throw InputError(file, "cannot write here (permission denied or read-only)");
   File f(fdopen(fd, "wb"));
   bool ok = f != nullptr;
-  if (ok) ok = lower_extension(path) == ".png" ? write_png(image, f.get()) : write_ppm(image, f.get());
+  if (ok) ok = body(f.get());
   if (f) ok = std::fflush(f.get()) == 0 && ok;
   f.reset();
   if (!ok || std::rename(tmp.c_str(), file.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw InputError(file, "cannot write image");
+    throw InputError(file, std::string("cannot write ") + what);
   }
   // mkstemp makes the file 0600; give it the usual permissions.
   std::filesystem::permissions(path,
                                std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
                                    std::filesystem::perms::group_read | std::filesystem::perms::others_read,
                                ec);
+}
+
+}  // namespace
+
+Image to_bytes(const FloatImage& image) {
+  Image out;
+  out.width = image.width, out.height = image.height;
+  out.rgb.resize(image.rgb.size());
+  for (std::size_t i = 0; i < image.rgb.size(); ++i) {
+    const float c = image.rgb[i];
+    const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;  // NaN gives 0
+    out.rgb[i] = static_cast<std::uint8_t>(static_cast<int>(clamped * 255.0f + 0.5f));
+  }
+  return out;
+}
+
+void write_image(const Image& image, const std::filesystem::path& path) {
+  if (!is_image_path(path)) throw InputError(path.string(), "unknown image format (use .png or .ppm)");
+  const bool png = lower_extension(path) == ".png";
+  write_atomically(path, "image", [&](std::FILE* f) { return png ? write_png(image, f) : write_ppm(image, f); });
+}
+
+void write_pfm(const FloatImage& image, const std::filesystem::path& path) {
+  write_atomically(path, "image", [&](std::FILE* f) {
+    // A negative scale says little-endian; rows go from the bottom up.
+    if (std::fprintf(f, "PF\n%d %d\n-1.0\n", image.width, image.height) < 0) return false;
+    const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+    for (int y = image.height - 1; y >= 0; --y)
+      if (std::fwrite(image.pixel(0, y), sizeof(float), row, f) != row) return false;
+    return true;
+  });
+}
+
+FloatImage read_pfm(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  File f(std::fopen(file.c_str(), "rb"));
+  if (!f) throw InputError(file, "cannot open image");
+  char kind[3] = {};
+  FloatImage image;
+  double scale = 0;
+  if (std::fscanf(f.get(), "%2s %d %d %lf", kind, &image.width, &image.height, &scale) != 4 ||
+      std::string(kind) != "PF" || image.width < 1 || image.height < 1 || image.width > (1 << 20) ||
+      image.height > (1 << 20) || scale == 0 || std::fgetc(f.get()) == EOF)
+    throw InputError(file, "not an RGB PFM image");
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+  for (int y = image.height - 1; y >= 0; --y)
+    if (std::fread(image.pixel(0, y), sizeof(float), row, f.get()) != row) throw InputError(file, "truncated PFM");
+  if (scale > 0)  // big-endian data
+    for (float& v : image.rgb) {
+      std::uint32_t u;
+      std::memcpy(&u, &v, 4);
+      u = __builtin_bswap32(u);
+      std::memcpy(&v, &u, 4);
+    }
+  return image;
+}
+
+void write_file(const std::filesystem::path& path, std::string_view bytes) {
+  write_atomically(path, "file",
+                   [&](std::FILE* f) { return std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size(); });
 }
 
 Image read_png(const std::filesystem::path& path) {

@@ -33,7 +33,7 @@ HWY_INLINE V Clamp01(D d, V x) { return hn::Min(hn::Max(x, hn::Zero(d)), hn::Set
 // One vector of points.
 HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMaterial& m, IlluminationModel model,
                             const LightModel& lm, const float* px, const float* py, const float* pz, const float* nx,
-                            const float* ny, const float* nz, bool negate, bool normalize, float* r, float* g, float* b,
+                            const float* ny, const float* nz, bool negate, bool normalize, bool clamp, float* r, float* g, float* b,
                             float* sr, float* sg, float* sb) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const V Px = hn::LoadU(d, px), Py = hn::LoadU(d, py), Pz = hn::LoadU(d, pz);
@@ -124,9 +124,11 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
       SB = hn::MulAdd(s, hn::Set(d, m.specular[2] * l.specular[2]), SB);
     }
   }
-  if (lm.separate_specular) {
-    hn::StoreU(Clamp01(d, R), d, r), hn::StoreU(Clamp01(d, G), d, g), hn::StoreU(Clamp01(d, B), d, b);
-    hn::StoreU(Clamp01(d, SR), d, sr), hn::StoreU(Clamp01(d, SG), d, sg), hn::StoreU(Clamp01(d, SB), d, sb);
+  // Unclamped (clamp false) for renders before clamping; sums are then left to the caller.
+  const auto out = [&](V x) { return clamp ? Clamp01(d, x) : x; };
+  if (lm.separate_specular || !clamp) {
+    hn::StoreU(out(R), d, r), hn::StoreU(out(G), d, g), hn::StoreU(out(B), d, b);
+    hn::StoreU(out(SR), d, sr), hn::StoreU(out(SG), d, sg), hn::StoreU(out(SB), d, sb);
   } else {
     hn::StoreU(Clamp01(d, hn::Add(R, SR)), d, r);
     hn::StoreU(Clamp01(d, hn::Add(G, SG)), d, g);
@@ -143,14 +145,14 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   std::size_t i = 0;
   for (; i + lanes <= n; i += lanes)
     ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i, in.negate,
-                in.normalize, r + i, g + i, b + i, sr + i, sg + i, sb + i);
+                in.normalize, in.clamp, r + i, g + i, b + i, sr + i, sg + i, sb + i);
   if (i == n) return;
   // The tail, through padded buffers.
   constexpr std::size_t max_lanes = 64;
   HWY_ALIGN float buf[12][max_lanes] = {};
   const float* src[6] = {in.px, in.py, in.pz, in.nx, in.ny, in.nz};
   for (int k = 0; k < 6; ++k) std::copy(src[k] + i, src[k] + n, buf[k]);
-  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], in.negate, in.normalize, buf[6],
+  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], in.negate, in.normalize, in.clamp, buf[6],
               buf[7], buf[8], buf[9], buf[10], buf[11]);
   float* dst[6] = {r, g, b, sr, sg, sb};
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);

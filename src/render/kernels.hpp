@@ -37,10 +37,13 @@ struct KernelInput {
   std::size_t n;
   bool negate = false;     // light -N (back faces with two-sided lighting)
   bool normalize = false;  // renormalize N first (interpolated normals)
+  bool clamp = true;       // false: the unclamped sums, specular always apart in the secondary planes
 };
 
 // Writes 6 planes of n floats to `out`: the clamped primary r, g, b, then the
-// clamped secondary (separate specular; zero otherwise) r, g, b.
+// clamped secondary (separate specular; zero otherwise) r, g, b. Unclamped
+// (in.clamp false), the primary is emission + ambient + diffuse and the
+// secondary the specular term, whatever the light model's separate_specular.
 void shade_points(const KernelLights& lights, const KernelMaterial& material, IlluminationModel model,
                   const LightModel& light_model, const KernelInput& in, float* out);
 

@@ -87,7 +87,8 @@ namespace {
 
 class Pipeline {
  public:
-  Pipeline(const Scene& scene, const RenderOptions& options, Renderer::Workspace& w)
+  // Unclamped: colors are never clamped, and run() writes them to a float image too.
+  Pipeline(const Scene& scene, const RenderOptions& options, Renderer::Workspace& w, bool unclamped = false)
       : scene_(scene),
         width_(options.width.value_or(scene.width)),
         height_(options.height.value_or(scene.height)),
@@ -95,6 +96,7 @@ class Pipeline {
         shading_(options.shading.value_or(scene.shading) == Shading::normals ? Shading::phong
                                                                              : options.shading.value_or(scene.shading)),
         show_normals_(options.shading.value_or(scene.shading) == Shading::normals),
+        unclamped_(unclamped),
         threads_(options.threads > 0 ? options.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         lights_(eye_space_lights(scene)),
@@ -122,7 +124,7 @@ class Pipeline {
     if (shading_ == Shading::phong) {
       layout_.count = 6;  // eye position, eye normal
     } else if (shading_ == Shading::gouraud) {
-      layout_.secondary = scene.light_model.separate_specular;
+      layout_.secondary = scene.light_model.separate_specular || unclamped;
       const int color = layout_.secondary ? 6 : 3;
       layout_.count = two_sided ? 2 * color : color;
       layout_.back = two_sided ? color : -1;
@@ -130,8 +132,16 @@ class Pipeline {
     kernel_lights_ = make_kernel_lights(lights_);
   }
 
-  void run(Image& image, RenderTimings* timings) {
+  void run(Image& image, RenderTimings* timings, FloatImage* floats = nullptr) {
     using clock = std::chrono::steady_clock;
+    if (floats) {
+      floats->width = width_, floats->height = height_;
+      floats->rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
+      for (std::size_t i = 0; i < floats->rgb.size(); i += 3)
+        floats->rgb[i] = scene_.background.r, floats->rgb[i + 1] = scene_.background.g,
+        floats->rgb[i + 2] = scene_.background.b;
+      floats_ = floats->rgb.data();
+    }
     tbb::task_arena arena(threads_);
     arena.execute([&] {
       const auto t0 = clock::now();
@@ -233,7 +243,7 @@ class Pipeline {
   // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
   void light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz, const float* nx,
                    const float* ny, const float* nz, bool negate, float* out, int stride, int color) const {
-    KernelInput in{px, py, pz, nx, ny, nz, n, negate};
+    KernelInput in{px, py, pz, nx, ny, nz, n, negate, false, !unclamped_};
     thread_local std::vector<float> rgb;
     rgb.resize(6 * n);
     shade_points(kernel_lights_, make_kernel_material(m), model_, scene_.light_model, in, rgb.data());
@@ -260,11 +270,14 @@ class Pipeline {
       const Vec3 normal = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
       const Vec3 centroid = Vec3(eye_from_object * Vec4((p0 + p1 + p2) / 3.0f, 1.0f));
       float* out = &face_colors_[(face_base + f) * stride];
-      const Color c = glint::shade(model_, object.material, lights_, scene_.light_model, centroid, normal).combined();
+      const auto color = [&](const Material& m, Vec3 side_normal) {
+        const ShadeTerms terms = shade_terms(model_, m, lights_, scene_.light_model, centroid, side_normal);
+        return unclamped_ ? Vec3(terms.sum()) : Vec3(lit_color(terms, scene_.light_model).combined());
+      };
+      const Vec3 c = color(object.material, normal);
       out[0] = c.r, out[1] = c.g, out[2] = c.b;
       if (two_sided) {
-        const Color b =
-            glint::shade(model_, object.back_material, lights_, scene_.light_model, centroid, -normal).combined();
+        const Vec3 b = color(object.back_material, -normal);
         out[3] = b.r, out[4] = b.g, out[5] = b.b;
       }
     }
@@ -514,6 +527,7 @@ class Pipeline {
     image.width = width_;
     image.height = height_;
     image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
+    bytes_ = image.rgb.data();
     const bool timed = timings != nullptr;
     // One tile per task: tiles differ widely in work (background, silhouettes).
     tbb::parallel_for(
@@ -713,7 +727,7 @@ class Pipeline {
           }
         }
       }
-      out[0] = to_byte(c[0]), out[1] = to_byte(c[1]), out[2] = to_byte(c[2]);
+      put(out, c[0], c[1], c[2]);
     });
   }
 
@@ -780,7 +794,7 @@ class Pipeline {
       for (int a = 0; a < 6; ++a) soa[a * n_max + q] = (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv;
       batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
     });
-    const bool sep = scene_.light_model.separate_specular;
+    const bool sep = scene_.light_model.separate_specular || unclamped_;
     for (std::size_t b = 0; b < used; ++b) {
       PhongBatch& batch = s.batches[b];
       const std::size_t n = batch.n;
@@ -790,7 +804,7 @@ class Pipeline {
       const bool back = batch.key & 1u;
       // The kernel renormalizes the interpolated normal and negates it for back faces.
       KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
-                     back, true};
+                     back, true, !unclamped_};
       if (show_normals_) {
         // RGB = (N + 1) / 2 for the unit normal lighting would use.
         for (std::size_t q = 0; q < n; ++q) {
@@ -808,8 +822,17 @@ class Pipeline {
         const std::uint16_t p = batch.pixels[q];
         std::uint8_t* out = out_pixel(p % tile_size, p / tile_size);
         const float cr = sep ? r[q] + sr[q] : r[q], cg = sep ? g[q] + sg[q] : g[q], cb = sep ? bl[q] + sb[q] : bl[q];
-        out[0] = to_byte(cr), out[1] = to_byte(cg), out[2] = to_byte(cb);
+        put(out, cr, cg, cb);
       }
+    }
+  }
+
+  // Writes a pixel's color: as bytes, and unclamped to the float image when there is one.
+  void put(std::uint8_t* out, float r, float g, float b) const {
+    out[0] = to_byte(r), out[1] = to_byte(g), out[2] = to_byte(b);
+    if (floats_) {
+      float* f = floats_ + (out - bytes_);
+      f[0] = r, f[1] = g, f[2] = b;
     }
   }
 
@@ -824,6 +847,9 @@ class Pipeline {
   IlluminationModel model_;
   Shading shading_;    // normals is drawn as phong, with show_normals_
   bool show_normals_;  // the normals debug view: N as RGB instead of lighting
+  bool unclamped_;     // colors never clamped (render_unclamped)
+  float* floats_ = nullptr;                // the float image, laid out as the byte image
+  const std::uint8_t* bytes_ = nullptr;   // the byte image's first byte
   int threads_;
   std::vector<Light> lights_;
   const std::atomic<bool>* cancel_;
@@ -867,7 +893,11 @@ Image render(const Scene& scene, const RenderOptions& options, RenderTimings* ti
   return Renderer().render(scene, options, timings);
 }
 
-void Renderer::render(const Scene& scene, const RenderOptions& options, Image& image, RenderTimings* timings) {
+namespace {
+
+// Throws InputError for what a render cannot draw: a malformed mesh, or an
+// image of more than options.max_memory at `bytes_per_pixel`.
+void check_render(const Scene& scene, const RenderOptions& options, std::size_t bytes_per_pixel) {
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
   if (width < 1 || height < 1) throw InputError("", "image size must be at least 1x1");
@@ -889,12 +919,30 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, Image& i
           "", "the mesh refers to vertex " + std::to_string(*top) + " of " + std::to_string(mesh->positions.size()), 0,
           0, where);
   }
-  const std::size_t bytes = framebuffer_bytes(width, height);
+  const std::size_t bytes = framebuffer_bytes(width, height) / 3 * bytes_per_pixel;
   if (bytes > options.max_memory)
     throw InputError("", "a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +
                              std::to_string(bytes >> 20) + " MiB of framebuffer, over the limit of " +
                              std::to_string(options.max_memory >> 20) + " MiB (--max-memory)");
+}
+
+}  // namespace
+
+void Renderer::render(const Scene& scene, const RenderOptions& options, Image& image, RenderTimings* timings) {
+  check_render(scene, options, 3);
   Pipeline(scene, options, *workspace_).run(image, timings);
+}
+
+FloatImage Renderer::render_unclamped(const Scene& scene, const RenderOptions& options) {
+  check_render(scene, options, 3 + 3 * sizeof(float));
+  Image bytes;
+  FloatImage floats;
+  Pipeline(scene, options, *workspace_, true).run(bytes, nullptr, &floats);
+  return floats;
+}
+
+FloatImage render_unclamped(const Scene& scene, const RenderOptions& options) {
+  return Renderer().render_unclamped(scene, options);
 }
 
 }  // namespace glint

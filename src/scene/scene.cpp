@@ -457,11 +457,8 @@ Mesh read_shape(const Reader& r, const std::string& kind, const Json& j, const s
   return kind == "cylinder" ? make_cylinder(radius, height, slices, caps) : make_cone(radius, height, slices, caps);
 }
 
-}  // namespace
-
-Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings,
-                  std::size_t max_mesh_bytes) {
-  const std::string name = file.string();
+// The JSON document of a scene file, or InputError with line:col.
+Json parse_json(const std::string& text, const std::string& name) {
   Json root;
   try {
     root = Json::parse(text);
@@ -496,7 +493,70 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
     }
     throw InputError(name, "invalid JSON: " + what, line, col);
   }
+  return root;
+}
 
+// The value of an override: JSON when it parses as JSON, else a bare string
+// (so that `model=phong` needs no quotes).
+Json override_value(const std::string& text) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::exception&) {
+    return Json(text);
+  }
+}
+
+// Sets the value at an override's path, creating missing object keys on the way.
+void apply_override(Json& root, const SceneOverride& o, const std::string& file) {
+  const std::string& path = o.path;
+  auto fail = [&](const std::string& message, const std::string& where) {
+    throw InputError(file, message, 0, 0, where.empty() ? path : where);
+  };
+  Json* at = &root;
+  std::string where;  // the path walked so far
+  std::size_t i = 0;
+  if (path.empty()) fail("an override needs a JSON path (PATH=VALUE)", "");
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      const std::string digits = path.substr(i + 1, close == std::string::npos ? std::string::npos : close - i - 1);
+      if (close == std::string::npos || digits.empty() || digits.size() > 9 ||
+          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        fail("not a JSON path: '[' must hold an array index, as in lights[0]", "");
+      const std::size_t index = std::stoul(digits);
+      if (!at->is_array())
+        fail(std::string("is ") + (at->is_null() ? "not set" : type_name(*at)) + ", not an array",
+             where.empty() ? "the scene" : where);
+      where += "[" + digits + "]";
+      if (index >= at->size())
+        fail("no element " + digits + ": the array has " + std::to_string(at->size()), where);
+      at = &(*at)[index];
+      i = close + 1;
+    } else {
+      if (path[i] == '.') {
+        if (where.empty() || i + 1 == path.size()) fail("not a JSON path: a '.' must stand between two keys", "");
+        ++i;
+      } else if (!where.empty()) {
+        fail("not a JSON path: expected '.' or '[' after " + where, "");
+      }
+      const std::size_t end = path.find_first_of(".[", i);
+      const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+      if (key.empty()) fail("not a JSON path: empty key", "");
+      if (at->is_null()) *at = Json::object();  // a missing object on the way
+      if (!at->is_object())
+        fail(std::string("is ") + type_name(*at) + ", not an object, so it has no key '" + key + "'",
+             where.empty() ? "the scene" : where);
+      where += (where.empty() ? "" : ".") + key;
+      at = &(*at)[key];
+      i = end == std::string::npos ? path.size() : end;
+    }
+  }
+  *at = override_value(o.value);
+}
+
+Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* warnings, std::size_t max_mesh_bytes,
+                 MeshCache* cache) {
+  const std::string name = file.string();
   const Reader r(name, file.parent_path());
   r.expect_object(
       root, "",
@@ -541,7 +601,8 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   if (!objects.is_array()) r.fail("objects", std::string("expected an array, found ") + type_name(objects));
 
   // Meshes by file and normal options: objects that name the same ones share them.
-  std::map<std::pair<std::filesystem::path, std::string>, std::shared_ptr<const Mesh>> meshes;
+  MeshCache local;
+  auto& meshes = cache ? cache->meshes : local.meshes;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string p = Reader::index("objects", i);
     const Json& o = objects[i];
@@ -591,13 +652,43 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file, Wa
   return scene;
 }
 
-Scene load_scene(const std::filesystem::path& path, Warnings* warnings, std::size_t max_mesh_bytes) {
+}  // namespace
+
+SceneOverride parse_override(const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("", "'" + assignment + "' is not PATH=VALUE (e.g. objects[0].material.shininess=40)");
+  return {assignment.substr(0, eq), assignment.substr(eq + 1)};
+}
+
+Scene parse_scene(const std::string& text, const std::filesystem::path& file, Warnings* warnings,
+                  std::size_t max_mesh_bytes) {
+  return read_scene(parse_json(text, file.string()), file, warnings, max_mesh_bytes, nullptr);
+}
+
+Scene parse_scene(const std::string& text, const std::filesystem::path& file, std::span<const SceneOverride> overrides,
+                  Warnings* warnings, std::size_t max_mesh_bytes, MeshCache* cache) {
+  Json root = parse_json(text, file.string());
+  for (const SceneOverride& o : overrides) apply_override(root, o, file.string());
+  return read_scene(root, file, warnings, max_mesh_bytes, cache);
+}
+
+std::string read_scene_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
   if (!in || std::filesystem::is_directory(path, ec)) throw InputError(path.string(), "cannot open scene file");
   std::ostringstream s;
   s << in.rdbuf();
-  return parse_scene(s.str(), path, warnings, max_mesh_bytes);
+  return s.str();
+}
+
+Scene load_scene(const std::filesystem::path& path, Warnings* warnings, std::size_t max_mesh_bytes) {
+  return parse_scene(read_scene_text(path), path, warnings, max_mesh_bytes);
+}
+
+Scene load_scene(const std::filesystem::path& path, std::span<const SceneOverride> overrides, Warnings* warnings,
+                 std::size_t max_mesh_bytes, MeshCache* cache) {
+  return parse_scene(read_scene_text(path), path, overrides, warnings, max_mesh_bytes, cache);
 }
 
 }  // namespace glint

@@ -1,0 +1,75 @@
+// Parameter sweeps and side-by-side comparisons: many renders of one scene,
+// laid out as a labelled contact sheet.
+#pragma once
+
+#include "glint/render.hpp"
+#include "glint/sheet.hpp"
+
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace glint {
+
+// One swept key: its JSON path and the values it takes (JSON text or bare strings).
+struct Vary {
+  std::string path;
+  std::vector<std::string> values;
+};
+
+// `PATH=v1,v2,...` as a Vary. Values are split at commas outside brackets and
+// quotes, so colors may be given as [1,0,0],[0,1,0]. Throws InputError.
+Vary parse_vary(const std::string& text);
+
+struct SweepCell {
+  std::vector<SceneOverride> overrides;  // the fixed overrides, then one value of each Vary
+  Image image;
+};
+
+struct SweepResult {
+  int columns = 1;               // values of the first Vary
+  int rows = 1;                  // the product of the others' counts
+  std::vector<SweepCell> cells;  // row by row; the last Vary changes fastest down the rows
+  Sheet sheet;                   // the cells with row and column labels
+};
+
+// Renders the scene in `text` (read from `file`) once for each combination of
+// the values, with `fixed` applied first. Every combination is read and
+// validated before any is rendered, so a bad value fails fast naming its path;
+// meshes are loaded once. Cells render in parallel; `progress(done, total)`
+// is called as they finish (from any thread, one call at a time).
+SweepResult sweep(const std::string& text, const std::filesystem::path& file, std::span<const Vary> varies,
+                  std::span<const SceneOverride> fixed, const RenderOptions& options,
+                  const std::function<void(int, int)>& progress = {}, Warnings* warnings = nullptr);
+
+// What a comparison varies.
+enum class CompareBy {
+  model,    // blinn-phong, phong
+  shading,  // flat, gouraud, phong
+};
+
+struct Difference {
+  std::string label;    // "|phong - blinn-phong|"
+  int max = 0;          // largest channel difference, 0..255
+  std::size_t pixels = 0;  // pixels that differ in any channel
+  int amplify = 1;      // the difference image is |a - b| times this
+  Image image;
+};
+
+struct Comparison {
+  std::vector<std::string> names;  // the renders, left to right
+  std::vector<Image> renders;
+  std::vector<Difference> differences;  // each render but the last against the last
+  Sheet sheet;                          // renders on top, differences under them
+};
+
+// Renders the scene each way and the amplified differences. `amplify` 0
+// chooses the largest power of two (up to 64) that keeps the largest
+// difference at most 255.
+Comparison compare(const Scene& scene, CompareBy by, const RenderOptions& options, int amplify = 0);
+
+// The absolute difference of two images of one size, times `amplify`, clamped.
+Difference difference(const Image& a, const Image& b, int amplify = 0);
+
+}  // namespace glint

@@ -1,0 +1,317 @@
+#include "glint/lobe.hpp"
+
+#include "teach/canvas.hpp"
+
+#include <cairo-svg.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace glint {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr unsigned palette[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0x17becf};
+constexpr unsigned ink = 0x202020, grid = 0xd0d0d0;
+
+Material lobe_material(const Lobe& lobe) {
+  Material m;
+  m.diffuse = {lobe.kd, lobe.kd, lobe.kd, 1.0f};
+  m.specular = {lobe.ks, lobe.ks, lobe.ks, 1.0f};
+  m.shininess = lobe.ns;
+  return m;
+}
+
+std::string number(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
+  return buf;
+}
+
+// The smallest of 1, 2, 5 x 10^k at least `x`.
+double nice_step(double x) {
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= x) return m * p;
+  return 10 * p;
+}
+
+// An arrow from the plot's origin along the angle `theta` (degrees from N), `length` pixels.
+void arrow(cairo_t* cr, double cx, double cy, double theta, double length, const std::string& label, bool dashed) {
+  const double a = theta * pi / 180, dx = std::sin(a), dy = -std::cos(a);
+  const double ex = cx + dx * length, ey = cy + dy * length;
+  if (dashed) {
+    const double dash[] = {6, 4};
+    cairo_set_dash(cr, dash, 2, 0);
+  }
+  cairo_move_to(cr, cx, cy);
+  cairo_line_to(cr, ex, ey);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  const double head = 10, spread = 0.4;
+  for (double s : {-spread, spread}) {
+    cairo_move_to(cr, ex, ey);
+    cairo_line_to(cr, ex - head * (dx * std::cos(s) - dy * std::sin(s)), ey - head * (dx * std::sin(s) + dy * std::cos(s)));
+  }
+  cairo_stroke(cr);
+  draw::text(cr, label, ex + dx * 16, ey + dy * 12, 15, draw::Align::center);
+}
+
+void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) {
+  draw::set_color(cr, 0xFFFFFF);
+  cairo_paint(cr);
+  // The polar plot: origin on the surface line, the upper half-plane above it.
+  const double legend_w = 0.36 * width;
+  const double radius = std::max(20.0, std::min((width - legend_w) / 2 - 70, height - 130.0));
+  const double cx = 70 + radius, cy = std::max(70 + radius, (height + radius) / 2 + 20);
+  constexpr int samples = 721;  // every quarter degree
+  double fmax = 0;
+  std::vector<std::vector<double>> values(lobes.size());
+  for (std::size_t l = 0; l < lobes.size(); ++l)
+    for (int k = 0; k < samples; ++k) {
+      const float theta = -90.0f + 180.0f * static_cast<float>(k) / (samples - 1);
+      values[l].push_back(lobe_value(lobes[l], theta));
+      fmax = std::max(fmax, values[l].back());
+    }
+  if (!(fmax > 0)) fmax = 1;
+  const double step = nice_step(fmax / 4), top = std::ceil(fmax / step - 1e-9) * step;
+  const double scale = radius / top;
+
+  // Grid: rings of equal f_r, spokes every 30 degrees.
+  cairo_set_line_width(cr, 1);
+  draw::set_color(cr, grid);
+  for (double r = step; r <= top + 1e-9; r += step) {
+    cairo_arc(cr, cx, cy, r * scale, pi, 2 * pi);
+    cairo_stroke(cr);
+  }
+  for (int deg = -90; deg <= 90; deg += 30) {
+    const double a = deg * pi / 180;
+    cairo_move_to(cr, cx, cy);
+    cairo_line_to(cr, cx + radius * std::sin(a), cy - radius * std::cos(a));
+    cairo_stroke(cr);
+  }
+  draw::set_color(cr, ink);
+  for (int deg = -90; deg <= 90; deg += 30) {
+    const double a = deg * pi / 180;
+    draw::text(cr, std::to_string(deg) + "°", cx + (radius + 18) * std::sin(a), cy - (radius + 14) * std::cos(a), 13,
+               deg < 0 ? draw::Align::right : deg > 0 ? draw::Align::left : draw::Align::center);
+  }
+  for (double r = step; r <= top + 1e-9; r += step)
+    draw::text(cr, number(static_cast<float>(r)), cx + r * scale, cy + 14, 12, draw::Align::center);
+  draw::text(cr, "f_r", cx + radius + 8, cy + 14, 12, draw::Align::left);
+  // The surface.
+  cairo_set_line_width(cr, 2.5);
+  cairo_move_to(cr, cx - radius - 10, cy);
+  cairo_line_to(cr, cx + radius + 10, cy);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 1);
+  for (double x = cx - radius - 10; x < cx + radius + 10; x += 12) {
+    cairo_move_to(cr, x + 8, cy);
+    cairo_line_to(cr, x, cy + 8);
+  }
+  cairo_stroke(cr);
+
+  // The lobes: filled lightly, outlined.
+  for (std::size_t l = 0; l < lobes.size(); ++l) {
+    const unsigned color = palette[l % std::size(palette)];
+    cairo_move_to(cr, cx, cy);
+    for (int k = 0; k < samples; ++k) {
+      const double a = (-90.0 + 180.0 * k / (samples - 1)) * pi / 180, r = values[l][k] * scale;
+      cairo_line_to(cr, cx + r * std::sin(a), cy - r * std::cos(a));
+    }
+    cairo_close_path(cr);
+    draw::set_color(cr, color, 0.10);
+    cairo_fill_preserve(cr);
+    draw::set_color(cr, color);
+    cairo_set_line_width(cr, 2.2);
+    cairo_stroke(cr);
+  }
+
+  // N, w_in and the mirror direction of each distinct theta_in.
+  cairo_set_line_width(cr, 1.6);
+  draw::set_color(cr, ink);
+  arrow(cr, cx, cy, 0, radius * 0.85, "N", false);
+  std::vector<float> angles;
+  for (const Lobe& l : lobes)
+    if (std::find(angles.begin(), angles.end(), l.theta_in) == angles.end()) angles.push_back(l.theta_in);
+  for (float t : angles) {
+    draw::set_color(cr, 0xB8860B);
+    arrow(cr, cx, cy, -t, radius * 0.92, angles.size() > 1 ? "ω_in " + number(t) + "°" : "ω_in", false);
+    draw::set_color(cr, 0x606060);
+    arrow(cr, cx, cy, t, radius * 0.92, "mirror", true);
+  }
+
+  // Title and legend.
+  draw::set_color(cr, ink);
+  std::string title = "BRDF f_r(ω_in, ω_out) in the plane of incidence, ω_in fixed";
+  if (angles.size() == 1) title += " at θ_in = " + number(angles[0]) + "°";
+  draw::text(cr, title, 20, 22, 17);
+  const double lx = width - legend_w + 10, ly = 60;
+  for (std::size_t l = 0; l < lobes.size(); ++l) {
+    const double y = ly + 26.0 * static_cast<double>(l);
+    draw::set_color(cr, palette[l % std::size(palette)]);
+    cairo_set_line_width(cr, 3);
+    cairo_move_to(cr, lx, y);
+    cairo_line_to(cr, lx + 28, y);
+    cairo_stroke(cr);
+    draw::set_color(cr, ink);
+    draw::text(cr, lobe_label(lobes[l], lobes), lx + 36, y, 14);
+  }
+  draw::text(cr, "radius: f_r = B [k_d (N·L) + k_s f_s]", lx, ly + 26.0 * static_cast<double>(lobes.size()) + 10, 12);
+}
+
+cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+std::string lobe_label(const Lobe& lobe, std::span<const Lobe> together) {
+  const bool all = together.size() < 2;
+  auto differs = [&](auto field) {
+    return all || std::any_of(together.begin(), together.end(), [&](const Lobe& o) { return field(o) != field(lobe); });
+  };
+  std::string s;
+  auto add = [&](const std::string& part) { s += (s.empty() ? "" : "  ") + part; };
+  if (differs([](const Lobe& l) { return l.model; }))
+    add(lobe.model == IlluminationModel::phong ? "Phong" : lobe.model == IlluminationModel::lambert ? "Lambert" : "Blinn-Phong");
+  if (differs([](const Lobe& l) { return l.kd; })) add("k_d " + number(lobe.kd));
+  if (differs([](const Lobe& l) { return l.ks; })) add("k_s " + number(lobe.ks));
+  if (differs([](const Lobe& l) { return l.ns; })) add("n_s " + number(lobe.ns));
+  if (differs([](const Lobe& l) { return l.theta_in; })) add("θ_in " + number(lobe.theta_in) + "°");
+  return s.empty() ? "lobe" : s;
+}
+
+Vec3 lobe_w_in(const Lobe& lobe) {
+  const float a = glm::radians(lobe.theta_in);
+  return {-std::sin(a), std::cos(a), 0.0f};
+}
+
+Vec3 lobe_w_out(float theta_out) {
+  const float a = glm::radians(theta_out);
+  return {std::sin(a), std::cos(a), 0.0f};
+}
+
+float lobe_value(const Lobe& lobe, Vec3 w_out) {
+  return brdf(lobe.model, lobe_material(lobe), Vec3(0.0f, 1.0f, 0.0f), lobe_w_in(lobe), w_out).r;
+}
+
+float lobe_value(const Lobe& lobe, float theta_out) { return lobe_value(lobe, lobe_w_out(theta_out)); }
+
+void write_lobe_plot(std::span<const Lobe> lobes, const std::filesystem::path& path, int width, int height) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".svg") {
+    std::string svg;
+    {
+      draw::Surface surface(cairo_svg_surface_create_for_stream(append, &svg, width, height));
+      draw::Context cr = draw::context(surface.get());
+      draw_plot(cr.get(), lobes, width, height);
+      cr.reset();
+      cairo_surface_finish(surface.get());
+    }
+    write_file(path, svg);
+  } else if (ext == ".png" || ext == ".ppm") {
+    draw::Surface surface = draw::blank(width, height, 0xFFFFFF);
+    draw::Context cr = draw::context(surface.get());
+    draw_plot(cr.get(), lobes, width, height);
+    cr.reset();
+    write_image(draw::to_image(surface.get()), path);
+  } else {
+    throw InputError(path.string(), "unknown plot format (use .svg or .png)");
+  }
+}
+
+Mesh lobe_mesh(const Lobe& lobe, int rings, int segments) {
+  rings = std::max(rings, 2), segments = std::max(segments, 3);
+  Mesh mesh;
+  auto point = [&](float polar, float azimuth) {
+    const Vec3 w(std::sin(polar) * std::cos(azimuth), std::cos(polar), std::sin(polar) * std::sin(azimuth));
+    return lobe_value(lobe, w) * w;
+  };
+  mesh.positions.push_back(point(0.0f, 0.0f));  // the pole, along N
+  for (int k = 1; k <= rings; ++k)
+    for (int s = 0; s < segments; ++s)
+      mesh.positions.push_back(point(static_cast<float>(pi / 2 * k / rings), static_cast<float>(2 * pi * s / segments)));
+  auto at = [&](int k, int s) { return static_cast<std::uint32_t>(1 + (k - 1) * segments + (s % segments)); };
+  for (int s = 0; s < segments; ++s) mesh.indices.insert(mesh.indices.end(), {0u, at(1, s + 1), at(1, s)});
+  for (int k = 1; k < rings; ++k)
+    for (int s = 0; s < segments; ++s)
+      mesh.indices.insert(mesh.indices.end(),
+                          {at(k, s), at(k, s + 1), at(k + 1, s + 1), at(k, s), at(k + 1, s + 1), at(k + 1, s)});
+  compute_smooth_normals(mesh);
+  // Outward: the surface encloses the origin, so normals point away from it.
+  double outward = 0;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) outward += glm::dot(mesh.positions[v], mesh.normals[v]);
+  if (outward < 0) {
+    for (std::size_t t = 0; t < mesh.indices.size(); t += 3) std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+    for (Vec3& n : mesh.normals) n = -n;
+  }
+  return mesh;
+}
+
+Scene lobe_scene(const Lobe& lobe, int width, int height) {
+  Scene scene;
+  scene.width = width, scene.height = height;
+  scene.background = {1.0f, 1.0f, 1.0f, 1.0f};
+  scene.shading = Shading::phong;
+  scene.light_model.ambient = {0.25f, 0.25f, 0.25f, 1.0f};
+  scene.light_model.two_sided = true;
+  auto mesh = std::make_shared<const Mesh>(lobe_mesh(lobe));
+  float extent = 0;
+  for (const Vec3& p : mesh->positions) extent = std::max(extent, glm::length(p));
+  if (!(extent > 0)) extent = 1;
+
+  Object surface;
+  surface.mesh = mesh;
+  surface.material.ambient = surface.material.diffuse = {0.25f, 0.45f, 0.85f, 1.0f};
+  surface.material.specular = {0.5f, 0.5f, 0.5f, 1.0f};
+  surface.material.shininess = 40;
+  surface.back_material = surface.material;
+  scene.objects.push_back(surface);
+
+  // Rods along N (white) and w_in (gold): cylinders about z turned onto +y, then tilted.
+  const float rod = 1.25f * extent;
+  auto add_rod = [&](float tilt, Color color) {
+    Object o;
+    o.mesh = std::make_shared<const Mesh>(make_cylinder(0.012f * extent, rod, 24, true));
+    o.material.ambient = o.material.diffuse = color;
+    o.back_material = o.material;
+    o.transform = {{TransformStep::Kind::rotate, {tilt, 0, 0, 1}},
+                   {TransformStep::Kind::translate, {0, rod / 2, 0}},
+                   {TransformStep::Kind::rotate, {-90, 1, 0, 0}}};
+    scene.objects.push_back(o);
+  };
+  add_rod(0.0f, {0.9f, 0.9f, 0.9f, 1.0f});
+  add_rod(lobe.theta_in, {0.95f, 0.7f, 0.1f, 1.0f});
+  // The surface the light falls on, a little below the lobe's rim.
+  Object floor;
+  floor.mesh = std::make_shared<const Mesh>(make_plane(3.0f * extent, 1));
+  floor.material.ambient = floor.material.diffuse = {0.7f, 0.7f, 0.7f, 1.0f};
+  floor.back_material = floor.material;
+  floor.transform = {{TransformStep::Kind::translate, {0, -0.004f * extent, 0}},
+                     {TransformStep::Kind::rotate, {-90, 1, 0, 0}}};
+  scene.objects.push_back(floor);
+
+  const Vec3 target(0.0f, 0.35f * extent, 0.0f);
+  scene.camera.target = target;
+  scene.camera.eye = target + 2.9f * extent * glm::normalize(Vec3(0.45f, 0.55f, 1.0f));
+  scene.camera.up = {0.0f, 1.0f, 0.0f};
+  scene.camera.fovy = 40.0f;
+  scene.camera.near_plane = 0.05f * extent;
+  scene.camera.far_plane = 20.0f * extent;
+  SceneLight key, fill;
+  key.light.position = {0.4f, 1.0f, 0.8f, 0.0f};
+  key.light.diffuse = {0.75f, 0.75f, 0.75f, 1.0f};
+  fill.light.position = {-0.8f, 0.3f, 0.5f, 0.0f};
+  fill.light.diffuse = {0.3f, 0.3f, 0.3f, 1.0f};
+  fill.light.specular = {0.0f, 0.0f, 0.0f, 1.0f};
+  scene.lights = {key, fill};
+  return scene;
+}
+
+}  // namespace glint

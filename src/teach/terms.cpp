@@ -1,0 +1,81 @@
+#include "glint/terms.hpp"
+
+namespace glint {
+namespace {
+
+const Color black{0.0f, 0.0f, 0.0f, 1.0f};
+
+// The material with only the colors `term` uses.
+Material keep(const Material& m, Term term) {
+  Material out = m;
+  if (term != Term::emission) out.emission = black;
+  if (term != Term::global_ambient && term != Term::light_ambient) out.ambient = {0.0f, 0.0f, 0.0f, m.ambient.a};
+  if (term != Term::diffuse) out.diffuse = {0.0f, 0.0f, 0.0f, m.diffuse.a};
+  if (term != Term::specular) out.specular = black;
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(Term term) noexcept {
+  switch (term) {
+    case Term::emission:
+      return "emission";
+    case Term::global_ambient:
+      return "ambient-global";
+    case Term::light_ambient:
+      return "ambient-lights";
+    case Term::diffuse:
+      return "diffuse";
+    case Term::specular:
+      return "specular";
+  }
+  return "emission";
+}
+
+Scene scene_of_term(const Scene& scene, Term term) {
+  Scene out = scene;
+  out.background = black;
+  for (Object& o : out.objects) {
+    o.material = keep(o.material, term);
+    o.back_material = keep(o.back_material, term);
+  }
+  if (term == Term::global_ambient)
+    for (SceneLight& l : out.lights) l.light.ambient = black;
+  if (term == Term::light_ambient) out.light_model.ambient = black;
+  return out;
+}
+
+TermRenders render_terms(const Scene& scene, const RenderOptions& options) {
+  TermRenders out;
+  Renderer renderer;
+  for (std::size_t t = 0; t < all_terms.size(); ++t) {
+    const Scene only = scene_of_term(scene, all_terms[t]);
+    out.terms[t] = renderer.render_unclamped(only, options);
+    out.images[t] = renderer.render(only, options);
+  }
+  out.render = renderer.render(scene, options);
+
+  // What is drawn: every material emitting white and nothing else, on black.
+  Scene coverage = scene_of_term(scene, Term::emission);
+  coverage.model = IlluminationModel::emissive;
+  for (Object& o : coverage.objects) o.material.emission = o.back_material.emission = {1.0f, 1.0f, 1.0f, 1.0f};
+  RenderOptions coverage_options = options;
+  coverage_options.model.reset();
+  coverage_options.shading = Shading::flat;
+  const Image drawn = renderer.render(coverage, coverage_options);
+
+  out.sum = out.terms[0];
+  for (std::size_t i = 0; i < out.sum.rgb.size(); i += 3) {
+    if (drawn.rgb[i] < 128) {
+      out.sum.rgb[i] = scene.background.r, out.sum.rgb[i + 1] = scene.background.g,
+      out.sum.rgb[i + 2] = scene.background.b;
+      continue;
+    }
+    for (std::size_t t = 1; t < all_terms.size(); ++t)
+      for (std::size_t c = 0; c < 3; ++c) out.sum.rgb[i + c] += out.terms[t].rgb[i + c];
+  }
+  return out;
+}
+
+}  // namespace glint
