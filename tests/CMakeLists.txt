@@ -16,6 +16,7 @@ add_executable(glint_tests
   kernels_test.cpp
   hostile_test.cpp
   presets_test.cpp
+  teach_test.cpp
   fuzz_regressions_test.cpp
   conformance_test.cpp)
 target_include_directories(glint_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -105,7 +105,8 @@ TEST_F(Cli, MaterialsListsThePresets) {
 }
 
 TEST_F(Cli, HelpForEachCommand) {
-  for (const char* args : {"--help", "render --help", "bench --help", "materials --help"}) {
+  for (const char* args : {"--help", "render --help", "bench --help", "materials --help", "terms --help",
+                           "brdf --help", "sweep --help", "compare --help"}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 0) << args;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
@@ -159,6 +160,101 @@ TEST_F(Cli, BadOutputPathsExitTwoBeforeRendering) {
   r = run("render -o '" + (dir / "x.jpg").string() + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown image format"), std::string::npos) << r.err;
+}
+
+const std::string small_scene = R"({"width": 48, "height": 36, "camera": {"eye": [0, 0, 4]},
+  "lights": [{"position": [1, 1, 1, 0], "diffuse": [0.6, 0.6, 0.6]}],
+  "objects": [{"sphere": {"radius": 1}, "material": {"diffuse": [0.6, 0.3, 0.2], "specular": [0.3, 0.3, 0.3],
+                                                    "shininess": 20}}]})";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
+TEST_F(Cli, DefineIsTheFileWithThatValue) {
+  const auto scene = write("s.json", small_scene);
+  const auto edited = write("e.json", replaced(small_scene, "\"shininess\": 20", "\"shininess\": 90"));
+  ASSERT_EQ(run("render '" + scene.string() + "' -D objects[0].material.shininess=90 -D model=phong -o '" +
+                (dir / "d.png").string() + "'")
+                .code,
+            0);
+  ASSERT_EQ(run("render '" + edited.string() + "' --model phong -o '" + (dir / "e.png").string() + "'").code, 0);
+  EXPECT_EQ(glint::read_png(dir / "d.png").rgb, glint::read_png(dir / "e.png").rgb);
+  expect_bad("render '" + scene.string() + "' -D objects[3].material.shininess=9", "at objects[3]");
+  expect_bad("render '" + scene.string() + "' -D objects[0].material.shininess=high",
+             "expected a number, found a string at objects[0].material.shininess");
+  expect_bad("render '" + scene.string() + "' -D shininess", "-D: 'shininess' is not PATH=VALUE");
+  expect_bad("render '" + sphere_obj + "' -D model=phong", "overrides need a scene file");
+}
+
+TEST_F(Cli, TermsWritesEachTermAndTheSum) {
+  const auto scene = write("s.json", small_scene);
+  const std::string prefix = (dir / "t").string();
+  const Result r = run("terms '" + scene.string() + "' --float -o '" + prefix + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* term : {"emission", "ambient-global", "ambient-lights", "diffuse", "specular", "sum"}) {
+    EXPECT_TRUE(fs::exists(prefix + "-" + term + ".png")) << term;
+    EXPECT_TRUE(fs::exists(prefix + "-" + term + ".pfm")) << term;
+  }
+  EXPECT_TRUE(fs::exists(prefix + "-sheet.png"));
+  // The float terms add up to the float sum; rounded, it is the render.
+  glint::FloatImage sum = glint::read_pfm(prefix + "-emission.pfm");
+  for (const char* term : {"ambient-global", "ambient-lights", "diffuse", "specular"}) {
+    const glint::FloatImage t = glint::read_pfm(prefix + "-" + term + ".pfm");
+    for (std::size_t i = 0; i < sum.rgb.size(); ++i) sum.rgb[i] += t.rgb[i];
+  }
+  const glint::FloatImage expected = glint::read_pfm(prefix + "-sum.pfm");
+  ASSERT_EQ(sum.rgb.size(), expected.rgb.size());
+  for (std::size_t i = 0; i < sum.rgb.size(); ++i) ASSERT_NEAR(sum.rgb[i], expected.rgb[i], 1e-6f) << i;
+  ASSERT_EQ(run("render '" + scene.string() + "' -o '" + (dir / "r.png").string() + "'").code, 0);
+  EXPECT_EQ(glint::read_png(prefix + "-sum.png").rgb, glint::read_png(dir / "r.png").rgb);
+  EXPECT_NE(r.out.find("differs from the render: 0"), std::string::npos) << r.out;
+  expect_bad("terms '" + scene.string() + "' --shading normals", "no lighting terms");
+}
+
+TEST_F(Cli, BrdfPlotsLobes) {
+  Result r = run("brdf --model phong,blinn-phong --ns 5,50 --theta-in 30 -o '" + (dir / "l.svg").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "l.svg").find("<svg"), std::string::npos);
+  // One table row per lobe, each peaking at the mirror angle.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 6) << r.out;
+  r = run("brdf --ns 10 -o '" + (dir / "l.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(glint::read_png(dir / "l.png").width, 900);
+  r = run("brdf --3d --ns 10 --width 96 --height 72 -o '" + (dir / "l3.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(glint::read_png(dir / "l3.png").width, 96);
+  expect_bad("brdf --ns 1,x", "--ns: 'x' is not a number");
+  expect_bad("brdf --theta-in 90", "--theta-in: 90 is out of range");
+  expect_bad("brdf --kd -1", "--kd");
+  expect_bad("brdf --model emissive", "has no lobe to plot");
+}
+
+TEST_F(Cli, SweepWritesASheet) {
+  const auto scene = write("s.json", small_scene);
+  const Result r = run("sweep '" + scene.string() +
+                       "' --vary objects[0].material.shininess=5,50 --vary 'objects[0].material.diffuse=[1,0,0],[0,1,0]' "
+                       "-o '" +
+                       (dir / "sw.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 x 2 cells"), std::string::npos) << r.out;
+  EXPECT_GT(glint::read_png(dir / "sw.png").width, 2 * 48);
+  expect_bad("sweep '" + scene.string() + "' --vary lights[4].diffuse=[1,1,1]", "at lights[4]");
+  expect_bad("sweep '" + scene.string() + "' --vary shading=flat,smooth", "unknown shading \"smooth\"");
+  expect_bad("sweep '" + scene.string() + "' --vary shading", "is not PATH=v1,v2");
+  expect_bad("sweep '" + sphere_obj + "' --vary shading=flat", "needs a scene file");
+}
+
+TEST_F(Cli, CompareShowsDifferences) {
+  const auto scene = write("s.json", small_scene);
+  Result r = run("compare '" + scene.string() + "' --by model -o '" + (dir / "c.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("|blinn-phong − phong|"), std::string::npos) << r.out;
+  r = run("compare '" + scene.string() + "' -o '" + (dir / "c2.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("|gouraud − phong|"), std::string::npos) << r.out;
+  expect_bad("compare '" + scene.string() + "' --by colour", "--by: unknown 'colour'");
 }
 
 }  // namespace
