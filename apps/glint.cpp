@@ -314,7 +314,7 @@ int run_brdf(const Flags& f) {
       const float theta_out = -90.0f + 180.0f * static_cast<float>(k) / 7200.0f;
       if (const float v = glint::lobe_value(l, theta_out); v > peak) peak = v, at = theta_out;
     }
-    std::printf("%10.5f %9.2f° %12.5f %9.2f°  %s\n", glint::lobe_value(l, 0.0f), l.theta_in,
+    std::printf("%10.5f %9.1f° %12.5f %9.1f°  %s\n", glint::lobe_value(l, 0.0f), l.theta_in,
                 glint::lobe_value(l, l.theta_in), at, glint::lobe_label(l).c_str());
   }
   if (!f.three_d) {
