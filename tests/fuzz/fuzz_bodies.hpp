@@ -26,9 +26,16 @@ inline void scene_one(const std::uint8_t* data, std::size_t size) {
     std::ofstream(d / "m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n";
     return d;
   }();
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::string text(reinterpret_cast<const char*>(data), size);
+  // Leading lines "-D PATH=VALUE" are overrides, as on the command line.
+  std::vector<SceneOverride> overrides;
   try {
-    parse_scene(text, dir / "fuzz.json", nullptr, std::size_t{64} << 20);
+    while (text.rfind("-D ", 0) == 0) {
+      const std::size_t nl = std::min(text.find('\n'), text.size());
+      overrides.push_back(parse_override(text.substr(3, nl - 3)));
+      text.erase(0, std::min(nl + 1, text.size()));
+    }
+    parse_scene(text, dir / "fuzz.json", overrides, nullptr, std::size_t{64} << 20);
   } catch (const InputError& e) {
     (void)e.describe();
   }
