@@ -26,6 +26,9 @@ namespace glint {
 namespace {
 
 constexpr std::uint32_t no_triangle = 0xFFFFFFFFu;
+// The depth buffer's clear value, 1.0 in 24 bits. GL_LESS never writes it, so
+// a pixel still at it has no triangle (and its triangle id is not read).
+constexpr std::uint32_t cleared_depth = 0xFFFFFFu;
 constexpr std::int64_t subpixel_one = 256;  // vertices snap to 1/256 pixel, as Mesa's llvmpipe
 constexpr int tile_shift = 6;
 constexpr int tile_size = 1 << tile_shift;  // 64 x 64 pixels: depth + ids take 32 KiB
@@ -537,9 +540,12 @@ class Pipeline {
             check_cancel();
             thread_local TileScratch scratch;
             const auto t0 = std::chrono::steady_clock::now();
-            rasterize_tile(tile, scratch);
+            const bool drawn = rasterize_tile(tile, scratch);
             const auto t1 = std::chrono::steady_clock::now();
-            shade_tile(tile, scratch, image);
+            if (drawn)
+              shade_tile(tile, scratch, image);
+            else
+              fill_background(tile, image);
             if (timed) {
               const auto t2 = std::chrono::steady_clock::now();
               raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
@@ -550,11 +556,14 @@ class Pipeline {
         tbb::simple_partitioner());
   }
 
-  void rasterize_tile(int tile, TileScratch& s) const {
-    std::fill(std::begin(s.depth), std::end(s.depth), 0xFFFFFFu);  // cleared to 1.0 in 24-bit depth
-    std::fill(std::begin(s.ids), std::end(s.ids), no_triangle);
-    std::fill(std::begin(s.block_max), std::end(s.block_max), 0xFFFFFFu);
+  // Rasterizes the tile's triangles; false when none of them drew a pixel.
+  bool rasterize_tile(int tile, TileScratch& s) const {
     s.triangles.clear();
+    if (std::all_of(chunks_.begin(), chunks_.end(),
+                    [&](const Chunk& c) { return c.bins[static_cast<std::size_t>(tile)].empty(); }))
+      return false;  // nothing binned here: no buffers to clear
+    std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
+    std::fill(std::begin(s.block_max), std::end(s.block_max), cleared_depth);
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
     // The vertices are scattered in memory: fetch them a few triangles early.
@@ -576,6 +585,19 @@ class Pipeline {
         }
         rasterize(chunk, bin[k], tx0, ty0, tx1, ty1, s);
       }
+    }
+    return !s.triangles.empty();
+  }
+
+  // A tile with nothing drawn: the clear color.
+  void fill_background(int tile, Image& image) const {
+    const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+    const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+    const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g),
+                                to_byte(scene_.background.b)};
+    for (int j = 0; j < h; ++j) {
+      std::uint8_t* out = image.pixel(tx0, height_ - 1 - (ty0 + j));
+      for (int i = 0; i < w; ++i, out += 3) out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
     }
   }
 
@@ -739,19 +761,20 @@ class Pipeline {
     for (int by = 0; by < h; by += 4)
       for (int bx = 0; bx < w; bx += 4) {
         const std::uint32_t* ids = &s.ids[tile_index(bx, by)];
-        std::uint32_t all = no_triangle;
-        for (int k = 0; k < 16; ++k) all &= ids[k];
+        const std::uint32_t* depth = &s.depth[tile_index(bx, by)];
+        std::uint32_t nearest = cleared_depth;
+        for (int k = 0; k < 16; ++k) nearest = std::min(nearest, depth[k]);
         const int jn = std::min(4, h - by), in = std::min(4, w - bx);
         for (int j = by; j < by + jn; ++j) {
-          if (all == no_triangle) {  // no triangle in the block
+          if (nearest == cleared_depth) {  // no triangle in the block
             std::uint8_t* out = out_pixel(bx, j);
             for (int i = 0; i < in; ++i, out += 3) out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
             continue;
           }
           for (int i = bx; i < bx + in; ++i) {
-            const std::uint32_t id = ids[(j - by) * 4 + (i - bx)];
-            if (id != no_triangle) {
-              visit(i, j, id);
+            const int k = (j - by) * 4 + (i - bx);
+            if (depth[k] != cleared_depth) {
+              visit(i, j, ids[k]);
             } else {
               std::uint8_t* out = out_pixel(i, j);
               out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
