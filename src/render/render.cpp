@@ -575,6 +575,8 @@ class Pipeline {
           const Triangle& next = bin[k + ahead];
           for (int v = 0; v < 3; ++v) {
             __builtin_prefetch(&screen_of(chunk, next.v[v]));
+            if (shading_ == Shading::gouraud && next.v[v] < vertex_count_)
+              __builtin_prefetch(&varyings_[next.v[v] * static_cast<std::size_t>(layout_.count)]);
             if (shading_ == Shading::phong && next.v[v] < vertex_count_) {  // its varyings come from the mesh
               const Mesh& mesh = *scene_.objects[next.source].mesh;
               const std::size_t local = next.v[v] - vertex_base_[next.source];
