@@ -18,6 +18,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include <immintrin.h>
@@ -595,12 +596,11 @@ class Pipeline {
   void fill_background(int tile, Image& image) const {
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
-    const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g),
-                                to_byte(scene_.background.b)};
-    for (int j = 0; j < h; ++j) {
-      std::uint8_t* out = image.pixel(tx0, height_ - 1 - (ty0 + j));
-      for (int i = 0; i < w; ++i, out += 3) out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
-    }
+    std::uint8_t row[tile_size * 3];
+    for (int i = 0; i < tile_size; ++i)
+      row[3 * i] = to_byte(scene_.background.r), row[3 * i + 1] = to_byte(scene_.background.g),
+              row[3 * i + 2] = to_byte(scene_.background.b);
+    for (int j = 0; j < h; ++j) std::memcpy(image.pixel(tx0, height_ - 1 - (ty0 + j)), row, 3 * std::size_t(w));
   }
 
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s) const {
