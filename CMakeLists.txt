@@ -24,6 +24,7 @@ pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-ft freetype2)
 find_package(TBB REQUIRED)
+include(cmake/teapot.cmake)
 
 # Warnings and sanitizers travel on an INTERFACE target.
 add_library(glint_warnings INTERFACE)
@@ -48,6 +49,7 @@ add_library(glint_lib
   src/geometry/mesh.cpp
   src/geometry/obj.cpp
   src/geometry/revolve.cpp
+  src/geometry/teapot.cpp
   src/scene/scene.cpp
   src/scene/default_scene.cpp
   src/render/transform.cpp
@@ -60,7 +62,7 @@ add_library(glint_lib
   src/teach/lobe.cpp
   src/teach/sweep.cpp)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
-target_include_directories(glint_lib PUBLIC include PRIVATE src)
+target_include_directories(glint_lib PUBLIC include PRIVATE src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(glint_lib
   PUBLIC PkgConfig::GLM glint_warnings
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads PkgConfig::HWY TBB::tbb

@@ -308,5 +308,78 @@ TEST(Revolve, AClosedProfileIsWatertightAndCornersAreCreased) {
   EXPECT_THROW(make_revolve(too_short, 8), std::invalid_argument);
 }
 
+
+TEST(Teapot, HasNewellsProportions) {
+  const Mesh m = make_teapot(12);
+  Vec3 lo(1e9f), hi(-1e9f);
+  for (const Vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  // The teapot's well-known bounds: bottom at z = 0 and the lid's knob at
+  // 3.15, the body 2 in radius at its widest, the handle out to x = -3 and
+  // the spout's tip at x = 3.434.
+  EXPECT_NEAR(hi.z - lo.z, 3.15f, 1e-4f);
+  EXPECT_NEAR(hi.z + lo.z, 0.0f, 1e-4f);  // centred
+  EXPECT_NEAR(hi.x, 3.434f, 1e-3f);
+  EXPECT_NEAR(lo.x, -3.0f, 1e-3f);
+  EXPECT_NEAR(hi.y, 2.0f, 1e-3f);
+  EXPECT_NEAR(lo.y, -2.0f, 1e-3f);
+  // 32 patches of 12 x 12 quads, less the triangles collapsed at the knob and the bottom.
+  EXPECT_LT(m.triangle_count(), 32u * 2 * 144);
+  EXPECT_GT(m.triangle_count(), 32u * 2 * 144 - 8 * 12 - 1);
+}
+
+// How far the normals are from perpendicular to the mesh's edges: the
+// largest and the mean |N . e| over every edge e from a vertex.
+std::pair<double, double> off_perpendicular(const Mesh& m) {
+  double worst = 0, sum = 0;
+  std::size_t edges = 0;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto a = m.indices[3 * t + k], b = m.indices[3 * t + (k + 1) % 3];
+      const Vec3 e = m.positions[b] - m.positions[a];
+      if (glm::length(e) < 1e-6f) continue;
+      const double off = std::abs(glm::dot(m.normals[a], glm::normalize(e)));
+      worst = std::max(worst, off), sum += off, ++edges;
+    }
+  return {worst, sum / double(edges)};
+}
+
+TEST(Teapot, NormalsComeFromThePatchesAndPointOutward) {
+  const Mesh m = make_teapot(32);
+  ASSERT_EQ(m.normals.size(), m.positions.size());
+  double volume = 0;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    const std::uint32_t v[3] = {m.indices[3 * t], m.indices[3 * t + 1], m.indices[3 * t + 2]};
+    const Vec3 a = m.positions[v[0]], b = m.positions[v[1]], c = m.positions[v[2]];
+    volume += glm::dot(a, glm::cross(b, c)) / 6.0;
+    const Vec3 face = glm::cross(b - a, c - a);
+    if (glm::length(face) < 1e-6f) continue;  // slivers beside the knob and the bottom's centre
+    // Winding agrees with the normals.
+    EXPECT_GT(glm::dot(face, m.normals[v[0]] + m.normals[v[1]] + m.normals[v[2]]), 0.0f) << "triangle " << t;
+  }
+  for (const Vec3& n : m.normals) EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+  EXPECT_GT(volume, 0.0);  // outward: the enclosed volume counts positive
+  // Where the patches collapse to a point on the axis, the normal is the limit: straight up or down.
+  std::size_t top = 0, bottom = 0;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    if (m.positions[i].z > m.positions[top].z) top = i;
+    if (m.positions[i].z < m.positions[bottom].z) bottom = i;
+  }
+  EXPECT_EQ(m.normals[top], Vec3(0, 0, 1));
+  EXPECT_EQ(m.normals[bottom], Vec3(0, 0, -1));
+}
+
+TEST(Teapot, NormalsArePerpendicularToTheSurface) {
+  // The normal at a vertex is perpendicular to the surface, so to the edges
+  // from it up to the surface's curvature over one edge: the departure halves
+  // as the edges halve (it is largest at the spout's lip).
+  const auto [worst64, mean64] = off_perpendicular(make_teapot(64));
+  const auto [worst128, mean128] = off_perpendicular(make_teapot(128));
+  EXPECT_LT(worst64, 0.25);
+  EXPECT_LT(mean64, 0.015);
+  EXPECT_LT(worst128, 0.55 * worst64);
+  EXPECT_LT(mean128, 0.55 * mean64);
+}
+
 }  // namespace
 }  // namespace glint
+

@@ -136,7 +136,7 @@ TEST(Scene, ObjectErrors) {
   EXPECT_NE(
       error_of(R"({"objects": [{}]})")
           .find("missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, "
-                "torus, revolve) at objects[0]"),
+                "torus, teapot, revolve) at objects[0]"),
       std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "nope.obj"}]})").find("cannot open mesh file"), std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"mesh": "meshes/sphere.obj", "material": "gold"}]})")
@@ -176,6 +176,12 @@ TEST(Scene, GeneratedShapes) {
   EXPECT_NE(error_of(R"({"objects": [{"torus": {"slices": 2}}]})").find("at objects[0].torus.slices"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"cube": {"sixe": 1}}]})").find("did you mean 'size'"), std::string::npos);
+  const Scene t = parse(R"({"objects": [{"teapot": {"subdivisions": 3}}, {"teapot": {}}]})");
+  EXPECT_EQ(t.objects[0].mesh->positions.size(), 32u * 4 * 4);
+  EXPECT_EQ(t.objects[1].mesh->positions.size(), 32u * 9 * 9);  // 8 subdivisions by default
+  EXPECT_NE(error_of(R"({"objects": [{"teapot": {"subdivisions": 0}}]})").find("at objects[0].teapot.subdivisions"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"teapot": {"size": 2}}]})").find("unknown key 'size'"), std::string::npos);
   EXPECT_NE(error_of(R"({"objects": [{"cube": {}, "sphere": {}}]})").find("has both"), std::string::npos);
   const Scene v = parse(R"({"objects": [{"revolve": {"curve": "bezier", "profile": [[0.5, -1], [1.5, -0.5], [0.3, 0.3],
     [0.8, 1.2]], "segments": 12, "samples": 8, "angle": 270}}]})");

@@ -65,6 +65,12 @@ Mesh make_cone(float radius, float height, int slices, bool caps);
 // A torus around the z axis: `major` radius of the ring, `minor` of the tube.
 Mesh make_torus(float major, float minor, int slices, int rings);
 
+// The Utah teapot (Newell's 32 bicubic Bezier patches, in Blinn's
+// proportions: 3.15 tall, 6.434 from handle to spout, the body 4 across),
+// upright along +z with its bounds' centre at the origin; each patch cut into subdivisions^2 quads, normals
+// from the patch derivatives.
+Mesh make_teapot(int subdivisions);
+
 // A UV sphere centred at the origin, poles on the z axis.
 Mesh make_sphere(float radius, int slices, int stacks);
 

@@ -413,6 +413,12 @@ Mesh read_shape(const Reader& r, const std::string& kind, const Json& j, const s
     check(double(slices + 1) * (rings + 1), 2.0 * slices * rings);
     return make_torus(major, minor, slices, rings);
   }
+  if (kind == "teapot") {
+    keys({"subdivisions"});
+    const int n = count("subdivisions", 8, 1);
+    check(32.0 * (n + 1) * (n + 1), 64.0 * n * n);
+    return make_teapot(n);
+  }
   if (kind == "revolve") {
     keys({"profile", "curve", "segments", "samples", "angle", "creaseAngle"});
     Profile profile;
@@ -607,15 +613,15 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
     const std::string p = Reader::index("objects", i);
     const Json& o = objects[i];
     r.expect_object(o, p,
-                    {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve", "normals", "material",
+                    {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "teapot", "revolve", "normals", "material",
                      "backMaterial", "transform"});
     std::vector<std::string> shapes;
-    for (const char* key : {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "revolve"})
+    for (const char* key : {"mesh", "sphere", "cube", "plane", "cylinder", "cone", "torus", "teapot", "revolve"})
       if (o.contains(key)) shapes.emplace_back(key);
     if (shapes.empty())
       r.fail(p,
              "missing key 'mesh' (path of an OBJ file) or a generated shape (sphere, cube, plane, cylinder, cone, "
-             "torus, revolve)");
+             "torus, teapot, revolve)");
     if (shapes.size() > 1) r.fail(p, "has both '" + shapes[0] + "' and '" + shapes[1] + "'; an object has one shape");
     Object obj;
     if (o.contains("material")) obj.material = material_ref(r, o["material"], p + ".material", named);
