@@ -28,6 +28,7 @@ struct Flags {
   int frames = 10;
   std::vector<std::string> defines;  // -D PATH=VALUE
   bool floats = false;               // terms --float
+  bool boost = false;                // terms --boost
   std::vector<std::string> varies;   // sweep --vary
   std::string by = "shading";        // compare --by
   int amplify = 0;                   // compare --amplify
@@ -231,7 +232,18 @@ int run_terms(const Flags& f) {
     float top[3] = {0, 0, 0};
     for (std::size_t i = 0; i < t.terms[k].rgb.size(); ++i) top[i % 3] = std::max(top[i % 3], t.terms[k].rgb[i]);
     std::printf("%-16s %-32s %s\n", name.c_str(), describe_color(top).c_str(), file.c_str());
-    sheet.cells.push_back({t.images[k], name + "\n" + formulas[k]});
+    // --boost brightens faint terms in the sheet (the files are as drawn):
+    // times the largest power of two, up to 64, that keeps them below 1.
+    const float largest = std::max({top[0], top[1], top[2]});
+    int boost = 1;
+    while (f.boost && boost < 64 && largest > 0.0f && largest * static_cast<float>(2 * boost) <= 1.0f) boost *= 2;
+    if (boost == 1) {
+      sheet.cells.push_back({t.images[k], name + "\n" + formulas[k]});
+    } else {
+      glint::FloatImage brighter = t.terms[k];
+      for (float& v : brighter.rgb) v *= static_cast<float>(boost);
+      sheet.cells.push_back({glint::to_bytes(brighter), name + " ×" + std::to_string(boost) + "\n" + formulas[k]});
+    }
   }
   const glint::Image sum = glint::to_bytes(t.sum);
   glint::write_image(sum, f.output + "-sum.png");
@@ -428,6 +440,7 @@ int main(int argc, char** argv) {
   terms->add_option("-o,--output", f.output, "prefix of the files: PREFIX-diffuse.png, ..., PREFIX-sheet.png")
       ->required();
   terms->add_flag("--float", f.floats, "also write each term and the sum unclamped, as PFM");
+  terms->add_flag("--boost", f.boost, "in the sheet, brighten faint terms by a power of two (labelled)");
   add_render_flags(terms, f);
   add_define_flag(terms, f);
 

@@ -7,7 +7,7 @@ glint=${GLINT:-build/glint}
 out=docs/images/teach
 mkdir -p "$out"
 "$glint" terms examples/iteration-4-lights.json -D 'lights[1].ambient=[0.15,0.08,0.04]' --width 240 --height 150 \
-  -o "$out/terms"
+  --boost -o "$out/terms"
 rm -f "$out"/terms-{emission,ambient-global,ambient-lights,diffuse,specular,sum}.png
 "$glint" brdf --model phong,blinn-phong --ns 20 --theta-in 40 -o "$out/lobe-models.svg"
 "$glint" brdf --ns 1,10,100 -o "$out/lobe-ns.png"

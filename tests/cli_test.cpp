@@ -191,7 +191,7 @@ TEST_F(Cli, DefineIsTheFileWithThatValue) {
 TEST_F(Cli, TermsWritesEachTermAndTheSum) {
   const auto scene = write("s.json", small_scene);
   const std::string prefix = (dir / "t").string();
-  const Result r = run("terms '" + scene.string() + "' --float -o '" + prefix + "'");
+  const Result r = run("terms '" + scene.string() + "' --float --boost -o '" + prefix + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* term : {"emission", "ambient-global", "ambient-lights", "diffuse", "specular", "sum"}) {
     EXPECT_TRUE(fs::exists(prefix + "-" + term + ".png")) << term;
