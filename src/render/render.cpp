@@ -307,7 +307,6 @@ class Pipeline {
       chunk.bins.resize(tiles);
       for (auto& bin : chunk.bins) bin.clear();
       const std::size_t begin = face_count_ * c / chunks, end = face_count_ * (c + 1) / chunks;
-      for (auto& bin : chunk.bins) bin.reserve((end - begin) / tiles + 16);
       std::size_t object = std::upper_bound(face_base_.begin(), face_base_.end(), begin) - face_base_.begin() - 1;
       for (std::size_t f = begin; f < end; ++f) {
         if ((f & 0xFFFF) == 0) check_cancel();
