@@ -188,9 +188,8 @@ class Pipeline {
     normal_from_object_.clear();
     screen_.resize(total);
     outcodes_.resize(total);
-    // Phong's varyings (eye position and normal) are computed from the mesh
-    // when a triangle turns out visible, so they take no memory per vertex.
-    varyings_.resize(shading_ == Shading::gouraud ? total * static_cast<std::size_t>(layout_.count) : 0);
+    // Per vertex: gouraud's lit colors, phong's eye position and normal.
+    varyings_.resize(total * static_cast<std::size_t>(layout_.count));
     if (shading_ == Shading::flat) face_colors_.resize(faces * (scene_.light_model.two_sided ? 6 : 3));
 
     for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
@@ -227,10 +226,15 @@ class Pipeline {
       const unsigned code = outcode(clip);
       outcodes_[base + v] = static_cast<std::uint8_t>(code);
       if (!code) screen_[base + v] = to_screen(clip);  // inside the guard band: snapping fits
-      if (shading_ != Shading::gouraud) continue;
+      if (shading_ == Shading::flat) continue;
       Vec3 normal = normals * mesh.normals[v];
       const float len = glm::length(normal);
       if (len > 0.0f) normal /= len;  // GL_NORMALIZE
+      if (shading_ == Shading::phong) {
+        float* out = &varyings_[(base + v) * 6];
+        out[0] = eye.x, out[1] = eye.y, out[2] = eye.z, out[3] = normal.x, out[4] = normal.y, out[5] = normal.z;
+        continue;
+      }
       px[i] = eye.x, py[i] = eye.y, pz[i] = eye.z;
       nx[i] = normal.x, ny[i] = normal.y, nz[i] = normal.z;
     }
@@ -353,19 +357,8 @@ class Pipeline {
     return code;
   }
 
-  // A vertex's varyings; phong's are computed into `scratch` (6 floats).
-  const float* varyings_of(const Chunk& chunk, std::uint32_t object, std::uint32_t v, float* scratch) const {
-    if (shading_ == Shading::phong && v < vertex_count_) {
-      const Mesh& mesh = *scene_.objects[object].mesh;
-      const std::size_t local = v - vertex_base_[object];
-      const Vec4 eye = eye_from_object_[object] * Vec4(mesh.positions[local], 1.0f);
-      Vec3 normal = normal_from_object_[object] * mesh.normals[local];
-      const float len = glm::length(normal);
-      if (len > 0.0f) normal /= len;  // GL_NORMALIZE
-      scratch[0] = eye.x, scratch[1] = eye.y, scratch[2] = eye.z;
-      scratch[3] = normal.x, scratch[4] = normal.y, scratch[5] = normal.z;
-      return scratch;
-    }
+  // A vertex's varyings: the vertex stage's, or its chunk's for a vertex clipping made.
+  const float* varyings_of(const Chunk& chunk, std::uint32_t v) const {
     const std::size_t k = static_cast<std::size_t>(layout_.count);
     return v < vertex_count_ ? &varyings_[v * k] : &chunk.varyings[(v - vertex_count_) * k];
   }
@@ -404,8 +397,7 @@ class Pipeline {
     std::vector<ClipVertex> polygon, next;
     for (int i = 0; i < 3; ++i) {
       ClipVertex v{clip_of(object, idx[i]), {}, idx[i]};
-      float scratch[6];
-      if (k) std::copy_n(varyings_of(chunk, object, idx[i], scratch), k, v.varyings);
+      if (k) std::copy_n(varyings_of(chunk, idx[i]), k, v.varyings);
       polygon.push_back(v);
     }
     for (int p = 0; p < 6 && polygon.size() >= 3; ++p) {
@@ -575,14 +567,8 @@ class Pipeline {
           const Triangle& next = bin[k + ahead];
           for (int v = 0; v < 3; ++v) {
             __builtin_prefetch(&screen_of(chunk, next.v[v]));
-            if (shading_ == Shading::gouraud && next.v[v] < vertex_count_)
+            if (layout_.count && next.v[v] < vertex_count_)
               __builtin_prefetch(&varyings_[next.v[v] * static_cast<std::size_t>(layout_.count)]);
-            if (shading_ == Shading::phong && next.v[v] < vertex_count_) {  // its varyings come from the mesh
-              const Mesh& mesh = *scene_.objects[next.source].mesh;
-              const std::size_t local = next.v[v] - vertex_base_[next.source];
-              __builtin_prefetch(&mesh.positions[local]);
-              __builtin_prefetch(&mesh.normals[local]);
-            }
           }
         }
         rasterize(chunk, bin[k], tx0, ty0, tx1, ty1, s);
@@ -709,10 +695,9 @@ class Pipeline {
     const float oow[3] = {s0.oow, s1.oow, s2.oow};
     plane(oow[0], oow[1], oow[2], tt.q);
     if (layout_.count) {
-      float scratch[3][6];
-      const float* v0 = varyings_of(chunk, t.source, t.v[0], scratch[0]);
-      const float* v1 = varyings_of(chunk, t.source, t.v[1], scratch[1]);
-      const float* v2 = varyings_of(chunk, t.source, t.v[2], scratch[2]);
+      const float* v0 = varyings_of(chunk, t.v[0]);
+      const float* v1 = varyings_of(chunk, t.v[1]);
+      const float* v2 = varyings_of(chunk, t.v[2]);
       for (int a = 0; a < layout_.count; ++a) plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
     }
   }
