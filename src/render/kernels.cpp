@@ -19,8 +19,25 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::ScalableTag<float>;
 using V = hn::Vec<D>;
 
-// x^y as GL lighting defines it, for y > 0: exp(y log x), 0 for x <= 0.
+// x^y as GL lighting defines it, for y > 0: 0 for x <= 0. Whole exponents up
+// to 1024 (the usual shininess and spot exponents) by repeated squaring,
+// others as exp(y log x).
 HWY_INLINE V Power(D d, V x, float y) {
+  if (y >= 1.0f && y <= 1024.0f && y == std::floor(y)) {
+    // A square below 1e-18 is taken as 0 (its next square would be below
+    // 1e-36), so that no product is ever a slow subnormal: the result is
+    // x^m >= (that square)^2 >= 1e-36 or 0, far below what a channel shows.
+    auto n = static_cast<unsigned>(y);
+    const V tiny = hn::Set(d, 1e-18f);
+    V result = hn::Set(d, 1.0f), square = hn::Max(x, hn::Zero(d));
+    for (;;) {
+      if (n & 1u) result = hn::Mul(result, square);
+      n >>= 1;
+      if (!n) return result;
+      square = hn::Mul(square, square);
+      square = hn::IfThenZeroElse(hn::Lt(square, tiny), square);
+    }
+  }
   const auto positive = hn::Gt(x, hn::Zero(d));
   const V safe = hn::IfThenElse(positive, x, hn::Set(d, 1.0f));
   // Clamp the exponent where exp underflows: the result is 0 in float anyway.
