@@ -70,7 +70,8 @@ TEST(Kernels, ShadePointsMatchesTheScalarDefinition) {
                             .local_viewer = (options & 1) != 0,
                             .separate_specular = (options & 2) != 0};
         const bool negate = (options & 4) != 0;
-        for (float shininess : {0.0f, 30.0f, 1000.0f}) {
+        // Whole exponents are squared, the others (12.5, and above 1024) go through exp and log.
+        for (float shininess : {0.0f, 1.0f, 30.0f, 12.5f, 1000.0f, 2000.5f}) {
           Material mat = m;
           mat.shininess = shininess;
           std::vector<float> out(6 * n);
