@@ -211,6 +211,11 @@ TEST_F(Cli, TermsWritesEachTermAndTheSum) {
   EXPECT_EQ(glint::read_png(prefix + "-sum.png").rgb, glint::read_png(dir / "r.png").rgb);
   EXPECT_NE(r.out.find("differs from the render: 0"), std::string::npos) << r.out;
   expect_bad("terms '" + scene.string() + "' --shading normals", "no lighting terms");
+  // --boost brightens the faint terms in the sheet only; the term files stay as drawn.
+  const std::string plain = (dir / "p").string();
+  ASSERT_EQ(run("terms '" + scene.string() + "' -o '" + plain + "'").code, 0);
+  EXPECT_EQ(glint::read_png(plain + "-ambient-global.png").rgb, glint::read_png(prefix + "-ambient-global.png").rgb);
+  EXPECT_NE(glint::read_png(plain + "-sheet.png").rgb, glint::read_png(prefix + "-sheet.png").rgb);
 }
 
 TEST_F(Cli, BrdfPlotsLobes) {

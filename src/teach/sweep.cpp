@@ -133,10 +133,10 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
 }
 
 Difference difference(const Image& a, const Image& b, int amplify) {
+  if (a.width != b.width || a.height != b.height) throw InputError("", "images of different sizes");
   Difference d;
   d.image.width = a.width, d.image.height = a.height;
   d.image.rgb.resize(a.rgb.size());
-  if (a.width != b.width || a.height != b.height) throw InputError("", "images of different sizes");
   for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
     bool differs = false;
     for (std::size_t c = 0; c < 3; ++c) {
