@@ -6,6 +6,9 @@
 #include <hwy/targets.h>
 #include <glm/geometric.hpp>
 
+#include <bit>
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace glint {
@@ -120,6 +123,104 @@ TEST(Kernels, StampRasterizerFollowsTheFillRuleOnEveryTarget) {
     // Drawn again at the same depth, GL_LESS passes nothing.
     EXPECT_FALSE(rasterize_stamps(t, depth, ids, block_max));
   });
+}
+
+// Whether sample (i, j) is inside the counter-clockwise triangle X, Y (1/256
+// pixel units, pixel centers on multiples of 256) by GL's fill rule: on an
+// edge only when it is a left edge (going down) or a bottom edge (going right).
+bool sample_inside(const std::int64_t X[3], const std::int64_t Y[3], std::int64_t i, std::int64_t j) {
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t dx = X[(k + 1) % 3] - X[k], dy = Y[(k + 1) % 3] - Y[k];
+    const std::int64_t e = dx * (256 * j - Y[k]) - dy * (256 * i - X[k]);
+    if (e < 0 || (e == 0 && !(dy < 0 || (dy == 0 && dx > 0)))) return false;
+  }
+  return true;
+}
+
+TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
+  constexpr int width = 40, height = 30;
+  std::mt19937 rng(7);
+  // Vertices: mostly near one another (tiny triangles, a pixel or two), some
+  // wide, some repeated (degenerate), a NaN depth, the outside marker, and
+  // coordinates too large for the kernel.
+  std::vector<std::int32_t> screen;
+  std::vector<std::uint32_t> indices;
+  const auto vertex = [&](std::int32_t x, std::int32_t y, float z) {
+    screen.insert(screen.end(), {x, y, std::bit_cast<std::int32_t>(z), std::bit_cast<std::int32_t>(1.0f)});
+    return static_cast<std::uint32_t>(screen.size() / 4 - 1);
+  };
+  std::uniform_int_distribution<std::int32_t> anywhere(-10 * 256, 50 * 256), near(-600, 600), pick(0, 99);
+  for (int t = 0; t < 20000; ++t) {
+    const int kind = pick(rng);
+    const std::int32_t cx = anywhere(rng), cy = anywhere(rng);
+    const int spread = kind < 70 ? 1 : 20;
+    std::uint32_t v[3];
+    for (auto& k : v) k = vertex(cx + spread * near(rng), cy + spread * near(rng), 0.5f);
+    if (kind == 70) v[2] = v[1];                                                       // degenerate
+    if (kind == 71) v[1] = vertex(cx, cy, std::numeric_limits<float>::quiet_NaN());  // NaN depth
+    if (kind == 72) v[0] = vertex(INT32_MIN, INT32_MIN, 0.0f);                        // outside
+    if (kind == 73) v[2] = vertex(1 << 24, cy, 0.5f);                                 // too large
+    if (kind == 74) {  // on the pixel grid: edges through samples
+      for (auto& k : v) k = vertex(256 * (cx / 256) + 256 * (near(rng) / 300), 256 * (cy / 256) + 256 * (near(rng) / 300), 0.5f);
+    }
+    indices.insert(indices.end(), {v[0], v[1], v[2]});
+  }
+  const std::size_t n = indices.size() / 3;
+  int culled = 0, tiny_drawn = 0;
+  for_each_target([&] {
+    std::vector<std::int32_t> status(n), box(4 * n);
+    setup_triangles({indices.data(), 0, screen.data(), width, height}, n, status.data(), box.data());
+    culled = tiny_drawn = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+      std::int64_t X[3], Y[3];
+      bool nan = false, undecided = false;
+      for (int k = 0; k < 3; ++k) {
+        const std::int32_t* s = &screen[4 * indices[3 * t + k]];
+        X[k] = s[0], Y[k] = s[1];
+        nan |= std::isnan(std::bit_cast<float>(s[2]));
+        undecided |= s[0] == INT32_MIN || std::abs(X[k]) >= (1 << 24) || std::abs(Y[k]) >= (1 << 24);
+      }
+      SCOPED_TRACE("triangle " + std::to_string(t));
+      // Lanes past the last whole vector are left to the scalar path.
+      if (status[t] == setup_undecided && !undecided) {
+        EXPECT_GE(t, n - n % 64);
+        continue;
+      }
+      if (undecided) {
+        EXPECT_EQ(status[t], setup_undecided);
+        continue;
+      }
+      const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+      const auto floor_div = [](std::int64_t a) { return a >= 0 ? a / 256 : -((-a + 255) / 256); };
+      const std::int64_t i_lo = std::max<std::int64_t>(-floor_div(-std::min({X[0], X[1], X[2]})), 0);
+      const std::int64_t i_hi = std::min<std::int64_t>(floor_div(std::max({X[0], X[1], X[2]})), width - 1);
+      const std::int64_t j_lo = std::max<std::int64_t>(-floor_div(-std::min({Y[0], Y[1], Y[2]})), 0);
+      const std::int64_t j_hi = std::min<std::int64_t>(floor_div(std::max({Y[0], Y[1], Y[2]})), height - 1);
+      bool drawn = area != 0 && !nan && i_lo <= i_hi && j_lo <= j_hi;
+      const bool tiny = i_hi - i_lo <= 1 && j_hi - j_lo <= 1;
+      if (drawn && tiny) {
+        if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);
+        bool any = false;
+        for (std::int64_t j = j_lo; j <= j_hi; ++j)
+          for (std::int64_t i = i_lo; i <= i_hi; ++i) any |= sample_inside(X, Y, i, j);
+        drawn = any;
+        tiny_drawn += any;
+      }
+      if (!drawn) {
+        EXPECT_EQ(status[t], setup_culled);
+        ++culled;
+        continue;
+      }
+      EXPECT_EQ(status[t], area > 0 ? setup_front : setup_back);
+      EXPECT_EQ(box[t], i_lo);
+      EXPECT_EQ(box[n + t], i_hi);
+      EXPECT_EQ(box[2 * n + t], j_lo);
+      EXPECT_EQ(box[3 * n + t], j_hi);
+    }
+  });
+  // The cases above all occur.
+  EXPECT_GT(culled, 1000);
+  EXPECT_GT(tiny_drawn, 500);
 }
 
 }  // namespace

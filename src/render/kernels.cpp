@@ -241,6 +241,82 @@ bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t
   return any;
 }
 
+// Triangle setup, a vector of triangles at once, in double: snapped
+// coordinates below 2^24 make every product and difference below exact.
+void SetupTriangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<std::int32_t, decltype(dd)> di;
+  const hn::Rebind<float, decltype(dd)> df;
+  using VD = hn::Vec<decltype(dd)>;
+  const std::size_t lanes = hn::Lanes(dd);
+  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), subpixel = hn::Set(dd, 256.0);
+  const VD inv_subpixel = hn::Set(dd, 1.0 / 256.0), limit = hn::Set(dd, 16777216.0);
+  const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
+  const auto base = hn::Set(di, static_cast<std::int32_t>(in.base));
+  const auto word_y = hn::Set(di, 1), word_z = hn::Set(di, 2);
+  const float* screen_f = reinterpret_cast<const float*>(in.screen);
+  const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
+  std::size_t t = 0;
+  for (; t + lanes <= n; t += lanes) {
+    // Vertices are scattered: fetch those of a few vectors ahead.
+    constexpr std::size_t ahead = 16;
+    for (std::size_t k = 3 * (t + ahead); k < 3 * std::min(n, t + ahead + lanes); ++k)
+      __builtin_prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
+    hn::Vec<decltype(di)> v[3];
+    hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
+    VD x[3], y[3];
+    auto depth_ok = hn::Eq(zero, zero);
+    VD big = zero;
+    for (int k = 0; k < 3; ++k) {
+      const auto word = hn::ShiftLeft<2>(hn::Add(v[k], base));
+      x[k] = hn::PromoteTo(dd, hn::GatherIndex(di, in.screen, word));
+      y[k] = hn::PromoteTo(dd, hn::GatherIndex(di, in.screen, hn::Add(word, word_y)));
+      const VD z = hn::PromoteTo(dd, hn::GatherIndex(df, screen_f, hn::Add(word, word_z)));
+      depth_ok = hn::And(depth_ok, hn::Eq(z, z));  // not NaN
+      big = hn::Max(big, hn::Max(hn::Abs(x[k]), hn::Abs(y[k])));
+    }
+    const auto fast = hn::Lt(big, limit);  // also false for the outside marker
+    const VD area = hn::Sub(hn::Mul(hn::Sub(x[1], x[0]), hn::Sub(y[2], y[0])),
+                            hn::Mul(hn::Sub(x[2], x[0]), hn::Sub(y[1], y[0])));
+    const VD i_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(x[0], hn::Min(x[1], x[2])), inv_subpixel)), zero);
+    const VD i_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(x[0], hn::Max(x[1], x[2])), inv_subpixel)), last_i);
+    const VD j_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(y[0], hn::Min(y[1], y[2])), inv_subpixel)), zero);
+    const VD j_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(y[0], hn::Max(y[1], y[2])), inv_subpixel)), last_j);
+    auto drawn = hn::And(hn::And(hn::Ne(area, zero), depth_ok), hn::And(hn::Le(i_lo, i_hi), hn::Le(j_lo, j_hi)));
+    // A box of at most 2 x 2 samples: drawn only where a sample is inside, by
+    // the rasterizer's edge functions and fill rule.
+    const auto tiny = hn::And(hn::Le(hn::Sub(i_hi, i_lo), one), hn::Le(hn::Sub(j_hi, j_lo), one));
+    if (!hn::AllFalse(dd, hn::And(drawn, tiny))) {
+      const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
+      const VD X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
+      const VD Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
+      auto covered = hn::Ne(zero, zero);
+      for (int s = 0; s < 4; ++s) {
+        const VD i = (s & 1) ? hn::Add(i_lo, one) : i_lo, j = (s & 2) ? hn::Add(j_lo, one) : j_lo;
+        auto inside = hn::And(hn::Le(i, i_hi), hn::Le(j, j_hi));
+        const VD px = hn::Mul(i, subpixel), py = hn::Mul(j, subpixel);
+        for (int k = 0; k < 3; ++k) {
+          const int a = k, b = (k + 1) % 3;
+          const VD dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+          const VD e = hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a])));
+          const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
+          inside = hn::And(inside, hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), owns_edge)));
+        }
+        covered = hn::Or(covered, inside);
+      }
+      drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
+    }
+    VD code = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, hn::Set(dd, 2.0)));
+    code = hn::IfThenElse(fast, code, hn::Set(dd, 3.0));
+    hn::StoreU(hn::DemoteTo(di, code), di, status + t);
+    hn::StoreU(hn::DemoteTo(di, i_lo), di, box + t);
+    hn::StoreU(hn::DemoteTo(di, i_hi), di, box + n + t);
+    hn::StoreU(hn::DemoteTo(di, j_lo), di, box + 2 * n + t);
+    hn::StoreU(hn::DemoteTo(di, j_hi), di, box + 3 * n + t);
+  }
+  for (; t < n; ++t) status[t] = setup_undecided;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();
@@ -250,6 +326,11 @@ namespace glint {
 
 HWY_EXPORT(ShadePoints);
 HWY_EXPORT(RasterizeStamps);
+HWY_EXPORT(SetupTriangles);
+
+void setup_triangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box) {
+  HWY_DYNAMIC_DISPATCH(SetupTriangles)(in, n, status, box);
+}
 
 bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max) {
   return HWY_DYNAMIC_DISPATCH(RasterizeStamps)(t, depth, ids, block_max);

@@ -74,4 +74,27 @@ struct StampTriangle {
 // blocks whose largest depth is at most zmin are skipped, and it is kept up to date.
 bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max);
 
+// Triangles of one mesh as setup reads them, after the vertex stage.
+struct SetupInput {
+  const std::uint32_t* indices;  // 3 a triangle
+  std::uint32_t base;            // added to every index (below 2^29)
+  // 4 words a vertex: x and y snapped to 1/256 pixel, then z and 1/w as float
+  // bits; x is INT32_MIN where the vertex is outside the clip volume.
+  const std::int32_t* screen;
+  int width, height;
+};
+
+// What setup makes of a triangle.
+enum SetupStatus : std::int32_t {
+  setup_culled = 0,     // draws nothing: degenerate, off screen, between the samples, or a NaN depth
+  setup_front = 1,      // drawn, counter-clockwise in window coordinates
+  setup_back = 2,       // drawn, clockwise
+  setup_undecided = 3,  // a vertex outside the clip volume or far outside the viewport: the scalar path decides
+};
+
+// Decides n triangles as the scalar setup would: status[t], and for drawn
+// ones the pixels their bounding box covers in the viewport, inclusive, in
+// box[t], box[n + t], box[2n + t], box[3n + t] (i_lo, i_hi, j_lo, j_hi).
+void setup_triangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box);
+
 }  // namespace glint

@@ -225,7 +225,8 @@ class Pipeline {
       const Vec4 clip = clip_from_eye_ * eye;  // as clip_of computes it again
       const unsigned code = outcode(clip);
       outcodes_[base + v] = static_cast<std::uint8_t>(code);
-      if (!code) screen_[base + v] = to_screen(clip);  // inside the guard band: snapping fits
+      // Inside the guard band snapping fits; outside, setup_triangles sees the marker.
+      screen_[base + v] = code ? Screen{INT32_MIN, INT32_MIN, 0.0f, 0.0f} : to_screen(clip);
       if (shading_ == Shading::flat) continue;
       Vec3 normal = normals * mesh.normals[v];
       const float len = glm::length(normal);
@@ -312,24 +313,53 @@ class Pipeline {
       for (auto& bin : chunk.bins) bin.clear();
       const std::size_t begin = face_count_ * c / chunks, end = face_count_ * (c + 1) / chunks;
       std::size_t object = std::upper_bound(face_base_.begin(), face_base_.end(), begin) - face_base_.begin() - 1;
-      for (std::size_t f = begin; f < end; ++f) {
-        if ((f & 0xFFFF) == 0) check_cancel();
-        while (object + 1 < face_base_.size() && f >= face_base_[object + 1]) ++object;
-        const Mesh& mesh = *scene_.objects[object].mesh;
-        const std::size_t local = f - face_base_[object];
-        const auto base = static_cast<std::uint32_t>(vertex_base_[object]);
-        constexpr std::size_t ahead = 8;  // vertices are scattered: fetch them early
-        if (3 * (local + ahead) + 2 < mesh.indices.size())
-          for (int k = 0; k < 3; ++k) {
-            const std::size_t v = base + mesh.indices[3 * (local + ahead) + k];
-            __builtin_prefetch(&screen_[v]);
-            __builtin_prefetch(&outcodes_[v]);
-          }
-        const std::uint32_t idx[3] = {base + mesh.indices[3 * local], base + mesh.indices[3 * local + 1],
-                                      base + mesh.indices[3 * local + 2]};
-        assemble(chunk, idx, static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(object));
+      for (std::size_t f = begin; f < end; ++object) {
+        // The chunk's triangles of this object.
+        const std::size_t object_end = object + 1 < face_base_.size() ? std::min(end, face_base_[object + 1]) : end;
+        setup_object(chunk, static_cast<std::uint32_t>(object), f, object_end);
+        f = object_end;
       }
     });
+  }
+
+  // Sets up faces [begin, end) of one object, in order, a batch at a time.
+  void setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end) {
+    const Mesh& mesh = *scene_.objects[object].mesh;
+    const auto base = static_cast<std::uint32_t>(vertex_base_[object]);
+    // The batched kernel addresses vertices by 32-bit word offsets.
+    const bool batched = vertex_count_ < (std::size_t{1} << 29);
+    constexpr std::size_t batch = 256;
+    std::int32_t status[batch], box[4 * batch];
+    for (std::size_t f = begin; f < end; f += batch) {
+      check_cancel();
+      const std::size_t n = std::min(batch, end - f);
+      const std::size_t local = f - face_base_[object];
+      const std::uint32_t* indices = mesh.indices.data() + 3 * local;
+      if (batched)
+        setup_triangles({indices, base, reinterpret_cast<const std::int32_t*>(screen_.data()), width_, height_}, n,
+                        status, box);
+      else
+        std::fill_n(status, n, setup_undecided);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t idx[3] = {base + indices[3 * k], base + indices[3 * k + 1], base + indices[3 * k + 2]};
+        const auto face = static_cast<std::uint32_t>(f + k);
+        switch (status[k]) {
+          case setup_culled:
+            break;
+          case setup_undecided:
+            assemble(chunk, idx, face, object);
+            break;
+          default: {
+            Triangle t;
+            t.v[0] = idx[0], t.v[1] = idx[1], t.v[2] = idx[2];
+            t.source = (shading_ == Shading::flat ? face : object) & 0x7FFFFFFFu;
+            t.front = status[k] == setup_front ? 1u : 0u;
+            if (!t.front) std::swap(t.v[1], t.v[2]);
+            bin(chunk, t, box[k], box[n + k], box[2 * n + k], box[3 * n + k]);
+          }
+        }
+      }
+    }
   }
 
   // Signed distance of a clip-space point to clip plane p (inside >= 0).
@@ -461,6 +491,12 @@ class Pipeline {
     t.source = (shading_ == Shading::flat ? face : object) & 0x7FFFFFFFu;
     t.front = area > 0 ? 1u : 0u;
     if (!t.front) std::swap(t.v[1], t.v[2]);
+    bin(chunk, t, i_lo, i_hi, j_lo, j_hi);
+  }
+
+  // Adds a triangle to the bins of every tile its pixel box [i_lo, i_hi] x [j_lo, j_hi] touches.
+  void bin(Chunk& chunk, const Triangle& t, std::int64_t i_lo, std::int64_t i_hi, std::int64_t j_lo,
+           std::int64_t j_hi) const {
     for (std::int64_t ty = j_lo >> tile_shift; ty <= j_hi >> tile_shift; ++ty)
       for (std::int64_t tx = i_lo >> tile_shift; tx <= i_hi >> tile_shift; ++tx)
         chunk.bins[static_cast<std::size_t>(ty * tiles_x_ + tx)].push_back(t);
