@@ -6,6 +6,7 @@
 #include <hwy/targets.h>
 #include <glm/geometric.hpp>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -96,32 +97,87 @@ TEST(Kernels, ShadePointsMatchesTheScalarDefinition) {
   });
 }
 
-TEST(Kernels, StampRasterizerFollowsTheFillRuleOnEveryTarget) {
-  // A right triangle with legs on sample rows and columns: (0,0), (8,0), (0,8)
-  // in pixel indices. Samples on the bottom edge (j = 0) and the left edge
-  // (i = 0) are inside; those on the hypotenuse (i + j = 8) are not.
-  const std::int32_t X[3] = {0, 8 * 256, 0}, Y[3] = {0, 0, 8 * 256};
-  StampTriangle t{};
-  for (int k = 0; k < 3; ++k) {
-    const int a = k, b = (k + 1) % 3;
-    const std::int32_t dx = X[b] - X[a], dy = Y[b] - Y[a];
-    t.a[k] = -dy * 256, t.b[k] = dx * 256;
-    const bool owns = dy < 0 || (dy == 0 && dx > 0);
-    t.c[k] = dy * X[a] - dx * Y[a] - (owns ? 0 : 1);
-  }
-  t.zc = 0.5f;
-  t.x1 = t.y1 = 8;
-  t.id = 7;
-  for_each_target([&] {
-    alignas(64) std::uint32_t depth[64 * 64], ids[64 * 64], block_max[256];
+// A tile's buffers, cleared.
+struct TestTile {
+  alignas(64) std::uint32_t depth[64 * 64], ids[64 * 64], block_max[256];
+  TestTile() {
     std::fill(std::begin(depth), std::end(depth), 0xFFFFFFu);
     std::fill(std::begin(ids), std::end(ids), 0xFFFFFFFFu);
     std::fill(std::begin(block_max), std::end(block_max), 0xFFFFFFu);
-    ASSERT_TRUE(rasterize_stamps(t, depth, ids, block_max));
+  }
+  RasterTarget target() { return {depth, ids, block_max}; }
+};
+
+// Vertices in pixels, as the vertex stage leaves them (snapped, pixel centers on integers).
+std::vector<std::int32_t> screen_of(const std::vector<std::array<float, 4>>& vertices) {
+  std::vector<std::int32_t> screen;
+  for (const auto& v : vertices)
+    screen.insert(screen.end(), {static_cast<std::int32_t>(v[0] * 256), static_cast<std::int32_t>(v[1] * 256),
+                                 std::bit_cast<std::int32_t>(v[2]), std::bit_cast<std::int32_t>(v[3])});
+  return screen;
+}
+
+TEST(Kernels, RasterizerFollowsTheFillRuleOnEveryTarget) {
+  // A right triangle with legs on sample rows and columns: (0,0), (8,0), (0,8)
+  // in the tile's pixel indices. Samples on the bottom edge (j = 0) and the
+  // left edge (i = 0) are inside; those on the hypotenuse (i + j = 8) are not.
+  // The second triangle spans the whole tile: the kernel leaves it to the caller.
+  const auto screen = screen_of({{64, 128, 0.5f, 1}, {72, 128, 0.5f, 1}, {64, 136, 0.5f, 1}, {0, 0, 0.5f, 1}, {200, 0, 0.5f, 1}});
+  const BinnedTriangle triangles[] = {{{0, 1, 2}, 1}, {{0, 3, 4}, 1}, {{0, 1, 2}, 1}};
+  for_each_target([&] {
+    TestTile tile;
+    const RasterInput in{triangles, screen.data(), 5, 5, 64, 128, 64, 64, nullptr};
+    RasterDrawn drawn[3];
+    std::size_t count = 0;
+    EXPECT_EQ(rasterize_triangles(in, tile.target(), 0, 3, 7, drawn, count), 1u);
+    ASSERT_EQ(count, 1u);
+    EXPECT_EQ(drawn[0].index, 0u);
+    EXPECT_FLOAT_EQ(drawn[0].x0, 64.0f);
+    EXPECT_FLOAT_EQ(drawn[0].a1, 1.0f / 8);  // lambda_1 = (i - 64) / 8
     for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) EXPECT_EQ(ids[tile_index(i, j)] == 7, i + j < 8) << i << "," << j;
+      for (int i = 0; i < 10; ++i) EXPECT_EQ(tile.ids[tile_index(i, j)] == 7, i + j < 8) << i << "," << j;
     // Drawn again at the same depth, GL_LESS passes nothing.
-    EXPECT_FALSE(rasterize_stamps(t, depth, ids, block_max));
+    EXPECT_EQ(rasterize_triangles(in, tile.target(), 2, 3, 8, drawn, count), 3u);
+    EXPECT_EQ(count, 0u);
+  });
+}
+
+TEST(Kernels, RasterizerColorsArePerspectiveCorrect) {
+  // Gouraud colors written by the rasterizer: at each pixel,
+  // c = sum(lambda_k c_k / w_k) / sum(lambda_k / w_k), lambda by screen position.
+  const float w[3] = {1.0f, 4.0f, 2.0f};
+  const auto screen = screen_of({{1, 1, 0.5f, 1 / w[0]}, {40, 3, 0.5f, 1 / w[1]}, {5, 30, 0.5f, 1 / w[2]}});
+  const float varyings[] = {1.0f, 0.0f, 0.2f, 0.0f, 1.0f, 0.2f, 0.0f, 0.0f, 0.9f};
+  const BinnedTriangle triangle[] = {{{0, 1, 2}, 1}};
+  RasterColors colors;
+  colors.varyings = varyings;
+  colors.stride = 3;
+  for_each_target([&] {
+    TestTile tile;
+    const RasterInput in{triangle, screen.data(), 3, 3, 0, 0, 64, 64, &colors};
+    RasterDrawn drawn[1];
+    std::size_t count = 0;
+    rasterize_triangles(in, tile.target(), 0, 1, 0, drawn, count);
+    ASSERT_EQ(count, 1u);
+    int checked = 0;
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 42; ++i) {
+        // Barycentrics of the pixel center (i, j).
+        const double x0 = 1, y0 = 1, x1 = 40, y1 = 3, x2 = 5, y2 = 30;
+        const double area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+        const double l1 = ((i - x0) * (y2 - y0) - (x2 - x0) * (j - y0)) / area;
+        const double l2 = ((x1 - x0) * (j - y0) - (i - x0) * (y1 - y0)) / area;
+        const double l[3] = {1 - l1 - l2, l1, l2};
+        if (l[0] < 1e-6 || l[1] < 1e-6 || l[2] < 1e-6) continue;  // keep off the edges
+        const std::uint32_t rgb = tile.ids[tile_index(i, j)];
+        for (int c = 0; c < 3; ++c) {
+          double num = 0, den = 0;
+          for (int k = 0; k < 3; ++k) num += l[k] * varyings[3 * k + c] / w[k], den += l[k] / w[k];
+          EXPECT_NEAR(static_cast<int>((rgb >> (8 * c)) & 0xFF), num / den * 255, 0.51) << i << "," << j << " channel " << c;
+        }
+        ++checked;
+      }
+    EXPECT_GT(checked, 300);
   });
 }
 

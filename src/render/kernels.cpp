@@ -175,70 +175,236 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);
 }
 
-// Stamps of 4 x (lanes / 4) pixels, inside one 4 x 4 block of the tile.
-bool RasterizeStamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max) {
+// round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes.
+template <class DF, class VF>
+HWY_INLINE auto ToByte(DF df, VF c) {
+  const hn::RebindToSigned<DF> di;
+  return hn::ConvertTo(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
+}
+
+// The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
+struct PlaneCoefficients {
+  V a1, b1, a2, b2;
+};
+HWY_INLINE void StorePlane(D d, const PlaneCoefficients& p, V f0, V f1, V f2, float* out, std::size_t stride) {
+  const V d1 = hn::Sub(f1, f0), d2 = hn::Sub(f2, f0);
+  hn::Store(f0, d, out);
+  hn::Store(hn::Add(hn::Mul(p.a1, d1), hn::Mul(p.a2, d2)), d, out + stride);
+  hn::Store(hn::Add(hn::Mul(p.b1, d1), hn::Mul(p.b2, d2)), d, out + 2 * stride);
+}
+
+constexpr std::size_t max_lanes = HWY_MAX_BYTES / sizeof(float);
+
+// What setup found for each triangle of a group, one lane each.
+struct RasterGroup {
+  HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large
+  HWY_ALIGN std::int32_t x0[max_lanes], x1[max_lanes], y0[max_lanes], y1[max_lanes];  // box in the tile
+  HWY_ALIGN std::int32_t zmin[max_lanes];
+  HWY_ALIGN std::int32_t ea[3][max_lanes], eb[3][max_lanes], ec[3][max_lanes];  // E_k = ec + ea i + eb j
+  HWY_ALIGN float zc[max_lanes], za[max_lanes], zb[max_lanes];
+  HWY_ALIGN float fx0[max_lanes], fy0[max_lanes], a1[max_lanes], b1[max_lanes], a2[max_lanes], b2[max_lanes];
+  // Perspective-correct color planes over pixel indices relative to vertex 0:
+  // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
+  HWY_ALIGN float plane[7][3][max_lanes];
+  std::uint32_t flat[max_lanes];  // flat shading: the packed color
+};
+
+// Sets up one group of lanes triangles (past m, copies of the last).
+HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
+  const auto* words = reinterpret_cast<const std::int32_t*>(tris);
+  VI v[3], info;
+  hn::LoadInterleaved4(di, words, v[0], v[1], v[2], info);
+  const VI count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
+  const VI delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
+  const VI ox = hn::Set(di, in.tx0 * 256), oy = hn::Set(di, in.ty0 * 256);
+  const float* screen_f = reinterpret_cast<const float*>(in.screen);
+  VI X[3], Y[3];
+  V Z[3], W[3];
+  for (int k = 0; k < 3; ++k) {
+    v[k] = hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta));
+    const VI word = hn::ShiftLeft<2>(v[k]);
+    X[k] = hn::Sub(hn::GatherIndex(di, in.screen, word), ox);  // relative to the tile
+    Y[k] = hn::Sub(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), oy);
+    Z[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 2)));
+    W[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 3)));
+  }
+  const VI min_x = hn::Min(X[0], hn::Min(X[1], X[2])), max_x = hn::Max(X[0], hn::Max(X[1], X[2]));
+  const VI min_y = hn::Min(Y[0], hn::Min(Y[1], Y[2])), max_y = hn::Max(Y[0], hn::Max(Y[1], Y[2]));
+  const VI span = hn::Set(di, raster_tile_size * 256 - 1);
+  const auto large = hn::Or(hn::Gt(hn::Sub(max_x, min_x), span), hn::Gt(hn::Sub(max_y, min_y), span));
+  // The samples the box covers: ceil and floor of coordinate / 256.
+  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, 255);
+  const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
+  const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
+  const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
+  const VI y1 = hn::Min(hn::ShiftRight<8>(max_y), hn::Set(di, in.height - 1));
+  const auto empty = hn::Or(hn::Gt(x0, x1), hn::Gt(y0, y1));
+  hn::Store(hn::IfThenElse(large, hn::Set(di, 2), hn::IfThenZeroElse(empty, hn::Set(di, 1))), di, g.code);
+  hn::Store(x0, di, g.x0), hn::Store(x1, di, g.x1), hn::Store(y0, di, g.y0), hn::Store(y1, di, g.y1);
+  // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside; a
+  // sample on an edge belongs to it when it is a left edge (going down) or a
+  // bottom edge (going right): the others test E - 1 >= 0.
+  for (int k = 0; k < 3; ++k) {
+    const int a = k, b = (k + 1) % 3;
+    const VI dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+    const auto owns_edge = hn::Or(hn::Lt(dy, zero_i), hn::And(hn::Eq(dy, zero_i), hn::Gt(dx, zero_i)));
+    hn::Store(hn::Mul(dy, hn::Set(di, -256)), di, g.ea[k]);
+    hn::Store(hn::ShiftLeft<8>(dx), di, g.eb[k]);
+    const VI c = hn::Sub(hn::Mul(dy, X[a]), hn::Mul(dx, Y[a]));
+    hn::Store(hn::Sub(c, hn::IfThenZeroElse(owns_edge, hn::Set(di, 1))), di, g.ec[k]);
+  }
+  // Barycentric and depth planes over pixel indices, relative to vertex 0.
+  const V sub = hn::Set(df, 1.0f / 256.0f);
+  const V fx0 = hn::Mul(hn::ConvertTo(df, hn::Add(X[0], ox)), sub);
+  const V fy0 = hn::Mul(hn::ConvertTo(df, hn::Add(Y[0], oy)), sub);
+  const V dx1 = hn::Mul(hn::ConvertTo(df, hn::Sub(X[1], X[0])), sub), dy1 = hn::Mul(hn::ConvertTo(df, hn::Sub(Y[1], Y[0])), sub);
+  const V dx2 = hn::Mul(hn::ConvertTo(df, hn::Sub(X[2], X[0])), sub), dy2 = hn::Mul(hn::ConvertTo(df, hn::Sub(Y[2], Y[0])), sub);
+  const V inv_area = hn::Div(hn::Set(df, 1.0f), hn::Sub(hn::Mul(dx1, dy2), hn::Mul(dx2, dy1)));
+  const PlaneCoefficients p{hn::Mul(dy2, inv_area), hn::Mul(hn::Neg(dx2), inv_area), hn::Mul(hn::Neg(dy1), inv_area),
+                            hn::Mul(dx1, inv_area)};
+  hn::Store(fx0, df, g.fx0), hn::Store(fy0, df, g.fy0);
+  hn::Store(p.a1, df, g.a1), hn::Store(p.b1, df, g.b1), hn::Store(p.a2, df, g.a2), hn::Store(p.b2, df, g.b2);
+  const V dz1 = hn::Sub(Z[1], Z[0]), dz2 = hn::Sub(Z[2], Z[0]);
+  const V za = hn::Add(hn::Mul(p.a1, dz1), hn::Mul(p.a2, dz2)), zb = hn::Add(hn::Mul(p.b1, dz1), hn::Mul(p.b2, dz2));
+  const V zc = hn::Add(hn::Add(Z[0], hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
+                       hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
+  hn::Store(za, df, g.za), hn::Store(zb, df, g.zb), hn::Store(zc, df, g.zc);
+  // No pixel is nearer than the nearest vertex, less a margin for rounding.
+  const V zlow = Clamp01(df, hn::Min(Z[0], hn::Min(Z[1], Z[2])));
+  hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, 16777215.0f)), hn::Set(df, 2.0f)))),
+            di, g.zmin);
+  const RasterColors* colors = in.colors;
+  if (!colors) return;
+  const VI front = hn::And(info, hn::Set(di, 1));
+  if (colors->varyings) {
+    StorePlane(df, p, W[0], W[1], W[2], g.plane[0][0], max_lanes);
+    // Each vertex's colors for the triangle's side, divided by w.
+    const VI offset = hn::IfThenZeroElse(hn::Eq(front, hn::Set(di, 1)), hn::Set(di, colors->back));
+    const int planes = colors->secondary ? 6 : 3;
+    VI first[3];
+    for (int k = 0; k < 3; ++k) first[k] = hn::Add(hn::Mul(v[k], hn::Set(di, colors->stride)), offset);
+    for (int c = 0; c < planes; ++c) {
+      V f[3];
+      for (int k = 0; k < 3; ++k)
+        f[k] = hn::Mul(hn::GatherIndex(df, colors->varyings, hn::Add(first[k], hn::Set(di, c))), W[k]);
+      StorePlane(df, p, f[0], f[1], f[2], g.plane[1 + c][0], max_lanes);
+    }
+  }
+}
+
+// Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
+// of the tile); returns whether a pixel passed the depth test.
+HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
+                              std::uint32_t id) {
   const hn::CappedTag<std::int32_t, 16> di;
   const hn::Rebind<float, decltype(di)> df;
+  using VI = hn::Vec<decltype(di)>;
+  using VF = hn::Vec<decltype(df)>;
   const int lanes = static_cast<int>(hn::Lanes(di));
-  if (lanes < 4) {
-    // Targets narrower than a stamp row (HWY_SCALAR): pixel by pixel.
-    bool drawn = false;
-    for (int y = t.y0; y <= t.y1; ++y)
-      for (int x = t.x0; x <= t.x1; ++x) {
-        const int block = tile_index(x, y & ~3) >> 4;
-        if (block_max[block] <= t.zmin) continue;
-        const std::int32_t e0 = t.c[0] + t.a[0] * x + t.b[0] * y, e1 = t.c[1] + t.a[1] * x + t.b[1] * y,
-                           e2 = t.c[2] + t.a[2] * x + t.b[2] * y;
-        if ((e0 | e1 | e2) < 0) continue;
-        const float z = std::min(std::max(t.zc + t.za * float(x) + t.zb * float(y), 0.0f), 1.0f);
-        const auto d = static_cast<std::uint32_t>(static_cast<std::int32_t>(z * 16777215.0f + 0.5f));
-        const int p = tile_index(x, y);
-        if (d < depth[p]) {
-          depth[p] = d, ids[p] = t.id, drawn = true;
-          block_max[block] = *std::max_element(depth + block * 16, depth + block * 16 + 16);
-        }
-      }
-    return drawn;
-  }
-  const int rows = lanes / 4;
-  const auto iota = hn::Iota(di, 0);
-  const auto lx = hn::And(iota, hn::Set(di, 3)), ly = hn::ShiftRight<2>(iota);
-  const auto off0 = hn::Add(hn::Mul(lx, hn::Set(di, t.a[0])), hn::Mul(ly, hn::Set(di, t.b[0])));
-  const auto off1 = hn::Add(hn::Mul(lx, hn::Set(di, t.a[1])), hn::Mul(ly, hn::Set(di, t.b[1])));
-  const auto off2 = hn::Add(hn::Mul(lx, hn::Set(di, t.a[2])), hn::Mul(ly, hn::Set(di, t.b[2])));
-  const auto flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
-  const auto zoff = hn::MulAdd(flx, hn::Set(df, t.za), hn::Mul(fly, hn::Set(df, t.zb)));
-  const auto id = hn::Set(di, static_cast<std::int32_t>(t.id));
-  const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
+  // A stamp: sw pixels of a row (at most 4), `rows` rows.
+  const int sw = std::min(lanes, 4), rows = lanes / sw, sw_shift = sw == 4 ? 2 : sw == 2 ? 1 : 0;
+  const VI iota = hn::Iota(di, 0);
+  const VI lx = hn::And(iota, hn::Set(di, sw - 1)), ly = hn::ShiftRightSame(iota, sw_shift);
+  VI off[3];
+  for (int k = 0; k < 3; ++k)
+    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, g.ea[k][l])), hn::Mul(ly, hn::Set(di, g.eb[k][l])));
+  const VF flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
+  const VF za = hn::Set(df, g.za[l]), zb = hn::Set(df, g.zb[l]);
+  const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
+  const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
+  const RasterColors* colors = in.colors;
+  const bool gouraud = colors && colors->varyings;
+  const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
+  VF plane[7][3];
+  for (int c = 0; c < planes; ++c)
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
   bool any = false;
-  for (int y = t.y0 & ~(rows - 1); y <= t.y1; y += rows) {
-    for (int x = t.x0 & ~3; x <= t.x1; x += 4) {
+  for (int y = g.y0[l] & ~(rows - 1); y <= g.y1[l]; y += rows) {
+    for (int x = g.x0[l] & ~(sw - 1); x <= g.x1[l]; x += sw) {
       const int block = tile_index(x, y & ~3) >> 4;
-      if (block_max[block] <= t.zmin) continue;  // hidden: nothing here can pass GL_LESS
-      const auto e0 = hn::Add(hn::Set(di, t.c[0] + t.a[0] * x + t.b[0] * y), off0);
-      const auto e1 = hn::Add(hn::Set(di, t.c[1] + t.a[1] * x + t.b[1] * y), off1);
-      const auto e2 = hn::Add(hn::Set(di, t.c[2] + t.a[2] * x + t.b[2] * y), off2);
+      if (out.block_max[block] <= zmin) continue;  // hidden: nothing here can pass GL_LESS
+      const VI e0 = hn::Add(hn::Set(di, g.ec[0][l] + g.ea[0][l] * x + g.eb[0][l] * y), off[0]);
+      const VI e1 = hn::Add(hn::Set(di, g.ec[1][l] + g.ea[1][l] * x + g.eb[1][l] * y), off[1]);
+      const VI e2 = hn::Add(hn::Set(di, g.ec[2][l] + g.ea[2][l] * x + g.eb[2][l] * y), off[2]);
       const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
       if (hn::AllFalse(di, inside)) continue;
-      auto z = hn::Add(hn::Set(df, t.zc + t.za * float(x) + t.zb * float(y)), zoff);
+      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(x) + g.zb[l] * float(y)), zoff);
       z = hn::Min(hn::Max(z, zero), one);
       // Depths are below 2^24 and compare alike as signed integers.
-      const auto d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
-      std::int32_t* dp = reinterpret_cast<std::int32_t*>(depth) + tile_index(x, y);
-      std::int32_t* ip = reinterpret_cast<std::int32_t*>(ids) + tile_index(x, y);
-      const auto old = hn::Load(di, dp);
+      const VI d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
+      std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(x, y);
+      std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(x, y);
+      const VI old = hn::Load(di, dp);
       const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
       if (hn::AllFalse(di, pass)) continue;
       any = true;
       hn::Store(hn::IfThenElse(pass, d, old), di, dp);
-      hn::Store(hn::IfThenElse(pass, id, hn::Load(di, ip)), di, ip);
-      const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(depth) + block * 16;
-      auto m = hn::Load(di, bp);
+      VI written = value;
+      if (gouraud) {
+        // Interpolated as the deferred pass would: di, dj from vertex 0, in pixels.
+        const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0 + x), lx)), hn::Set(df, g.fx0[l]));
+        const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + y), ly)), hn::Set(df, g.fy0[l]));
+        const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
+        const VF inv = hn::Div(one, at(plane[0]));
+        VI rgb = hn::Zero(di);
+        for (int c = 0; c < 3; ++c) {
+          VF color = hn::Mul(at(plane[1 + c]), inv);
+          if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
+          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+        }
+        written = rgb;
+      }
+      hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
+      const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + block * 16;
+      VI m = hn::Load(di, bp);
       for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
-      block_max[block] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+      out.block_max[block] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
     }
   }
   return any;
+}
+
+std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                               std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+  const D df;
+  const std::size_t lanes = hn::Lanes(df);
+  drawn_count = 0;
+  RasterGroup g;
+  HWY_ALIGN BinnedTriangle tail[max_lanes];
+  const RasterColors* colors = in.colors;
+  for (std::size_t first = begin; first < end; first += lanes) {
+    const std::size_t m = std::min(lanes, end - first);
+    const BinnedTriangle* tris = in.triangles + first;
+    if (m < lanes) {  // the last group: padded with copies of its last triangle
+      std::copy_n(tris, m, tail);
+      std::fill(tail + m, tail + lanes, tris[m - 1]);
+      tris = tail;
+    }
+    SetupGroup(in, tris, g);
+    for (std::size_t l = 0; l < m; ++l) {
+      if (g.code[l] == 0) continue;
+      if (g.code[l] == 2) return first + l;
+      if (colors && !colors->varyings) {
+        const BinnedTriangle& t = tris[l];
+        const bool back = colors->two_sided && !t.front();
+        const float* f = colors->faces + std::size_t{t.source()} * (colors->two_sided ? 6 : 3) + (back ? 3 : 0);
+        std::uint32_t rgb = 0;
+        for (int c = 0; c < 3; ++c) {
+          const float clamped = f[c] > 0.0f ? (f[c] < 1.0f ? f[c] : 1.0f) : 0.0f;
+          rgb |= static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f)) << (8 * c);
+        }
+        g.flat[l] = rgb;
+      }
+      if (!StampTriangle(in, out, g, l, first_id + static_cast<std::uint32_t>(drawn_count))) continue;
+      drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l), g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
+    }
+  }
+  return end;
 }
 
 // Triangle setup, a vector of triangles at once, in double: snapped
@@ -325,15 +491,16 @@ HWY_AFTER_NAMESPACE();
 namespace glint {
 
 HWY_EXPORT(ShadePoints);
-HWY_EXPORT(RasterizeStamps);
+HWY_EXPORT(RasterizeTriangles);
 HWY_EXPORT(SetupTriangles);
 
 void setup_triangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box) {
   HWY_DYNAMIC_DISPATCH(SetupTriangles)(in, n, status, box);
 }
 
-bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max) {
-  return HWY_DYNAMIC_DISPATCH(RasterizeStamps)(t, depth, ids, block_max);
+std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeTriangles)(in, out, begin, end, first_id, drawn, drawn_count);
 }
 
 void shade_points(const KernelLights& lights, const KernelMaterial& material, IlluminationModel model,

@@ -6,6 +6,7 @@
 #include "glint/shading.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace glint {
@@ -58,21 +59,63 @@ constexpr int tile_index(int i, int j) noexcept {
   return ((j >> 2) * (raster_tile_size / 4) + (i >> 2)) * 16 + (j & 3) * 4 + (i & 3);
 }
 
-// A small triangle (bounding box under 64 pixels) in one tile, in tile-local
-// pixel indices (i, j): inside where every E_k = c_k + a_k i + b_k j >= 0 (the
-// fill rule is already folded into c_k); depth z = zc + za i + zb j.
-struct StampTriangle {
-  std::int32_t c[3], a[3], b[3];
-  float zc, za, zb;
-  int x0, y0, x1, y1;  // bounding box in the tile, inclusive
-  std::uint32_t id;    // written to the triangle buffer where the depth test passes
-  std::uint32_t zmin;  // no pixel of the triangle has a smaller 24-bit depth
+// A triangle as setup bins it.
+struct BinnedTriangle {
+  std::uint32_t v[3];  // vertices, counter-clockwise in window coordinates
+  std::uint32_t info;  // source << 1 | front
+  // The object (gouraud, phong) or the source triangle (flat).
+  std::uint32_t source() const noexcept { return info >> 1; }
+  // Counter-clockwise as given (not flipped).
+  bool front() const noexcept { return (info & 1u) != 0; }
 };
 
-// Rasterizes with GL_LESS against 24-bit depth; returns whether any pixel
-// passed. block_max holds the largest depth of each 4 x 4 block of the tile:
-// blocks whose largest depth is at most zmin are skipped, and it is kept up to date.
-bool rasterize_stamps(const StampTriangle& t, std::uint32_t* depth, std::uint32_t* ids, std::uint32_t* block_max);
+// Colors the rasterizer writes itself, instead of triangle ids (gouraud and
+// flat shading): each pixel's RGB bytes in the low 24 bits.
+struct RasterColors {
+  // Gouraud: `stride` floats a vertex; primary rgb at 0 (front faces) or at
+  // `back` (back faces), each followed by the secondary rgb when `secondary`.
+  const float* varyings = nullptr;
+  int stride = 0, back = 0;
+  bool secondary = false;
+  // Flat: rgb a source triangle, then the back face's rgb when two-sided.
+  const float* faces = nullptr;
+  bool two_sided = false;
+};
+
+struct RasterInput {
+  const BinnedTriangle* triangles;
+  const std::int32_t* screen;  // 4 words a vertex, as in SetupInput
+  // Indices at or above vertex_count are a chunk's clip-generated vertices:
+  // vertex index - vertex_count + clip_base in screen (and the varyings).
+  std::uint32_t vertex_count, clip_base;
+  int tx0, ty0;                // the tile's first pixel
+  int width, height;           // the tile's pixels inside the viewport
+  const RasterColors* colors;  // null: write triangle ids
+};
+
+// A tile's buffers, 64 x 64 pixels in tile_index order.
+struct RasterTarget {
+  std::uint32_t* depth;      // 24-bit depths
+  std::uint32_t* ids;        // triangle ids, or colors
+  std::uint32_t* block_max;  // the largest depth of each 4 x 4 block
+};
+
+// A triangle that drew a pixel: its index in the input, vertex 0 in pixel
+// units, and its barycentric planes over pixel indices relative to vertex 0:
+// lambda_1 = a1 di + b1 dj, lambda_2 = a2 di + b2 dj.
+struct RasterDrawn {
+  std::uint32_t index;
+  float x0, y0, a1, b1, a2, b2;
+};
+
+// Rasterizes triangles [begin, end) in order, with GL_LESS against 24-bit
+// depth. Each triangle that draws a pixel gets the next id from first_id and
+// is appended to drawn (room for end - begin), drawn_count of them. Stops at
+// the first triangle spanning 64 pixels or more (its edge functions need more
+// than 32 bits) and returns its index, or end: the caller draws that one and
+// calls again from the next.
+std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
 
 // Triangles of one mesh as setup reads them, after the vertex stage.
 struct SetupInput {

@@ -53,11 +53,7 @@ struct VaryingLayout {
 
 // A triangle after setup. Vertex indices below the vertex-stage count refer to
 // the shared arrays; the others to its chunk's clip-generated vertices.
-struct Triangle {
-  std::uint32_t v[3];         // counter-clockwise in window coordinates
-  std::uint32_t source : 31;  // the object (gouraud, phong) or the source triangle (flat)
-  std::uint32_t front : 1;    // counter-clockwise as given (not flipped)
-};
+using Triangle = BinnedTriangle;
 
 // The triangles of one contiguous range of source triangles, binned by tile.
 // A vertex in window coordinates, as setup and rasterization need it.
@@ -70,6 +66,7 @@ struct Screen {
 struct Chunk {
   std::vector<Screen> screen;  // clip-generated vertices
   std::vector<float> varyings;
+  std::uint32_t clip_base = 0;  // where screen and varyings are copied to in the shared arrays
   std::vector<std::vector<Triangle>> bins;  // per tile, in submission order
 };
 
@@ -134,6 +131,8 @@ class Pipeline {
       layout_.back = two_sided ? color : -1;
     }
     kernel_lights_ = make_kernel_lights(lights_);
+    // Unclamped renders keep the deferred pass, which writes floats too.
+    colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_;
   }
 
   void run(Image& image, RenderTimings* timings, FloatImage* floats = nullptr) {
@@ -152,6 +151,7 @@ class Pipeline {
       vertex_stage();
       const auto tv = clock::now();
       setup_stage();
+      gather_clip_vertices();
       const auto t1 = clock::now();
       tile_stage(image, timings);
       const auto t2 = clock::now();
@@ -322,6 +322,37 @@ class Pipeline {
     });
   }
 
+  // Appends the chunks' clip-generated vertices to the shared arrays, where
+  // the rasterizer kernel finds them (chunk.clip_base on).
+  void gather_clip_vertices() {
+    std::size_t total = vertex_count_;
+    for (Chunk& chunk : chunks_) {
+      chunk.clip_base = static_cast<std::uint32_t>(total);
+      total += chunk.screen.size();
+    }
+    const auto k = static_cast<std::size_t>(layout_.count);
+    // The kernel addresses vertices and their varyings by 32-bit offsets.
+    batched_raster_ = total * std::max<std::size_t>(4, k + 3) < (std::size_t{1} << 31);
+    if (batched_raster_ && total > vertex_count_) {
+      screen_.resize(total);
+      varyings_.resize(total * k);
+      for (const Chunk& chunk : chunks_) {
+        std::copy(chunk.screen.begin(), chunk.screen.end(), screen_.begin() + chunk.clip_base);
+        std::copy(chunk.varyings.begin(), chunk.varyings.end(), varyings_.begin() + chunk.clip_base * k);
+      }
+    }
+    raster_colors_ = {};
+    if (shading_ == Shading::gouraud) {
+      raster_colors_.varyings = varyings_.data();
+      raster_colors_.stride = layout_.count;
+      raster_colors_.back = layout_.back >= 0 ? layout_.back : 0;
+      raster_colors_.secondary = layout_.secondary;
+    } else if (shading_ == Shading::flat) {
+      raster_colors_.faces = face_colors_.data();
+      raster_colors_.two_sided = scene_.light_model.two_sided;
+    }
+  }
+
   // Sets up faces [begin, end) of one object, in order, a batch at a time.
   void setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end) {
     const Mesh& mesh = *scene_.objects[object].mesh;
@@ -350,11 +381,7 @@ class Pipeline {
             assemble(chunk, idx, face, object);
             break;
           default: {
-            Triangle t;
-            t.v[0] = idx[0], t.v[1] = idx[1], t.v[2] = idx[2];
-            t.source = (shading_ == Shading::flat ? face : object) & 0x7FFFFFFFu;
-            t.front = status[k] == setup_front ? 1u : 0u;
-            if (!t.front) std::swap(t.v[1], t.v[2]);
+            const Triangle t = make_triangle(idx, face, object, status[k] == setup_front);
             bin(chunk, t, box[k], box[n + k], box[2 * n + k], box[3 * n + k]);
           }
         }
@@ -486,12 +513,16 @@ class Pipeline {
       return;  // a tiny triangle between the samples draws nothing
     const float z0 = s0.z, z1 = s1.z, z2 = s2.z;
     if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw
+    const std::uint32_t idx[3] = {i0, i1, i2};
+    bin(chunk, make_triangle(idx, face, object, area > 0), i_lo, i_hi, j_lo, j_hi);
+  }
+
+  // A drawn triangle, counter-clockwise.
+  Triangle make_triangle(const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object, bool front) const {
     Triangle t;
-    t.v[0] = i0, t.v[1] = i1, t.v[2] = i2;
-    t.source = (shading_ == Shading::flat ? face : object) & 0x7FFFFFFFu;
-    t.front = area > 0 ? 1u : 0u;
-    if (!t.front) std::swap(t.v[1], t.v[2]);
-    bin(chunk, t, i_lo, i_hi, j_lo, j_hi);
+    t.v[0] = idx[0], t.v[1] = front ? idx[1] : idx[2], t.v[2] = front ? idx[2] : idx[1];
+    t.info = ((shading_ == Shading::flat ? face : object) << 1) | (front ? 1u : 0u);
+    return t;
   }
 
   // Adds a triangle to the bins of every tile its pixel box [i_lo, i_hi] x [j_lo, j_hi] touches.
@@ -552,6 +583,7 @@ class Pipeline {
     std::uint32_t block_max[tile_size * tile_size / 16];  // largest depth of each 4 x 4 block
     std::vector<TileTriangle> triangles;
     std::vector<PhongBatch> batches;
+    bool drew = false;  // a pixel passed the depth test
   };
 
   void tile_stage(Image& image, RenderTimings* timings) {
@@ -587,6 +619,7 @@ class Pipeline {
   // Rasterizes the tile's triangles; false when none of them drew a pixel.
   bool rasterize_tile(int tile, TileScratch& s) const {
     s.triangles.clear();
+    s.drew = false;
     if (std::all_of(chunks_.begin(), chunks_.end(),
                     [&](const Chunk& c) { return c.bins[static_cast<std::size_t>(tile)].empty(); }))
       return false;  // nothing binned here: no buffers to clear
@@ -594,23 +627,59 @@ class Pipeline {
     std::fill(std::begin(s.block_max), std::end(s.block_max), cleared_depth);
     const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
     const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
-    // The vertices are scattered in memory: fetch them a few triangles early.
-    constexpr std::size_t ahead = 8;
+    const RasterTarget target{s.depth, s.ids, s.block_max};
     for (const Chunk& chunk : chunks_) {
       const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
-      for (std::size_t k = 0; k < bin.size(); ++k) {
-        if (k + ahead < bin.size()) {
-          const Triangle& next = bin[k + ahead];
-          for (int v = 0; v < 3; ++v) {
-            __builtin_prefetch(&screen_of(chunk, next.v[v]));
-            if (layout_.count && next.v[v] < vertex_count_)
-              __builtin_prefetch(&varyings_[next.v[v] * static_cast<std::size_t>(layout_.count)]);
-          }
+      if (!batched_raster_) {
+        for (const Triangle& t : bin) rasterize(chunk, t, tx0, ty0, tx1, ty1, s);
+        continue;
+      }
+      const RasterInput in{bin.data(), reinterpret_cast<const std::int32_t*>(screen_.data()),
+                           static_cast<std::uint32_t>(vertex_count_), chunk.clip_base, tx0, ty0,
+                           tx1 - tx0 + 1, ty1 - ty0 + 1, colors_in_raster_ ? &raster_colors_ : nullptr};
+      constexpr std::size_t group = 64;
+      RasterDrawn drawn[group];
+      for (std::size_t k = 0; k < bin.size();) {
+        const std::size_t end = std::min(bin.size(), k + group);
+        std::size_t count = 0;
+        const std::size_t stop = rasterize_triangles(in, target, k, end, static_cast<std::uint32_t>(s.triangles.size()),
+                                                     drawn, count);
+        s.drew |= count > 0;
+        if (!colors_in_raster_)
+          for (std::size_t d = 0; d < count; ++d) add_planes(chunk, bin[drawn[d].index], drawn[d], s);
+        if (stop == end) {
+          k = end;
+          continue;
         }
-        rasterize(chunk, bin[k], tx0, ty0, tx1, ty1, s);
+        rasterize(chunk, bin[stop], tx0, ty0, tx1, ty1, s);  // too large for the kernel
+        k = stop + 1;
       }
     }
-    return !s.triangles.empty();
+    return s.drew;
+  }
+
+  // A drawn triangle's interpolation planes, for the deferred pass: q = 1/w
+  // and p_a = attribute_a / w are linear in screen space, attribute_a = p_a / q.
+  void add_planes(const Chunk& chunk, const Triangle& t, const RasterDrawn& d, TileScratch& s) const {
+    TileTriangle& tt = s.triangles.emplace_back();
+    tt.x0 = d.x0, tt.y0 = d.y0;
+    tt.tri = &t;
+    tt.face = t.source();
+    // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
+    auto plane = [&](float f0, float f1, float f2, float out[3]) {
+      out[0] = f0;
+      out[1] = d.a1 * (f1 - f0) + d.a2 * (f2 - f0);
+      out[2] = d.b1 * (f1 - f0) + d.b2 * (f2 - f0);
+    };
+    const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
+    const float oow[3] = {s0.oow, s1.oow, s2.oow};
+    plane(oow[0], oow[1], oow[2], tt.q);
+    if (layout_.count) {
+      const float* v0 = varyings_of(chunk, t.v[0]);
+      const float* v1 = varyings_of(chunk, t.v[1]);
+      const float* v2 = varyings_of(chunk, t.v[2]);
+      for (int a = 0; a < layout_.count; ++a) plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
+    }
   }
 
   // A tile with nothing drawn: the clear color.
@@ -624,6 +693,8 @@ class Pipeline {
     for (int j = 0; j < h; ++j) std::memcpy(image.pixel(tx0, height_ - 1 - (ty0 + j)), row, 3 * std::size_t(w));
   }
 
+  // One triangle, pixel by pixel in 64-bit edge functions: those too large
+  // for the kernel (or all, where it cannot address the vertices).
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s) const {
     const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
     const std::int64_t X[3] = {s0.x, s1.x, s2.x};
@@ -662,79 +733,76 @@ class Pipeline {
     }
     // Barycentric and depth planes over pixel indices, relative to vertex 0,
     // from the snapped positions.
-    const float fx0 = float(X[0]) / subpixel_one, fy0 = float(Y[0]) / subpixel_one;
+    RasterDrawn d;
+    d.index = 0;
+    d.x0 = float(X[0]) / subpixel_one, d.y0 = float(Y[0]) / subpixel_one;
     const float dx1 = float(X[1] - X[0]) / subpixel_one, dy1 = float(Y[1] - Y[0]) / subpixel_one;
     const float dx2 = float(X[2] - X[0]) / subpixel_one, dy2 = float(Y[2] - Y[0]) / subpixel_one;
     const float inv_area = 1.0f / (dx1 * dy2 - dx2 * dy1);
     // lambda_1 = a1 (i - x0) + b1 (j - y0), lambda_2 likewise
-    const float a1 = dy2 * inv_area, b1 = -dx2 * inv_area;
-    const float a2 = -dy1 * inv_area, b2 = dx1 * inv_area;
+    d.a1 = dy2 * inv_area, d.b1 = -dx2 * inv_area;
+    d.a2 = -dy1 * inv_area, d.b2 = dx1 * inv_area;
     const float z0 = s0.z, dz1 = s1.z - z0, dz2 = s2.z - z0;
-    const float za = a1 * dz1 + a2 * dz2, zb = b1 * dz1 + b2 * dz2;
-
-    const auto local = static_cast<std::uint32_t>(s.triangles.size());
+    const float za = d.a1 * dz1 + d.a2 * dz2, zb = d.b1 * dz1 + d.b2 * dz2;
+    // Colors written here (gouraud, flat) come from the same planes as the deferred pass's.
+    add_planes(chunk, t, d, s);
+    const TileTriangle& tt = s.triangles.back();
+    const auto local = static_cast<std::uint32_t>(s.triangles.size() - 1);
     bool any = false;
-    const std::int64_t span_x = std::max({X[0], X[1], X[2]}) - std::min({X[0], X[1], X[2]});
-    const std::int64_t span_y = std::max({Y[0], Y[1], Y[2]}) - std::min({Y[0], Y[1], Y[2]});
-    if (span_x < (tile_size << 8) && span_y < (tile_size << 8)) {
-      // Small: edge functions fit 32 bits relative to the tile; SIMD stamps.
-      StampTriangle st;
-      for (int k = 0; k < 3; ++k) {
-        st.a[k] = static_cast<std::int32_t>(ea[k]);
-        st.b[k] = static_cast<std::int32_t>(eb[k]);
-        st.c[k] = static_cast<std::int32_t>(ea[k] * tx0 + eb[k] * ty0 + ec[k]);
-      }
-      st.za = za, st.zb = zb;
-      st.zc = z0 + za * (float(tx0) - fx0) + zb * (float(ty0) - fy0);
-      st.x0 = int(i0) - tx0, st.x1 = int(i1) - tx0, st.y0 = int(j0) - ty0, st.y1 = int(j1) - ty0;
-      st.id = local;
-      st.zmin = zmin;
-      any = rasterize_stamps(st, s.depth, s.ids, s.block_max);
-    } else {
-      for (std::int64_t j = j0; j <= j1; ++j) {
-        std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
-        std::int64_t e1 = ea[1] * i0 + eb[1] * j + ec[1];
-        std::int64_t e2 = ea[2] * i0 + eb[2] * j + ec[2];
-        const int jl = int(j) - ty0;
-        const float zrow = z0 + zb * (float(j) - fy0);
-        for (std::int64_t i = i0; i <= i1; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
-          if ((e0 | e1 | e2) < 0) continue;
-          const float z = zrow + za * (float(i) - fx0);
-          const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
-          const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0f + 0.5f);
-          const int p = tile_index(int(i) - tx0, jl);
-          if (depth < s.depth[p]) {  // GL_LESS
-            s.depth[p] = depth;
-            s.ids[p] = local;
-            any = true;
-          }
+    for (std::int64_t j = j0; j <= j1; ++j) {
+      std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
+      std::int64_t e1 = ea[1] * i0 + eb[1] * j + ec[1];
+      std::int64_t e2 = ea[2] * i0 + eb[2] * j + ec[2];
+      const int jl = int(j) - ty0;
+      const float zrow = z0 + zb * (float(j) - d.y0);
+      for (std::int64_t i = i0; i <= i1; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
+        if ((e0 | e1 | e2) < 0) continue;
+        const float z = zrow + za * (float(i) - d.x0);
+        const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
+        const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0f + 0.5f);
+        const int p = tile_index(int(i) - tx0, jl);
+        if (depth < s.depth[p]) {  // GL_LESS
+          s.depth[p] = depth;
+          s.ids[p] = colors_in_raster_ ? packed_color(tt, int(i), int(j)) : local;
+          any = true;
         }
       }
-      if (any)  // the blocks' largest depths, again
-        for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2; ++by)
-          for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx) {
-            const int b = by * (tile_size / 4) + bx;
-            s.block_max[b] = *std::max_element(&s.depth[b * 16], &s.depth[b * 16 + 16]);
-          }
     }
-    if (!any) return;
-    TileTriangle& tt = s.triangles.emplace_back();
-    tt.x0 = fx0, tt.y0 = fy0;
-    tt.tri = &t;
-    tt.face = t.source;
-    // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
-    auto plane = [&](float f0, float f1, float f2, float out[3]) {
-      out[0] = f0;
-      out[1] = a1 * (f1 - f0) + a2 * (f2 - f0);
-      out[2] = b1 * (f1 - f0) + b2 * (f2 - f0);
-    };
-    const float oow[3] = {s0.oow, s1.oow, s2.oow};
-    plane(oow[0], oow[1], oow[2], tt.q);
-    if (layout_.count) {
-      const float* v0 = varyings_of(chunk, t.v[0]);
-      const float* v1 = varyings_of(chunk, t.v[1]);
-      const float* v2 = varyings_of(chunk, t.v[2]);
-      for (int a = 0; a < layout_.count; ++a) plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
+    if (any)  // the blocks' largest depths, again
+      for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2; ++by)
+        for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx) {
+          const int b = by * (tile_size / 4) + bx;
+          s.block_max[b] = *std::max_element(&s.depth[b * 16], &s.depth[b * 16 + 16]);
+        }
+    s.drew |= any;
+    if (!any || colors_in_raster_) s.triangles.pop_back();
+  }
+
+  // A pixel's gouraud or flat color, RGB bytes in the low 24 bits.
+  std::uint32_t packed_color(const TileTriangle& t, int i, int j) const {
+    float c[3];
+    triangle_color(t, i, j, c);
+    return std::uint32_t{to_byte(c[0])} | std::uint32_t{to_byte(c[1])} << 8 | std::uint32_t{to_byte(c[2])} << 16;
+  }
+
+  // The gouraud or flat color of triangle t at pixel (i, j), unclamped.
+  void triangle_color(const TileTriangle& t, int i, int j, float c[3]) const {
+    const bool back = scene_.light_model.two_sided && !t.tri->front();
+    if (shading_ == Shading::flat) {
+      const float* f = &face_colors_[t.face * (scene_.light_model.two_sided ? 6u : 3u) + (back ? 3 : 0)];
+      c[0] = f[0], c[1] = f[1], c[2] = f[2];
+      return;
+    }
+    const float di = float(i) - t.x0, dj = float(j) - t.y0;
+    const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
+    const int offset = back ? layout_.back : 0;
+    for (int ch = 0; ch < 3; ++ch) {
+      const float* pa = t.p[offset + ch];
+      c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+      if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
+        const float* ps = t.p[offset + ch + 3];
+        c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
+      }
     }
   }
 
@@ -743,35 +811,24 @@ class Pipeline {
     const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
     const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g),
                                 to_byte(scene_.background.b)};
-    const bool two_sided = scene_.light_model.two_sided;
     auto out_pixel = [&](int i, int j) { return image.pixel(tx0 + i, height_ - 1 - (ty0 + j)); };
 
     if (shading_ == Shading::phong) {
       shade_tile_phong(s, tx0, ty0, w, h, out_pixel, bg);
       return;
     }
+    if (colors_in_raster_) {  // the rasterizer wrote the colors
+      for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t rgb) {
+        std::uint8_t* out = out_pixel(i, j);
+        out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
+        out[2] = static_cast<std::uint8_t>(rgb >> 16);
+      });
+      return;
+    }
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
-      std::uint8_t* out = out_pixel(i, j);
-      const TileTriangle& t = s.triangles[id];
-      const bool back = two_sided && !t.tri->front;
       float c[3];
-      if (shading_ == Shading::flat) {
-        const float* f = &face_colors_[t.face * (two_sided ? 6u : 3u) + (back ? 3 : 0)];
-        c[0] = f[0], c[1] = f[1], c[2] = f[2];
-      } else {
-        const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
-        const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
-        const int offset = back ? layout_.back : 0;
-        for (int ch = 0; ch < 3; ++ch) {
-          const float* pa = t.p[offset + ch];
-          c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
-          if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
-            const float* ps = t.p[offset + ch + 3];
-            c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
-          }
-        }
-      }
-      put(out, c[0], c[1], c[2]);
+      triangle_color(s.triangles[id], tx0 + i, ty0 + j, c);
+      put(out_pixel(i, j), c[0], c[1], c[2]);
     });
   }
 
@@ -829,7 +886,7 @@ class Pipeline {
     PhongBatch* last = nullptr;
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
       const TileTriangle& t = s.triangles[id];
-      const std::uint32_t key = (t.tri->source << 1) | (two_sided && !t.tri->front ? 1u : 0u);
+      const std::uint32_t key = (t.tri->source() << 1) | (two_sided && !t.tri->front() ? 1u : 0u);
       PhongBatch& batch = last && last->key == key ? *last : batch_of(key);
       last = &batch;
       const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
@@ -903,6 +960,9 @@ class Pipeline {
   Mat4 clip_from_eye_{1.0f}, eye_from_world_{1.0f};
   float guard_ = 1.0f;
   VaryingLayout layout_;
+  bool batched_raster_ = true;    // the rasterizer kernel can address every vertex
+  bool colors_in_raster_ = false;  // gouraud and flat: the rasterizer writes colors, not triangle ids
+  RasterColors raster_colors_;
 
   std::vector<std::size_t>&vertex_base_, &face_base_;
   std::size_t vertex_count_ = 0, face_count_ = 0;
