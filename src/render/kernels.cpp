@@ -385,6 +385,13 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
       std::fill(tail + m, tail + lanes, tris[m - 1]);
       tris = tail;
     }
+    // The vertices are scattered: fetch the next group's while this one draws.
+    for (std::size_t k = first + lanes; k < std::min(end, first + 2 * lanes); ++k)
+      for (const std::uint32_t v : in.triangles[k].v) {
+        const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
+        __builtin_prefetch(in.screen + 4 * vertex);
+        if (colors && colors->varyings) __builtin_prefetch(colors->varyings + vertex * colors->stride);
+      }
     SetupGroup(in, tris, g);
     for (std::size_t l = 0; l < m; ++l) {
       if (g.code[l] == 0) continue;
