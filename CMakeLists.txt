@@ -62,6 +62,9 @@ add_library(glint_lib
   src/teach/lobe.cpp
   src/teach/sweep.cpp)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
+# The kernels compute what the scalar code computes, bit for bit where they
+# say so: no products and sums fused into FMAs behind their back.
+set_source_files_properties(src/render/kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(glint_lib PUBLIC include PRIVATE src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(glint_lib
   PUBLIC PkgConfig::GLM glint_warnings

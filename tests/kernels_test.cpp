@@ -1,10 +1,14 @@
 // The SIMD lighting kernel against the scalar definition (glint::shade), on
 // every SIMD target compiled in.
 #include "render/kernels.hpp"
+#include "glint/render.hpp"
 
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <array>
 #include <bit>
@@ -277,6 +281,71 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
   // The cases above all occur.
   EXPECT_GT(culled, 1000);
   EXPECT_GT(tiny_drawn, 500);
+}
+
+TEST(Kernels, VertexTransformIsTheScalarDefinitionBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  constexpr std::size_t n = 1000 + 7;  // a partial last vector
+  std::vector<Vec3> positions(n), normals(n);
+  for (std::size_t i = 0; i < n; ++i) positions[i] = {u(rng), u(rng), u(rng)}, normals[i] = {u(rng), u(rng), u(rng)};
+  positions[5] = {0.0f, 0.0f, 0.0f}, normals[6] = {0.0f, 0.0f, 0.0f};  // at the eye; a zero normal
+  positions[7].x = std::numeric_limits<float>::quiet_NaN();
+  const Mat4 eye_from_object = glm::rotate(glm::translate(Mat4(1.0f), Vec3(0.3f, -0.2f, -4.0f)), 0.7f, Vec3(1, 2, 3)) *
+                               glm::scale(Mat4(1.0f), Vec3(1.0f, 2.0f, 0.5f));
+  const Mat4 clip_from_eye = glm::perspective(0.9f, 1.5f, 0.5f, 6.0f);
+  const Mat3 nm = glm::transpose(glm::inverse(Mat3(eye_from_object)));
+  VertexInput in{};
+  in.positions = &positions[0].x, in.normals = &normals[0].x, in.n = n;
+  std::copy_n(glm::value_ptr(eye_from_object), 16, in.eye_from_object);
+  std::copy_n(glm::value_ptr(clip_from_eye), 16, in.clip_from_eye);
+  std::copy_n(glm::value_ptr(nm), 9, in.normal_matrix);
+  in.guard = 8.0f, in.width = 300, in.height = 200;
+  int outside = 0;
+  for_each_target([&] {
+    std::vector<std::int32_t> screen(4 * n, 7);
+    std::vector<std::uint8_t> codes(n, 0xEE);
+    std::vector<float> eye_and_normal(6 * n), soa(6 * n);
+    VertexOutput out{screen.data(), codes.data(), eye_and_normal.data(), soa.data(), soa.data() + n,
+                     soa.data() + 2 * n, soa.data() + 3 * n, soa.data() + 4 * n, soa.data() + 5 * n};
+    transform_vertices(in, out);
+    outside = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      SCOPED_TRACE("vertex " + std::to_string(i));
+      const Vec4 eye = eye_from_object * Vec4(positions[i], 1.0f);
+      const Vec4 clip = clip_from_eye * eye;
+      const float d[6] = {clip.w + clip.z, clip.w - clip.z, 8.0f * clip.w + clip.x, 8.0f * clip.w - clip.x,
+                          8.0f * clip.w + clip.y, 8.0f * clip.w - clip.y};
+      unsigned code = 0;
+      for (int p = 0; p < 6; ++p) code |= d[p] >= 0.0f ? 0u : 1u << p;
+      EXPECT_EQ(codes[i], code);
+      if (code) {
+        ++outside;
+        EXPECT_EQ(screen[4 * i], INT32_MIN);
+      } else {
+        const float oow = 1.0f / clip.w;
+        const float x = clip.x * oow * 150.0f + 150.0f, y = clip.y * oow * 100.0f + 100.0f;
+        EXPECT_EQ(screen[4 * i], static_cast<std::int32_t>(std::nearbyint((x - 0.5f) * 256.0f)));
+        EXPECT_EQ(screen[4 * i + 1], static_cast<std::int32_t>(std::nearbyint((y - 0.5f) * 256.0f)));
+        EXPECT_EQ(std::bit_cast<float>(screen[4 * i + 2]), clip.z * oow * 0.5f + 0.5f);
+        EXPECT_EQ(std::bit_cast<float>(screen[4 * i + 3]), oow);
+      }
+      Vec3 normal = nm * normals[i];
+      const float len = glm::length(normal);
+      if (len > 0.0f) normal /= len;
+      const float expect[6] = {eye.x, eye.y, eye.z, normal.x, normal.y, normal.z};
+      for (int c = 0; c < 6; ++c) {
+        if (std::isnan(expect[c])) {
+          EXPECT_TRUE(std::isnan(eye_and_normal[6 * i + c]));
+          continue;
+        }
+        EXPECT_EQ(eye_and_normal[6 * i + c], expect[c]) << "component " << c;
+        EXPECT_EQ(soa[c * n + i], expect[c]) << "component " << c;
+      }
+    }
+  });
+  EXPECT_GT(outside, 50);  // both sides of the clip volume occur
+  EXPECT_LT(outside, 900);
 }
 
 }  // namespace

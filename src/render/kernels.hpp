@@ -117,6 +117,29 @@ struct RasterDrawn {
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
 
+// The vertex stage's transform, n vertices of a mesh at once.
+struct VertexInput {
+  const float* positions;  // xyz a vertex, object space
+  const float* normals;    // xyz a vertex; null where no output needs them
+  std::size_t n;
+  float eye_from_object[16];  // column-major, as glm
+  float clip_from_eye[16];
+  float normal_matrix[9];
+  float guard;        // clip planes for x and y at +-guard w
+  int width, height;  // the viewport
+};
+struct VertexOutput {
+  std::int32_t* screen;    // 4 words a vertex, as in SetupInput (the marker where outside)
+  std::uint8_t* outcodes;  // bit p: outside clip plane p (near, far, left, right, bottom, top)
+  float* eye_and_normal;   // 6 floats a vertex (eye position, unit normal), or null
+  float *px, *py, *pz, *nx, *ny, *nz;  // the same, structure of arrays, or null
+};
+
+// What the scalar definition computes, bit for bit: glm's products and sums
+// in glm's order (this file is built without contracting them into FMAs),
+// the viewport transform, snapping (round to nearest even) and GL_NORMALIZE.
+void transform_vertices(const VertexInput& in, const VertexOutput& out);
+
 // Triangles of one mesh as setup reads them, after the vertex stage.
 struct SetupInput {
   const std::uint32_t* indices;  // 3 a triangle

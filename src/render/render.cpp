@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -215,37 +216,35 @@ class Pipeline {
     const Mesh& mesh = *object.mesh;
     const int k = layout_.count;
     const std::size_t n = end - begin;
-    // Eye-space positions and normals of the block, SoA for the lighting kernel.
+    VertexInput in{};
+    in.positions = &mesh.positions[begin].x;
+    in.normals = shading_ == Shading::flat ? nullptr : &mesh.normals[begin].x;
+    in.n = n;
+    std::copy_n(glm::value_ptr(eye_from_object), 16, in.eye_from_object);
+    std::copy_n(glm::value_ptr(clip_from_eye_), 16, in.clip_from_eye);
+    std::copy_n(glm::value_ptr(normals), 9, in.normal_matrix);
+    in.guard = guard_;
+    in.width = width_, in.height = height_;
+    VertexOutput out{};
+    out.screen = reinterpret_cast<std::int32_t*>(&screen_[base + begin]);
+    out.outcodes = &outcodes_[base + begin];
+    if (shading_ == Shading::phong) out.eye_and_normal = &varyings_[(base + begin) * 6];
+    // Gouraud: eye-space positions and normals of the block, SoA for the lighting kernel.
     thread_local std::vector<float> soa;
-    soa.resize(6 * n);
-    float *px = soa.data(), *py = px + n, *pz = py + n, *nx = pz + n, *ny = nx + n, *nz = ny + n;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t v = begin + i;
-      const Vec4 eye = eye_from_object * Vec4(mesh.positions[v], 1.0f);
-      const Vec4 clip = clip_from_eye_ * eye;  // as clip_of computes it again
-      const unsigned code = outcode(clip);
-      outcodes_[base + v] = static_cast<std::uint8_t>(code);
-      // Inside the guard band snapping fits; outside, setup_triangles sees the marker.
-      screen_[base + v] = code ? Screen{INT32_MIN, INT32_MIN, 0.0f, 0.0f} : to_screen(clip);
-      if (shading_ == Shading::flat) continue;
-      Vec3 normal = normals * mesh.normals[v];
-      const float len = glm::length(normal);
-      if (len > 0.0f) normal /= len;  // GL_NORMALIZE
-      if (shading_ == Shading::phong) {
-        float* out = &varyings_[(base + v) * 6];
-        out[0] = eye.x, out[1] = eye.y, out[2] = eye.z, out[3] = normal.x, out[4] = normal.y, out[5] = normal.z;
-        continue;
-      }
-      px[i] = eye.x, py[i] = eye.y, pz[i] = eye.z;
-      nx[i] = normal.x, ny[i] = normal.y, nz[i] = normal.z;
-    }
     if (shading_ == Shading::gouraud) {
-      float* out = varyings_.data() + (base + begin) * static_cast<std::size_t>(k);
+      soa.resize(6 * n);
+      out.px = soa.data(), out.py = out.px + n, out.pz = out.py + n;
+      out.nx = out.pz + n, out.ny = out.nx + n, out.nz = out.ny + n;
+    }
+    glint::transform_vertices(in, out);
+    if (shading_ == Shading::gouraud) {
+      float* colors = varyings_.data() + (base + begin) * static_cast<std::size_t>(k);
       // Lit at each vertex, colors clamped there.
       const int color = layout_.secondary ? 6 : 3;
-      light_batch(object.material, n, px, py, pz, nx, ny, nz, false, out, k, color);
+      light_batch(object.material, n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, false, colors, k, color);
       if (layout_.back >= 0)
-        light_batch(object.back_material, n, px, py, pz, nx, ny, nz, true, out + layout_.back, k, color);
+        light_batch(object.back_material, n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, true,
+                    colors + layout_.back, k, color);
     }
   }
 
