@@ -227,27 +227,38 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
   }
   const std::size_t n = indices.size() / 3;
   int culled = 0, tiny_drawn = 0;
+  constexpr int tiles_x = 3;  // 64-pixel tiles: the 40 x 30 viewport is in one; boxes reach past it
   for_each_target([&] {
-    std::vector<std::int32_t> status(n), box(4 * n);
-    setup_triangles({indices.data(), 0, screen.data(), width, height}, n, status.data(), box.data());
+    std::vector<BinnedTriangle> kept(n + 16);
+    std::vector<std::int32_t> tile(n + 16), box(4 * (n + 16));
+    const std::size_t room = n + 16;
+    const SetupOutput out{kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room,
+                          box.data() + 3 * room};
+    // Records name the source as flat shading does: face 10 + t.
+    const std::size_t count = setup_triangles({indices.data(), 0, screen.data(), width, height, 20, 2, tiles_x}, n, out);
     culled = tiny_drawn = 0;
+    std::size_t next = 0;  // the kept entry expected next
     for (std::size_t t = 0; t < n; ++t) {
       std::int64_t X[3], Y[3];
-      bool nan = false, undecided = false;
+      bool nan = false, undecided_here = false;
       for (int k = 0; k < 3; ++k) {
         const std::int32_t* s = &screen[4 * indices[3 * t + k]];
         X[k] = s[0], Y[k] = s[1];
         nan |= std::isnan(std::bit_cast<float>(s[2]));
-        undecided |= s[0] == INT32_MIN || std::abs(X[k]) >= (1 << 24) || std::abs(Y[k]) >= (1 << 24);
+        undecided_here |= s[0] == INT32_MIN || std::abs(X[k]) >= (1 << 24) || std::abs(Y[k]) >= (1 << 24);
       }
       SCOPED_TRACE("triangle " + std::to_string(t));
-      // Lanes past the last whole vector are left to the scalar path.
-      if (status[t] == setup_undecided && !undecided) {
-        EXPECT_GE(t, n - n % 64);
-        continue;
-      }
-      if (undecided) {
-        EXPECT_EQ(status[t], setup_undecided);
+      ASSERT_LE(next, count);
+      // Undecided: the triangle as given, for the scalar path. Lanes past the
+      // last whole vector go there too.
+      const bool left = next < count && tile[next] == undecided && kept[next].info == t;
+      if (undecided_here || left) {
+        EXPECT_TRUE(left);
+        if (!undecided_here) {
+          EXPECT_GE(t, n - n % 64);
+        }
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(kept[next].v[k], indices[3 * t + k]);
+        ++next;
         continue;
       }
       const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
@@ -259,24 +270,35 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
       bool drawn = area != 0 && !nan && i_lo <= i_hi && j_lo <= j_hi;
       const bool tiny = i_hi - i_lo <= 1 && j_hi - j_lo <= 1;
       if (drawn && tiny) {
-        if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);
+        std::int64_t CX[3] = {X[0], X[1], X[2]}, CY[3] = {Y[0], Y[1], Y[2]};
+        if (area < 0) std::swap(CX[1], CX[2]), std::swap(CY[1], CY[2]);
         bool any = false;
         for (std::int64_t j = j_lo; j <= j_hi; ++j)
-          for (std::int64_t i = i_lo; i <= i_hi; ++i) any |= sample_inside(X, Y, i, j);
+          for (std::int64_t i = i_lo; i <= i_hi; ++i) any |= sample_inside(CX, CY, i, j);
         drawn = any;
         tiny_drawn += any;
       }
-      if (!drawn) {
-        EXPECT_EQ(status[t], setup_culled);
+      if (!drawn) {  // nothing kept
         ++culled;
         continue;
       }
-      EXPECT_EQ(status[t], area > 0 ? setup_front : setup_back);
-      EXPECT_EQ(box[t], i_lo);
-      EXPECT_EQ(box[n + t], i_hi);
-      EXPECT_EQ(box[2 * n + t], j_lo);
-      EXPECT_EQ(box[3 * n + t], j_hi);
+      ASSERT_LT(next, count);
+      const BinnedTriangle& r = kept[next];
+      const bool front = area > 0;
+      EXPECT_EQ(r.v[0], indices[3 * t]);
+      EXPECT_EQ(r.v[1], indices[3 * t + (front ? 1 : 2)]);
+      EXPECT_EQ(r.v[2], indices[3 * t + (front ? 2 : 1)]);
+      EXPECT_EQ(r.source(), 10 + t);
+      EXPECT_EQ(r.front(), front);
+      EXPECT_EQ(out.i_lo[next], i_lo);
+      EXPECT_EQ(out.i_hi[next], i_hi);
+      EXPECT_EQ(out.j_lo[next], j_lo);
+      EXPECT_EQ(out.j_hi[next], j_hi);
+      const bool one_tile = i_lo / 64 == i_hi / 64 && j_lo / 64 == j_hi / 64;
+      EXPECT_EQ(tile[next], one_tile ? (j_lo / 64) * tiles_x + i_lo / 64 : several_tiles);
+      ++next;
     }
+    EXPECT_EQ(next, count);
   });
   // The cases above all occur.
   EXPECT_GT(culled, 1000);

@@ -521,32 +521,36 @@ void TransformVertices(const VertexInput& in, const VertexOutput& out) {
 
 // Triangle setup, a vector of triangles at once, in double: snapped
 // coordinates below 2^24 make every product and difference below exact.
-void SetupTriangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box) {
+std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<std::int32_t, decltype(dd)> di;
   const hn::Rebind<float, decltype(dd)> df;
   using VD = hn::Vec<decltype(dd)>;
+  using VI = hn::Vec<decltype(di)>;
   const std::size_t lanes = hn::Lanes(dd);
   const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), subpixel = hn::Set(dd, 256.0);
   const VD inv_subpixel = hn::Set(dd, 1.0 / 256.0), limit = hn::Set(dd, 16777216.0);
   const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
-  const auto base = hn::Set(di, static_cast<std::int32_t>(in.base));
-  const auto word_y = hn::Set(di, 1), word_z = hn::Set(di, 2);
+  const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
+  const VI word_y = hn::Set(di, 1), word_z = hn::Set(di, 2);
+  const VI zero_i = hn::Zero(di), one_i = hn::Set(di, 1), two_i = hn::Set(di, 2), three_i = hn::Set(di, 3);
   const float* screen_f = reinterpret_cast<const float*>(in.screen);
   const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
-  std::size_t t = 0;
+  auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
+  std::size_t kept = 0, t = 0;
   for (; t + lanes <= n; t += lanes) {
     // Vertices are scattered: fetch those of a few vectors ahead.
     constexpr std::size_t ahead = 16;
     for (std::size_t k = 3 * (t + ahead); k < 3 * std::min(n, t + ahead + lanes); ++k)
       __builtin_prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
-    hn::Vec<decltype(di)> v[3];
+    VI v[3];
     hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
     VD x[3], y[3];
     auto depth_ok = hn::Eq(zero, zero);
     VD big = zero;
     for (int k = 0; k < 3; ++k) {
-      const auto word = hn::ShiftLeft<2>(hn::Add(v[k], base));
+      v[k] = hn::Add(v[k], base);
+      const VI word = hn::ShiftLeft<2>(v[k]);
       x[k] = hn::PromoteTo(dd, hn::GatherIndex(di, in.screen, word));
       y[k] = hn::PromoteTo(dd, hn::GatherIndex(di, in.screen, hn::Add(word, word_y)));
       const VD z = hn::PromoteTo(dd, hn::GatherIndex(df, screen_f, hn::Add(word, word_z)));
@@ -584,15 +588,42 @@ void SetupTriangles(const SetupInput& in, std::size_t n, std::int32_t* status, s
       }
       drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
     }
-    VD code = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, hn::Set(dd, 2.0)));
-    code = hn::IfThenElse(fast, code, hn::Set(dd, 3.0));
-    hn::StoreU(hn::DemoteTo(di, code), di, status + t);
-    hn::StoreU(hn::DemoteTo(di, i_lo), di, box + t);
-    hn::StoreU(hn::DemoteTo(di, i_hi), di, box + n + t);
-    hn::StoreU(hn::DemoteTo(di, j_lo), di, box + 2 * n + t);
-    hn::StoreU(hn::DemoteTo(di, j_hi), di, box + 3 * n + t);
+    // 0 culled, 1 front, 2 back, 3 undecided.
+    VD code_d = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, hn::Set(dd, 2.0)));
+    code_d = hn::IfThenElse(fast, code_d, hn::Set(dd, 3.0));
+    const VI code = hn::DemoteTo(di, code_d);
+    const auto keep = hn::Ne(code, zero_i);
+    if (hn::AllFalse(di, keep)) continue;
+    const auto back = hn::Eq(code, two_i), open = hn::Eq(code, three_i);
+    // The record: counter-clockwise vertices, and info.
+    const VI offset = hn::Iota(di, static_cast<std::int32_t>(t));
+    const VI info = hn::Or(hn::Add(hn::Set(di, static_cast<std::int32_t>(in.first_info)),
+                                   hn::Mul(offset, hn::Set(di, static_cast<std::int32_t>(in.info_step)))),
+                           hn::IfThenElseZero(hn::Eq(code, one_i), one_i));
+    const VI v1 = hn::IfThenElse(back, v[2], v[1]), v2 = hn::IfThenElse(back, v[1], v[2]);
+    const VI lo_i = hn::DemoteTo(di, i_lo), hi_i = hn::DemoteTo(di, i_hi);
+    const VI lo_j = hn::DemoteTo(di, j_lo), hi_j = hn::DemoteTo(di, j_hi);
+    const VI tx = hn::ShiftRight<raster_tile_shift>(lo_i), ty = hn::ShiftRight<raster_tile_shift>(lo_j);
+    const auto one_tile = hn::And(hn::Eq(tx, hn::ShiftRight<raster_tile_shift>(hi_i)),
+                                  hn::Eq(ty, hn::ShiftRight<raster_tile_shift>(hi_j)));
+    VI tile = hn::IfThenElse(one_tile, hn::Add(hn::Mul(ty, hn::Set(di, in.tiles_x)), tx), hn::Set(di, several_tiles));
+    tile = hn::IfThenElse(open, hn::Set(di, undecided), tile);
+    hn::StoreInterleaved4(hn::Compress(v[0], keep), hn::Compress(v1, keep), hn::Compress(v2, keep),
+                          hn::Compress(hn::IfThenElse(open, offset, info), keep), di, records + 4 * kept);
+    hn::StoreU(hn::Compress(tile, keep), di, out.tile + kept);
+    hn::StoreU(hn::Compress(lo_i, keep), di, out.i_lo + kept);
+    hn::StoreU(hn::Compress(hi_i, keep), di, out.i_hi + kept);
+    hn::StoreU(hn::Compress(lo_j, keep), di, out.j_lo + kept);
+    hn::StoreU(hn::Compress(hi_j, keep), di, out.j_hi + kept);
+    kept += hn::CountTrue(di, keep);
   }
-  for (; t < n; ++t) status[t] = setup_undecided;
+  for (; t < n; ++t, ++kept) {  // the rest, to the scalar path
+    BinnedTriangle& r = out.triangles[kept];
+    for (int k = 0; k < 3; ++k) r.v[k] = in.base + in.indices[3 * t + k];
+    r.info = static_cast<std::uint32_t>(t);
+    out.tile[kept] = undecided;
+  }
+  return kept;
 }
 
 }  // namespace HWY_NAMESPACE
@@ -611,8 +642,8 @@ void transform_vertices(const VertexInput& in, const VertexOutput& out) {
   HWY_DYNAMIC_DISPATCH(TransformVertices)(in, out);
 }
 
-void setup_triangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box) {
-  HWY_DYNAMIC_DISPATCH(SetupTriangles)(in, n, status, box);
+std::size_t setup_triangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
+  return HWY_DYNAMIC_DISPATCH(SetupTriangles)(in, n, out);
 }
 
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,

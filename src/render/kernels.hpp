@@ -54,7 +54,8 @@ namespace glint {
 
 // A tile's depth and triangle buffers hold 64 x 64 pixels in 4 x 4 blocks, so
 // that a block of pixels is one run of memory.
-constexpr int raster_tile_size = 64;
+constexpr int raster_tile_shift = 6;
+constexpr int raster_tile_size = 1 << raster_tile_shift;
 constexpr int tile_index(int i, int j) noexcept {
   return ((j >> 2) * (raster_tile_size / 4) + (i >> 2)) * 16 + (j & 3) * 4 + (i & 3);
 }
@@ -148,19 +149,27 @@ struct SetupInput {
   // bits; x is INT32_MIN where the vertex is outside the clip volume.
   const std::int32_t* screen;
   int width, height;
+  // The binned record's info for triangle t: (first_info + t info_step) | front.
+  std::uint32_t first_info, info_step;
+  int tiles_x;  // tiles of raster_tile_size pixels a row
 };
 
-// What setup makes of a triangle.
-enum SetupStatus : std::int32_t {
-  setup_culled = 0,     // draws nothing: degenerate, off screen, between the samples, or a NaN depth
-  setup_front = 1,      // drawn, counter-clockwise in window coordinates
-  setup_back = 2,       // drawn, clockwise
-  setup_undecided = 3,  // a vertex outside the clip volume or far outside the viewport: the scalar path decides
+// What setup keeps of n triangles, in order: room for n + 16 of each.
+struct SetupOutput {
+  // Drawn: the record to bin. Undecided (a vertex outside the clip volume or
+  // far outside the viewport, for the scalar path): the triangle's vertices
+  // as given, and its offset from the first as info.
+  BinnedTriangle* triangles;
+  // The one tile a drawn triangle's box touches; several_tiles (see box), or undecided.
+  std::int32_t* tile;
+  // The pixels the box covers in the viewport, inclusive.
+  std::int32_t *i_lo, *i_hi, *j_lo, *j_hi;
 };
+constexpr std::int32_t several_tiles = -1, undecided = -2;
 
-// Decides n triangles as the scalar setup would: status[t], and for drawn
-// ones the pixels their bounding box covers in the viewport, inclusive, in
-// box[t], box[n + t], box[2n + t], box[3n + t] (i_lo, i_hi, j_lo, j_hi).
-void setup_triangles(const SetupInput& in, std::size_t n, std::int32_t* status, std::int32_t* box);
+// Decides n triangles as the scalar setup would, and returns how many it keeps
+// (those not culled as degenerate, off screen, between the samples, or with a
+// NaN depth).
+std::size_t setup_triangles(const SetupInput& in, std::size_t n, const SetupOutput& out);
 
 }  // namespace glint

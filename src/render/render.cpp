@@ -32,7 +32,7 @@ constexpr std::uint32_t no_triangle = 0xFFFFFFFFu;
 // a pixel still at it has no triangle (and its triangle id is not read).
 constexpr std::uint32_t cleared_depth = 0xFFFFFFu;
 constexpr std::int64_t subpixel_one = 256;  // vertices snap to 1/256 pixel, as Mesa's llvmpipe
-constexpr int tile_shift = 6;
+constexpr int tile_shift = raster_tile_shift;
 constexpr int tile_size = 1 << tile_shift;  // 64 x 64 pixels: depth + ids take 32 KiB
 static_assert(tile_size == raster_tile_size);
 
@@ -356,33 +356,40 @@ class Pipeline {
   void setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end) {
     const Mesh& mesh = *scene_.objects[object].mesh;
     const auto base = static_cast<std::uint32_t>(vertex_base_[object]);
-    // The batched kernel addresses vertices by 32-bit word offsets.
+    const bool flat = shading_ == Shading::flat;
+    // The kernel addresses vertices by 32-bit word offsets.
     const bool batched = vertex_count_ < (std::size_t{1} << 29);
-    constexpr std::size_t batch = 256;
-    std::int32_t status[batch], box[4 * batch];
+    constexpr std::size_t batch = 256, room = batch + 16;
+    Triangle triangles[room];
+    std::int32_t tile[room], i_lo[room], i_hi[room], j_lo[room], j_hi[room];
+    const SetupOutput out{triangles, tile, i_lo, i_hi, j_lo, j_hi};
     for (std::size_t f = begin; f < end; f += batch) {
       check_cancel();
       const std::size_t n = std::min(batch, end - f);
-      const std::size_t local = f - face_base_[object];
-      const std::uint32_t* indices = mesh.indices.data() + 3 * local;
-      if (batched)
-        setup_triangles({indices, base, reinterpret_cast<const std::int32_t*>(screen_.data()), width_, height_}, n,
-                        status, box);
-      else
-        std::fill_n(status, n, setup_undecided);
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::uint32_t idx[3] = {base + indices[3 * k], base + indices[3 * k + 1], base + indices[3 * k + 2]};
-        const auto face = static_cast<std::uint32_t>(f + k);
-        switch (status[k]) {
-          case setup_culled:
-            break;
-          case setup_undecided:
-            assemble(chunk, idx, face, object);
-            break;
-          default: {
-            const Triangle t = make_triangle(idx, face, object, status[k] == setup_front);
-            bin(chunk, t, box[k], box[n + k], box[2 * n + k], box[3 * n + k]);
-          }
+      const std::uint32_t* indices = mesh.indices.data() + 3 * (f - face_base_[object]);
+      if (!batched) {
+        for (std::size_t k = 0; k < n; ++k) {
+          const std::uint32_t idx[3] = {base + indices[3 * k], base + indices[3 * k + 1], base + indices[3 * k + 2]};
+          assemble(chunk, idx, static_cast<std::uint32_t>(f + k), object);
+        }
+        continue;
+      }
+      const SetupInput in{indices,
+                          base,
+                          reinterpret_cast<const std::int32_t*>(screen_.data()),
+                          width_,
+                          height_,
+                          static_cast<std::uint32_t>(flat ? f : object) << 1,
+                          flat ? 2u : 0u,
+                          tiles_x_};
+      const std::size_t kept = setup_triangles(in, n, out);
+      for (std::size_t k = 0; k < kept; ++k) {
+        if (tile[k] >= 0) {
+          chunk.bins[static_cast<std::size_t>(tile[k])].push_back(triangles[k]);
+        } else if (tile[k] == several_tiles) {
+          bin(chunk, triangles[k], i_lo[k], i_hi[k], j_lo[k], j_hi[k]);
+        } else {
+          assemble(chunk, triangles[k].v, static_cast<std::uint32_t>(f + triangles[k].info), object);
         }
       }
     }
