@@ -207,7 +207,23 @@ struct RasterGroup {
   // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
   HWY_ALIGN float plane[7][3][max_lanes];
   std::uint32_t flat[max_lanes];  // flat shading: the packed color
+  // Boxes of at most 2 x 2 samples (code 3), sample s at (x0 + s % 2, y0 + s / 2):
+  HWY_ALIGN std::int32_t cover[max_lanes];            // bit s: inside the triangle and the box
+  HWY_ALIGN std::int32_t sample_depth[4][max_lanes];  // 24-bit
+  HWY_ALIGN std::int32_t sample_color[4][max_lanes];  // gouraud: packed RGB
 };
+
+// A stamp of the rasterizer: `width` pixels of a row (at most 4), `rows`
+// rows, inside one 4 x 4 block of the tile.
+struct StampShape {
+  int width, rows, width_shift;
+};
+HWY_INLINE StampShape Stamp() {
+  const hn::CappedTag<std::int32_t, 16> di;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const int width = std::min(lanes, 4);
+  return {width, lanes / width, width == 4 ? 2 : width == 2 ? 1 : 0};
+}
 
 // Sets up one group of lanes triangles (past m, copies of the last).
 HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
@@ -277,13 +293,13 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, 16777215.0f)), hn::Set(df, 2.0f)))),
             di, g.zmin);
   const RasterColors* colors = in.colors;
-  if (!colors) return;
-  const VI front = hn::And(info, hn::Set(di, 1));
-  if (colors->varyings) {
+  const bool gouraud = colors && colors->varyings;
+  const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
+  if (gouraud) {
     StorePlane(df, p, W[0], W[1], W[2], g.plane[0][0], max_lanes);
     // Each vertex's colors for the triangle's side, divided by w.
+    const VI front = hn::And(info, hn::Set(di, 1));
     const VI offset = hn::IfThenZeroElse(hn::Eq(front, hn::Set(di, 1)), hn::Set(di, colors->back));
-    const int planes = colors->secondary ? 6 : 3;
     VI first[3];
     for (int k = 0; k < 3; ++k) first[k] = hn::Add(hn::Mul(v[k], hn::Set(di, colors->stride)), offset);
     for (int c = 0; c < planes; ++c) {
@@ -293,6 +309,69 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
       StorePlane(df, p, f[0], f[1], f[2], g.plane[1 + c][0], max_lanes);
     }
   }
+
+  // Boxes of at most 2 x 2 samples: each sample's coverage, depth and color
+  // here, across the group, computed as a stamp would compute them.
+  const VI one_i = hn::Set(di, 1);
+  const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i),
+                            hn::And(hn::Lt(hn::Sub(x1, x0), hn::Set(di, 2)), hn::Lt(hn::Sub(y1, y0), hn::Set(di, 2))));
+  if (hn::AllFalse(di, tiny)) return;
+  const StampShape stamp = Stamp();
+  const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  VI cover = hn::Zero(di);
+  for (int s = 0; s < 4; ++s) {
+    const VI x = hn::Add(x0, hn::Set(di, s & 1)), y = hn::Add(y0, hn::Set(di, s >> 1));
+    VI e[3];
+    for (int k = 0; k < 3; ++k)
+      e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)),
+                     hn::Mul(hn::Load(di, g.eb[k]), y));
+    const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
+                                hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
+    cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
+    // The stamp's origin and the sample's place in it.
+    const VI sx = hn::And(x, hn::Set(di, ~(stamp.width - 1))), sy = hn::And(y, hn::Set(di, ~(stamp.rows - 1)));
+    const V lx = hn::ConvertTo(df, hn::Sub(x, sx)), ly = hn::ConvertTo(df, hn::Sub(y, sy));
+    const V z_origin = hn::Add(hn::Add(zc, hn::Mul(za, hn::ConvertTo(df, sx))), hn::Mul(zb, hn::ConvertTo(df, sy)));
+    const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
+    const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, 16777215.0f), hn::Set(df, 0.5f));
+    hn::Store(hn::ConvertTo(di, depth), di, g.sample_depth[s]);
+    if (!gouraud) continue;
+    const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), fx0);
+    const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), fy0);
+    const auto at = [&](int c) {
+      return hn::Add(hn::Add(hn::Load(df, g.plane[c][0]), hn::Mul(hn::Load(df, g.plane[c][1]), pi)),
+                     hn::Mul(hn::Load(df, g.plane[c][2]), pj));
+    };
+    const V inv = hn::Div(one, at(0));
+    VI rgb = hn::Zero(di);
+    for (int c = 0; c < 3; ++c) {
+      V color = hn::Mul(at(1 + c), inv);
+      if (planes == 6) color = hn::Add(color, hn::Mul(at(4 + c), inv));
+      rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+    }
+    hn::Store(rgb, di, g.sample_color[s]);
+  }
+  hn::Store(cover, di, g.cover);
+  hn::Store(hn::IfThenElse(tiny, hn::Set(di, 3), hn::Load(di, g.code)), di, g.code);
+}
+
+// Draws lane `l` of a group whose box is at most 2 x 2 samples; returns
+// whether a pixel passed the depth test.
+HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
+                            std::uint32_t value) {
+  const bool gouraud = in.colors && in.colors->varyings;
+  bool any = false;
+  for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
+    const int s = __builtin_ctz(bits);
+    const int p = tile_index(g.x0[l] + (s & 1), g.y0[l] + (s >> 1));
+    const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
+    if (depth < out.depth[p]) {  // GL_LESS
+      out.depth[p] = depth;
+      out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[s][l]) : value;
+      any = true;
+    }
+  }
+  return any;
 }
 
 // Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
@@ -304,8 +383,8 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   using VI = hn::Vec<decltype(di)>;
   using VF = hn::Vec<decltype(df)>;
   const int lanes = static_cast<int>(hn::Lanes(di));
-  // A stamp: sw pixels of a row (at most 4), `rows` rows.
-  const int sw = std::min(lanes, 4), rows = lanes / sw, sw_shift = sw == 4 ? 2 : sw == 2 ? 1 : 0;
+  const StampShape stamp = Stamp();
+  const int sw = stamp.width, rows = stamp.rows, sw_shift = stamp.width_shift;
   const VI iota = hn::Iota(di, 0);
   const VI lx = hn::And(iota, hn::Set(di, sw - 1)), ly = hn::ShiftRightSame(iota, sw_shift);
   VI off[3];
@@ -407,7 +486,10 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
         }
         g.flat[l] = rgb;
       }
-      if (!StampTriangle(in, out, g, l, first_id + static_cast<std::uint32_t>(drawn_count))) continue;
+      const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
+      if (g.code[l] == 3 ? !DrawSamples(in, out, g, l, colors && !colors->varyings ? g.flat[l] : id)
+                         : !StampTriangle(in, out, g, l, id))
+        continue;
       drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l), g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
     }
   }
