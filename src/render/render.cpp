@@ -568,6 +568,7 @@ class Pipeline {
   // to vertex 0: q = 1/w and p_a = attribute_a / w are linear in screen space,
   // and attribute_a = p_a / q.
   struct TileTriangle {
+    TileTriangle() {}  // left uninitialized: add_planes fills what is read
     float x0, y0;    // vertex 0, in pixel indices
     float q[3];      // q = q[0] + q[1] di + q[2] dj
     float p[12][3];  // p_a, the same
