@@ -217,7 +217,7 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
     std::uint32_t v[3];
     for (auto& k : v) k = vertex(cx + spread * near(rng), cy + spread * near(rng), 0.5f);
     if (kind == 70) v[2] = v[1];                                                       // degenerate
-    if (kind == 71) v[1] = vertex(cx, cy, std::numeric_limits<float>::quiet_NaN());  // NaN depth
+    if (kind == 71) v[1] = vertex(INT32_MAX, cy, std::numeric_limits<float>::quiet_NaN());  // NaN depth, NaN x
     if (kind == 72) v[0] = vertex(INT32_MIN, INT32_MIN, 0.0f);                        // outside
     if (kind == 73) v[2] = vertex(1 << 24, cy, 0.5f);                                 // too large
     if (kind == 74) {  // on the pixel grid: edges through samples

@@ -606,7 +606,6 @@ void TransformVertices(const VertexInput& in, const VertexOutput& out) {
 std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<std::int32_t, decltype(dd)> di;
-  const hn::Rebind<float, decltype(dd)> df;
   using VD = hn::Vec<decltype(dd)>;
   using VI = hn::Vec<decltype(di)>;
   const std::size_t lanes = hn::Lanes(dd);
@@ -614,9 +613,9 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   const VD inv_subpixel = hn::Set(dd, 1.0 / 256.0), limit = hn::Set(dd, 16777216.0);
   const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
   const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
-  const VI word_y = hn::Set(di, 1), word_z = hn::Set(di, 2);
+  const hn::RebindToSigned<decltype(dd)> dl;
   const VI zero_i = hn::Zero(di), one_i = hn::Set(di, 1), two_i = hn::Set(di, 2), three_i = hn::Set(di, 3);
-  const float* screen_f = reinterpret_cast<const float*>(in.screen);
+  const auto* screen_xy = reinterpret_cast<const std::int64_t*>(in.screen);
   const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
   auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
   std::size_t kept = 0, t = 0;
@@ -628,25 +627,25 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
     VI v[3];
     hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
     VD x[3], y[3];
-    auto depth_ok = hn::Eq(zero, zero);
     VD big = zero;
     for (int k = 0; k < 3; ++k) {
       v[k] = hn::Add(v[k], base);
-      const VI word = hn::ShiftLeft<2>(v[k]);
-      x[k] = hn::PromoteTo(dd, hn::GatherIndex(di, in.screen, word));
-      y[k] = hn::PromoteTo(dd, hn::GatherIndex(di, in.screen, hn::Add(word, word_y)));
-      const VD z = hn::PromoteTo(dd, hn::GatherIndex(df, screen_f, hn::Add(word, word_z)));
-      depth_ok = hn::And(depth_ok, hn::Eq(z, z));  // not NaN
+      // x and y in one 64-bit lane: y << 32 | x.
+      const auto xy = hn::GatherIndex(dl, screen_xy, hn::ShiftLeft<1>(hn::PromoteTo(dl, v[k])));
+      x[k] = hn::ConvertTo(dd, hn::ShiftRight<32>(hn::ShiftLeft<32>(xy)));
+      y[k] = hn::ConvertTo(dd, hn::ShiftRight<32>(xy));
       big = hn::Max(big, hn::Max(hn::Abs(x[k]), hn::Abs(y[k])));
     }
-    const auto fast = hn::Lt(big, limit);  // also false for the outside marker
+    // Also false for the outside marker. Where x and y are below 2^24, z is a
+    // number: a NaN depth from the vertex stage comes with a NaN (marker-like) x.
+    const auto fast = hn::Lt(big, limit);
     const VD area = hn::Sub(hn::Mul(hn::Sub(x[1], x[0]), hn::Sub(y[2], y[0])),
                             hn::Mul(hn::Sub(x[2], x[0]), hn::Sub(y[1], y[0])));
     const VD i_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(x[0], hn::Min(x[1], x[2])), inv_subpixel)), zero);
     const VD i_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(x[0], hn::Max(x[1], x[2])), inv_subpixel)), last_i);
     const VD j_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(y[0], hn::Min(y[1], y[2])), inv_subpixel)), zero);
     const VD j_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(y[0], hn::Max(y[1], y[2])), inv_subpixel)), last_j);
-    auto drawn = hn::And(hn::And(hn::Ne(area, zero), depth_ok), hn::And(hn::Le(i_lo, i_hi), hn::Le(j_lo, j_hi)));
+    auto drawn = hn::And(hn::Ne(area, zero), hn::And(hn::Le(i_lo, i_hi), hn::Le(j_lo, j_hi)));
     // A box of at most 2 x 2 samples: drawn only where a sample is inside, by
     // the rasterizer's edge functions and fill rule.
     const auto tiny = hn::And(hn::Le(hn::Sub(i_hi, i_lo), one), hn::Le(hn::Sub(j_hi, j_lo), one));

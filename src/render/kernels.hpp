@@ -168,8 +168,9 @@ struct SetupOutput {
 constexpr std::int32_t several_tiles = -1, undecided = -2;
 
 // Decides n triangles as the scalar setup would, and returns how many it keeps
-// (those not culled as degenerate, off screen, between the samples, or with a
-// NaN depth).
+// (those not culled as degenerate, off screen, or between the samples). A
+// vertex's z is a number wherever its x and y are below 2^24 in magnitude (as
+// the vertex stage leaves them: a NaN depth comes with a NaN x).
 std::size_t setup_triangles(const SetupInput& in, std::size_t n, const SetupOutput& out);
 
 }  // namespace glint
