@@ -241,11 +241,28 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   V Z[3], W[3];
   for (int k = 0; k < 3; ++k) {
     v[k] = hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta));
+#if HWY_TARGET == HWY_SCALAR
     const VI word = hn::ShiftLeft<2>(v[k]);
     X[k] = hn::Sub(hn::GatherIndex(di, in.screen, word), ox);  // relative to the tile
     Y[k] = hn::Sub(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), oy);
     Z[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 2)));
     W[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 3)));
+#else
+    // Two words a 64-bit lane (x, y, then z, w): half the gathered lanes.
+    const hn::Repartition<std::int64_t, D> dl;
+    const hn::Half<decltype(di)> dh;
+    const auto lo = hn::ShiftLeft<1>(hn::PromoteTo(dl, hn::LowerHalf(dh, v[k])));
+    const auto hi = hn::ShiftLeft<1>(hn::PromoteTo(dl, hn::UpperHalf(dh, v[k])));
+    const auto* words = reinterpret_cast<const std::int64_t*>(in.screen);
+    const VI xy_lo = hn::BitCast(di, hn::GatherIndex(dl, words, lo));
+    const VI xy_hi = hn::BitCast(di, hn::GatherIndex(dl, words, hi));
+    const V zw_lo = hn::BitCast(df, hn::GatherIndex(dl, words, hn::Add(lo, hn::Set(dl, 1))));
+    const V zw_hi = hn::BitCast(df, hn::GatherIndex(dl, words, hn::Add(hi, hn::Set(dl, 1))));
+    X[k] = hn::Sub(hn::ConcatEven(di, xy_hi, xy_lo), ox);  // relative to the tile
+    Y[k] = hn::Sub(hn::ConcatOdd(di, xy_hi, xy_lo), oy);
+    Z[k] = hn::ConcatEven(df, zw_hi, zw_lo);
+    W[k] = hn::ConcatOdd(df, zw_hi, zw_lo);
+#endif
   }
   const VI min_x = hn::Min(X[0], hn::Min(X[1], X[2])), max_x = hn::Max(X[0], hn::Max(X[1], X[2]));
   const VI min_y = hn::Min(Y[0], hn::Min(Y[1], Y[2])), max_y = hn::Max(Y[0], hn::Max(Y[1], Y[2]));
