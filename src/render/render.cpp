@@ -574,6 +574,7 @@ class Pipeline {
     float p[12][3];  // p_a, the same
     const Triangle* tri;
     std::uint32_t face;  // flat shading: the source triangle
+    std::uint32_t key;   // phong: the material, object << 1 | back side
   };
 
   // Visible pixels of one material in a tile, structure of arrays.
@@ -672,6 +673,7 @@ class Pipeline {
     tt.x0 = d.x0, tt.y0 = d.y0;
     tt.tri = &t;
     tt.face = t.source();
+    tt.key = (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u);
     // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
     auto plane = [&](float f0, float f1, float f2, float out[3]) {
       out[0] = f0;
@@ -876,7 +878,6 @@ class Pipeline {
   template <class OutPixel>
   void shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, OutPixel out_pixel,
                         const std::uint8_t bg[3]) const {
-    const bool two_sided = scene_.light_model.two_sided;
     constexpr std::size_t n_max = tile_size * tile_size;
     std::size_t used = 0;  // batches in use; each holds up to a whole tile
     auto batch_of = [&](std::uint32_t key) -> PhongBatch& {
@@ -893,8 +894,7 @@ class Pipeline {
     PhongBatch* last = nullptr;
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
       const TileTriangle& t = s.triangles[id];
-      const std::uint32_t key = (t.tri->source() << 1) | (two_sided && !t.tri->front() ? 1u : 0u);
-      PhongBatch& batch = last && last->key == key ? *last : batch_of(key);
+      PhongBatch& batch = last && last->key == t.key ? *last : batch_of(t.key);
       last = &batch;
       const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
       const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
