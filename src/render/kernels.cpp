@@ -207,11 +207,15 @@ struct RasterGroup {
   // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
   HWY_ALIGN float plane[7][3][max_lanes];
   std::uint32_t flat[max_lanes];  // flat shading: the packed color
-  // Boxes of at most 2 x 2 samples (code 3), sample s at (x0 + s % 2, y0 + s / 2):
+  // Boxes of at most 3 x 3 samples (code 3), sample s at (x0 + s % 3, y0 + s / 3):
   HWY_ALIGN std::int32_t cover[max_lanes];            // bit s: inside the triangle and the box
-  HWY_ALIGN std::int32_t sample_depth[4][max_lanes];  // 24-bit
-  HWY_ALIGN std::int32_t sample_color[4][max_lanes];  // gouraud: packed RGB
+  HWY_ALIGN std::int32_t sample_depth[9][max_lanes];  // 24-bit
+  HWY_ALIGN std::int32_t sample_color[9][max_lanes];  // gouraud: packed RGB
 };
+
+// Triangles whose box is at most this many samples a side are drawn sample
+// by sample.
+constexpr int sample_side = 3;
 
 // A stamp of the rasterizer: `width` pixels of a row (at most 4), `rows`
 // rows, inside one 4 x 4 block of the tile.
@@ -327,17 +331,21 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     }
   }
 
-  // Boxes of at most 2 x 2 samples: each sample's coverage, depth and color
-  // here, across the group, computed as a stamp would compute them.
-  const VI one_i = hn::Set(di, 1);
-  const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i),
-                            hn::And(hn::Lt(hn::Sub(x1, x0), hn::Set(di, 2)), hn::Lt(hn::Sub(y1, y0), hn::Set(di, 2))));
+  // Small boxes: each sample's coverage, depth and color here, across the
+  // group, computed as a stamp would compute them.
+  const VI one_i = hn::Set(di, 1), side = hn::Set(di, sample_side);
+  const VI wide = hn::Sub(x1, x0), tall = hn::Sub(y1, y0);
+  const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i), hn::And(hn::Lt(wide, side), hn::Lt(tall, side)));
   if (hn::AllFalse(di, tiny)) return;
+  // The samples some lane needs: columns and rows up to the widest and tallest box.
+  const int columns = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, wide)));
+  const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
   const StampShape stamp = Stamp();
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   VI cover = hn::Zero(di);
-  for (int s = 0; s < 4; ++s) {
-    const VI x = hn::Add(x0, hn::Set(di, s & 1)), y = hn::Add(y0, hn::Set(di, s >> 1));
+  for (int s = 0; s < sample_side * sample_side; ++s) {
+    if (s % sample_side >= columns || s / sample_side >= rows) continue;
+    const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
     VI e[3];
     for (int k = 0; k < 3; ++k)
       e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)),
@@ -372,15 +380,15 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   hn::Store(hn::IfThenElse(tiny, hn::Set(di, 3), hn::Load(di, g.code)), di, g.code);
 }
 
-// Draws lane `l` of a group whose box is at most 2 x 2 samples; returns
-// whether a pixel passed the depth test.
+// Draws lane `l` of a group whose box is at most sample_side samples a side;
+// returns whether a pixel passed the depth test.
 HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
                             std::uint32_t value) {
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
   for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
     const int s = __builtin_ctz(bits);
-    const int p = tile_index(g.x0[l] + (s & 1), g.y0[l] + (s >> 1));
+    const int p = tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side);
     const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
