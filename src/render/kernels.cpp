@@ -230,7 +230,7 @@ HWY_INLINE StampShape Stamp() {
 }
 
 // Sets up one group of lanes triangles (past m, copies of the last).
-HWY_INLINE void SetupGroup(const RasterInput& in, const RasterTarget& out, const BinnedTriangle* tris, RasterGroup& g) {
+HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -311,28 +311,8 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const RasterTarget& out, const
   hn::Store(za, df, g.za), hn::Store(zb, df, g.zb), hn::Store(zc, df, g.zc);
   // No pixel is nearer than the nearest vertex, less a margin for rounding.
   const V zlow = Clamp01(df, hn::Min(Z[0], hn::Min(Z[1], Z[2])));
-  const VI zmin = hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, 16777215.0f)), hn::Set(df, 2.0f))));
-  hn::Store(zmin, di, g.zmin);
-  {
-    // Hidden already: a box within 2 x 2 blocks of the tile whose blocks are
-    // all nearer than the triangle can be. A block's largest depth only falls
-    // as the tile draws, so what is read here holds for the whole group.
-    const VI bx0 = hn::ShiftRight<2>(x0), bx1 = hn::ShiftRight<2>(x1);
-    const VI by0 = hn::ShiftRight<2>(y0), by1 = hn::ShiftRight<2>(y1);
-    const VI two = hn::Set(di, 2);
-    const auto small = hn::And(hn::Eq(hn::Load(di, g.code), hn::Set(di, 1)),
-                               hn::And(hn::Lt(hn::Sub(bx1, bx0), two), hn::Lt(hn::Sub(by1, by0), two)));
-    if (!hn::AllFalse(di, small)) {
-      const auto* block_max = reinterpret_cast<const std::int32_t*>(out.block_max);
-      const VI row0 = hn::ShiftLeft<4>(by0), row1 = hn::ShiftLeft<4>(by1);  // 16 blocks a row
-      const auto at = [&](VI row, VI column) {
-        return hn::GatherIndex(di, block_max, hn::IfThenElseZero(small, hn::Add(row, column)));
-      };
-      const VI farthest = hn::Max(hn::Max(at(row0, bx0), at(row0, bx1)), hn::Max(at(row1, bx0), at(row1, bx1)));
-      const auto hidden = hn::And(small, hn::Not(hn::Gt(farthest, zmin)));
-      hn::Store(hn::IfThenZeroElse(hidden, hn::Load(di, g.code)), di, g.code);
-    }
-  }
+  hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, 16777215.0f)), hn::Set(df, 2.0f)))),
+            di, g.zmin);
   const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
   const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
@@ -440,6 +420,14 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
   const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
+  {
+    // Hidden already where every block of the box is nearer than the
+    // triangle can be: then none of the work below.
+    bool open = false;
+    for (int by = g.y0[l] >> 2; by <= g.y1[l] >> 2 && !open; ++by)
+      for (int bx = g.x0[l] >> 2; bx <= g.x1[l] >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
+    if (!open) return false;
+  }
   const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
   const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
@@ -516,7 +504,7 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
         __builtin_prefetch(in.screen + 4 * vertex);
         if (colors && colors->varyings) __builtin_prefetch(colors->varyings + vertex * colors->stride);
       }
-    SetupGroup(in, out, tris, g);
+    SetupGroup(in, tris, g);
     for (std::size_t l = 0; l < m; ++l) {
       if (g.code[l] == 0) continue;
       if (g.code[l] == 2) return first + l;
