@@ -591,7 +591,8 @@ class Pipeline {
     std::uint32_t block_max[tile_size * tile_size / 16];  // largest depth of each 4 x 4 block
     std::vector<TileTriangle> triangles;
     std::vector<PhongBatch> batches;
-    bool drew = false;  // a pixel passed the depth test
+    std::vector<RasterDrawn> drawn;  // what the rasterizer kernel reports, a bin at a time
+    bool drew = false;               // a pixel passed the depth test
   };
 
   void tile_stage(Image& image, RenderTimings* timings) {
@@ -645,10 +646,11 @@ class Pipeline {
       const RasterInput in{bin.data(), reinterpret_cast<const std::int32_t*>(screen_.data()),
                            static_cast<std::uint32_t>(vertex_count_), chunk.clip_base, tx0, ty0,
                            tx1 - tx0 + 1, ty1 - ty0 + 1, colors_in_raster_ ? &raster_colors_ : nullptr};
-      constexpr std::size_t group = 64;
-      RasterDrawn drawn[group];
+      // The whole bin in one call, so that the kernel's prefetching runs ahead throughout.
+      if (s.drawn.size() < bin.size()) s.drawn.resize(bin.size());
+      RasterDrawn* drawn = s.drawn.data();
       for (std::size_t k = 0; k < bin.size();) {
-        const std::size_t end = std::min(bin.size(), k + group);
+        const std::size_t end = bin.size();
         std::size_t count = 0;
         const std::size_t stop = rasterize_triangles(in, target, k, end, static_cast<std::uint32_t>(s.triangles.size()),
                                                      drawn, count);
