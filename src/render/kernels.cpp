@@ -503,6 +503,7 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
         const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
         __builtin_prefetch(in.screen + 4 * vertex);
         if (colors && colors->varyings) __builtin_prefetch(colors->varyings + vertex * colors->stride);
+        if (in.varyings) __builtin_prefetch(in.varyings + vertex * in.stride);
       }
     SetupGroup(in, tris, g);
     for (std::size_t l = 0; l < m; ++l) {

@@ -92,6 +92,10 @@ struct RasterInput {
   int tx0, ty0;                // the tile's first pixel
   int width, height;           // the tile's pixels inside the viewport
   const RasterColors* colors;  // null: write triangle ids
+  // Writing ids: the varyings (`stride` floats a vertex) the caller reads for
+  // the triangles that draw, fetched ahead with the vertices; or null.
+  const float* varyings = nullptr;
+  int stride = 0;
 };
 
 // A tile's buffers, 64 x 64 pixels in tile_index order.

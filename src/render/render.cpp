@@ -645,7 +645,8 @@ class Pipeline {
       }
       const RasterInput in{bin.data(), reinterpret_cast<const std::int32_t*>(screen_.data()),
                            static_cast<std::uint32_t>(vertex_count_), chunk.clip_base, tx0, ty0,
-                           tx1 - tx0 + 1, ty1 - ty0 + 1, colors_in_raster_ ? &raster_colors_ : nullptr};
+                           tx1 - tx0 + 1, ty1 - ty0 + 1, colors_in_raster_ ? &raster_colors_ : nullptr,
+                           colors_in_raster_ || !layout_.count ? nullptr : varyings_.data(), layout_.count};
       // The whole bin in one call, so that the kernel's prefetching runs ahead throughout.
       if (s.drawn.size() < bin.size()) s.drawn.resize(bin.size());
       RasterDrawn* drawn = s.drawn.data();
