@@ -83,6 +83,7 @@ struct Renderer::Workspace {
   std::vector<float> varyings;
   std::vector<float> face_colors;
   std::vector<Chunk> chunks;
+  std::unique_ptr<tbb::task_arena> arena;  // kept while the thread count stays
 };
 
 namespace {
@@ -113,7 +114,8 @@ class Pipeline {
         outcodes_(w.outcodes),
         varyings_(w.varyings),
         face_colors_(w.face_colors),
-        chunks_(w.chunks) {
+        chunks_(w.chunks),
+        arena_(w.arena) {
     vertex_base_.clear();
     face_base_.clear();
     const float aspect = static_cast<float>(width_) / static_cast<float>(height_);
@@ -146,8 +148,8 @@ class Pipeline {
         floats->rgb[i + 2] = scene_.background.b;
       floats_ = floats->rgb.data();
     }
-    tbb::task_arena arena(threads_);
-    arena.execute([&] {
+    if (!arena_ || arena_->max_concurrency() != threads_) arena_ = std::make_unique<tbb::task_arena>(threads_);
+    arena_->execute([&] {
       const auto t0 = clock::now();
       vertex_stage();
       const auto tv = clock::now();
@@ -983,6 +985,7 @@ class Pipeline {
   std::vector<float>& varyings_;
   std::vector<float>& face_colors_;
   std::vector<Chunk>& chunks_;
+  std::unique_ptr<tbb::task_arena>& arena_;
   std::atomic<std::int64_t> raster_ns_{0}, shade_ns_{0};
 };
 
