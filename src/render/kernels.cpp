@@ -47,6 +47,13 @@ HWY_INLINE V Power(D d, V x, float y) {
 
 HWY_INLINE V Clamp01(D d, V x) { return hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 1.0f)); }
 
+// round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes.
+template <class DF, class VF>
+HWY_INLINE auto ToByte(DF df, VF c) {
+  const hn::RebindToSigned<DF> di;
+  return hn::ConvertTo(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
+}
+
 // One vector of points.
 HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMaterial& m, IlluminationModel model,
                             const LightModel& lm, const float* px, const float* py, const float* pz, const float* nx,
@@ -154,6 +161,29 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
   }
 }
 
+// The image's bytes of primary + secondary, where in.packed asks for them.
+HWY_INLINE void Pack(const KernelInput& in, const float* out) {
+  if (!in.packed) return;
+  const D d;
+  const hn::RebindToSigned<D> di;
+  const std::size_t lanes = hn::Lanes(d), n = in.n;
+  const float *r = out, *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
+  auto* packed = reinterpret_cast<std::int32_t*>(in.packed);
+  std::size_t i = 0;
+  const auto rgb = [&](std::size_t k) {
+    const auto c = [&](const float* p, const float* s) { return hn::Add(hn::LoadU(d, p + k), hn::LoadU(d, s + k)); };
+    return hn::Or(hn::Or(ToByte(d, c(r, sr)), hn::ShiftLeft<8>(ToByte(d, c(g, sg)))), hn::ShiftLeft<16>(ToByte(d, c(b, sb))));
+  };
+  for (; i + lanes <= n; i += lanes) hn::StoreU(rgb(i), di, packed + i);
+  for (; i < n; ++i) {  // the tail, as the scalar code rounds
+    const auto byte = [](float c) {
+      const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+      return static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f));
+    };
+    in.packed[i] = byte(r[i] + sr[i]) | byte(g[i] + sg[i]) << 8 | byte(b[i] + sb[i]) << 16;
+  }
+}
+
 void ShadePoints(const KernelLights& lights, const KernelMaterial& m, IlluminationModel model, const LightModel& lm,
                  const KernelInput& in, float* out) {
   const D d;
@@ -163,7 +193,10 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   for (; i + lanes <= n; i += lanes)
     ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i, in.negate,
                 in.normalize, in.clamp, r + i, g + i, b + i, sr + i, sg + i, sb + i);
-  if (i == n) return;
+  if (i == n) {
+    Pack(in, out);
+    return;
+  }
   // The tail, through padded buffers.
   constexpr std::size_t max_lanes = 64;
   HWY_ALIGN float buf[12][max_lanes] = {};
@@ -173,13 +206,7 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
               buf[7], buf[8], buf[9], buf[10], buf[11]);
   float* dst[6] = {r, g, b, sr, sg, sb};
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);
-}
-
-// round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes.
-template <class DF, class VF>
-HWY_INLINE auto ToByte(DF df, VF c) {
-  const hn::RebindToSigned<DF> di;
-  return hn::ConvertTo(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
+  Pack(in, out);
 }
 
 // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).

@@ -39,6 +39,9 @@ struct KernelInput {
   bool negate = false;     // light -N (back faces with two-sided lighting)
   bool normalize = false;  // renormalize N first (interpolated normals)
   bool clamp = true;       // false: the unclamped sums, specular always apart in the secondary planes
+  // Clamped only: also each point's image bytes, round(primary + secondary
+  // clamped to [0, 1]) x 255, as r | g << 8 | b << 16; or null.
+  std::uint32_t* packed = nullptr;
 };
 
 // Writes 6 planes of n floats to `out`: the clamped primary r, g, b, then the

@@ -585,6 +585,7 @@ class Pipeline {
     std::size_t n = 0;                  // pixels
     std::vector<float> soa;             // 6 planes of interpolated position and normal, then 6 of color
     std::vector<std::uint16_t> pixels;  // j * tile_size + i
+    std::vector<std::uint32_t> packed;  // the lit pixels' bytes
   };
 
   struct TileScratch {
@@ -894,6 +895,7 @@ class Pipeline {
       batch.n = 0;
       batch.soa.resize(12 * n_max);
       batch.pixels.resize(n_max);
+      batch.packed.resize(n_max);
       return batch;
     };
     PhongBatch* last = nullptr;
@@ -919,6 +921,9 @@ class Pipeline {
       // The kernel renormalizes the interpolated normal and negates it for back faces.
       KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
                      back, true, !unclamped_};
+      // Bytes from the kernel where only bytes are written.
+      std::uint32_t* packed = floats_ || show_normals_ ? nullptr : batch.packed.data();
+      in.packed = packed;
       if (show_normals_) {
         // RGB = (N + 1) / 2 for the unit normal lighting would use.
         for (std::size_t q = 0; q < n; ++q) {
@@ -930,6 +935,15 @@ class Pipeline {
       } else {
         shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
                      scene_.light_model, in, rgb);
+      }
+      if (packed) {
+        for (std::size_t q = 0; q < n; ++q) {
+          const std::uint16_t p = batch.pixels[q];
+          std::uint8_t* out = out_pixel(p % tile_size, p / tile_size);
+          out[0] = static_cast<std::uint8_t>(packed[q]), out[1] = static_cast<std::uint8_t>(packed[q] >> 8),
+          out[2] = static_cast<std::uint8_t>(packed[q] >> 16);
+        }
+        continue;
       }
       const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
       for (std::size_t q = 0; q < n; ++q) {
