@@ -15,12 +15,31 @@
 
 namespace {
 
-double glint_ms(const glint::Scene& scene, glint::RenderOptions options, int frames, glint::Image* image) {
-  glint::Renderer renderer;                 // like the GL context, it keeps its buffers between frames
-  renderer.render(scene, options, *image);  // warm-up
-  const auto start = std::chrono::steady_clock::now();
-  for (int f = 0; f < frames; ++f) renderer.render(scene, options, *image);
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / frames;
+// glint's mean frame time on all threads and on one, measured in alternating
+// rounds so that a busy neighbour slows both alike and the scaling figure
+// compares like with like.
+struct GlintTimes {
+  double all_ms = 0, one_ms = 0;
+};
+GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, glint::Image* one) {
+  glint::Renderer all_renderer, one_renderer;  // like the GL context, each keeps its buffers between frames
+  const glint::RenderOptions all_options{}, one_options{.threads = 1};
+  all_renderer.render(scene, all_options, *all);  // warm-up
+  one_renderer.render(scene, one_options, *one);
+  const auto time = [&](glint::Renderer& renderer, const glint::RenderOptions& options, glint::Image* image, int n) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int f = 0; f < n; ++f) renderer.render(scene, options, *image);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  constexpr int rounds = 4;
+  GlintTimes t;
+  for (int r = 0; r < rounds; ++r) {
+    const int n = frames / rounds + (r < frames % rounds ? 1 : 0);
+    t.all_ms += time(all_renderer, all_options, all, n);
+    t.one_ms += time(one_renderer, one_options, one, n);
+  }
+  t.all_ms /= frames, t.one_ms /= frames;
+  return t;
 }
 
 double ppm_over(const glint::Image& a, const glint::Image& b, int tolerance) {
@@ -62,8 +81,8 @@ int main(int argc, char** argv) {
       double mesa = 0;
       const glint::Image reference = glint::reference::render_gl_timed(scene, {}, frames, &mesa);
       glint::Image ours, single;
-      const double fast = glint_ms(scene, {}, frames, &ours);
-      const double one = glint_ms(scene, {.threads = 1}, frames, &single);
+      const GlintTimes times = glint_ms(scene, frames, &ours, &single);
+      const double fast = times.all_ms, one = times.one_ms;
       std::string name = path.substr(path.find_last_of('/') + 1);
       name = name.substr(0, name.rfind(".json"));
       std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %9.1f\n", name.c_str(), triangles, mesa, fast,
