@@ -1,7 +1,8 @@
 // glint and Mesa's llvmpipe on the same scenes in the same run:
 //   glint_vs_mesa [--frames N] SCENE.json...
-// prints each one's frame time, the ratio, glint on one thread, and the pixel
-// agreement (pixels per million differing by more than 2 levels).
+// prints each one's frame time, the ratio, glint on one thread, glint's
+// scaling (its best round on one thread over its best round on all), and the
+// pixel agreement (pixels per million differing by more than 2 levels).
 #include "reference/gl_reference.hpp"
 
 #include <algorithm>
@@ -16,10 +17,12 @@
 namespace {
 
 // glint's mean frame time on all threads and on one, measured in alternating
-// rounds so that a busy neighbour slows both alike and the scaling figure
-// compares like with like.
+// rounds so that a busy neighbour slows both alike; and each one's best round,
+// for the scaling figure, so that a neighbour busy in one round (which slows
+// two threads more than one) does not decide it.
 struct GlintTimes {
   double all_ms = 0, one_ms = 0;
+  double best_all_ms = 1e300, best_one_ms = 1e300;
 };
 GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, glint::Image* one) {
   glint::Renderer all_renderer, one_renderer;  // like the GL context, each keeps its buffers between frames
@@ -35,8 +38,10 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, gl
   GlintTimes t;
   for (int r = 0; r < rounds; ++r) {
     const int n = frames / rounds + (r < frames % rounds ? 1 : 0);
-    t.all_ms += time(all_renderer, all_options, all, n);
-    t.one_ms += time(one_renderer, one_options, one, n);
+    if (n == 0) continue;
+    const double all_round = time(all_renderer, all_options, all, n), one_round = time(one_renderer, one_options, one, n);
+    t.all_ms += all_round, t.one_ms += one_round;
+    t.best_all_ms = std::min(t.best_all_ms, all_round / n), t.best_one_ms = std::min(t.best_one_ms, one_round / n);
   }
   t.all_ms /= frames, t.one_ms /= frames;
   return t;
@@ -71,6 +76,7 @@ int main(int argc, char** argv) {
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
+  std::printf("times are means; 2thr/1thr is glint's best of 4 alternating rounds on one thread over its best on all\n");
   std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio", "1thr_ms",
               "2thr/1thr", "ppm>2");
   for (const std::string& path : scenes) {
@@ -86,7 +92,7 @@ int main(int argc, char** argv) {
       std::string name = path.substr(path.find_last_of('/') + 1);
       name = name.substr(0, name.rfind(".json"));
       std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %9.1f\n", name.c_str(), triangles, mesa, fast,
-                  mesa / fast, one, one / fast, ppm_over(ours, reference, 2));
+                  mesa / fast, one, times.best_one_ms / times.best_all_ms, ppm_over(ours, reference, 2));
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "glint_vs_mesa: %s: %s\n", path.c_str(), e.what());
