@@ -267,12 +267,12 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   const VI count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
   const VI delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
   const VI ox = hn::Set(di, in.tx0 * 256), oy = hn::Set(di, in.ty0 * 256);
-  const float* screen_f = reinterpret_cast<const float*>(in.screen);
   VI X[3], Y[3];
   V Z[3], W[3];
   for (int k = 0; k < 3; ++k) {
     v[k] = hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta));
 #if HWY_TARGET == HWY_SCALAR
+    const float* screen_f = reinterpret_cast<const float*>(in.screen);
     const VI word = hn::ShiftLeft<2>(v[k]);
     X[k] = hn::Sub(hn::GatherIndex(di, in.screen, word), ox);  // relative to the tile
     Y[k] = hn::Sub(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), oy);

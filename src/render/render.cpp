@@ -332,8 +332,10 @@ class Pipeline {
       total += chunk.screen.size();
     }
     const auto k = static_cast<std::size_t>(layout_.count);
-    // The kernel addresses vertices and their varyings by 32-bit offsets.
-    batched_raster_ = total * std::max<std::size_t>(4, k + 3) < (std::size_t{1} << 31);
+    // The kernel addresses vertices and their varyings by 32-bit offsets: at
+    // most 4 words a vertex of screen, or k varyings a vertex plus 12 (a
+    // gouraud back face's secondary colors).
+    batched_raster_ = total * std::max<std::size_t>(4, k) + 12 < (std::size_t{1} << 31);
     if (batched_raster_ && total > vertex_count_) {
       screen_.resize(total);
       varyings_.resize(total * k);
