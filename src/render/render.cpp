@@ -77,7 +77,6 @@ struct Chunk {
 struct Renderer::Workspace {
   std::vector<std::size_t> vertex_base, face_base;
   std::vector<Mat4> eye_from_object;
-  std::vector<Mat3> normal_from_object;
   std::vector<Screen> screen;
   std::vector<std::uint8_t> outcodes;
   std::vector<float> varyings;
@@ -109,7 +108,6 @@ class Pipeline {
         vertex_base_(w.vertex_base),
         face_base_(w.face_base),
         eye_from_object_(w.eye_from_object),
-        normal_from_object_(w.normal_from_object),
         screen_(w.screen),
         outcodes_(w.outcodes),
         varyings_(w.varyings),
@@ -188,7 +186,6 @@ class Pipeline {
     vertex_count_ = total;
     face_count_ = faces;
     eye_from_object_.clear();
-    normal_from_object_.clear();
     screen_.resize(total);
     outcodes_.resize(total);
     // Per vertex: gouraud's lit colors, phong's eye position and normal.
@@ -201,7 +198,6 @@ class Pipeline {
       const Mat4 eye_from_object = eye_from_world_ * object_to_world(object.transform);
       const Mat3 normals = normal_matrix(eye_from_object);
       eye_from_object_.push_back(eye_from_object);
-      normal_from_object_.push_back(normals);
       const std::size_t base = vertex_base_[o];
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096), [&](const auto& r) {
         transform_vertices(object, eye_from_object, normals, base, r.begin(), r.end());
@@ -656,17 +652,13 @@ class Pipeline {
       if (s.drawn.size() < bin.size()) s.drawn.resize(bin.size());
       RasterDrawn* drawn = s.drawn.data();
       for (std::size_t k = 0; k < bin.size();) {
-        const std::size_t end = bin.size();
         std::size_t count = 0;
-        const std::size_t stop = rasterize_triangles(in, target, k, end, static_cast<std::uint32_t>(s.triangles.size()),
-                                                     drawn, count);
+        const std::size_t stop = rasterize_triangles(in, target, k, bin.size(),
+                                                     static_cast<std::uint32_t>(s.triangles.size()), drawn, count);
         s.drew |= count > 0;
         if (!colors_in_raster_)
           for (std::size_t d = 0; d < count; ++d) add_planes(chunk, bin[drawn[d].index], drawn[d], s);
-        if (stop == end) {
-          k = end;
-          continue;
-        }
+        if (stop == bin.size()) break;
         rasterize(chunk, bin[stop], tx0, ty0, tx1, ty1, s);  // too large for the kernel
         k = stop + 1;
       }
@@ -995,7 +987,6 @@ class Pipeline {
   std::vector<std::size_t>&vertex_base_, &face_base_;
   std::size_t vertex_count_ = 0, face_count_ = 0;
   std::vector<Mat4>& eye_from_object_;
-  std::vector<Mat3>& normal_from_object_;
   std::vector<Screen>& screen_;
   std::vector<std::uint8_t>& outcodes_;
   std::vector<float>& varyings_;
