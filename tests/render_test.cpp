@@ -235,6 +235,21 @@ TEST(Render, ThreadCountsAndConcurrentRendersAgree) {
   EXPECT_NE(a.rgb, one.rgb);
 }
 
+// A Renderer keeps its buffers and thread arena from one render to the next:
+// whatever came before, each render equals a fresh one.
+TEST(Render, AReusedRendererDrawsAsAFreshOne) {
+  Scene s = default_scene();
+  s.width = 200;
+  s.height = 150;
+  Renderer renderer;
+  for (const int threads : {1, 3, 1, 2})
+    for (const Shading shading : {Shading::phong, Shading::gouraud, Shading::flat}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads, " + std::string(to_string(shading)));
+      const RenderOptions options{.shading = shading, .threads = threads};
+      EXPECT_EQ(renderer.render(s, options).rgb, render(s, options).rgb);
+    }
+}
+
 TEST(Render, RefusesImagesOverTheMemoryLimitBeforeAllocating) {
   Scene s = default_scene();
   try {
