@@ -119,6 +119,37 @@ TEST(HostileMesh, MalformedMeshesAreRefused) {
   }
 }
 
+TEST_P(Hostile, AnIndexPastTheVerticesNamesTheFirstSuchTriangle) {
+  // Two bad triangles far apart in a large mesh, so that threads meet them in
+  // any order; the error names the first, on any thread count.
+  Scene scene = scene_of(make_sphere(1.0f, 400, 200), GetParam());
+  Object second = scene.objects[0];
+  Mesh bad = *second.mesh;
+  ASSERT_GT(bad.triangle_count(), 100000u);
+  bad.indices[3 * 90000 + 2] = 7000000;
+  bad.indices[3 * 40000 + 1] = 5000000;
+  second.mesh = std::make_shared<Mesh>(std::move(bad));
+  scene.objects.push_back(second);
+  const std::string expected = "the mesh's triangle 40000 refers to vertex 5000000 of " +
+                               std::to_string(second.mesh->positions.size()) + " at objects[1]";
+  for (const int threads : {1, 2, 5}) {
+    RenderOptions options;
+    options.threads = threads;
+    Renderer renderer;
+    Image image;
+    try {
+      renderer.render(scene, options, image);
+      ADD_FAILURE() << "rendered with a bad index on " << threads << " threads";
+    } catch (const InputError& e) {
+      EXPECT_NE(e.describe().find(expected), std::string::npos) << e.describe();
+    }
+    EXPECT_TRUE(image.rgb.empty()) << "no image is written";
+    // The same renderer draws a good scene afterwards.
+    EXPECT_EQ(red_pixels(renderer.render(scene_of(with_good_triangle({}), GetParam()), options)),
+              red_pixels(render(scene_of(with_good_triangle({}), GetParam()))));
+  }
+}
+
 TEST(HostileMesh, CancellingStopsARender) {
   std::atomic<bool> cancel{true};
   RenderOptions options;

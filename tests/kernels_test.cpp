@@ -232,10 +232,14 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
     std::vector<BinnedTriangle> kept(n + 16);
     std::vector<std::int32_t> tile(n + 16), box(4 * (n + 16));
     const std::size_t room = n + 16;
+    std::size_t past = n;
     const SetupOutput out{kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room,
-                          box.data() + 3 * room};
+                          box.data() + 3 * room, &past};
+    const auto vertices = static_cast<std::uint32_t>(screen.size() / 4);
     // Records name the source as flat shading does: face 10 + t.
-    const std::size_t count = setup_triangles({indices.data(), 0, screen.data(), width, height, 20, 2, tiles_x}, n, out);
+    const std::size_t count =
+        setup_triangles({indices.data(), 0, vertices, screen.data(), width, height, 20, 2, tiles_x}, n, out);
+    EXPECT_EQ(past, n) << "no index is past the vertices";
     culled = tiny_drawn = 0;
     std::size_t next = 0;  // the kept entry expected next
     for (std::size_t t = 0; t < n; ++t) {
@@ -303,6 +307,30 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
   // The cases above all occur.
   EXPECT_GT(culled, 1000);
   EXPECT_GT(tiny_drawn, 500);
+}
+
+TEST(Kernels, SetupStopsAtTheFirstIndexPastTheVertices) {
+  // 4 vertices; each case puts one bad index (past the last vertex, or 2^31
+  // and more) at one place, in a whole vector or in the scalar rest.
+  const std::vector<std::int32_t> screen = {0, 0, 0, 0, 2560, 0, 0, 0, 0, 2560, 0, 0, 2560, 2560, 0, 0};
+  constexpr std::size_t n = 100;
+  for (const std::uint32_t bad : {4u, 1000u, 0x80000000u, 0xFFFFFFFFu})
+    for (const std::size_t at : {std::size_t{0}, std::size_t{37}, 3 * n - 1}) {
+      std::vector<std::uint32_t> indices(3 * n);
+      for (std::size_t k = 0; k < indices.size(); ++k) indices[k] = static_cast<std::uint32_t>(k % 4);
+      indices[at] = bad;
+      indices[3 * n - 2] = 9;  // a later bad index is not the one named, unless the first
+      for_each_target([&] {
+        std::vector<BinnedTriangle> kept(n + 16);
+        std::vector<std::int32_t> tile(n + 16), box(4 * (n + 16));
+        const std::size_t room = n + 16;
+        std::size_t past = n;
+        const SetupOutput out{kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room,
+                              box.data() + 3 * room, &past};
+        setup_triangles({indices.data(), 0, 4, screen.data(), 40, 30, 0, 1, 1}, n, out);
+        EXPECT_EQ(past, std::min(at, 3 * n - 2) / 3) << "bad index " << bad << " at " << at;
+      });
+    }
 }
 
 TEST(Kernels, VertexTransformIsTheScalarDefinitionBitForBit) {

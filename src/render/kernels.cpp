@@ -676,6 +676,8 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
   const hn::RebindToSigned<decltype(dd)> dl;
   const VI zero_i = hn::Zero(di), one_i = hn::Set(di, 1), two_i = hn::Set(di, 2), three_i = hn::Set(di, 3);
+  // Indices are read as signed: those of 2^31 and more are negative.
+  const VI last_vertex = hn::Set(di, static_cast<std::int32_t>(in.vertices) - 1);
   const auto* screen_xy = reinterpret_cast<const std::int64_t*>(in.screen);
   const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
   auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
@@ -687,6 +689,13 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
       __builtin_prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
     VI v[3];
     hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
+    const auto past = hn::Or(hn::Or(hn::Lt(v[0], zero_i), hn::Gt(v[0], last_vertex)),
+                             hn::Or(hn::Or(hn::Lt(v[1], zero_i), hn::Gt(v[1], last_vertex)),
+                                    hn::Or(hn::Lt(v[2], zero_i), hn::Gt(v[2], last_vertex))));
+    if (!hn::AllFalse(di, past)) {
+      *out.past = t + static_cast<std::size_t>(hn::FindFirstTrue(di, past));
+      return kept;
+    }
     VD x[3], y[3];
     VD big = zero;
     for (int k = 0; k < 3; ++k) {
@@ -760,6 +769,10 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
     kept += hn::CountTrue(di, keep);
   }
   for (; t < n; ++t, ++kept) {  // the rest, to the scalar path
+    if (std::max({in.indices[3 * t], in.indices[3 * t + 1], in.indices[3 * t + 2]}) >= in.vertices) {
+      *out.past = t;
+      return kept;
+    }
     BinnedTriangle& r = out.triangles[kept];
     for (int k = 0; k < 3; ++k) r.v[k] = in.base + in.indices[3 * t + k];
     r.info = static_cast<std::uint32_t>(t);

@@ -152,6 +152,7 @@ void transform_vertices(const VertexInput& in, const VertexOutput& out);
 struct SetupInput {
   const std::uint32_t* indices;  // 3 a triangle
   std::uint32_t base;            // added to every index (below 2^29)
+  std::uint32_t vertices;        // the mesh's vertices: an index at or past it stops setup (below 2^29)
   // 4 words a vertex: x and y snapped to 1/256 pixel, then z and 1/w as float
   // bits; x is INT32_MIN where the vertex is outside the clip volume.
   const std::int32_t* screen;
@@ -171,6 +172,9 @@ struct SetupOutput {
   std::int32_t* tile;
   // The pixels the box covers in the viewport, inclusive.
   std::int32_t *i_lo, *i_hi, *j_lo, *j_hi;
+  // Set to the first triangle with an index past the mesh's vertices, where
+  // setup stopped (before reading any of its vertices); else left as it is.
+  std::size_t* past;
 };
 constexpr std::int32_t several_tiles = -1, undecided = -2;
 

@@ -7,9 +7,13 @@
 // order GL would draw them.
 #include "glint/render.hpp"
 
+#include "glint/error.hpp"
+
 #include "render/kernels.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <glm/geometric.hpp>
@@ -20,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include <immintrin.h>
@@ -28,6 +33,7 @@ namespace glint {
 namespace {
 
 constexpr std::uint32_t no_triangle = 0xFFFFFFFFu;
+constexpr std::size_t no_face = SIZE_MAX;
 // The depth buffer's clear value, 1.0 in 24 bits. GL_LESS never writes it, so
 // a pixel still at it has no triangle (and its triangle id is not read).
 constexpr std::uint32_t cleared_depth = 0xFFFFFFu;
@@ -146,12 +152,18 @@ class Pipeline {
         floats->rgb[i + 2] = scene_.background.b;
       floats_ = floats->rgb.data();
     }
+    // More threads than cores: TBB's pool must be let grow past its default to fill the arena.
+    std::optional<tbb::global_control> pool;
+    if (threads_ > tbb::info::default_concurrency())
+      pool.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads_));
     if (!arena_ || arena_->max_concurrency() != threads_) arena_ = std::make_unique<tbb::task_arena>(threads_);
     arena_->execute([&] {
       const auto t0 = clock::now();
       vertex_stage();
+      check_indices();
       const auto tv = clock::now();
       setup_stage();
+      check_indices();
       gather_clip_vertices();
       const auto t1 = clock::now();
       tile_stage(image, timings);
@@ -171,6 +183,38 @@ class Pipeline {
  private:
   void check_cancel() const {
     if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw Cancelled();
+  }
+
+  // Vertex indices are checked where the stages read them, with no pass of
+  // their own: a stage that meets an index past its mesh's vertices notes the
+  // triangle and reads no further; check_indices then names the first such
+  // triangle, whichever thread met it.
+  void note_bad_face(std::size_t face) {
+    std::size_t seen = bad_face_.load(std::memory_order_relaxed);
+    while (face < seen && !bad_face_.compare_exchange_weak(seen, face, std::memory_order_relaxed)) {
+    }
+  }
+  // The first of n triangles (indices from face `first` of `mesh` on) with an
+  // index past the mesh's vertices, or no_face.
+  static std::size_t first_bad_face(const Mesh& mesh, const std::uint32_t* indices, std::size_t first, std::size_t n) {
+    std::uint32_t top = 0;
+    for (std::size_t k = 0; k < 3 * n; ++k) top = std::max(top, indices[k]);
+    if (top < mesh.positions.size()) return no_face;
+    std::size_t k = 0;
+    while (k + 1 < n && std::max({indices[3 * k], indices[3 * k + 1], indices[3 * k + 2]}) < mesh.positions.size()) ++k;
+    return first + k;
+  }
+  void check_indices() const {
+    const std::size_t face = bad_face_.load();
+    if (face == no_face) return;
+    const std::size_t o = std::upper_bound(face_base_.begin(), face_base_.end(), face) - face_base_.begin() - 1;
+    const Mesh& mesh = *scene_.objects[o].mesh;
+    const std::size_t t = face - face_base_[o];
+    const std::uint32_t top = std::max({mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]});
+    throw InputError("",
+                     "the mesh's triangle " + std::to_string(t) + " refers to vertex " + std::to_string(top) + " of " +
+                         std::to_string(mesh.positions.size()),
+                     0, 0, "objects[" + std::to_string(o) + "]");
   }
 
   // --- vertex stage -------------------------------------------------------
@@ -266,6 +310,10 @@ class Pipeline {
     const Mesh& mesh = *object.mesh;
     const bool two_sided = scene_.light_model.two_sided;
     const std::size_t stride = two_sided ? 6 : 3;
+    if (const std::size_t bad = first_bad_face(mesh, &mesh.indices[3 * begin], begin, end - begin); bad != no_face) {
+      note_bad_face(face_base + bad);
+      end = bad;
+    }
     for (std::size_t f = begin; f < end; ++f) {
       const Vec3 p0 = mesh.positions[mesh.indices[3 * f]];
       const Vec3 p1 = mesh.positions[mesh.indices[3 * f + 1]];
@@ -313,7 +361,7 @@ class Pipeline {
       for (std::size_t f = begin; f < end; ++object) {
         // The chunk's triangles of this object.
         const std::size_t object_end = object + 1 < face_base_.size() ? std::min(end, face_base_[object + 1]) : end;
-        setup_object(chunk, static_cast<std::uint32_t>(object), f, object_end);
+        if (!setup_object(chunk, static_cast<std::uint32_t>(object), f, object_end)) break;
         f = object_end;
       }
     });
@@ -352,8 +400,9 @@ class Pipeline {
     }
   }
 
-  // Sets up faces [begin, end) of one object, in order, a batch at a time.
-  void setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end) {
+  // Sets up faces [begin, end) of one object, in order, a batch at a time;
+  // false where it met an index past the mesh's vertices.
+  bool setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end) {
     const Mesh& mesh = *scene_.objects[object].mesh;
     const auto base = static_cast<std::uint32_t>(vertex_base_[object]);
     const bool flat = shading_ == Shading::flat;
@@ -362,12 +411,17 @@ class Pipeline {
     constexpr std::size_t batch = 256, room = batch + 16;
     Triangle triangles[room];
     std::int32_t tile[room], i_lo[room], i_hi[room], j_lo[room], j_hi[room];
-    const SetupOutput out{triangles, tile, i_lo, i_hi, j_lo, j_hi};
+    std::size_t past = no_face;
+    const SetupOutput out{triangles, tile, i_lo, i_hi, j_lo, j_hi, &past};
     for (std::size_t f = begin; f < end; f += batch) {
       check_cancel();
       const std::size_t n = std::min(batch, end - f);
       const std::uint32_t* indices = mesh.indices.data() + 3 * (f - face_base_[object]);
       if (!batched) {
+        if (const std::size_t bad = first_bad_face(mesh, indices, f, n); bad != no_face) {
+          note_bad_face(bad);
+          return false;
+        }
         for (std::size_t k = 0; k < n; ++k) {
           const std::uint32_t idx[3] = {base + indices[3 * k], base + indices[3 * k + 1], base + indices[3 * k + 2]};
           assemble(chunk, idx, static_cast<std::uint32_t>(f + k), object);
@@ -376,6 +430,7 @@ class Pipeline {
       }
       const SetupInput in{indices,
                           base,
+                          static_cast<std::uint32_t>(mesh.positions.size()),
                           reinterpret_cast<const std::int32_t*>(screen_.data()),
                           width_,
                           height_,
@@ -383,6 +438,10 @@ class Pipeline {
                           flat ? 2u : 0u,
                           tiles_x_};
       const std::size_t kept = setup_triangles(in, n, out);
+      if (past != no_face) {  // the kernel stopped at an index past the mesh's vertices
+        note_bad_face(f + past);
+        return false;
+      }
       for (std::size_t k = 0; k < kept; ++k) {
         if (tile[k] >= 0) {
           chunk.bins[static_cast<std::size_t>(tile[k])].push_back(triangles[k]);
@@ -393,6 +452,7 @@ class Pipeline {
         }
       }
     }
+    return true;
   }
 
   // Signed distance of a clip-space point to clip plane p (inside >= 0).
@@ -994,6 +1054,7 @@ class Pipeline {
   std::vector<Chunk>& chunks_;
   std::unique_ptr<tbb::task_arena>& arena_;
   std::atomic<std::int64_t> raster_ns_{0}, shade_ns_{0};
+  std::atomic<std::size_t> bad_face_{no_face};  // the first triangle met with an index past its mesh
 };
 
 }  // namespace
@@ -1021,7 +1082,8 @@ Image render(const Scene& scene, const RenderOptions& options, RenderTimings* ti
 namespace {
 
 // Throws InputError for what a render cannot draw: a malformed mesh, or an
-// image of more than options.max_memory at `bytes_per_pixel`.
+// image of more than options.max_memory at `bytes_per_pixel`. (Indices past
+// the mesh's vertices are found by the pipeline, as it reads them.)
 void check_render(const Scene& scene, const RenderOptions& options, std::size_t bytes_per_pixel) {
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
@@ -1038,11 +1100,6 @@ void check_render(const Scene& scene, const RenderOptions& options, std::size_t 
     if (mesh->indices.size() % 3 != 0)
       throw InputError("", "the mesh's index count " + std::to_string(mesh->indices.size()) + " is not a multiple of 3",
                        0, 0, where);
-    const auto top = std::max_element(mesh->indices.begin(), mesh->indices.end());
-    if (top != mesh->indices.end() && *top >= mesh->positions.size())
-      throw InputError(
-          "", "the mesh refers to vertex " + std::to_string(*top) + " of " + std::to_string(mesh->positions.size()), 0,
-          0, where);
   }
   const std::size_t bytes = framebuffer_bytes(width, height) / 3 * bytes_per_pixel;
   if (bytes > options.max_memory)
