@@ -333,6 +333,70 @@ TEST(Kernels, SetupStopsAtTheFirstIndexPastTheVertices) {
     }
 }
 
+TEST(Kernels, TileInterpolationIsTheScalarDefinitionBitForBit) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  constexpr int pixels = raster_tile_size * raster_tile_size;
+  constexpr std::uint32_t stride = 5 + 3 * interpolated + 2;  // any stride: here two floats more than needed
+  constexpr std::uint32_t triangles = 300;
+  std::vector<float> planes(triangles * stride);
+  for (float& f : planes) f = u(rng);
+  for (std::uint32_t t = 0; t < triangles; ++t) {
+    planes[t * stride] = 100.0f + 64.0f * u(rng), planes[t * stride + 1] = 40.0f + 64.0f * u(rng);  // x0, y0
+    planes[t * stride + 2] = 1.5f + u(rng) * 0.1f;  // q stays positive
+  }
+  // Tiles of the ways triangles share pixels: runs along rows, one triangle
+  // coming back after another in a row, single pixels, and uncovered pixels
+  // whose stale id is a neighbour's.
+  for (const int pattern : {0, 1, 2, 3}) {
+    std::vector<std::uint32_t> depth(pixels), ids(pixels);
+    std::uniform_int_distribution<std::uint32_t> any(0, triangles - 1), coin(0, 9);
+    std::uint32_t run = any(rng);
+    for (int p = 0; p < pixels; ++p) {
+      if (pattern == 0 || coin(rng) < 3) run = any(rng);
+      if (pattern == 2 && p % 3 == 0) run = (p / 48) % triangles;  // comes back every third pixel
+      ids[p] = pattern == 3 ? static_cast<std::uint32_t>((p / 7) % triangles) : run;
+      const bool covered = pattern == 1 ? coin(rng) < 8 : coin(rng) < 6;
+      depth[p] = covered ? coin(rng) * 1000 : 0xFFFFFFu;
+    }
+    for (int p = 0; p < 64; ++p) depth[p] = 0xFFFFFFu;  // whole empty blocks
+    constexpr int tx0 = 128, ty0 = 64;
+    // The scalar definition, in tile_index order.
+    std::vector<float> expected[interpolated];
+    std::vector<std::int32_t> expected_pixels;
+    for (int p = 0; p < pixels; ++p) {
+      if (depth[p] == 0xFFFFFFu) continue;
+      const int block = p / 16, lane = p % 16;
+      const int i = (block % (raster_tile_size / 4)) * 4 + lane % 4, j = (block / (raster_tile_size / 4)) * 4 + lane / 4;
+      ASSERT_EQ(tile_index(i, j), p);
+      const float* r = &planes[ids[p] * stride];
+      const float di = float(tx0 + i) - r[0], dj = float(ty0 + j) - r[1];
+      const float inv = 1.0f / (r[2] + r[3] * di + r[4] * dj);
+      for (int a = 0; a < interpolated; ++a) {
+        const float* pa = r + 5 + 3 * a;
+        expected[a].push_back((pa[0] + pa[1] * di + pa[2] * dj) * inv);
+      }
+      expected_pixels.push_back(p);
+    }
+    for_each_target([&] {
+      std::vector<float> out[interpolated];
+      float* outs[interpolated];
+      for (int a = 0; a < interpolated; ++a) out[a].assign(pixels + 16, -1.0f), outs[a] = out[a].data();
+      std::vector<std::int32_t> listed(pixels + 16, -1);
+      const std::size_t n = interpolate_tile({depth.data(), ids.data(), planes.data(), stride, tx0, ty0}, outs,
+                                             listed.data());
+      SCOPED_TRACE("pattern " + std::to_string(pattern));
+      ASSERT_EQ(n, expected_pixels.size());
+      for (std::size_t q = 0; q < n; ++q) {
+        ASSERT_EQ(listed[q], expected_pixels[q]) << q;
+        for (int a = 0; a < interpolated; ++a)
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(out[a][q]), std::bit_cast<std::uint32_t>(expected[a][q]))
+              << "pixel " << expected_pixels[q] << " attribute " << a;
+      }
+    });
+  }
+}
+
 TEST(Kernels, VertexTransformIsTheScalarDefinitionBitForBit) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-3.0f, 3.0f);

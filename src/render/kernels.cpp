@@ -781,6 +781,71 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   return kept;
 }
 
+std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
+  // A 4 x 4 block is 16 consecutive pixels: lane l at (l % 4, l / 4).
+  const hn::CappedTag<float, 16> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  using VF = hn::Vec<decltype(df)>;
+  const int lanes = static_cast<int>(hn::Lanes(df));
+  const auto cleared = hn::Set(di, 0xFFFFFF);
+  const VF one = hn::Set(df, 1.0f);
+  const auto* ids = reinterpret_cast<const std::int32_t*>(in.ids);
+  std::size_t n = 0;
+  for (int block = 0; block < raster_tile_size * raster_tile_size / 16; ++block) {
+    const int bx = (block % (raster_tile_size / 4)) * 4, by = (block / (raster_tile_size / 4)) * 4;
+    for (int l0 = 0; l0 < 16; l0 += lanes) {
+      const int p = block * 16 + l0;
+      const auto depth = hn::LoadU(di, reinterpret_cast<const std::int32_t*>(in.depth) + p);
+      const auto covered = hn::Lt(depth, cleared);
+      if (hn::AllFalse(di, covered)) continue;
+      const auto lane = hn::Iota(di, l0);
+      const VF fi = hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0 + bx), hn::And(lane, hn::Set(di, 3))));
+      const VF fj = hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + by), hn::ShiftRight<2>(lane)));
+      const auto id = hn::LoadU(di, ids + p);
+      // A few triangles share the vector's pixels: each one's planes,
+      // broadcast, for its lanes. Candidates are the covered lanes that start
+      // a run of one triangle along a row; a run of a triangle already done is
+      // skipped. (No mask feeds the next triangle's address: the loop runs ahead.)
+      auto starts = covered;
+      if (p > 0) {
+        const auto before = hn::Lt(hn::LoadU(di, reinterpret_cast<const std::int32_t*>(in.depth) + p - 1), cleared);
+        // Within the row and the vector: a vector narrower than a row starts its own runs.
+        const auto inner = hn::And(hn::Ne(hn::And(lane, hn::Set(di, 3)), hn::Zero(di)), hn::Gt(lane, hn::Set(di, l0)));
+        const auto same = hn::And(hn::And(before, hn::Eq(id, hn::LoadU(di, ids + p - 1))), inner);
+        starts = hn::AndNot(same, covered);
+      }
+      std::uint8_t bytes[8] = {};
+      hn::StoreMaskBits(di, starts, bytes);
+      // Per lane, its triangle's planes at the pixel: q, then each attribute / w.
+      VF q = one, value[interpolated];
+      for (VF& v : value) v = hn::Zero(df);
+      std::uint32_t done = 0;
+      for (std::uint32_t bits = bytes[0] | std::uint32_t{bytes[1]} << 8; bits; bits &= bits - 1) {
+        const int k = __builtin_ctz(bits);
+        if (done >> k & 1u) continue;
+        const std::int32_t t = ids[p + k];
+        const auto mine = hn::And(covered, hn::Eq(id, hn::Set(di, t)));
+        std::uint8_t mine_bytes[8] = {};
+        hn::StoreMaskBits(di, mine, mine_bytes);
+        done |= mine_bytes[0] | std::uint32_t{mine_bytes[1]} << 8;
+        const float* r = in.triangles + static_cast<std::size_t>(t) * in.stride;
+        const VF dI = hn::Sub(fi, hn::Set(df, r[0])), dJ = hn::Sub(fj, hn::Set(df, r[1]));
+        const auto plane = [&](int o) {
+          return hn::Add(hn::Add(hn::Set(df, r[o]), hn::Mul(hn::Set(df, r[o + 1]), dI)), hn::Mul(hn::Set(df, r[o + 2]), dJ));
+        };
+        const auto mine_f = hn::RebindMask(df, mine);
+        q = hn::IfThenElse(mine_f, plane(2), q);
+        for (int a = 0; a < interpolated; ++a) value[a] = hn::IfThenElse(mine_f, plane(5 + 3 * a), value[a]);
+      }
+      const VF inv = hn::Div(one, q);
+      const auto covered_f = hn::RebindMask(df, covered);
+      for (int a = 0; a < interpolated; ++a) hn::CompressStore(hn::Mul(value[a], inv), covered_f, df, out[a] + n);
+      n += hn::CompressStore(hn::Add(hn::Set(di, p), hn::Iota(di, 0)), covered, di, pixels + n);
+    }
+  }
+  return n;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();
@@ -792,6 +857,11 @@ HWY_EXPORT(ShadePoints);
 HWY_EXPORT(RasterizeTriangles);
 HWY_EXPORT(SetupTriangles);
 HWY_EXPORT(TransformVertices);
+HWY_EXPORT(InterpolateTile);
+
+std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
+  return HWY_DYNAMIC_DISPATCH(InterpolateTile)(in, out, pixels);
+}
 
 void transform_vertices(const VertexInput& in, const VertexOutput& out) {
   HWY_DYNAMIC_DISPATCH(TransformVertices)(in, out);

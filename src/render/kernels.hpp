@@ -125,6 +125,25 @@ struct RasterDrawn {
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
 
+// Phong's deferred pass over one tile: the varyings of each covered pixel,
+// from its triangle's perspective-correct planes.
+struct InterpolateInput {
+  const std::uint32_t* depth;  // the tile's, tile_index order: covered where below 0xFFFFFF
+  const std::uint32_t* ids;    // a covered pixel's triangle
+  // Per triangle, `stride` floats from triangles + id * stride: vertex 0 in
+  // pixel units (x0, y0), then planes of three floats (value, d/di, d/dj) over
+  // pixel indices relative to it: q = 1/w, then each attribute / w.
+  const float* triangles;
+  std::uint32_t stride;
+  int tx0, ty0;  // the tile's first pixel
+};
+constexpr int interpolated = 6;  // attributes: eye position and normal
+// For the q-th covered pixel in tile_index order: out[a][q] = attribute a,
+// computed as (p0 + p1 di + p2 dj) / (q0 + q1 di + q2 dj) is in that order of
+// operations, and pixels[q] = its tile_index. Each output needs room for 16
+// past the count, which it returns.
+std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels);
+
 // The vertex stage's transform, n vertices of a mesh at once.
 struct VertexInput {
   const float* positions;  // xyz a vertex, object space

@@ -137,6 +137,7 @@ class Pipeline {
       layout_.count = two_sided ? 2 * color : color;
       layout_.back = two_sided ? color : -1;
     }
+    plane_stride_ = plane_p + 3 * static_cast<std::size_t>(layout_.count);
     kernel_lights_ = make_kernel_lights(lights_);
     // Unclamped renders keep the deferred pass, which writes floats too.
     colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_;
@@ -623,19 +624,17 @@ class Pipeline {
 
   // --- tiles: rasterize, then shade the visible pixels --------------------
 
-  // A triangle as one tile sees it: its planes over pixel indices.
-  // Perspective-correct interpolation by planes over pixel indices relative
-  // to vertex 0: q = 1/w and p_a = attribute_a / w are linear in screen space,
-  // and attribute_a = p_a / q.
+  // A triangle as one tile sees it. Its planes over pixel indices, for
+  // perspective-correct interpolation, are plane_stride_ floats of
+  // TileScratch::planes: vertex 0 in pixel indices (x0, y0), then q = 1/w as
+  // q0 + q1 di + q2 dj relative to vertex 0, then p_a = attribute_a / w the
+  // same; attribute_a = p_a / q.
   struct TileTriangle {
-    TileTriangle() {}  // left uninitialized: add_planes fills what is read
-    float x0, y0;    // vertex 0, in pixel indices
-    float q[3];      // q = q[0] + q[1] di + q[2] dj
-    float p[12][3];  // p_a, the same
     const Triangle* tri;
     std::uint32_t face;  // flat shading: the source triangle
     std::uint32_t key;   // phong: the material, object << 1 | back side
   };
+  static constexpr int plane_x0 = 0, plane_y0 = 1, plane_q = 2, plane_p = 5;
 
   // Visible pixels of one material in a tile, structure of arrays.
   struct PhongBatch {
@@ -651,8 +650,10 @@ class Pipeline {
     alignas(64) std::uint32_t ids[tile_size * tile_size];
     std::uint32_t block_max[tile_size * tile_size / 16];  // largest depth of each 4 x 4 block
     std::vector<TileTriangle> triangles;
+    std::vector<float> planes;  // plane_stride_ a triangle (grown, never shrunk: its size is not the count)
     std::vector<PhongBatch> batches;
     std::vector<RasterDrawn> drawn;  // what the rasterizer kernel reports, a bin at a time
+    std::vector<std::int32_t> pixels;  // phong: the covered pixels, as interpolate_tile lists them
     bool drew = false;               // a pixel passed the depth test
   };
 
@@ -729,11 +730,11 @@ class Pipeline {
   // A drawn triangle's interpolation planes, for the deferred pass: q = 1/w
   // and p_a = attribute_a / w are linear in screen space, attribute_a = p_a / q.
   void add_planes(const Chunk& chunk, const Triangle& t, const RasterDrawn& d, TileScratch& s) const {
-    TileTriangle& tt = s.triangles.emplace_back();
-    tt.x0 = d.x0, tt.y0 = d.y0;
-    tt.tri = &t;
-    tt.face = t.source();
-    tt.key = (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u);
+    const std::size_t at = s.triangles.size() * plane_stride_;
+    s.triangles.push_back({&t, t.source(), (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u)});
+    if (s.planes.size() < at + plane_stride_) s.planes.resize(2 * (at + plane_stride_));
+    float* planes = s.planes.data() + at;
+    planes[plane_x0] = d.x0, planes[plane_y0] = d.y0;
     // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
     auto plane = [&](float f0, float f1, float f2, float out[3]) {
       out[0] = f0;
@@ -742,12 +743,13 @@ class Pipeline {
     };
     const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
     const float oow[3] = {s0.oow, s1.oow, s2.oow};
-    plane(oow[0], oow[1], oow[2], tt.q);
+    plane(oow[0], oow[1], oow[2], planes + plane_q);
     if (layout_.count) {
       const float* v0 = varyings_of(chunk, t.v[0]);
       const float* v1 = varyings_of(chunk, t.v[1]);
       const float* v2 = varyings_of(chunk, t.v[2]);
-      for (int a = 0; a < layout_.count; ++a) plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], tt.p[a]);
+      for (int a = 0; a < layout_.count; ++a)
+        plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], planes + plane_p + 3 * a);
     }
   }
 
@@ -815,8 +817,9 @@ class Pipeline {
     const float za = d.a1 * dz1 + d.a2 * dz2, zb = d.b1 * dz1 + d.b2 * dz2;
     // Colors written here (gouraud, flat) come from the same planes as the deferred pass's.
     add_planes(chunk, t, d, s);
-    const TileTriangle& tt = s.triangles.back();
     const auto local = static_cast<std::uint32_t>(s.triangles.size() - 1);
+    const TileTriangle& tt = s.triangles.back();
+    const float* planes = planes_of(s, local);
     bool any = false;
     for (std::int64_t j = j0; j <= j1; ++j) {
       std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
@@ -832,7 +835,7 @@ class Pipeline {
         const int p = tile_index(int(i) - tx0, jl);
         if (depth < s.depth[p]) {  // GL_LESS
           s.depth[p] = depth;
-          s.ids[p] = colors_in_raster_ ? packed_color(tt, int(i), int(j)) : local;
+          s.ids[p] = colors_in_raster_ ? packed_color(tt, planes, int(i), int(j)) : local;
           any = true;
         }
       }
@@ -848,28 +851,31 @@ class Pipeline {
   }
 
   // A pixel's gouraud or flat color, RGB bytes in the low 24 bits.
-  std::uint32_t packed_color(const TileTriangle& t, int i, int j) const {
+  std::uint32_t packed_color(const TileTriangle& t, const float* planes, int i, int j) const {
     float c[3];
-    triangle_color(t, i, j, c);
+    triangle_color(t, planes, i, j, c);
     return std::uint32_t{to_byte(c[0])} | std::uint32_t{to_byte(c[1])} << 8 | std::uint32_t{to_byte(c[2])} << 16;
   }
 
-  // The gouraud or flat color of triangle t at pixel (i, j), unclamped.
-  void triangle_color(const TileTriangle& t, int i, int j, float c[3]) const {
+  const float* planes_of(const TileScratch& s, std::size_t id) const { return s.planes.data() + id * plane_stride_; }
+
+  // The gouraud or flat color of triangle t (its planes) at pixel (i, j), unclamped.
+  void triangle_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const {
     const bool back = scene_.light_model.two_sided && !t.tri->front();
     if (shading_ == Shading::flat) {
       const float* f = &face_colors_[t.face * (scene_.light_model.two_sided ? 6u : 3u) + (back ? 3 : 0)];
       c[0] = f[0], c[1] = f[1], c[2] = f[2];
       return;
     }
-    const float di = float(i) - t.x0, dj = float(j) - t.y0;
-    const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
+    const float di = float(i) - planes[plane_x0], dj = float(j) - planes[plane_y0];
+    const float* q = planes + plane_q;
+    const float inv = 1.0f / (q[0] + q[1] * di + q[2] * dj);
     const int offset = back ? layout_.back : 0;
     for (int ch = 0; ch < 3; ++ch) {
-      const float* pa = t.p[offset + ch];
+      const float* pa = planes + plane_p + 3 * (offset + ch);
       c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
       if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
-        const float* ps = t.p[offset + ch + 3];
+        const float* ps = pa + 9;
         c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
       }
     }
@@ -887,18 +893,36 @@ class Pipeline {
       return;
     }
     if (colors_in_raster_) {  // the rasterizer wrote the colors
-      for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t rgb) {
-        std::uint8_t* out = out_pixel(i, j);
-        out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
-        out[2] = static_cast<std::uint8_t>(rgb >> 16);
-      });
+      write_colors(s, w, h, out_pixel);
       return;
     }
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
       float c[3];
-      triangle_color(s.triangles[id], tx0 + i, ty0 + j, c);
+      triangle_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
       put(out_pixel(i, j), c[0], c[1], c[2]);
     });
+  }
+
+  // Writes the tile to the image from the packed colors in s.ids, the
+  // background where no triangle drew.
+  template <class OutPixel>
+  void write_colors(const TileScratch& s, int w, int h, OutPixel out_pixel) const {
+    const std::uint32_t bg = std::uint32_t{to_byte(scene_.background.r)} |
+                             std::uint32_t{to_byte(scene_.background.g)} << 8 |
+                             std::uint32_t{to_byte(scene_.background.b)} << 16;
+    for (int j = 0; j < h; ++j) {
+      std::uint8_t* out = out_pixel(0, j);
+      // 4 bytes a pixel, each store's last byte overwritten by the next; 3 for the row's last.
+      for (int i = 0; i < w; ++i, out += 3) {
+        const int p = tile_index(i, j);
+        const std::uint32_t rgb = s.depth[p] != cleared_depth ? s.ids[p] : bg;
+        if (i + 1 < w)
+          std::memcpy(out, &rgb, 4);
+        else
+          out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
+          out[2] = static_cast<std::uint8_t>(rgb >> 16);
+      }
+    }
   }
 
   // Calls visit(i, j, id) for each covered pixel of the tile in block order,
@@ -938,7 +962,8 @@ class Pipeline {
   template <class OutPixel>
   void shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, OutPixel out_pixel,
                         const std::uint8_t bg[3]) const {
-    constexpr std::size_t n_max = tile_size * tile_size;
+    // Each plane holds a whole tile and room for the kernels' whole-vector stores.
+    constexpr std::size_t n_max = tile_size * tile_size + 16;
     std::size_t used = 0;  // batches in use; each holds up to a whole tile
     auto batch_of = [&](std::uint32_t key) -> PhongBatch& {
       for (std::size_t b = 0; b < used; ++b)
@@ -952,16 +977,42 @@ class Pipeline {
       batch.packed.resize(n_max);
       return batch;
     };
+    // One material in the tile, bytes out: interpolated and written in SIMD.
+    const std::uint32_t key = s.triangles.front().key;
+    if (!floats_ && !show_normals_ &&
+        std::all_of(s.triangles.begin(), s.triangles.end(), [&](const TileTriangle& t) { return t.key == key; })) {
+      PhongBatch& batch = batch_of(key);
+      float* soa = batch.soa.data();
+      float* const planes[6] = {soa, soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max};
+      s.pixels.resize(n_max);
+      const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), static_cast<std::uint32_t>(plane_stride_),
+                                         tx0, ty0};
+      const std::size_t n = interpolate_tile(interpolate, planes, s.pixels.data());
+      const Object& object = scene_.objects[key >> 1];
+      const bool back = key & 1u;
+      KernelInput in{planes[0], planes[1], planes[2], planes[3], planes[4], planes[5], n, back, true, true};
+      in.packed = batch.packed.data();
+      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                   scene_.light_model, in, soa + 6 * n_max);
+      for (std::size_t q = 0; q < n; ++q) s.ids[s.pixels[q]] = batch.packed[q];
+      write_colors(s, w, h, out_pixel);
+      return;
+    }
     PhongBatch* last = nullptr;
     for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
       const TileTriangle& t = s.triangles[id];
+      const float* planes = planes_of(s, id);
       PhongBatch& batch = last && last->key == t.key ? *last : batch_of(t.key);
       last = &batch;
-      const float di = float(tx0 + i) - t.x0, dj = float(ty0 + j) - t.y0;
-      const float inv = 1.0f / (t.q[0] + t.q[1] * di + t.q[2] * dj);
+      const float di = float(tx0 + i) - planes[plane_x0], dj = float(ty0 + j) - planes[plane_y0];
+      const float* qp = planes + plane_q;
+      const float inv = 1.0f / (qp[0] + qp[1] * di + qp[2] * dj);
       float* soa = batch.soa.data();
       const std::size_t q = batch.n++;
-      for (int a = 0; a < 6; ++a) soa[a * n_max + q] = (t.p[a][0] + t.p[a][1] * di + t.p[a][2] * dj) * inv;
+      for (int a = 0; a < 6; ++a) {
+        const float* pa = planes + plane_p + 3 * a;
+        soa[a * n_max + q] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+      }
       batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
     });
     const bool sep = scene_.light_model.separate_specular || unclamped_;
@@ -1040,6 +1091,7 @@ class Pipeline {
   Mat4 clip_from_eye_{1.0f}, eye_from_world_{1.0f};
   float guard_ = 1.0f;
   VaryingLayout layout_;
+  std::size_t plane_stride_ = plane_p;  // floats of a tile triangle's planes
   bool batched_raster_ = true;    // the rasterizer kernel can address every vertex
   bool colors_in_raster_ = false;  // gouraud and flat: the rasterizer writes colors, not triangle ids
   RasterColors raster_colors_;
