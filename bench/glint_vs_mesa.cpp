@@ -3,6 +3,8 @@
 // prints each one's frame time, the ratio, glint on one thread, glint's
 // scaling (its best round on one thread over its best round on all), and the
 // pixel agreement (pixels per million differing by more than 2 levels).
+// Before and after the scenes it prints the machine's own scaling on two
+// threads-apart workloads, the ceiling that glint's scaling figure meets.
 #include "reference/gl_reference.hpp"
 
 #include <algorithm>
@@ -47,6 +49,60 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, gl
   return t;
 }
 
+// How much faster `threads` threads get through work than one, each thread
+// running the same work alone (best of 5): the machine's own scaling, for
+// arithmetic (independent float multiply-adds, no memory) and for memory
+// streaming (each thread reading and writing 64 MiB of its own).
+struct MachineScaling {
+  double arithmetic = 0, memory = 0;
+};
+MachineScaling machine_scaling(int threads) {
+  volatile float seed = 1e-7f;  // read at run time: no loop below is folded away
+  const auto arithmetic = [&](int t) {
+    float a[64];  // enough independent chains to keep every floating-point unit busy
+    const float step = seed, scale = 1.0f - seed;
+    for (int k = 0; k < 64; ++k) a[k] = 1.0f + 0.001f * float(k + t);
+    for (int i = 0; i < 12000000; ++i)
+      for (float& x : a) x = x * scale + step;
+    float sum = 0;
+    for (const float x : a) sum += x;
+    return sum;
+  };
+  std::vector<std::vector<float>> buffers(static_cast<std::size_t>(threads), std::vector<float>(std::size_t{16} << 20, 1.0f));
+  const auto memory = [&](int t) {
+    float sum = 0;
+    for (int pass = 0; pass < 3; ++pass)
+      for (float& x : buffers[static_cast<std::size_t>(t)]) sum += x, x = sum * 1e-9f;
+    return sum;
+  };
+  const auto best_ms = [&](auto work, int n) {
+    double best = 1e300;
+    for (int rep = 0; rep < 5; ++rep) {
+      std::vector<float> sink(static_cast<std::size_t>(n));
+      const auto start = std::chrono::steady_clock::now();
+      std::vector<std::thread> pool;
+      for (int t = 0; t < n; ++t) pool.emplace_back([&, t] { sink[static_cast<std::size_t>(t)] = work(t); });
+      for (std::thread& th : pool) th.join();
+      best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      if (sink[0] == 12345.0f) std::printf(" ");  // keeps the work
+    }
+    return best;
+  };
+  MachineScaling m;
+  const double a1 = best_ms(arithmetic, 1), an = best_ms(arithmetic, threads);
+  const double m1 = best_ms(memory, 1), mn = best_ms(memory, threads);
+  m.arithmetic = threads * a1 / an;
+  m.memory = threads * m1 / mn;
+  return m;
+}
+
+void print_machine_scaling(int threads, const char* when) {
+  const MachineScaling m = machine_scaling(threads);
+  std::printf("machine scaling %s (%d threads over 1, each with the same work): arithmetic %.2fx, memory %.2fx\n",
+              when, threads, m.arithmetic, m.memory);
+  std::fflush(stdout);
+}
+
 double ppm_over(const glint::Image& a, const glint::Image& b, int tolerance) {
   std::size_t over = 0;
   const std::size_t n = static_cast<std::size_t>(a.width) * a.height;
@@ -77,6 +133,8 @@ int main(int argc, char** argv) {
   std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
   std::printf("times are means; 2thr/1thr is glint's best of 4 alternating rounds on one thread over its best on all\n");
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  print_machine_scaling(threads, "before");
   std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio", "1thr_ms",
               "2thr/1thr", "ppm>2");
   for (const std::string& path : scenes) {
@@ -99,4 +157,5 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  print_machine_scaling(threads, "after");
 }
