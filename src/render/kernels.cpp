@@ -463,13 +463,22 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
     for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
   const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
   bool any = false;
+  // Edge functions at the stamps' pixels, stepped from stamp to stamp (exact: integers).
+  const int x_first = g.x0[l] & ~(sw - 1);
+  VI row[3], step_x[3], step_y[3];
+  for (int k = 0; k < 3; ++k) {
+    const int y_first = g.y0[l] & ~(rows - 1);
+    row[k] = hn::Add(hn::Set(di, g.ec[k][l] + g.ea[k][l] * x_first + g.eb[k][l] * y_first), off[k]);
+    step_x[k] = hn::Set(di, g.ea[k][l] * sw), step_y[k] = hn::Set(di, g.eb[k][l] * rows);
+  }
   for (int y = g.y0[l] & ~(rows - 1); y <= g.y1[l]; y += rows) {
-    for (int x = g.x0[l] & ~(sw - 1); x <= g.x1[l]; x += sw) {
+    VI e[3] = {row[0], row[1], row[2]};
+    for (int k = 0; k < 3; ++k) row[k] = hn::Add(row[k], step_y[k]);
+    for (int x = x_first; x <= g.x1[l]; x += sw) {
+      const VI e0 = e[0], e1 = e[1], e2 = e[2];
+      for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], step_x[k]);
       const int block = tile_index(x, y & ~3) >> 4;
       if (out.block_max[block] <= zmin) continue;  // hidden: nothing here can pass GL_LESS
-      const VI e0 = hn::Add(hn::Set(di, g.ec[0][l] + g.ea[0][l] * x + g.eb[0][l] * y), off[0]);
-      const VI e1 = hn::Add(hn::Set(di, g.ec[1][l] + g.ea[1][l] * x + g.eb[1][l] * y), off[1]);
-      const VI e2 = hn::Add(hn::Set(di, g.ec[2][l] + g.ea[2][l] * x + g.eb[2][l] * y), off[2]);
       const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
       if (hn::AllFalse(di, inside)) continue;
       VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(x) + g.zb[l] * float(y)), zoff);
@@ -499,9 +508,13 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
         written = rgb;
       }
       hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
-      const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + block * 16;
-      VI m = hn::Load(di, bp);
-      for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
+      // The block's largest depth: a stamp of 16 holds the whole block.
+      VI m = hn::IfThenElse(pass, d, old);
+      if (lanes < 16) {
+        const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + block * 16;
+        m = hn::Load(di, bp);
+        for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
+      }
       out.block_max[block] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
     }
   }
