@@ -230,6 +230,7 @@ struct RasterGroup {
   HWY_ALIGN std::int32_t ea[3][max_lanes], eb[3][max_lanes], ec[3][max_lanes];  // E_k = ec + ea i + eb j
   HWY_ALIGN float zc[max_lanes], za[max_lanes], zb[max_lanes];
   HWY_ALIGN float fx0[max_lanes], fy0[max_lanes], a1[max_lanes], b1[max_lanes], a2[max_lanes], b2[max_lanes];
+  HWY_ALIGN float w[3][max_lanes];  // each vertex's 1/w, where the planes are written
   // Perspective-correct color planes over pixel indices relative to vertex 0:
   // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
   HWY_ALIGN float plane[7][3][max_lanes];
@@ -336,6 +337,8 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   const V zc = hn::Add(hn::Add(Z[0], hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
                        hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
   hn::Store(za, df, g.za), hn::Store(zb, df, g.zb), hn::Store(zc, df, g.zc);
+  if (in.planes)
+    for (int k = 0; k < 3; ++k) hn::Store(W[k], df, g.w[k]);
   // No pixel is nearer than the nearest vertex, less a margin for rounding.
   const V zlow = Clamp01(df, hn::Min(Z[0], hn::Min(Z[1], Z[2])));
   hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, 16777215.0f)), hn::Set(df, 2.0f)))),
@@ -424,6 +427,21 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
     }
   }
   return any;
+}
+
+// The planes of lane l, a triangle that drew, to out (see RasterInput::planes).
+HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const BinnedTriangle& t, std::size_t l,
+                            float* out) {
+  const RasterDrawn d{0, g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
+  const float oow[3] = {g.w[0][l], g.w[1][l], g.w[2][l]};
+  const float* v[3] = {in.varyings, in.varyings, in.varyings};
+  if (in.stride)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = t.v[k];
+      v[k] += static_cast<std::size_t>(i < in.vertex_count ? i : i - in.vertex_count + in.clip_base) *
+              static_cast<std::size_t>(in.stride);
+    }
+  triangle_planes(d, oow, v, in.stride, out);
 }
 
 // Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
@@ -564,6 +582,7 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
       if (g.code[l] == 3 ? !DrawSamples(in, out, g, l, colors && !colors->varyings ? g.flat[l] : id)
                          : !StampTriangle(in, out, g, l, id))
         continue;
+      if (in.planes) WritePlanes(in, g, tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
       drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l), g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
     }
   }

@@ -99,7 +99,19 @@ struct RasterInput {
   // the triangles that draw, fetched ahead with the vertices; or null.
   const float* varyings = nullptr;
   int stride = 0;
+  // Writing ids: where each triangle that draws gets its planes, 5 + 3 stride
+  // floats from planes + id * (5 + 3 stride), laid out as interpolate_tile
+  // reads them: vertex 0 in pixel units, then q = 1/w and each varying / w
+  // as value, d/di, d/dj over pixel indices relative to vertex 0. Or null.
+  float* planes = nullptr;
 };
+
+// A drawing triangle's planes, as RasterInput::planes lays them out, from
+// its barycentric slopes (see RasterDrawn), each vertex's 1/w and its
+// `count` varyings: the plane through f0, f1, f2 at the vertices is
+// f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
+inline void triangle_planes(const struct RasterDrawn& d, const float oow[3], const float* const varyings[3], int count,
+                            float* out) noexcept;
 
 // A tile's buffers, 64 x 64 pixels in tile_index order.
 struct RasterTarget {
@@ -115,6 +127,19 @@ struct RasterDrawn {
   std::uint32_t index;
   float x0, y0, a1, b1, a2, b2;
 };
+
+inline void triangle_planes(const RasterDrawn& d, const float oow[3], const float* const varyings[3], int count,
+                            float* out) noexcept {
+  const auto plane = [&](float f0, float f1, float f2, float* p) {
+    p[0] = f0;
+    p[1] = d.a1 * (f1 - f0) + d.a2 * (f2 - f0);
+    p[2] = d.b1 * (f1 - f0) + d.b2 * (f2 - f0);
+  };
+  out[0] = d.x0, out[1] = d.y0;
+  plane(oow[0], oow[1], oow[2], out + 2);
+  for (int a = 0; a < count; ++a)
+    plane(varyings[0][a] * oow[0], varyings[1][a] * oow[1], varyings[2][a] * oow[2], out + 5 + 3 * a);
+}
 
 // Rasterizes triangles [begin, end) in order, with GL_LESS against 24-bit
 // depth. Each triangle that draws a pixel gets the next id from first_id and

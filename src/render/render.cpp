@@ -705,20 +705,24 @@ class Pipeline {
         for (const Triangle& t : bin) rasterize(chunk, t, tx0, ty0, tx1, ty1, s);
         continue;
       }
-      const RasterInput in{bin.data(), reinterpret_cast<const std::int32_t*>(screen_.data()),
+      RasterInput in{bin.data(), reinterpret_cast<const std::int32_t*>(screen_.data()),
                            static_cast<std::uint32_t>(vertex_count_), chunk.clip_base, tx0, ty0,
                            tx1 - tx0 + 1, ty1 - ty0 + 1, colors_in_raster_ ? &raster_colors_ : nullptr,
                            colors_in_raster_ || !layout_.count ? nullptr : varyings_.data(), layout_.count};
       // The whole bin in one call, so that the kernel's prefetching runs ahead throughout.
       if (s.drawn.size() < bin.size()) s.drawn.resize(bin.size());
+      // Room for the planes of every triangle of the bin (each draws at most once).
+      if (!colors_in_raster_ && s.planes.size() < (s.triangles.size() + bin.size()) * plane_stride_)
+        s.planes.resize(2 * (s.triangles.size() + bin.size()) * plane_stride_);
       RasterDrawn* drawn = s.drawn.data();
       for (std::size_t k = 0; k < bin.size();) {
+        if (!colors_in_raster_) in.planes = s.planes.data();  // the kernel writes the drawing triangles' planes
         std::size_t count = 0;
         const std::size_t stop = rasterize_triangles(in, target, k, bin.size(),
                                                      static_cast<std::uint32_t>(s.triangles.size()), drawn, count);
         s.drew |= count > 0;
         if (!colors_in_raster_)
-          for (std::size_t d = 0; d < count; ++d) add_planes(chunk, bin[drawn[d].index], drawn[d], s);
+          for (std::size_t d = 0; d < count; ++d) add_triangle(bin[drawn[d].index], s);
         if (stop == bin.size()) break;
         rasterize(chunk, bin[stop], tx0, ty0, tx1, ty1, s);  // too large for the kernel
         k = stop + 1;
@@ -727,30 +731,23 @@ class Pipeline {
     return s.drew;
   }
 
+  // A drawn triangle as the tile keeps it (its planes apart).
+  void add_triangle(const Triangle& t, TileScratch& s) const {
+    s.triangles.push_back({&t, t.source(), (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u)});
+  }
+
   // A drawn triangle's interpolation planes, for the deferred pass: q = 1/w
   // and p_a = attribute_a / w are linear in screen space, attribute_a = p_a / q.
   void add_planes(const Chunk& chunk, const Triangle& t, const RasterDrawn& d, TileScratch& s) const {
     const std::size_t at = s.triangles.size() * plane_stride_;
-    s.triangles.push_back({&t, t.source(), (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u)});
+    add_triangle(t, s);
     if (s.planes.size() < at + plane_stride_) s.planes.resize(2 * (at + plane_stride_));
-    float* planes = s.planes.data() + at;
-    planes[plane_x0] = d.x0, planes[plane_y0] = d.y0;
-    // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
-    auto plane = [&](float f0, float f1, float f2, float out[3]) {
-      out[0] = f0;
-      out[1] = d.a1 * (f1 - f0) + d.a2 * (f2 - f0);
-      out[2] = d.b1 * (f1 - f0) + d.b2 * (f2 - f0);
-    };
     const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
     const float oow[3] = {s0.oow, s1.oow, s2.oow};
-    plane(oow[0], oow[1], oow[2], planes + plane_q);
-    if (layout_.count) {
-      const float* v0 = varyings_of(chunk, t.v[0]);
-      const float* v1 = varyings_of(chunk, t.v[1]);
-      const float* v2 = varyings_of(chunk, t.v[2]);
-      for (int a = 0; a < layout_.count; ++a)
-        plane(v0[a] * oow[0], v1[a] * oow[1], v2[a] * oow[2], planes + plane_p + 3 * a);
-    }
+    const float* varyings[3] = {nullptr, nullptr, nullptr};
+    if (layout_.count)
+      for (int k = 0; k < 3; ++k) varyings[k] = varyings_of(chunk, t.v[k]);
+    triangle_planes(d, oow, varyings, layout_.count, s.planes.data() + at);
   }
 
   // A tile with nothing drawn: the clear color.
