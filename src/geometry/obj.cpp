@@ -3,6 +3,8 @@
 // statement is an error naming the file, line and column.
 #include "glint/mesh.hpp"
 
+#include "util/huge_pages.hpp"
+
 #include <fast_float/fast_float.h>
 #include <tiny_obj_loader.h>
 #include <glm/geometric.hpp>
@@ -32,9 +34,9 @@ class ObjParser {
   // Room for what a typical file of this size holds (a `v` line is about 30
   // bytes, an `f` line about 40); reserved but untouched memory costs nothing.
   void reserve(std::size_t bytes) {
-    positions.reserve(bytes / 64);
-    normals.reserve(bytes / 64);
-    corner_position.reserve(bytes / 24);
+    reserve_huge(positions, bytes / 64);
+    reserve_huge(normals, bytes / 64);
+    reserve_huge(corner_position, bytes / 24);
   }
 
   // Parses whole lines (the last one may lack its newline).
@@ -272,7 +274,9 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   ObjParser parser(file);
   parser.reserve(static_cast<std::size_t>(st.st_size));
   constexpr std::size_t block = std::size_t{1} << 22;
-  std::vector<char> buffer(std::clamp<std::size_t>(static_cast<std::size_t>(st.st_size) + 1, 4096, block));
+  std::vector<char> buffer;
+  reserve_huge(buffer, std::clamp<std::size_t>(static_cast<std::size_t>(st.st_size) + 1, 4096, block));
+  buffer.resize(buffer.capacity());
   std::size_t kept = 0;  // bytes of an unfinished line carried to the next block
   for (;;) {
     if (kept == buffer.size()) buffer.resize(buffer.size() * 2);  // a very long line

@@ -10,6 +10,7 @@
 #include "glint/error.hpp"
 
 #include "render/kernels.hpp"
+#include "util/huge_pages.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -231,6 +232,9 @@ class Pipeline {
     vertex_count_ = total;
     face_count_ = faces;
     eye_from_object_.clear();
+    reserve_huge(screen_, total);
+    reserve_huge(outcodes_, total);
+    reserve_huge(varyings_, total * static_cast<std::size_t>(layout_.count));
     screen_.resize(total);
     outcodes_.resize(total);
     // Per vertex: gouraud's lit colors, phong's eye position and normal.
@@ -660,6 +664,7 @@ class Pipeline {
   void tile_stage(Image& image, RenderTimings* timings) {
     image.width = width_;
     image.height = height_;
+    reserve_huge(image.rgb, static_cast<std::size_t>(width_) * height_ * 3);
     image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
     bytes_ = image.rgb.data();
     const bool timed = timings != nullptr;
