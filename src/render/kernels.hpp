@@ -113,7 +113,7 @@ struct RasterInput {
 inline void triangle_planes(const struct RasterDrawn& d, const float oow[3], const float* const varyings[3], int count,
                             float* out) noexcept;
 
-// A tile's buffers, 64 x 64 pixels in tile_index order.
+// A tile's buffers, 64 x 64 pixels in tile_index order, each aligned to 64 bytes.
 struct RasterTarget {
   std::uint32_t* depth;      // 24-bit depths
   std::uint32_t* ids;        // triangle ids, or colors
