@@ -147,7 +147,7 @@ int run_render(const Flags& f) {
   print_warnings(warnings);
   const glint::Image image = glint::render(scene, options);
   if (interrupted) throw glint::Cancelled();
-  glint::write_image(image, output);
+  glint::write_image(image, output, options.threads);
   if (f.input.empty()) std::cout << "wrote " << output << " (the default scene)\n";
   return 0;
 }
@@ -170,7 +170,7 @@ int run_bench(const Flags& f) {
     const auto r0 = std::chrono::steady_clock::now();
     renderer.render(scene, options, image, &t);
     const auto e0 = std::chrono::steady_clock::now();
-    glint::write_image(image, scratch);
+    glint::write_image(image, scratch, options.threads);
     encode += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - e0).count();
     total += std::chrono::duration<double, std::milli>(e0 - r0).count();
     sum.geometry += t.geometry, sum.binning += t.binning, sum.raster += t.raster, sum.shading += t.shading;

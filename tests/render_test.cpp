@@ -1,11 +1,17 @@
-// The renderer: GL's matrices, the fill rule, clipping, depth, threads.
+// The renderer: GL's matrices, the fill rule, clipping, depth, threads; and PNG output.
 #include "glint/render.hpp"
+#include "glint/image.hpp"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <tuple>
 #include <thread>
 
 namespace glint {
@@ -260,6 +266,46 @@ TEST(Render, RefusesImagesOverTheMemoryLimitBeforeAllocating) {
   }
   EXPECT_THROW(render(s, {.width = 100, .height = 100, .max_memory = 1000}), InputError);
   EXPECT_NO_THROW(render(s, {.width = 10, .height = 10, .max_memory = framebuffer_bytes(10, 10)}));
+}
+
+}  // namespace
+}  // namespace glint
+
+namespace glint {
+namespace {
+
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Image, PngRoundTripsAndItsBytesDoNotDependOnTheThreads) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "glint-png-test";
+  std::filesystem::create_directories(dir);
+  std::mt19937 rng(2);
+  // Noise (nothing to compress), flat runs, odd sizes, rows not a multiple of a band, one pixel.
+  for (const auto& [width, height, noise] : {std::tuple{97, 70, true}, std::tuple{300, 33, false},
+                                            std::tuple{1, 1, true}, std::tuple{5, 1000, true}}) {
+    Image image;
+    image.width = width, image.height = height;
+    image.rgb.resize(static_cast<std::size_t>(width) * height * 3);
+    for (std::size_t i = 0; i < image.rgb.size(); ++i)
+      image.rgb[i] = static_cast<std::uint8_t>(noise ? rng() : (i / 300) % 7 * 30);
+    std::string first;
+    for (const int threads : {1, 2, 3, 0}) {
+      SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + " on " + std::to_string(threads));
+      const auto path = dir / ("t" + std::to_string(threads) + ".png");
+      write_image(image, path, threads);
+      const Image back = read_png(path);
+      EXPECT_EQ(back.width, width);
+      EXPECT_EQ(back.height, height);
+      EXPECT_EQ(back.rgb, image.rgb);
+      const std::string bytes = file_bytes(path);
+      if (first.empty()) first = bytes;
+      EXPECT_EQ(bytes, first);
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

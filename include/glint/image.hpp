@@ -34,7 +34,9 @@ Image to_bytes(const FloatImage& image);
 // Writes PNG or PPM, chosen by the extension (.png, .ppm). The image is written
 // to a temporary file beside `path` and renamed into place, so a failure never
 // leaves a partial image. Throws InputError when the path cannot be written.
-void write_image(const Image& image, const std::filesystem::path& path);
+// PNG is compressed on `threads` threads (0: one per core); its bytes are the
+// same on any number.
+void write_image(const Image& image, const std::filesystem::path& path, int threads = 0);
 
 // True when `path` ends in an extension write_image knows.
 bool is_image_path(const std::filesystem::path& path);

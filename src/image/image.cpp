@@ -3,6 +3,9 @@
 #include "glint/error.hpp"
 
 #include <png.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <zlib.h>
 
 #include <unistd.h>
@@ -26,7 +29,81 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
-bool write_png(const Image& image, std::FILE* f) {
+// The PNG's image data: every row "sub"-filtered, as one zlib stream.
+// Fast settings: renders are smooth with flat backgrounds, so the sub filter
+// with run-length deflate at level 1 keeps files small at about a fifth of
+// the default's encoding time (measured on a 1080p render). Bands of rows are
+// deflated in parallel, each ending on a byte boundary (a sync flush) so that
+// they join into one stream, their Adler-32 checksums combined; the bands do
+// not depend on the thread count, nor do the file's bytes.
+std::vector<unsigned char> png_image_data(const Image& image, int threads) {
+  constexpr int band_rows = 32;
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+  const int bands = std::max(1, (image.height + band_rows - 1) / band_rows);
+  struct Band {
+    std::unique_ptr<unsigned char[]> deflated;  // room for the worst case, written only as far as needed
+    std::size_t size = 0;
+    uLong adler = 1, bytes = 0;
+    bool ok = false;
+  };
+  std::vector<Band> out(static_cast<std::size_t>(bands));
+  const auto deflate_band = [&](int b) {
+    Band& band = out[static_cast<std::size_t>(b)];
+    const int y0 = b * band_rows, y1 = std::min(image.height, y0 + band_rows);
+    thread_local std::vector<unsigned char> filtered;
+    filtered.resize(static_cast<std::size_t>(std::max(0, y1 - y0)) * (row + 1));
+    unsigned char* o = filtered.data();
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* in = image.pixel(0, y);
+      *o++ = 1;  // sub: each byte less the same channel of the pixel to its left
+      std::memcpy(o, in, std::min<std::size_t>(3, row));
+      for (std::size_t i = 3; i < row; ++i) o[i] = static_cast<unsigned char>(in[i] - in[i - 3]);
+      o += row;
+    }
+    z_stream z{};
+    if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return;  // raw deflate: one header for all
+    const uLong room = deflateBound(&z, static_cast<uLong>(filtered.size())) + 16;
+    band.deflated.reset(new unsigned char[room]);
+    z.next_in = filtered.data();
+    z.avail_in = static_cast<uInt>(filtered.size());
+    z.next_out = band.deflated.get();
+    z.avail_out = static_cast<uInt>(room);
+    const int status = deflate(&z, b + 1 == bands ? Z_FINISH : Z_SYNC_FLUSH);
+    band.ok = (b + 1 == bands ? status == Z_STREAM_END : status == Z_OK) && z.avail_in == 0;
+    band.size = z.total_out;
+    deflateEnd(&z);
+    band.bytes = static_cast<uLong>(filtered.size());
+    band.adler = adler32(1, filtered.data(), static_cast<uInt>(filtered.size()));
+  };
+  const auto all = [&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& r) {
+      for (int b = r.begin(); b != r.end(); ++b) deflate_band(b);
+    });
+  };
+  if (threads == 1) {
+    for (int b = 0; b < bands; ++b) deflate_band(b);
+  } else if (threads > 1) {
+    tbb::task_arena(threads).execute(all);
+  } else {
+    all();
+  }
+  std::size_t total = 2 + 4;
+  for (const Band& band : out) total += band.size;
+  std::vector<unsigned char> stream = {0x78, 0x01};  // zlib: deflate, 32 KiB window, fastest
+  stream.reserve(total);
+  uLong adler = 1;
+  for (const Band& band : out) {
+    if (!band.ok) return {};
+    stream.insert(stream.end(), band.deflated.get(), band.deflated.get() + band.size);
+    adler = adler32_combine(adler, band.adler, static_cast<z_off_t>(band.bytes));
+  }
+  for (int shift = 24; shift >= 0; shift -= 8) stream.push_back(static_cast<unsigned char>(adler >> shift));
+  return stream;
+}
+
+bool write_png(const Image& image, std::FILE* f, int threads) {
+  const std::vector<unsigned char> data = png_image_data(image, threads);
+  if (data.empty()) return false;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -35,17 +112,14 @@ bool write_png(const Image& image, std::FILE* f) {
     return false;
   }
   png_init_io(png, f);
-  // Fast settings: renders are smooth with flat backgrounds, so the "sub"
-  // filter with run-length deflate at level 1 keeps files small at about a
-  // fifth of the default's encoding time (measured on a 1080p render).
-  png_set_compression_level(png, 1);
-  png_set_compression_strategy(png, Z_RLE);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-  png_write_info(png, info);
-  for (int y = 0; y < image.height; ++y) png_write_row(png, const_cast<png_bytep>(image.pixel(0, y)));
-  png_write_end(png, nullptr);
+  png_write_info(png, info);  // signature and header
+  // The image data, already compressed, in chunks of at most 1 MiB; then the end.
+  constexpr std::size_t chunk = std::size_t{1} << 20;
+  for (std::size_t at = 0; at < data.size(); at += chunk)
+    png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), data.data() + at, std::min(chunk, data.size() - at));
+  png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);
   png_destroy_write_struct(&png, &info);
   return true;
 }
@@ -104,10 +178,11 @@ Image to_bytes(const FloatImage& image) {
   return out;
 }
 
-void write_image(const Image& image, const std::filesystem::path& path) {
+void write_image(const Image& image, const std::filesystem::path& path, int threads) {
   if (!is_image_path(path)) throw InputError(path.string(), "unknown image format (use .png or .ppm)");
   const bool png = lower_extension(path) == ".png";
-  write_atomically(path, "image", [&](std::FILE* f) { return png ? write_png(image, f) : write_ppm(image, f); });
+  write_atomically(path, "image",
+                   [&](std::FILE* f) { return png ? write_png(image, f, threads) : write_ppm(image, f); });
 }
 
 void write_pfm(const FloatImage& image, const std::filesystem::path& path) {
