@@ -36,7 +36,9 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, gl
     for (int f = 0; f < n; ++f) renderer.render(scene, options, *image);
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
-  constexpr int rounds = 4;
+  // Rounds of two frames: a neighbour's bursts (which slow two threads more
+  // than one) then spare some round of each.
+  const int rounds = std::max(1, frames / 2);
   GlintTimes t;
   for (int r = 0; r < rounds; ++r) {
     const int n = frames / rounds + (r < frames % rounds ? 1 : 0);
@@ -132,7 +134,9 @@ int main(int argc, char** argv) {
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
-  std::printf("times are means; 2thr/1thr is glint's best of 4 alternating rounds on one thread over its best on all\n");
+  std::printf(
+      "times are means; 2thr/1thr is glint's best of %d alternating rounds on one thread over its best on all\n",
+      std::max(1, frames / 2));
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   print_machine_scaling(threads, "before");
   std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio", "1thr_ms",
