@@ -3,7 +3,7 @@ add_executable(make_bench_meshes make_bench_meshes.cpp)
 target_link_libraries(make_bench_meshes PRIVATE glint_lib)
 
 add_executable(glint_vs_mesa glint_vs_mesa.cpp)
-target_link_libraries(glint_vs_mesa PRIVATE glint_gl_reference)
+target_link_libraries(glint_vs_mesa PRIVATE glint_gl_reference TBB::tbb)
 
 find_package(benchmark REQUIRED)
 add_executable(glint_kernels_bench kernels_bench.cpp)

@@ -7,6 +7,9 @@
 // threads-apart workloads, the ceiling that glint's scaling figure meets.
 #include "reference/gl_reference.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -56,7 +59,7 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, gl
 // arithmetic (independent float multiply-adds, no memory) and for memory
 // streaming (each thread reading and writing 64 MiB of its own).
 struct MachineScaling {
-  double arithmetic = 0, memory = 0;
+  double arithmetic = 0, memory = 0, frames = 0;
 };
 MachineScaling machine_scaling(int threads) {
   volatile float seed = 1e-7f;  // read at run time: no loop below is folded away
@@ -95,13 +98,39 @@ MachineScaling machine_scaling(int threads) {
   const double m1 = best_ms(memory, 1), mn = best_ms(memory, threads);
   m.arithmetic = threads * a1 / an;
   m.memory = threads * m1 / mn;
+  // Frame-like: a fixed job of 512 tasks of arithmetic (about 10 ms on one
+  // thread, no memory) through oneTBB, timed as glint is, in alternating
+  // rounds of two jobs on all threads and on one, best of each: the scaling
+  // that perfectly parallel work gets with the same thread pool and method.
+  tbb::task_arena all(threads), one(1);
+  std::vector<float> sums(512);
+  const auto job = [&] {
+    tbb::parallel_for(0, 512, [&](int task) {
+      float a[16];
+      const float step = seed, scale = 1.0f - seed;
+      for (int k = 0; k < 16; ++k) a[k] = 1.0f + 0.001f * float(k + task);
+      for (int i = 0; i < 12000; ++i)
+        for (float& x : a) x = x * scale + step;
+      sums[static_cast<std::size_t>(task)] = a[0] + a[15];
+    });
+  };
+  const auto round_ms = [&](tbb::task_arena& arena) {
+    const auto start = std::chrono::steady_clock::now();
+    arena.execute([&] { job(), job(); });
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  double best_all = 1e300, best_one = 1e300;
+  for (int r = 0; r < 10; ++r) best_all = std::min(best_all, round_ms(all)), best_one = std::min(best_one, round_ms(one));
+  m.frames = best_one / best_all;
   return m;
 }
 
 void print_machine_scaling(int threads, const char* when) {
   const MachineScaling m = machine_scaling(threads);
-  std::printf("machine scaling %s (%d threads over 1, each with the same work): arithmetic %.2fx, memory %.2fx\n",
-              when, threads, m.arithmetic, m.memory);
+  std::printf(
+      "machine scaling %s (%d threads over 1): arithmetic %.2fx and memory %.2fx (each thread the same work), "
+      "frame-like oneTBB jobs %.2fx\n",
+      when, threads, m.arithmetic, m.memory, m.frames);
   std::fflush(stdout);
 }
 
