@@ -197,6 +197,18 @@ bool sample_inside(const std::int64_t X[3], const std::int64_t Y[3], std::int64_
   return true;
 }
 
+// Room for what setup keeps of n triangles; past starts at n.
+struct SetupBuffers {
+  std::vector<BinnedTriangle> kept;
+  std::vector<std::int32_t> tile, box;
+  std::size_t past;
+  explicit SetupBuffers(std::size_t n) : kept(n + 16), tile(n + 16), box(4 * (n + 16)), past(n) {}
+  SetupOutput output() {
+    const std::size_t room = tile.size();
+    return {kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room, box.data() + 3 * room, &past};
+  }
+};
+
 TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
   constexpr int width = 40, height = 30;
   std::mt19937 rng(7);
@@ -229,17 +241,15 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
   int culled = 0, tiny_drawn = 0;
   constexpr int tiles_x = 3;  // 64-pixel tiles: the 40 x 30 viewport is in one; boxes reach past it
   for_each_target([&] {
-    std::vector<BinnedTriangle> kept(n + 16);
-    std::vector<std::int32_t> tile(n + 16), box(4 * (n + 16));
-    const std::size_t room = n + 16;
-    std::size_t past = n;
-    const SetupOutput out{kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room,
-                          box.data() + 3 * room, &past};
+    SetupBuffers buffers(n);
+    const SetupOutput out = buffers.output();
+    const std::vector<BinnedTriangle>& kept = buffers.kept;
+    const std::vector<std::int32_t>& tile = buffers.tile;
     const auto vertices = static_cast<std::uint32_t>(screen.size() / 4);
     // Records name the source as flat shading does: face 10 + t.
     const std::size_t count =
         setup_triangles({indices.data(), 0, vertices, screen.data(), width, height, 20, 2, tiles_x}, n, out);
-    EXPECT_EQ(past, n) << "no index is past the vertices";
+    EXPECT_EQ(buffers.past, n) << "no index is past the vertices";
     culled = tiny_drawn = 0;
     std::size_t next = 0;  // the kept entry expected next
     for (std::size_t t = 0; t < n; ++t) {
@@ -321,14 +331,9 @@ TEST(Kernels, SetupStopsAtTheFirstIndexPastTheVertices) {
       indices[at] = bad;
       indices[3 * n - 2] = 9;  // a later bad index is not the one named, unless the first
       for_each_target([&] {
-        std::vector<BinnedTriangle> kept(n + 16);
-        std::vector<std::int32_t> tile(n + 16), box(4 * (n + 16));
-        const std::size_t room = n + 16;
-        std::size_t past = n;
-        const SetupOutput out{kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room,
-                              box.data() + 3 * room, &past};
-        setup_triangles({indices.data(), 0, 4, screen.data(), 40, 30, 0, 1, 1}, n, out);
-        EXPECT_EQ(past, std::min(at, 3 * n - 2) / 3) << "bad index " << bad << " at " << at;
+        SetupBuffers buffers(n);
+        setup_triangles({indices.data(), 0, 4, screen.data(), 40, 30, 0, 1, 1}, n, buffers.output());
+        EXPECT_EQ(buffers.past, std::min(at, 3 * n - 2) / 3) << "bad index " << bad << " at " << at;
       });
     }
 }
