@@ -73,7 +73,8 @@ MachineScaling machine_scaling(int threads) {
     for (const float x : a) sum += x;
     return sum;
   };
-  std::vector<std::vector<float>> buffers(static_cast<std::size_t>(threads), std::vector<float>(std::size_t{16} << 20, 1.0f));
+  std::vector<std::vector<float>> buffers(static_cast<std::size_t>(threads),
+                                          std::vector<float>(std::size_t{16} << 20, 1.0f));
   const auto memory = [&](int t) {
     float sum = 0;
     for (int pass = 0; pass < 3; ++pass)
@@ -88,7 +89,8 @@ MachineScaling machine_scaling(int threads) {
       std::vector<std::thread> pool;
       for (int t = 0; t < n; ++t) pool.emplace_back([&, t] { sink[static_cast<std::size_t>(t)] = work(t); });
       for (std::thread& th : pool) th.join();
-      best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      best =
+          std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
       if (sink[0] == 12345.0f) std::printf(" ");  // keeps the work
     }
     return best;
@@ -120,7 +122,8 @@ MachineScaling machine_scaling(int threads) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
   double best_all = 1e300, best_one = 1e300;
-  for (int r = 0; r < 10; ++r) best_all = std::min(best_all, round_ms(all)), best_one = std::min(best_one, round_ms(one));
+  for (int r = 0; r < 10; ++r)
+    best_all = std::min(best_all, round_ms(all)), best_one = std::min(best_one, round_ms(one));
   m.frames = best_one / best_all;
   return m;
 }

@@ -138,12 +138,19 @@ void BM_SetupTriangles(benchmark::State& state) {
   std::vector<std::int32_t> tile(batch + 16), box(4 * (batch + 16));
   std::size_t past = 0;
   const std::size_t room = batch + 16;
-  const glint::SetupOutput out{kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room,
-                               box.data() + 3 * room, &past};
+  const glint::SetupOutput out{kept.data(),           tile.data(),           box.data(), box.data() + room,
+                               box.data() + 2 * room, box.data() + 3 * room, &past};
   for (auto _ : state) {
     for (std::size_t f = 0; f < count; f += batch) {
-      const glint::SetupInput in{tris.indices.data() + 3 * f, 0, static_cast<std::uint32_t>(3 * count),
-                                 tris.screen.data(), 1920, 1080, 0, 0, 30};
+      const glint::SetupInput in{tris.indices.data() + 3 * f,
+                                 0,
+                                 static_cast<std::uint32_t>(3 * count),
+                                 tris.screen.data(),
+                                 1920,
+                                 1080,
+                                 0,
+                                 0,
+                                 30};
       benchmark::DoNotOptimize(glint::setup_triangles(in, std::min(batch, count - f), out));
     }
   }
@@ -163,8 +170,15 @@ void BM_RasterizeTile(benchmark::State& state) {
   glint::RasterColors raster_colors;
   raster_colors.varyings = colors.data(), raster_colors.stride = 3;
   const auto vertices = static_cast<std::uint32_t>(3 * count);
-  const glint::RasterInput in{bin.data(), tris.screen.data(), vertices, vertices, 0, 0,
-                              glint::raster_tile_size, glint::raster_tile_size, gouraud ? &raster_colors : nullptr};
+  const glint::RasterInput in{bin.data(),
+                              tris.screen.data(),
+                              vertices,
+                              vertices,
+                              0,
+                              0,
+                              glint::raster_tile_size,
+                              glint::raster_tile_size,
+                              gouraud ? &raster_colors : nullptr};
   constexpr int pixels = glint::raster_tile_size * glint::raster_tile_size;
   struct Tile {
     alignas(64) std::uint32_t depth[pixels], ids[pixels], block_max[pixels / 16];

@@ -205,7 +205,8 @@ struct SetupBuffers {
   explicit SetupBuffers(std::size_t n) : kept(n + 16), tile(n + 16), box(4 * (n + 16)), past(n) {}
   SetupOutput output() {
     const std::size_t room = tile.size();
-    return {kept.data(), tile.data(), box.data(), box.data() + room, box.data() + 2 * room, box.data() + 3 * room, &past};
+    return {kept.data(),           tile.data(),           box.data(), box.data() + room,
+            box.data() + 2 * room, box.data() + 3 * room, &past};
   }
 };
 
@@ -348,7 +349,7 @@ TEST(Kernels, TileInterpolationIsTheScalarDefinitionBitForBit) {
   for (float& f : planes) f = u(rng);
   for (std::uint32_t t = 0; t < triangles; ++t) {
     planes[t * stride] = 100.0f + 64.0f * u(rng), planes[t * stride + 1] = 40.0f + 64.0f * u(rng);  // x0, y0
-    planes[t * stride + 2] = 1.5f + u(rng) * 0.1f;  // q stays positive
+    planes[t * stride + 2] = 1.5f + u(rng) * 0.1f;                                                  // q stays positive
   }
   // Tiles of the ways triangles share pixels: runs along rows, one triangle
   // coming back after another in a row, single pixels, and uncovered pixels
@@ -372,7 +373,8 @@ TEST(Kernels, TileInterpolationIsTheScalarDefinitionBitForBit) {
     for (int p = 0; p < pixels; ++p) {
       if (depth[p] == 0xFFFFFFu) continue;
       const int block = p / 16, lane = p % 16;
-      const int i = (block % (raster_tile_size / 4)) * 4 + lane % 4, j = (block / (raster_tile_size / 4)) * 4 + lane / 4;
+      const int i = (block % (raster_tile_size / 4)) * 4 + lane % 4,
+                j = (block / (raster_tile_size / 4)) * 4 + lane / 4;
       ASSERT_EQ(tile_index(i, j), p);
       const float* r = &planes[ids[p] * stride];
       const float di = float(tx0 + i) - r[0], dj = float(ty0 + j) - r[1];
@@ -388,8 +390,8 @@ TEST(Kernels, TileInterpolationIsTheScalarDefinitionBitForBit) {
       float* outs[interpolated];
       for (int a = 0; a < interpolated; ++a) out[a].assign(pixels + 16, -1.0f), outs[a] = out[a].data();
       std::vector<std::int32_t> listed(pixels + 16, -1);
-      const std::size_t n = interpolate_tile({depth.data(), ids.data(), planes.data(), stride, tx0, ty0}, outs,
-                                             listed.data());
+      const std::size_t n =
+          interpolate_tile({depth.data(), ids.data(), planes.data(), stride, tx0, ty0}, outs, listed.data());
       SCOPED_TRACE("pattern " + std::to_string(pattern));
       ASSERT_EQ(n, expected_pixels.size());
       for (std::size_t q = 0; q < n; ++q) {

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <iterator>
 #include <random>
-#include <tuple>
 #include <thread>
+#include <tuple>
 
 namespace glint {
 namespace {
@@ -284,8 +284,8 @@ TEST(Image, PngRoundTripsAndItsBytesDoNotDependOnTheThreads) {
   std::filesystem::create_directories(dir);
   std::mt19937 rng(2);
   // Noise (nothing to compress), flat runs, odd sizes, rows not a multiple of a band, one pixel.
-  for (const auto& [width, height, noise] : {std::tuple{97, 70, true}, std::tuple{300, 33, false},
-                                            std::tuple{1, 1, true}, std::tuple{5, 1000, true}}) {
+  for (const auto& [width, height, noise] :
+       {std::tuple{97, 70, true}, std::tuple{300, 33, false}, std::tuple{1, 1, true}, std::tuple{5, 1000, true}}) {
     Image image;
     image.width = width, image.height = height;
     image.rgb.resize(static_cast<std::size_t>(width) * height * 3);

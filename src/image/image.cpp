@@ -118,7 +118,8 @@ bool write_png(const Image& image, std::FILE* f, int threads) {
   // The image data, already compressed, in chunks of at most 1 MiB; then the end.
   constexpr std::size_t chunk = std::size_t{1} << 20;
   for (std::size_t at = 0; at < data.size(); at += chunk)
-    png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), data.data() + at, std::min(chunk, data.size() - at));
+    png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), data.data() + at,
+                    std::min(chunk, data.size() - at));
   png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);
   png_destroy_write_struct(&png, &info);
   return true;

@@ -496,7 +496,8 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
       const VI e0 = e[0], e1 = e[1], e2 = e[2];
       for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], step_x[k]);
       const int block = tile_index(x, y & ~3) >> 4;
-      if (out.block_max[block] <= zmin) continue;  // hidden: nothing here can pass GL_LESS
+      // Hidden where the block is nearer throughout: nothing here can pass GL_LESS.
+      if (out.block_max[block] <= zmin) continue;
       const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
       if (hn::AllFalse(di, inside)) continue;
       VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(x) + g.zb[l] * float(y)), zoff);
@@ -863,7 +864,8 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
         const float* r = in.triangles + static_cast<std::size_t>(t) * in.stride;
         const VF dI = hn::Sub(fi, hn::Set(df, r[0])), dJ = hn::Sub(fj, hn::Set(df, r[1]));
         const auto plane = [&](int o) {
-          return hn::Add(hn::Add(hn::Set(df, r[o]), hn::Mul(hn::Set(df, r[o + 1]), dI)), hn::Mul(hn::Set(df, r[o + 2]), dJ));
+          return hn::Add(hn::Add(hn::Set(df, r[o]), hn::Mul(hn::Set(df, r[o + 1]), dI)),
+                         hn::Mul(hn::Set(df, r[o + 2]), dJ));
         };
         const auto mine_f = hn::RebindMask(df, mine);
         q = hn::IfThenElse(mine_f, plane(2), q);

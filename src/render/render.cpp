@@ -710,10 +710,17 @@ class Pipeline {
         for (const Triangle& t : bin) rasterize(chunk, t, tx0, ty0, tx1, ty1, s);
         continue;
       }
-      RasterInput in{bin.data(), reinterpret_cast<const std::int32_t*>(screen_.data()),
-                           static_cast<std::uint32_t>(vertex_count_), chunk.clip_base, tx0, ty0,
-                           tx1 - tx0 + 1, ty1 - ty0 + 1, colors_in_raster_ ? &raster_colors_ : nullptr,
-                           colors_in_raster_ || !layout_.count ? nullptr : varyings_.data(), layout_.count};
+      RasterInput in{bin.data(),
+                     reinterpret_cast<const std::int32_t*>(screen_.data()),
+                     static_cast<std::uint32_t>(vertex_count_),
+                     chunk.clip_base,
+                     tx0,
+                     ty0,
+                     tx1 - tx0 + 1,
+                     ty1 - ty0 + 1,
+                     colors_in_raster_ ? &raster_colors_ : nullptr,
+                     colors_in_raster_ || !layout_.count ? nullptr : varyings_.data(),
+                     layout_.count};
       // The whole bin in one call, so that the kernel's prefetching runs ahead throughout.
       if (s.drawn.size() < bin.size()) s.drawn.resize(bin.size());
       // Room for the planes of every triangle of the bin (each draws at most once).
@@ -987,8 +994,8 @@ class Pipeline {
       float* soa = batch.soa.data();
       float* const planes[6] = {soa, soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max};
       s.pixels.resize(n_max);
-      const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), static_cast<std::uint32_t>(plane_stride_),
-                                         tx0, ty0};
+      const auto stride = static_cast<std::uint32_t>(plane_stride_);
+      const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), stride, tx0, ty0};
       const std::size_t n = interpolate_tile(interpolate, planes, s.pixels.data());
       const Object& object = scene_.objects[key >> 1];
       const bool back = key & 1u;
