@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <thread>
+
 #include <sys/wait.h>
 #include <chrono>
 #include <fstream>
@@ -86,6 +89,18 @@ TEST_F(Cli, RendersABareObj) {
   const glint::Image img = glint::read_png(dir / "m.png");
   // The model is framed: the centre is lit, the corner is background.
   EXPECT_NE(img.pixel(32, 24)[0], img.pixel(0, 0)[0]);
+}
+
+TEST_F(Cli, MoreThreadsThanCoresRenderQuietlyAndAlike) {
+  // Above the core count oneTBB would warn and keep to its default pool.
+  const unsigned many = std::max(2u, std::thread::hardware_concurrency()) + 3;
+  const std::string args = "render '" + sphere_obj + "' --width 200 --height 150 -o '";
+  Result r = run(args + (dir / "one.png").string() + "' --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run(args + (dir / "many.png").string() + "' --threads " + std::to_string(many));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(slurp(dir / "one.png"), slurp(dir / "many.png")) << "the same image, and the same PNG bytes";
 }
 
 TEST_F(Cli, BenchPrintsMsPerFrameLast) {

@@ -2,6 +2,8 @@
 
 #include "glint/error.hpp"
 
+#include "util/threads.hpp"
+
 #include <png.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -83,7 +85,8 @@ std::vector<unsigned char> png_image_data(const Image& image, int threads) {
   if (threads == 1) {
     for (int b = 0; b < bands; ++b) deflate_band(b);
   } else if (threads > 1) {
-    tbb::task_arena(threads).execute(all);
+    tbb::task_arena arena(threads);
+    execute_in(arena, all);
   } else {
     all();
   }

@@ -11,10 +11,9 @@
 
 #include "render/kernels.hpp"
 #include "util/huge_pages.hpp"
+#include "util/threads.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <glm/geometric.hpp>
@@ -25,7 +24,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <optional>
 #include <thread>
 
 #include <immintrin.h>
@@ -154,12 +152,8 @@ class Pipeline {
         floats->rgb[i + 2] = scene_.background.b;
       floats_ = floats->rgb.data();
     }
-    // More threads than cores: TBB's pool must be let grow past its default to fill the arena.
-    std::optional<tbb::global_control> pool;
-    if (threads_ > tbb::info::default_concurrency())
-      pool.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads_));
     if (!arena_ || arena_->max_concurrency() != threads_) arena_ = std::make_unique<tbb::task_arena>(threads_);
-    arena_->execute([&] {
+    execute_in(*arena_, [&] {
       const auto t0 = clock::now();
       vertex_stage();
       check_indices();
