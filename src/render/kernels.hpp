@@ -95,8 +95,8 @@ struct RasterInput {
   int tx0, ty0;                // the tile's first pixel
   int width, height;           // the tile's pixels inside the viewport
   const RasterColors* colors;  // null: write triangle ids
-  // Writing ids: the varyings (`stride` floats a vertex) the caller reads for
-  // the triangles that draw, fetched ahead with the vertices; or null.
+  // Writing ids: the varyings (`stride` floats a vertex) the planes are made
+  // from, fetched ahead with the vertices; or null.
   const float* varyings = nullptr;
   int stride = 0;
   // Writing ids: where each triangle that draws gets its planes, 5 + 3 stride
@@ -105,13 +105,6 @@ struct RasterInput {
   // as value, d/di, d/dj over pixel indices relative to vertex 0. Or null.
   float* planes = nullptr;
 };
-
-// A drawing triangle's planes, as RasterInput::planes lays them out, from
-// its barycentric slopes (see RasterDrawn), each vertex's 1/w and its
-// `count` varyings: the plane through f0, f1, f2 at the vertices is
-// f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
-inline void triangle_planes(const struct RasterDrawn& d, const float oow[3], const float* const varyings[3], int count,
-                            float* out) noexcept;
 
 // A tile's buffers, 64 x 64 pixels in tile_index order, each aligned to 64 bytes.
 struct RasterTarget {
@@ -128,6 +121,10 @@ struct RasterDrawn {
   float x0, y0, a1, b1, a2, b2;
 };
 
+// A drawing triangle's planes, as RasterInput::planes lays them out, from
+// its barycentric slopes, each vertex's 1/w and its `count` varyings: the
+// plane through f0, f1, f2 at the vertices is f0 + lambda_1 (f1 - f0) +
+// lambda_2 (f2 - f0).
 inline void triangle_planes(const RasterDrawn& d, const float oow[3], const float* const varyings[3], int count,
                             float* out) noexcept {
   const auto plane = [&](float f0, float f1, float f2, float* p) {

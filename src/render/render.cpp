@@ -472,13 +472,6 @@ class Pipeline {
     }
   }
 
-  unsigned outcode(const Vec4& c) const {
-    unsigned code = 0;
-    for (int p = 0; p < 6; ++p)
-      if (!(plane_distance(c, p) >= 0.0f)) code |= 1u << p;  // NaN counts as outside
-    return code;
-  }
-
   // A vertex's varyings: the vertex stage's, or its chunk's for a vertex clipping made.
   const float* varyings_of(const Chunk& chunk, std::uint32_t v) const {
     const std::size_t k = static_cast<std::size_t>(layout_.count);
