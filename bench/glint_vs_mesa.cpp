@@ -1,10 +1,12 @@
 // glint and Mesa's llvmpipe on the same scenes in the same run:
-//   glint_vs_mesa [--frames N] SCENE.json...
-// prints each one's frame time, the ratio, glint on one thread, glint's
-// scaling (its best round on one thread over its best round on all), and the
-// pixel agreement (pixels per million differing by more than 2 levels).
-// Before and after the scenes it prints the machine's own scaling on two
-// threads-apart workloads, the ceiling that glint's scaling figure meets.
+//   glint_vs_mesa [--frames N] [--rounds R] SCENE.json...
+// prints each one's mean frame time over N frames, the ratio, glint on one
+// thread, glint's scaling (its best of R rounds on one thread over its best
+// on all) beside what frame-like jobs of pure arithmetic and of memory
+// streaming got in the same rounds, and the pixel agreement (pixels per million differing by more than
+// 2 levels). Before and after the scenes it prints the machine's own scaling
+// on arithmetic, memory streaming and those frame-like jobs: the ceilings
+// that glint's scaling figure meets.
 #include "reference/gl_reference.hpp"
 
 #include <tbb/parallel_for.h>
@@ -21,15 +23,67 @@
 
 namespace {
 
-// glint's mean frame time on all threads and on one, measured in alternating
-// rounds so that a busy neighbour slows both alike; and each one's best round,
-// for the scaling figure, so that a neighbour busy in one round (which slows
-// two threads more than one) does not decide it.
+// Frame-like jobs for the pool, timed as glint's frames are: 512 tasks of
+// pure arithmetic (about 10 ms on one thread, no memory), or 256 tasks that
+// each stream 1 MiB of a 256 MiB buffer in place (independent loads and
+// stores, as many as the memory system takes; far more than the caches hold). Their scaling is what
+// perfectly parallel work of either kind gets from the same threads at the
+// same moment: the ceilings for glint's.
+class FrameProbe {
+ public:
+  enum Kind { arithmetic, memory };
+  FrameProbe(Kind kind, int threads)
+      : kind_(kind), all_(threads), one_(1), data_(kind == memory ? std::size_t{64} << 20 : 512, 1.0f) {}
+  // One round: two jobs on all threads, then two on one; the best of each is kept.
+  void round() {
+    best_all_ = std::min(best_all_, time(all_));
+    best_one_ = std::min(best_one_, time(one_));
+  }
+  double scaling() const { return best_one_ / best_all_; }
+
+ private:
+  double time(tbb::task_arena& arena) {
+    const auto start = std::chrono::steady_clock::now();
+    arena.execute([&] { job(), job(); });
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  void job() {
+    const float step = seed_, scale = 1.0f - seed_;
+    if (kind_ == memory) {
+      tbb::parallel_for(0, 256, [&](int task) {
+        const std::size_t slice = data_.size() / 256;
+        for (float *x = &data_[slice * static_cast<std::size_t>(task)], *end = x + slice; x != end; ++x)
+          *x = *x * scale + step;  // no chain from one element to the next
+      });
+      return;
+    }
+    tbb::parallel_for(0, 512, [&](int task) {
+      float a[16];
+      for (int k = 0; k < 16; ++k) a[k] = 1.0f + 0.001f * float(k + task);
+      for (int i = 0; i < 12000; ++i)
+        for (float& x : a) x = x * scale + step;
+      data_[static_cast<std::size_t>(task)] = a[0] + a[15];
+    });
+  }
+  Kind kind_;
+  tbb::task_arena all_, one_;
+  std::vector<float> data_;
+  volatile float seed_ = 1e-7f;  // read at run time: no loop is folded away
+  double best_all_ = 1e300, best_one_ = 1e300;
+};
+
+// glint's mean frame time on all threads and on one, over `frames` frames
+// each, in alternating rounds of two frames so that a busy neighbour slows
+// both alike. Then its scaling: `rounds` rounds of two frames on all threads,
+// two on one, and the frame probe, each one's best round kept, so that a
+// neighbour busy in one round (which slows two threads more than one) does not
+// decide it, and the probes say what the machine gave in those same rounds.
 struct GlintTimes {
   double all_ms = 0, one_ms = 0;
-  double best_all_ms = 1e300, best_one_ms = 1e300;
+  double scaling = 0, machine_arithmetic = 0, machine_memory = 0;
 };
-GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, glint::Image* one) {
+GlintTimes glint_ms(const glint::Scene& scene, int frames, int rounds, int threads, glint::Image* all,
+                    glint::Image* one) {
   glint::Renderer all_renderer, one_renderer;  // like the GL context, each keeps its buffers between frames
   const glint::RenderOptions all_options{}, one_options{.threads = 1};
   all_renderer.render(scene, all_options, *all);  // warm-up
@@ -39,27 +93,31 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, glint::Image* all, gl
     for (int f = 0; f < n; ++f) renderer.render(scene, options, *image);
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
-  // Rounds of two frames: a neighbour's bursts (which slow two threads more
-  // than one) then spare some round of each.
-  const int rounds = std::max(1, frames / 2);
   GlintTimes t;
-  for (int r = 0; r < rounds; ++r) {
-    const int n = frames / rounds + (r < frames % rounds ? 1 : 0);
-    if (n == 0) continue;
-    const double all_round = time(all_renderer, all_options, all, n), one_round = time(one_renderer, one_options, one, n);
-    t.all_ms += all_round, t.one_ms += one_round;
-    t.best_all_ms = std::min(t.best_all_ms, all_round / n), t.best_one_ms = std::min(t.best_one_ms, one_round / n);
+  for (int done = 0; done < frames;) {
+    const int n = std::min(2, frames - done);
+    t.all_ms += time(all_renderer, all_options, all, n), t.one_ms += time(one_renderer, one_options, one, n);
+    done += n;
   }
   t.all_ms /= frames, t.one_ms /= frames;
+  FrameProbe arithmetic(FrameProbe::arithmetic, threads), memory(FrameProbe::memory, threads);
+  double best_all = 1e300, best_one = 1e300;
+  for (int r = 0; r < rounds; ++r) {
+    best_all = std::min(best_all, time(all_renderer, all_options, all, 2) / 2);
+    best_one = std::min(best_one, time(one_renderer, one_options, one, 2) / 2);
+    arithmetic.round(), memory.round();
+  }
+  t.scaling = best_one / best_all;
+  t.machine_arithmetic = arithmetic.scaling(), t.machine_memory = memory.scaling();
   return t;
 }
 
-// How much faster `threads` threads get through work than one, each thread
-// running the same work alone (best of 5): the machine's own scaling, for
-// arithmetic (independent float multiply-adds, no memory) and for memory
-// streaming (each thread reading and writing 64 MiB of its own).
+// The machine's own scaling on `threads` threads over one, each thread running
+// the same work alone (best of 5): arithmetic (independent float multiply-adds,
+// no memory) and memory streaming (each thread scaling its own 64 MiB of
+// floats in place, three passes); and the frame probes (best of 10 rounds).
 struct MachineScaling {
-  double arithmetic = 0, memory = 0, frames = 0;
+  double arithmetic = 0, memory = 0, frame_arithmetic = 0, frame_memory = 0;
 };
 MachineScaling machine_scaling(int threads) {
   volatile float seed = 1e-7f;  // read at run time: no loop below is folded away
@@ -76,10 +134,11 @@ MachineScaling machine_scaling(int threads) {
   std::vector<std::vector<float>> buffers(static_cast<std::size_t>(threads),
                                           std::vector<float>(std::size_t{16} << 20, 1.0f));
   const auto memory = [&](int t) {
-    float sum = 0;
+    std::vector<float>& b = buffers[static_cast<std::size_t>(t)];
+    const float scale = 1.0f - seed, step = seed;
     for (int pass = 0; pass < 3; ++pass)
-      for (float& x : buffers[static_cast<std::size_t>(t)]) sum += x, x = sum * 1e-9f;
-    return sum;
+      for (float& x : b) x = x * scale + step;  // no chain from one element to the next
+    return b[b.size() / 2];
   };
   const auto best_ms = [&](auto work, int n) {
     double best = 1e300;
@@ -100,31 +159,9 @@ MachineScaling machine_scaling(int threads) {
   const double m1 = best_ms(memory, 1), mn = best_ms(memory, threads);
   m.arithmetic = threads * a1 / an;
   m.memory = threads * m1 / mn;
-  // Frame-like: a fixed job of 512 tasks of arithmetic (about 10 ms on one
-  // thread, no memory) through oneTBB, timed as glint is, in alternating
-  // rounds of two jobs on all threads and on one, best of each: the scaling
-  // that perfectly parallel work gets with the same thread pool and method.
-  tbb::task_arena all(threads), one(1);
-  std::vector<float> sums(512);
-  const auto job = [&] {
-    tbb::parallel_for(0, 512, [&](int task) {
-      float a[16];
-      const float step = seed, scale = 1.0f - seed;
-      for (int k = 0; k < 16; ++k) a[k] = 1.0f + 0.001f * float(k + task);
-      for (int i = 0; i < 12000; ++i)
-        for (float& x : a) x = x * scale + step;
-      sums[static_cast<std::size_t>(task)] = a[0] + a[15];
-    });
-  };
-  const auto round_ms = [&](tbb::task_arena& arena) {
-    const auto start = std::chrono::steady_clock::now();
-    arena.execute([&] { job(), job(); });
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  };
-  double best_all = 1e300, best_one = 1e300;
-  for (int r = 0; r < 10; ++r)
-    best_all = std::min(best_all, round_ms(all)), best_one = std::min(best_one, round_ms(one));
-  m.frames = best_one / best_all;
+  FrameProbe frame_arithmetic(FrameProbe::arithmetic, threads), frame_memory(FrameProbe::memory, threads);
+  for (int r = 0; r < 10; ++r) frame_arithmetic.round(), frame_memory.round();
+  m.frame_arithmetic = frame_arithmetic.scaling(), m.frame_memory = frame_memory.scaling();
   return m;
 }
 
@@ -132,8 +169,8 @@ void print_machine_scaling(int threads, const char* when) {
   const MachineScaling m = machine_scaling(threads);
   std::printf(
       "machine scaling %s (%d threads over 1): arithmetic %.2fx and memory %.2fx (each thread the same work), "
-      "frame-like oneTBB jobs %.2fx\n",
-      when, threads, m.arithmetic, m.memory, m.frames);
+      "frame-like oneTBB jobs %.2fx and %.2fx\n",
+      when, threads, m.arithmetic, m.memory, m.frame_arithmetic, m.frame_memory);
   std::fflush(stdout);
 }
 
@@ -151,28 +188,32 @@ double ppm_over(const glint::Image& a, const glint::Image& b, int tolerance) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 10;
+  int frames = 10, rounds = 20;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
       frames = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
+      rounds = std::max(1, std::atoi(argv[++i]));
     else
       scenes.emplace_back(argv[i]);
   }
   if (scenes.empty()) {
-    std::fprintf(stderr, "usage: glint_vs_mesa [--frames N] SCENE.json...\n");
+    std::fprintf(stderr, "usage: glint_vs_mesa [--frames N] [--rounds R] SCENE.json...\n");
     return 2;
   }
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
-  std::printf(
-      "times are means; 2thr/1thr is glint's best of %d alternating rounds on one thread over its best on all\n",
-      std::max(1, frames / 2));
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::printf(
+      "times are means; %dthr/1thr is glint's best of %d rounds of two frames on one thread over its best on all;\n"
+      "arith and memory: the same for frame-like oneTBB jobs (pure arithmetic; memory streaming) in those rounds\n",
+      threads, rounds);
   print_machine_scaling(threads, "before");
-  std::printf("%-24s %9s %9s %9s %8s %8s %10s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio", "1thr_ms",
-              "2thr/1thr", "ppm>2");
+  const std::string scaling = std::to_string(threads) + "thr/1thr";
+  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %7s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio",
+              "1thr_ms", scaling.c_str(), "arith", "memory", "ppm>2");
   for (const std::string& path : scenes) {
     try {
       const glint::Scene scene = glint::load_scene(path);
@@ -181,12 +222,13 @@ int main(int argc, char** argv) {
       double mesa = 0;
       const glint::Image reference = glint::reference::render_gl_timed(scene, {}, frames, &mesa);
       glint::Image ours, single;
-      const GlintTimes times = glint_ms(scene, frames, &ours, &single);
+      const GlintTimes times = glint_ms(scene, frames, rounds, threads, &ours, &single);
       const double fast = times.all_ms, one = times.one_ms;
       std::string name = path.substr(path.find_last_of('/') + 1);
       name = name.substr(0, name.rfind(".json"));
-      std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %9.1f\n", name.c_str(), triangles, mesa, fast,
-                  mesa / fast, one, times.best_one_ms / times.best_all_ms, ppm_over(ours, reference, 2));
+      std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %6.2fx %9.1f\n", name.c_str(), triangles, mesa,
+                  fast, mesa / fast, one, times.scaling, times.machine_arithmetic, times.machine_memory,
+                  ppm_over(ours, reference, 2));
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "glint_vs_mesa: %s: %s\n", path.c_str(), e.what());
