@@ -469,5 +469,93 @@ TEST(Kernels, VertexTransformIsTheScalarDefinitionBitForBit) {
   EXPECT_LT(outside, 900);
 }
 
+// Large triangles across a tile, some crossing it: the kernel against its
+// scalar definition bit for bit (depths, what each pixel got, the blocks'
+// largest depths), over a tile already drawn in, for ids and for gouraud
+// colors; and on a cleared tile, coverage by the fill rule.
+TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
+  std::mt19937 rng(13);
+  constexpr int tx0 = 128, ty0 = 64;  // the tile, window pixels
+  std::uniform_int_distribution<std::int64_t> coordinate(-40 * 256, 140 * 256 + 255);
+  std::uniform_real_distribution<float> depth(0.1f, 0.9f), unit(0.0f, 1.0f);
+  std::uniform_int_distribution<std::uint32_t> stored(0x200000u, 0xF00000u);
+  std::uniform_int_distribution<int> edge(0, 63);
+  int drawn = 0, tested = 0;
+  for (int n = 0; n < 60; ++n) {
+    std::int64_t X[3], Y[3];
+    for (int k = 0; k < 3; ++k) X[k] = tx0 * 256 + coordinate(rng), Y[k] = ty0 * 256 + coordinate(rng);
+    if (n % 4 == 0) X[1] = X[0], Y[2] = Y[0];  // edges along a column and a row of samples
+    if (n % 4 == 0) X[0] &= ~255, Y[0] &= ~255, X[2] &= ~255, Y[1] &= ~255;
+    const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    if (area == 0) continue;
+    if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);  // counter-clockwise
+    const float z[3] = {depth(rng), depth(rng), depth(rng)};
+    LargeTriangle t;
+    RasterDrawn d;
+    set_up_large(X, Y, z, t, d);
+    ASSERT_TRUE(fits_rasterize_large(t));
+    t.tx0 = tx0, t.ty0 = ty0;
+    // The box: the triangle's samples within part of the tile.
+    const auto ceil_pixel = [](std::int64_t v) { return (v + 255) >> 8; };
+    const int lo_i = tx0 + edge(rng) / 4, hi_i = tx0 + 63 - edge(rng) / 4, lo_j = ty0 + edge(rng) / 4,
+              hi_j = ty0 + 63 - edge(rng) / 4;
+    t.i0 = int(std::max<std::int64_t>(ceil_pixel(std::min({X[0], X[1], X[2]})), lo_i));
+    t.i1 = int(std::min<std::int64_t>(std::max({X[0], X[1], X[2]}) >> 8, hi_i));
+    t.j0 = int(std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), lo_j));
+    t.j1 = int(std::min<std::int64_t>(std::max({Y[0], Y[1], Y[2]}) >> 8, hi_j));
+    if (t.i0 > t.i1 || t.j0 > t.j1) continue;
+    t.zmin = static_cast<std::uint32_t>(std::max(0.0f, std::min({z[0], z[1], z[2]}) * 16777215.0f - 2.0f));
+    t.value = 1000u + static_cast<std::uint32_t>(n);
+    // Gouraud: two sides' primary and secondary colors (12 varyings), the back side's.
+    float varyings[3][12], planes[5 + 3 * 12];
+    for (auto& v : varyings)
+      for (float& c : v) c = unit(rng);
+    const float oow[3] = {1.0f / (1.0f + 3 * unit(rng)), 1.0f / (1.0f + 3 * unit(rng)), 1.0f / (1.0f + 3 * unit(rng))};
+    const float* const vary[3] = {varyings[0], varyings[1], varyings[2]};
+    triangle_planes(d, oow, vary, 12, planes);
+    // The tile as earlier triangles left it: each block at one depth, some
+    // blocks nearer than the triangle throughout.
+    TestTile before;
+    for (int b = 0; b < 256; ++b) {
+      const std::uint32_t level = b % 5 == 0 ? t.zmin : stored(rng);
+      for (int p = 0; p < 16; ++p) before.depth[16 * b + p] = level, before.ids[16 * b + p] = 7;
+      before.block_max[b] = level;
+    }
+    for (int mode = 0; mode < 3; ++mode) {
+      LargeTriangle m = t;
+      if (mode > 0) m.planes = planes, m.offset = 6, m.secondary = mode == 2;
+      SCOPED_TRACE("triangle " + std::to_string(n) + " mode " + std::to_string(mode));
+      TestTile expected = before;
+      const bool expected_any = rasterize_large_scalar(m, expected.target());
+      drawn += expected_any;
+      for_each_target([&] {
+        TestTile tile = before;
+        EXPECT_EQ(rasterize_large(m, tile.target()), expected_any);
+        for (int p = 0; p < 64 * 64; ++p) {
+          ASSERT_EQ(tile.depth[p], expected.depth[p]) << "pixel " << p;
+          ASSERT_EQ(tile.ids[p], expected.ids[p]) << "pixel " << p;
+        }
+        for (int b = 0; b < 256; ++b) ASSERT_EQ(tile.block_max[b], expected.block_max[b]) << "block " << b;
+      });
+    }
+    // Cleared, nothing is skipped: the covered pixels are the fill rule's.
+    LargeTriangle cleared = t;
+    cleared.zmin = 0;
+    for_each_target([&] {
+      TestTile tile;
+      rasterize_large(cleared, tile.target());
+      for (int j = ty0; j < ty0 + 64; ++j)
+        for (int i = tx0; i < tx0 + 64; ++i) {
+          const bool in_box = i >= t.i0 && i <= t.i1 && j >= t.j0 && j <= t.j1;
+          ASSERT_EQ(tile.ids[tile_index(i - tx0, j - ty0)] == t.value, in_box && sample_inside(X, Y, i, j))
+              << i << "," << j;
+          tested += in_box;
+        }
+    });
+  }
+  EXPECT_GT(drawn, 60);
+  EXPECT_GT(tested, 20000);
+}
+
 }  // namespace
 }  // namespace glint

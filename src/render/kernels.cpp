@@ -540,6 +540,104 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   return any;
 }
 
+// rasterize_large_scalar, a stamp (a 4 x 4 block, or the rows of one that
+// fill a vector) at a time: each edge's value at the stamp's first pixel in
+// 64 bits decides whether the stamp is inside it, outside, or crossed, and
+// only a crossed edge is tested lane by lane, in 32 bits (fits_rasterize_large).
+bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
+  const hn::CappedTag<std::int32_t, 16> di;
+  const hn::Rebind<float, decltype(di)> df;
+  using VI = hn::Vec<decltype(di)>;
+  using VF = hn::Vec<decltype(df)>;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const StampShape stamp = Stamp();
+  const int sw = stamp.width, rows = stamp.rows;
+  const VI iota = hn::Iota(di, 0);
+  const VI lx = hn::And(iota, hn::Set(di, sw - 1)), ly = hn::ShiftRightSame(iota, stamp.width_shift);
+  // Each edge's offsets over a stamp, and their least and largest (at its corners).
+  VI off[3];
+  std::int64_t low[3], high[3];
+  for (int k = 0; k < 3; ++k) {
+    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
+                     hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.eb[k]))));
+    const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
+    low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down);
+    high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down);
+  }
+  const VF x0 = hn::Set(df, t.x0), y0 = hn::Set(df, t.y0), z0 = hn::Set(df, t.z0);
+  const VF za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(t.value));
+  const int u0 = t.i0 - t.tx0, u1 = t.i1 - t.tx0, v0 = t.j0 - t.ty0, v1 = t.j1 - t.ty0;
+  // The blocks this triangle drew in, their largest depths set at the end:
+  // until then each block's skip reads its largest depth as it was before.
+  std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
+  for (int v = v0 & ~(rows - 1); v <= v1; v += rows) {
+    const VI jl = hn::Add(hn::Set(di, v), ly);
+    const auto rows_in = hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1)));
+    const VF fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
+    const VF zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
+    for (int u = u0 & ~(sw - 1); u <= u1; u += sw) {
+      const int block = tile_index(u, v & ~3) >> 4;
+      if (out.block_max[block] <= t.zmin) continue;
+      const std::int64_t i = t.tx0 + u, j = t.ty0 + v;
+      auto inside = rows_in;
+      if (u < u0 || u + sw - 1 > u1) {
+        const VI il = hn::Add(hn::Set(di, u), lx);
+        inside = hn::And(inside, hn::And(hn::Gt(il, hn::Set(di, u0 - 1)), hn::Lt(il, hn::Set(di, u1 + 1))));
+      }
+      bool outside = false;
+      for (int k = 0; k < 3 && !outside; ++k) {
+        const std::int64_t e = t.ec[k] + t.ea[k] * i + t.eb[k] * j;
+        if (e + low[k] >= 0) continue;  // the whole stamp inside this edge
+        outside = e + high[k] < 0;
+        // Crossed: here |e| is below 2^30, and so is each sum.
+        inside = hn::And(inside, hn::Gt(hn::Add(hn::Set(di, static_cast<std::int32_t>(e)), off[k]), hn::Set(di, -1)));
+      }
+      if (outside || hn::AllFalse(di, inside)) continue;
+      const VF fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
+      const VF z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
+      const VI d = hn::ConvertTo(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
+      // Depths are below 2^24 and compare alike as signed integers.
+      std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(u, v);
+      std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(u, v);
+      const VI old = hn::Load(di, dp);
+      const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
+      if (hn::AllFalse(di, pass)) continue;
+      hn::Store(hn::IfThenElse(pass, d, old), di, dp);
+      VI written = value;
+      if (t.planes) {
+        const float* q = t.planes + 2;
+        const VF dI = hn::Sub(fi, hn::Set(df, t.planes[0])), dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
+        const auto at = [&](const float* p) {
+          return hn::Add(hn::Add(hn::Set(df, p[0]), hn::Mul(hn::Set(df, p[1]), dI)), hn::Mul(hn::Set(df, p[2]), dJ));
+        };
+        const VF inv = hn::Div(one, at(q));
+        VI rgb = hn::Zero(di);
+        for (int c = 0; c < 3; ++c) {
+          const float* pa = t.planes + 5 + 3 * (t.offset + c);
+          VF color = hn::Mul(at(pa), inv);
+          if (t.secondary) color = hn::Add(color, hn::Mul(at(pa + 9), inv));
+          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+        }
+        written = rgb;
+      }
+      hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
+      drew[block >> 6] |= std::uint64_t{1} << (block & 63);
+    }
+  }
+  bool any = false;
+  for (int b = 0; b < raster_tile_size * raster_tile_size / 16; ++b) {
+    if ((drew[b >> 6] >> (b & 63) & 1) == 0) continue;
+    any = true;
+    const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + b * 16;
+    VI m = hn::Load(di, bp);
+    for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
+    out.block_max[b] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+  }
+  return any;
+}
+
 std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
@@ -892,6 +990,11 @@ HWY_EXPORT(RasterizeTriangles);
 HWY_EXPORT(SetupTriangles);
 HWY_EXPORT(TransformVertices);
 HWY_EXPORT(InterpolateTile);
+HWY_EXPORT(RasterizeLarge);
+
+bool rasterize_large(const LargeTriangle& t, const RasterTarget& out) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeLarge)(t, out);
+}
 
 std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
   return HWY_DYNAMIC_DISPATCH(InterpolateTile)(in, out, pixels);

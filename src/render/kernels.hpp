@@ -5,7 +5,9 @@
 
 #include "glint/shading.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <iterator>
 #include <cstdint>
 #include <vector>
 
@@ -146,6 +148,127 @@ inline void triangle_planes(const RasterDrawn& d, const float oow[3], const floa
 // calls again from the next.
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
+
+// A pixel's output byte: round(clamp(c, 0, 1) * 255), NaN giving 0.
+inline std::uint8_t to_byte(float c) noexcept {
+  const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+  return static_cast<std::uint8_t>(static_cast<int>(clamped * 255.0f + 0.5f));
+}
+
+// The gouraud color at pixel (i, j) from a triangle's planes (laid out as
+// triangle_planes writes them), unclamped: varyings offset..offset + 2 and,
+// with `secondary`, the three after them added.
+inline void plane_color(const float* planes, int offset, bool secondary, int i, int j, float c[3]) noexcept {
+  const float di = float(i) - planes[0], dj = float(j) - planes[1];
+  const float* q = planes + 2;
+  const float inv = 1.0f / (q[0] + q[1] * di + q[2] * dj);
+  for (int ch = 0; ch < 3; ++ch) {
+    const float* pa = planes + 5 + 3 * (offset + ch);
+    c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+    if (secondary) {  // primary and secondary interpolated apart, then summed
+      const float* ps = pa + 9;
+      c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
+    }
+  }
+}
+
+// A triangle too large for rasterize_triangles as one tile draws it: edge
+// functions in 64 bits over window pixels, and the depth plane.
+struct LargeTriangle {
+  std::int64_t ea[3], eb[3], ec[3];  // E_k = ec + ea i + eb j: inside where every E_k >= 0
+  int tx0, ty0;                      // the tile's first pixel
+  int i0, i1, j0, j1;                // the pixels to test, window coordinates, inside the tile
+  float x0, y0;                      // vertex 0 in pixel units
+  float z0, za, zb;                  // depth at (i, j): (z0 + zb (j - y0)) + za (i - x0)
+  // No pixel of the triangle is nearer: a 4 x 4 block whose largest depth
+  // was at most this before the triangle is skipped.
+  std::uint32_t zmin;
+  std::uint32_t value;  // what a pixel that passes gets, unless planes
+  // Gouraud: the triangle's planes; a pixel gets plane_color's bytes (RGB in
+  // the low 24 bits).
+  const float* planes = nullptr;
+  int offset = 0;
+  bool secondary = false;
+};
+
+// A large triangle's edge functions, barycentric planes (to d) and depth
+// plane, from its vertices in 1/256 pixel (pixel centers on integers,
+// counter-clockwise) and their depths. Samples exactly on an edge belong to
+// it when it is a left edge (going down) or a bottom edge (going right).
+inline void set_up_large(const std::int64_t X[3], const std::int64_t Y[3], const float z[3], LargeTriangle& t,
+                         RasterDrawn& d) noexcept {
+  constexpr std::int64_t one = 256;
+  for (int k = 0; k < 3; ++k) {  // E_k = (b - a) x (p - a) for edge a -> b
+    const int a = k, b = (k + 1) % 3;
+    const std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
+    t.ea[k] = -dy * one;
+    t.eb[k] = dx * one;
+    const bool owns_edge = dy < 0 || (dy == 0 && dx > 0);
+    t.ec[k] = dy * X[a] - dx * Y[a] - (owns_edge ? 0 : 1);  // test E >= 0
+  }
+  // Over pixel indices, relative to vertex 0: lambda_1 = a1 (i - x0) + b1 (j - y0), lambda_2 likewise.
+  d.index = 0;
+  d.x0 = float(X[0]) / one, d.y0 = float(Y[0]) / one;
+  const float dx1 = float(X[1] - X[0]) / one, dy1 = float(Y[1] - Y[0]) / one;
+  const float dx2 = float(X[2] - X[0]) / one, dy2 = float(Y[2] - Y[0]) / one;
+  const float inv_area = 1.0f / (dx1 * dy2 - dx2 * dy1);
+  d.a1 = dy2 * inv_area, d.b1 = -dx2 * inv_area;
+  d.a2 = -dy1 * inv_area, d.b2 = dx1 * inv_area;
+  const float dz1 = z[1] - z[0], dz2 = z[2] - z[0];
+  t.z0 = z[0], t.za = d.a1 * dz1 + d.a2 * dz2, t.zb = d.b1 * dz1 + d.b2 * dz2;
+  t.x0 = d.x0, t.y0 = d.y0;
+}
+
+// Whether rasterize_large takes t: its edge functions step across a 4 x 4
+// block in 32 bits (every edge below 5461 pixels across).
+inline bool fits_rasterize_large(const LargeTriangle& t) noexcept {
+  for (int k = 0; k < 3; ++k)
+    if (3 * ((t.ea[k] < 0 ? -t.ea[k] : t.ea[k]) + (t.eb[k] < 0 ? -t.eb[k] : t.eb[k])) >= (std::int64_t{1} << 30))
+      return false;
+  return true;
+}
+
+// Draws t pixel by pixel with GL_LESS against 24-bit depth, then sets the
+// largest depth of each block it drew in; returns whether a pixel passed.
+// The definition that rasterize_large computes in SIMD, bit for bit.
+inline bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& out) noexcept {
+  std::uint32_t before[raster_tile_size * raster_tile_size / 16];
+  std::copy(out.block_max, out.block_max + std::size(before), before);
+  bool any = false;
+  for (int j = t.j0; j <= t.j1; ++j) {
+    std::int64_t e[3];
+    for (int k = 0; k < 3; ++k) e[k] = t.ea[k] * t.i0 + t.eb[k] * j + t.ec[k];
+    const float zrow = t.z0 + t.zb * (float(j) - t.y0);
+    for (int i = t.i0; i <= t.i1; ++i, e[0] += t.ea[0], e[1] += t.ea[1], e[2] += t.ea[2]) {
+      const int p = tile_index(i - t.tx0, j - t.ty0);
+      if ((e[0] | e[1] | e[2]) < 0 || before[p >> 4] <= t.zmin) continue;
+      const float z = zrow + t.za * (float(i) - t.x0);
+      const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
+      const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0f + 0.5f);
+      if (depth < out.depth[p]) {  // GL_LESS
+        out.depth[p] = depth;
+        std::uint32_t value = t.value;
+        if (t.planes) {
+          float c[3];
+          plane_color(t.planes, t.offset, t.secondary, i, j, c);
+          value = std::uint32_t{to_byte(c[0])} | std::uint32_t{to_byte(c[1])} << 8 | std::uint32_t{to_byte(c[2])} << 16;
+        }
+        out.ids[p] = value;
+        any = true;
+      }
+    }
+  }
+  if (any)
+    for (int by = (t.j0 - t.ty0) >> 2; by <= (t.j1 - t.ty0) >> 2; ++by)
+      for (int bx = (t.i0 - t.tx0) >> 2; bx <= (t.i1 - t.tx0) >> 2; ++bx) {
+        const int b = by * (raster_tile_size / 4) + bx;
+        out.block_max[b] = *std::max_element(out.depth + 16 * b, out.depth + 16 * b + 16);
+      }
+  return any;
+}
+
+// rasterize_large_scalar in SIMD, 4 x 4 blocks a stamp (t must fit).
+bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
 
 // Phong's deferred pass over one tile: the varyings of each covered pixel,
 // from its triangle's perspective-correct planes.

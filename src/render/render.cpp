@@ -760,8 +760,8 @@ class Pipeline {
     for (int j = 0; j < h; ++j) std::memcpy(image.pixel(tx0, height_ - 1 - (ty0 + j)), row, 3 * std::size_t(w));
   }
 
-  // One triangle, pixel by pixel in 64-bit edge functions: those too large
-  // for the kernel (or all, where it cannot address the vertices).
+  // One triangle too large for the rasterizer kernel (or any, where the
+  // kernel cannot address the vertices), in 64-bit edge functions.
   void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s) const {
     const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
     const std::int64_t X[3] = {s0.x, s1.x, s2.x};
@@ -774,74 +774,39 @@ class Pipeline {
     // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
     // smallest vertex depth (less a margin for rounding), so where every block
     // is already nearer than that, nothing can pass GL_LESS.
-    const float zlow = std::min({s0.z, s1.z, s2.z});
+    const float z[3] = {s0.z, s1.z, s2.z};
+    const float zlow = std::min({z[0], z[1], z[2]});
     const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
-    const auto zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * 16777215.0f - 2.0f));
+    LargeTriangle large;
+    large.zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * 16777215.0f - 2.0f));
     bool open = false;
     for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2 && !open; ++by)
       for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx)
-        if (s.block_max[by * (tile_size / 4) + bx] > zmin) {
+        if (s.block_max[by * (tile_size / 4) + bx] > large.zmin) {
           open = true;
           break;
         }
     if (!open) return;
 
-    // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside a
-    // counter-clockwise triangle. Samples exactly on an edge belong to it when
-    // it is a left edge (going down) or a bottom edge (going right).
-    std::int64_t ea[3], eb[3], ec[3];
-    for (int k = 0; k < 3; ++k) {
-      const int a = k, b = (k + 1) % 3;
-      const std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
-      ea[k] = -dy * subpixel_one;
-      eb[k] = dx * subpixel_one;
-      const bool owns_edge = dy < 0 || (dy == 0 && dx > 0);
-      ec[k] = dy * X[a] - dx * Y[a] - (owns_edge ? 0 : 1);  // test E >= 0
-    }
-    // Barycentric and depth planes over pixel indices, relative to vertex 0,
-    // from the snapped positions.
     RasterDrawn d;
-    d.index = 0;
-    d.x0 = float(X[0]) / subpixel_one, d.y0 = float(Y[0]) / subpixel_one;
-    const float dx1 = float(X[1] - X[0]) / subpixel_one, dy1 = float(Y[1] - Y[0]) / subpixel_one;
-    const float dx2 = float(X[2] - X[0]) / subpixel_one, dy2 = float(Y[2] - Y[0]) / subpixel_one;
-    const float inv_area = 1.0f / (dx1 * dy2 - dx2 * dy1);
-    // lambda_1 = a1 (i - x0) + b1 (j - y0), lambda_2 likewise
-    d.a1 = dy2 * inv_area, d.b1 = -dx2 * inv_area;
-    d.a2 = -dy1 * inv_area, d.b2 = dx1 * inv_area;
-    const float z0 = s0.z, dz1 = s1.z - z0, dz2 = s2.z - z0;
-    const float za = d.a1 * dz1 + d.a2 * dz2, zb = d.b1 * dz1 + d.b2 * dz2;
+    set_up_large(X, Y, z, large, d);
+    large.tx0 = tx0, large.ty0 = ty0;
+    large.i0 = int(i0), large.i1 = int(i1), large.j0 = int(j0), large.j1 = int(j1);
     // Colors written here (gouraud, flat) come from the same planes as the deferred pass's.
     add_planes(chunk, t, d, s);
     const auto local = static_cast<std::uint32_t>(s.triangles.size() - 1);
     const TileTriangle& tt = s.triangles.back();
-    const float* planes = planes_of(s, local);
-    bool any = false;
-    for (std::int64_t j = j0; j <= j1; ++j) {
-      std::int64_t e0 = ea[0] * i0 + eb[0] * j + ec[0];
-      std::int64_t e1 = ea[1] * i0 + eb[1] * j + ec[1];
-      std::int64_t e2 = ea[2] * i0 + eb[2] * j + ec[2];
-      const int jl = int(j) - ty0;
-      const float zrow = z0 + zb * (float(j) - d.y0);
-      for (std::int64_t i = i0; i <= i1; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
-        if ((e0 | e1 | e2) < 0) continue;
-        const float z = zrow + za * (float(i) - d.x0);
-        const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
-        const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0f + 0.5f);
-        const int p = tile_index(int(i) - tx0, jl);
-        if (depth < s.depth[p]) {  // GL_LESS
-          s.depth[p] = depth;
-          s.ids[p] = colors_in_raster_ ? packed_color(tt, planes, int(i), int(j)) : local;
-          any = true;
-        }
-      }
+    large.value = local;
+    if (shading_ == Shading::flat && colors_in_raster_) {
+      large.value = packed_color(tt, planes_of(s, local), 0, 0);
+    } else if (colors_in_raster_) {
+      large.planes = planes_of(s, local);
+      large.offset = scene_.light_model.two_sided && !t.front() ? layout_.back : 0;
+      large.secondary = layout_.secondary;
     }
-    if (any)  // the blocks' largest depths, again
-      for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2; ++by)
-        for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx) {
-          const int b = by * (tile_size / 4) + bx;
-          s.block_max[b] = *std::max_element(&s.depth[b * 16], &s.depth[b * 16 + 16]);
-        }
+    const RasterTarget target{s.depth, s.ids, s.block_max};
+    const bool any =
+        fits_rasterize_large(large) ? rasterize_large(large, target) : rasterize_large_scalar(large, target);
     s.drew |= any;
     if (!any || colors_in_raster_) s.triangles.pop_back();
   }
@@ -863,18 +828,7 @@ class Pipeline {
       c[0] = f[0], c[1] = f[1], c[2] = f[2];
       return;
     }
-    const float di = float(i) - planes[plane_x0], dj = float(j) - planes[plane_y0];
-    const float* q = planes + plane_q;
-    const float inv = 1.0f / (q[0] + q[1] * di + q[2] * dj);
-    const int offset = back ? layout_.back : 0;
-    for (int ch = 0; ch < 3; ++ch) {
-      const float* pa = planes + plane_p + 3 * (offset + ch);
-      c[ch] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
-      if (layout_.secondary) {  // primary and secondary interpolated apart, then summed
-        const float* ps = pa + 9;
-        c[ch] += (ps[0] + ps[1] * di + ps[2] * dj) * inv;
-      }
-    }
+    plane_color(planes, back ? layout_.back : 0, layout_.secondary, i, j, c);
   }
 
   void shade_tile(int tile, TileScratch& s, Image& image) const {
@@ -1066,10 +1020,6 @@ class Pipeline {
   }
 
   // round(clamp(c, 0, 1) * 255); NaN gives 0.
-  static std::uint8_t to_byte(float c) {
-    const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
-    return static_cast<std::uint8_t>(static_cast<int>(clamped * 255.0f + 0.5f));
-  }
 
   const Scene& scene_;
   int width_, height_;
