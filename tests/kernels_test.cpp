@@ -557,5 +557,37 @@ TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
   EXPECT_GT(tested, 20000);
 }
 
+// A tile's colors to the image: the bytes of its definition, for whole and
+// partial tiles, and nothing written past each row's pixels.
+TEST(Kernels, TileColorsReachTheImageAsTheScalarDefinitionWrites) {
+  std::mt19937 rng(17);
+  std::vector<std::uint32_t> colors(64 * 64), depth(64 * 64);
+  for (int p = 0; p < 64 * 64; ++p) colors[p] = static_cast<std::uint32_t>(rng()), depth[p] = rng() % 3 ? 5u : 0xFFFFFFu;
+  constexpr std::ptrdiff_t row = 3 * 70;  // image rows wider than the tile, written bottom row first
+  for (const auto& [w, h] : {std::pair{64, 64}, std::pair{1, 1}, std::pair{5, 3}, std::pair{63, 64}, std::pair{64, 2},
+                            std::pair{8, 9}}) {
+    SCOPED_TRACE(std::to_string(w) + " x " + std::to_string(h));
+    std::vector<std::uint8_t> expected(row * 64, 0xAB);
+    std::uint8_t* last_row = expected.data() + row * (h - 1) + 3;
+    write_tile_colors_scalar(colors.data(), depth.data(), 0xFFFFFFu, 0x00332211u, w, h, last_row, -row);
+    for (int j = 0; j < h; ++j) {  // the definition itself: colors and background, nothing else touched
+      const std::uint8_t* out = last_row - j * row;
+      for (int i = 0; i < w; ++i) {
+        const int p = tile_index(i, j);
+        const std::uint32_t rgb = depth[p] == 5u ? colors[p] : 0x00332211u;
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(out[3 * i + c], (rgb >> (8 * c)) & 0xFF);
+      }
+      ASSERT_EQ(out[-1], 0xAB);
+      ASSERT_EQ(out[3 * w], 0xAB);
+    }
+    for_each_target([&] {
+      std::vector<std::uint8_t> image(row * 64, 0xAB);
+      write_tile_colors(colors.data(), depth.data(), 0xFFFFFFu, 0x00332211u, w, h, image.data() + row * (h - 1) + 3,
+                        -row);
+      ASSERT_EQ(image, expected);
+    });
+  }
+}
+
 }  // namespace
 }  // namespace glint

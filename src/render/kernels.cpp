@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 HWY_BEFORE_NAMESPACE();
 namespace glint {
@@ -638,6 +639,37 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
   return any;
 }
 
+// write_tile_colors_scalar, four pixels (one row of a 4 x 4 block) at a
+// time: their bytes packed to 12 in a 16-byte store, the next store
+// overwriting the 4 past them; near a row's end, through a buffer.
+void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
+                     std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step) {
+#if HWY_TARGET == HWY_SCALAR
+  write_tile_colors_scalar(colors, depth, cleared, background, w, h, rows, row_step);
+#else
+  const hn::Full128<std::uint32_t> du;
+  const hn::Full128<std::uint8_t> d8;
+  const auto bg = hn::Set(du, background), empty = hn::Set(du, cleared);
+  alignas(16) static constexpr std::uint8_t pack[16] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 15, 15, 15, 15};
+  const auto table = hn::Load(d8, pack);
+  for (int j = 0; j < h; ++j) {
+    std::uint8_t* out = rows + j * row_step;
+    for (int i = 0; i < w; i += 4) {
+      const int p = tile_index(i, j);
+      const auto rgb = hn::IfThenElse(hn::Eq(hn::Load(du, depth + p), empty), bg, hn::Load(du, colors + p));
+      const auto bytes = hn::TableLookupBytes(hn::BitCast(d8, rgb), table);
+      if (3 * i + 16 <= 3 * w) {
+        hn::StoreU(bytes, d8, out + 3 * i);
+      } else {
+        alignas(16) std::uint8_t last[16];
+        hn::Store(bytes, d8, last);
+        std::memcpy(out + 3 * i, last, 3 * static_cast<std::size_t>(std::min(4, w - i)));
+      }
+    }
+  }
+#endif
+}
+
 std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
@@ -991,6 +1023,12 @@ HWY_EXPORT(SetupTriangles);
 HWY_EXPORT(TransformVertices);
 HWY_EXPORT(InterpolateTile);
 HWY_EXPORT(RasterizeLarge);
+HWY_EXPORT(WriteTileColors);
+
+void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
+                       std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step) {
+  HWY_DYNAMIC_DISPATCH(WriteTileColors)(colors, depth, cleared, background, w, h, rows, row_step);
+}
 
 bool rasterize_large(const LargeTriangle& t, const RasterTarget& out) {
   return HWY_DYNAMIC_DISPATCH(RasterizeLarge)(t, out);

@@ -270,6 +270,27 @@ inline bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& o
 // rasterize_large_scalar in SIMD, 4 x 4 blocks a stamp (t must fit).
 bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
 
+// A tile's packed colors (RGB in the low 24 bits, tile_index order) to its
+// w x h pixels of an RGB image, the tile's row j at rows + j * row_step;
+// pixels whose depth is still `cleared` get `background`. Writes nothing
+// outside those 3 w bytes of each row. The definition write_tile_colors
+// computes in SIMD.
+inline void write_tile_colors_scalar(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
+                                     std::uint32_t background, int w, int h, std::uint8_t* rows,
+                                     std::ptrdiff_t row_step) noexcept {
+  for (int j = 0; j < h; ++j) {
+    std::uint8_t* out = rows + j * row_step;
+    for (int i = 0; i < w; ++i, out += 3) {
+      const int p = tile_index(i, j);
+      const std::uint32_t rgb = depth[p] != cleared ? colors[p] : background;
+      out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
+      out[2] = static_cast<std::uint8_t>(rgb >> 16);
+    }
+  }
+}
+void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
+                       std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step);
+
 // Phong's deferred pass over one tile: the varyings of each covered pixel,
 // from its triangle's perspective-correct planes.
 struct InterpolateInput {

@@ -860,19 +860,8 @@ class Pipeline {
     const std::uint32_t bg = std::uint32_t{to_byte(scene_.background.r)} |
                              std::uint32_t{to_byte(scene_.background.g)} << 8 |
                              std::uint32_t{to_byte(scene_.background.b)} << 16;
-    for (int j = 0; j < h; ++j) {
-      std::uint8_t* out = out_pixel(0, j);
-      // 4 bytes a pixel, each store's last byte overwritten by the next; 3 for the row's last.
-      for (int i = 0; i < w; ++i, out += 3) {
-        const int p = tile_index(i, j);
-        const std::uint32_t rgb = s.depth[p] != cleared_depth ? s.ids[p] : bg;
-        if (i + 1 < w)
-          std::memcpy(out, &rgb, 4);
-        else
-          out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
-          out[2] = static_cast<std::uint8_t>(rgb >> 16);
-      }
-    }
+    std::uint8_t* first = out_pixel(0, 0);
+    write_tile_colors(s.ids, s.depth, cleared_depth, bg, w, h, first, h > 1 ? out_pixel(0, 1) - first : 0);
   }
 
   // Calls visit(i, j, id) for each covered pixel of the tile in block order,
