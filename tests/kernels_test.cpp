@@ -562,10 +562,11 @@ TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
 TEST(Kernels, TileColorsReachTheImageAsTheScalarDefinitionWrites) {
   std::mt19937 rng(17);
   std::vector<std::uint32_t> colors(64 * 64), depth(64 * 64);
-  for (int p = 0; p < 64 * 64; ++p) colors[p] = static_cast<std::uint32_t>(rng()), depth[p] = rng() % 3 ? 5u : 0xFFFFFFu;
+  for (int p = 0; p < 64 * 64; ++p)
+    colors[p] = static_cast<std::uint32_t>(rng()), depth[p] = rng() % 3 ? 5u : 0xFFFFFFu;
   constexpr std::ptrdiff_t row = 3 * 70;  // image rows wider than the tile, written bottom row first
-  for (const auto& [w, h] : {std::pair{64, 64}, std::pair{1, 1}, std::pair{5, 3}, std::pair{63, 64}, std::pair{64, 2},
-                            std::pair{8, 9}}) {
+  for (const auto& [w, h] :
+       {std::pair{64, 64}, std::pair{1, 1}, std::pair{5, 3}, std::pair{63, 64}, std::pair{64, 2}, std::pair{8, 9}}) {
     SCOPED_TRACE(std::to_string(w) + " x " + std::to_string(h));
     std::vector<std::uint8_t> expected(row * 64, 0xAB);
     std::uint8_t* last_row = expected.data() + row * (h - 1) + 3;
