@@ -60,7 +60,8 @@ add_library(glint_lib
   src/teach/sheet.cpp
   src/teach/terms.cpp
   src/teach/lobe.cpp
-  src/teach/sweep.cpp)
+  src/teach/sweep.cpp
+  src/util/threads.cpp)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 # The kernels compute what the scalar code computes, bit for bit where they
 # say so: no products and sums fused into FMAs behind their back.

@@ -6,6 +6,7 @@
 #include "glint/sheet.hpp"
 #include "glint/sweep.hpp"
 #include "glint/terms.hpp"
+#include "glint/threads.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -90,6 +91,15 @@ std::vector<glint::SceneOverride> overrides(const Flags& f) {
 
 // The scene an input names: none (the default scene), a scene file or a bare
 // OBJ; -D overrides need a scene file.
+glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes);
+
+// The same on --threads threads (meshes are parsed in parallel).
+glint::Scene load_input_on_threads(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
+  glint::Scene scene;
+  glint::run_on_threads(f.threads.value_or(0), [&] { scene = load_input(f, warnings, max_bytes); });
+  return scene;
+}
+
 glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
   if (!f.defines.empty() && (f.input.empty() || is_obj(f.input)))
     input_error("-D " + f.defines[0] + ": overrides need a scene file (.json); " +
@@ -143,7 +153,7 @@ int run_render(const Flags& f) {
   check_output(output);
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
-  const glint::Scene scene = load_input(f, warnings, options.max_memory);
+  const glint::Scene scene = load_input_on_threads(f, warnings, options.max_memory);
   print_warnings(warnings);
   const glint::Image image = glint::render(scene, options);
   if (interrupted) throw glint::Cancelled();
@@ -155,7 +165,7 @@ int run_render(const Flags& f) {
 int run_bench(const Flags& f) {
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
-  const glint::Scene scene = load_input(f, warnings, options.max_memory);
+  const glint::Scene scene = load_input_on_threads(f, warnings, options.max_memory);
   print_warnings(warnings);
   glint::Renderer renderer;                              // keeps its buffers from frame to frame
   glint::Image image = renderer.render(scene, options);  // warm-up
@@ -210,7 +220,7 @@ int run_terms(const Flags& f) {
   check_directory(f.output + "-sheet.png");
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
-  const glint::Scene scene = load_input(f, warnings, options.max_memory);
+  const glint::Scene scene = load_input_on_threads(f, warnings, options.max_memory);
   print_warnings(warnings);
   if (options.shading.value_or(scene.shading) == glint::Shading::normals)
     input_error("terms: the normals view has no lighting terms (use flat, gouraud or phong)");
@@ -386,7 +396,7 @@ int run_compare(const Flags& f) {
     input_error("--by: unknown '" + f.by + "' (use model or shading)");
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
-  const glint::Scene scene = load_input(f, warnings, options.max_memory);
+  const glint::Scene scene = load_input_on_threads(f, warnings, options.max_memory);
   print_warnings(warnings);
   const glint::Comparison c = glint::compare(scene, by, options, f.amplify);
   if (interrupted) throw glint::Cancelled();

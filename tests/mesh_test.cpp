@@ -1,13 +1,19 @@
 // OBJ loading, its errors, and generated meshes with known normals.
 #include "glint/mesh.hpp"
+#include "util/threads.hpp"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
+#include <tbb/task_arena.h>
+
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numbers>
+#include <variant>
 
 namespace glint {
 namespace {
@@ -151,6 +157,116 @@ TEST_F(Obj, SaveThenLoadKeepsTheMesh) {
   save_obj(t, dir / "t.obj");
   const Mesh u = load_obj(dir / "t.obj");
   EXPECT_EQ(u.triangle_count(), t.triangle_count());
+}
+
+// A file large enough to be parsed in parts on several threads: a grid of
+// vertices, normals and texture coordinates, faces written by `face` (from
+// the three corners' vertex numbers), and `late` inserted at about each
+// fraction of the faces given.
+std::string grid_obj(const std::function<std::string(int, int, int)>& face,
+                     const std::vector<std::pair<double, std::string>>& late = {}) {
+  constexpr int n = 150;
+  std::string text = "# a grid\no grid\n";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const float x = float(i) / n, y = float(j) / n;
+      text += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(x * y) + "\n";
+      text += "vn " + std::to_string(-y) + " " + std::to_string(-x) + " 1\n";
+      text += "vt " + std::to_string(x) + " " + std::to_string(y) + "\n";
+    }
+  const int faces = 2 * (n - 1) * (n - 1);
+  std::size_t next = 0;
+  int f = 0;
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i)
+      for (int half = 0; half < 2; ++half, ++f) {
+        while (next < late.size() && f >= late[next].first * faces) text += late[next++].second + "\n";
+        const int a = j * n + i + 1, b = a + 1, c = a + n, d = c + 1;
+        text += half ? face(b, d, c) : face(a, b, c);
+        text += "\n";
+      }
+  for (; next < late.size(); ++next) text += late[next].second + "\n";
+  return text;
+}
+
+TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
+  const auto paired = [](int a, int b, int c) {
+    return "f " + std::to_string(a) + "//" + std::to_string(a) + " " + std::to_string(b) + "//" + std::to_string(b) +
+           " " + std::to_string(c) + "//" + std::to_string(c);
+  };
+  const auto plain = [](int a, int b, int c) {
+    return "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c);
+  };
+  const auto textured = [](int a, int b, int c) {
+    std::string out = "f";
+    for (const int v : {a, b, c}) out += " " + std::to_string(v) + "/" + std::to_string(v) + "/" + std::to_string(v);
+    return out;
+  };
+  std::ofstream(dir / "m.mtl") << "newmtl red\nKd 1 0 0\n";
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"paired", grid_obj(paired)},
+      {"plain", grid_obj(plain)},
+      {"textured", grid_obj(textured, {{0.6, "f 1/1/1 2/2/2 3/3/3 151/151/151"}})},  // and a quad
+      {"unpaired late", grid_obj(paired, {{0.8, "f 1//2 2//3 3//1"}})},
+      {"no normals late", grid_obj(paired, {{0.7, "f 1 2 3"}})},
+      {"groups late", grid_obj(plain, {{0.4, "s 1"}, {0.9, "s off"}})},
+      {"material late", grid_obj(plain, {{0.1, "mtllib m.mtl"}, {0.75, "usemtl red"}})},
+      {"negative late", grid_obj(plain, {{0.85, "f -1 -2 -3"}})},
+      {"comments and names", grid_obj(plain, {{0.3, "g part # named"}, {0.6, "   # indented"}, {0.9, "l 1 2"}})},
+      {"non-finite late", grid_obj(plain, {{0.8, "v nan 0 inf"}})},
+      {"index past the end late", grid_obj(plain, {{0.9, "f 1 2 999999"}})},
+      {"forward reference late", grid_obj(plain, {{0.95, "f 1 2 22502"}, {0.96, "v 0 0 0\nv 0 0 1\nv 1 0 0"}})},
+      {"texture index past the end", grid_obj(textured, {{0.7, "f 1/1/1 2/99999/2 3/3/3"}})},
+      {"bad number late", grid_obj(plain, {{0.9, "v 1 2 x"}})},
+      {"two errors", grid_obj(plain, {{0.3, "f 1 2"}, {0.9, "v 1 2 x"}})},
+      {"zero index late", grid_obj(plain, {{0.8, "f 0 1 2"}})},
+  };
+  const auto load = [&](const std::filesystem::path& path, int threads,
+                        Warnings& warnings) -> std::variant<Mesh, std::string> {
+    tbb::task_arena arena(threads);
+    std::variant<Mesh, std::string> out;
+    execute_in(arena, [&] {
+      try {
+        out = load_obj(path, &warnings);
+      } catch (const InputError& e) {
+        out = e.describe();
+      }
+    });
+    return out;
+  };
+  for (const auto& [name, text] : files) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path path = write(name + ".obj", text);
+    ASSERT_GT(text.size(), std::size_t{4} << 18);  // room for four parts
+    Warnings one_warnings;
+    const auto one = load(path, 1, one_warnings);
+    for (const int threads : {2, 3, 4}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      Warnings warnings;
+      const auto many = load(path, threads, warnings);
+      ASSERT_EQ(many.index(), one.index());
+      EXPECT_EQ(warnings, one_warnings);
+      if (const auto* error = std::get_if<std::string>(&one)) {
+        EXPECT_EQ(std::get<std::string>(many), *error);
+        continue;
+      }
+      const Mesh& a = std::get<Mesh>(one);
+      const Mesh& b = std::get<Mesh>(many);
+      EXPECT_EQ(a.indices, b.indices);
+      ASSERT_EQ(a.positions.size(), b.positions.size());
+      ASSERT_EQ(a.normals.size(), b.normals.size());
+      EXPECT_EQ(0, std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)));
+      EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)));
+      EXPECT_EQ(a.material.has_value(), b.material.has_value());
+    }
+  }
+  // Where they are errors, the errors name the line in question.
+  EXPECT_NE(std::get<std::string>([&] {
+              Warnings w;
+              return load(write("e.obj", grid_obj(plain, {{0.9, "v 1 2 x"}})), 4, w);
+            }())
+                .find("'x' is not a number"),
+            std::string::npos);
 }
 
 TEST(Generated, SphereNormalsAreRadial) {

@@ -1,11 +1,14 @@
-// Wavefront OBJ loading: one pass over the memory-mapped file with fast_float
-// for the numbers; MTL files through tinyobjloader's LoadMtl. Every malformed
-// statement is an error naming the file, line and column.
+// Wavefront OBJ loading: the file read in blocks of whole lines, each block
+// parsed in parts on the arena's threads, fast_float for the numbers; MTL
+// files through tinyobjloader's LoadMtl. Every malformed statement is an
+// error naming the file, line and column.
 #include "glint/mesh.hpp"
 
 #include "util/huge_pages.hpp"
 
 #include <fast_float/fast_float.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 #include <tiny_obj_loader.h>
 #include <glm/geometric.hpp>
 
@@ -14,8 +17,10 @@
 #include <unistd.h>
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -30,6 +35,44 @@ bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c 
 class ObjParser {
  public:
   explicit ObjParser(std::string file) : file_(std::move(file)) {}
+
+  // A later part of a block, parsed ahead on another thread before the parts
+  // in front of it are done: then only v, vn, vt, f with positive indices and
+  // the statements that carry nothing are taken, and anything else, any
+  // error included, throws Speculation (the part is parsed again, in order).
+  // Index ranges are checked when the part joins: need_* is how many of each
+  // the parts in front must have defined.
+  struct Speculation {};
+  void speculate() { speculative_ = true; }
+  std::size_t need_positions = 0, need_normals = 0, need_texcoords = 0;
+
+  // Appends a part parsed ahead, whose lines come right after this one's;
+  // false where its indices reach past what this one defined (nothing joined).
+  bool join(const ObjParser& part) {
+    if (part.need_positions > positions.size() || part.need_normals > normals.size() || part.need_texcoords > texcoords)
+      return false;
+    const std::size_t faces = part.corner_position.size() / 3;
+    positions.insert(positions.end(), part.positions.begin(), part.positions.end());
+    normals.insert(normals.end(), part.normals.begin(), part.normals.end());
+    texcoords += part.texcoords;
+    non_finite += part.non_finite;
+    all_normals = all_normals && part.all_normals;
+    if (paired && !part.paired) {
+      paired = false;
+      corner_normal.assign(corner_position.begin(), corner_position.end());
+    }
+    corner_position.insert(corner_position.end(), part.corner_position.begin(), part.corner_position.end());
+    if (!paired) {
+      if (part.paired)
+        corner_normal.insert(corner_normal.end(), part.corner_position.begin(), part.corner_position.end());
+      else
+        corner_normal.insert(corner_normal.end(), part.corner_normal.begin(), part.corner_normal.end());
+    }
+    if (has_groups) face_groups.insert(face_groups.end(), faces, group);
+    if (faces > 0 && first_material.empty() && !current_material.empty()) first_material = current_material;
+    line_ += part.line_;
+    return true;
+  }
 
   // Room for what a typical file of this size holds (a `v` line is about 30
   // bytes, an `f` line about 40); reserved but untouched memory costs nothing.
@@ -77,6 +120,7 @@ class ObjParser {
 
  private:
   [[noreturn]] void fail(std::size_t at, const std::string& what) const {
+    if (speculative_) throw Speculation{};
     throw InputError(file_, what, line_, static_cast<int>(at - line_start_) + 1);
   }
 
@@ -117,8 +161,10 @@ class ObjParser {
     out.emplace_back(v[0], v[1], v[2]);
   }
 
-  // An index of a face corner, resolved to 0-based (negative: relative to the end).
-  std::int32_t index(std::string_view part, std::string_view ref, std::size_t count, const char* what) const {
+  // An index of a face corner, resolved to 0-based (negative: relative to the
+  // end); `need` is raised to what a speculative part needs defined before it.
+  std::int32_t index(std::string_view part, std::string_view ref, std::size_t count, const char* what,
+                     std::size_t& need) const {
     const std::size_t at = static_cast<std::size_t>(ref.data() - text_.data());
     long long value = 0;
     const char* first = part.data();
@@ -126,6 +172,11 @@ class ObjParser {
     if (r.ec != std::errc() || r.ptr != part.data() + part.size())
       fail(at, "'" + std::string(ref) + "' is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
     const auto n = static_cast<long long>(count);
+    if (speculative_) {
+      if (value <= 0 || value > INT32_MAX) throw Speculation{};
+      if (value > n) need = std::max(need, static_cast<std::size_t>(value - n));
+      return static_cast<std::int32_t>(value - 1);
+    }
     if (value == 0 || value > n || value < -n)
       fail(at, std::string(what) + " index " + std::to_string(value) + " is out of range (" + std::to_string(n) +
                    " defined so far)");
@@ -142,19 +193,19 @@ class ObjParser {
       if (vpart.empty())
         fail(static_cast<std::size_t>(tok.data() - text_.data()),
              "face vertex '" + std::string(tok) + "' has no position index");
-      const std::int32_t p = index(vpart, tok, positions.size(), "vertex");
+      const std::int32_t p = index(vpart, tok, positions.size(), "vertex", need_positions);
       std::int32_t n = -1;
       if (s1 != std::string_view::npos) {
         const std::size_t s2 = tok.find('/', s1 + 1);
         const std::string_view tpart =
             tok.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
-        if (!tpart.empty()) index(tpart, tok, texcoords, "texture coordinate");
+        if (!tpart.empty()) index(tpart, tok, texcoords, "texture coordinate", need_texcoords);
         if (s2 != std::string_view::npos) {
           const std::string_view npart = tok.substr(s2 + 1);
           if (npart.empty() || npart.find('/') != std::string_view::npos)
             fail(static_cast<std::size_t>(tok.data() - text_.data()),
                  "'" + std::string(tok) + "' is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
-          n = index(npart, tok, normals.size(), "normal");
+          n = index(npart, tok, normals.size(), "normal", need_normals);
         }
       }
       if (n < 0) all_normals = false;
@@ -191,6 +242,8 @@ class ObjParser {
       ++texcoords;
     } else if (kind == "f") {
       face(pos, end, kind_at);
+    } else if (speculative_ && (kind == "s" || kind == "mtllib" || kind == "usemtl")) {
+      throw Speculation{};  // state that the parts in front decide
     } else if (kind == "s") {
       std::string_view value;
       if (!token(pos, end, value)) fail(kind_at, "'s' needs a smoothing group (a number or off)");
@@ -220,9 +273,56 @@ class ObjParser {
 
   std::string_view text_;  // the lines being parsed
   std::string file_;
+  bool speculative_ = false;
   int line_ = 0;
   std::size_t line_start_ = 0;
 };
+
+// Parses a block of whole lines: the first part in order, the others at the
+// same time ahead on the arena's other threads, each then joined in order or,
+// where its speculation failed, parsed again in order.
+void parse_block(ObjParser& parser, const std::string& file, std::string_view text) {
+  constexpr std::size_t min_part = std::size_t{1} << 18;
+  const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  const std::size_t count = std::min(threads, text.size() / min_part);
+  std::vector<std::string_view> pieces;
+  for (std::size_t k = 0, begin = 0; k < count && begin < text.size(); ++k) {
+    std::size_t end = k + 1 == count ? text.size() : text.find('\n', text.size() * (k + 1) / count);
+    end = end == std::string_view::npos ? text.size() : std::max(end + 1, begin);
+    pieces.push_back(text.substr(begin, end - begin));
+    begin = end;
+  }
+  if (pieces.size() < 2) {
+    parser.parse(text);
+    return;
+  }
+  std::vector<ObjParser> ahead(pieces.size() - 1, ObjParser(file));
+  std::vector<char> failed(ahead.size(), 0);
+  tbb::task_group group;
+  for (std::size_t k = 0; k < ahead.size(); ++k)
+    group.run([&, k] {
+      ahead[k].speculate();
+      try {
+        ahead[k].parse(pieces[k + 1]);
+      } catch (const ObjParser::Speculation&) {
+        failed[k] = 1;
+      }
+    });
+  std::exception_ptr error;
+  try {
+    parser.parse(pieces[0]);
+  } catch (...) {
+    error = std::current_exception();
+  }
+  try {
+    group.wait();
+  } catch (...) {
+    if (!error) error = std::current_exception();
+  }
+  if (error) std::rethrow_exception(error);
+  for (std::size_t k = 0; k < ahead.size(); ++k)
+    if (failed[k] || !parser.join(ahead[k])) parser.parse(pieces[k + 1]);
+}
 
 Material material_from_mtl(const tinyobj::material_t& m) {
   Material mat;
@@ -284,7 +384,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     if (got < 0) throw InputError(file, "cannot read file");
     const std::size_t have = kept + static_cast<std::size_t>(got);
     if (got == 0) {
-      if (have > 0) parser.parse(std::string_view(buffer.data(), have));
+      if (have > 0) parse_block(parser, file, std::string_view(buffer.data(), have));
       break;
     }
     const std::string_view text(buffer.data(), have);
@@ -293,7 +393,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
       kept = have;
       continue;
     }
-    parser.parse(text.substr(0, last_newline + 1));
+    parse_block(parser, file, text.substr(0, last_newline + 1));
     if (parser.bytes() > max_bytes)
       throw InputError(file, "the mesh needs more than the memory limit of " + std::to_string(max_bytes >> 20) +
                                  " MiB (--max-memory)");
