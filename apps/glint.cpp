@@ -237,7 +237,7 @@ int run_terms(const Flags& f) {
   for (std::size_t k = 0; k < glint::all_terms.size(); ++k) {
     const std::string name(glint::to_string(glint::all_terms[k]));
     const std::string file = f.output + "-" + name + ".png";
-    glint::write_image(t.images[k], file);
+    glint::write_image(t.images[k], file, f.threads.value_or(0));
     if (f.floats) glint::write_pfm(t.terms[k], f.output + "-" + name + ".pfm");
     float top[3] = {0, 0, 0};
     for (std::size_t i = 0; i < t.terms[k].rgb.size(); ++i) top[i % 3] = std::max(top[i % 3], t.terms[k].rgb[i]);
@@ -256,14 +256,14 @@ int run_terms(const Flags& f) {
     }
   }
   const glint::Image sum = glint::to_bytes(t.sum);
-  glint::write_image(sum, f.output + "-sum.png");
+  glint::write_image(sum, f.output + "-sum.png", f.threads.value_or(0));
   if (f.floats) glint::write_pfm(t.sum, f.output + "-sum.pfm");
   std::size_t clamped = 0;
   for (std::size_t i = 0; i < sum.rgb.size(); i += 3)
     clamped += sum.rgb[i] != t.render.rgb[i] || sum.rgb[i + 1] != t.render.rgb[i + 1] ||
                sum.rgb[i + 2] != t.render.rgb[i + 2];
   sheet.cells.push_back({sum, "sum\n= the render"});
-  glint::write_image(glint::draw_sheet(sheet), f.output + "-sheet.png");
+  glint::write_image(glint::draw_sheet(sheet), f.output + "-sheet.png", f.threads.value_or(0));
   std::printf("%-16s %-32s %s\n", "sum", "", (f.output + "-sum.png").c_str());
   std::printf("pixels where the rounded sum differs from the render: %zu%s\n", clamped,
               clamped == 0 ? ""
@@ -351,7 +351,7 @@ int run_brdf(const Flags& f) {
       sheet.cells.push_back({glint::render(scene, options), glint::lobe_label(l, lobes)});
       if (interrupted) throw glint::Cancelled();
     }
-    glint::write_image(glint::draw_sheet(sheet), f.output);
+    glint::write_image(glint::draw_sheet(sheet), f.output, f.threads.value_or(0));
   }
   std::printf("wrote %s\n", f.output.c_str());
   return 0;
@@ -381,7 +381,7 @@ int run_sweep(const Flags& f) {
       &warnings);
   print_warnings(warnings);
   if (interrupted) throw glint::Cancelled();
-  glint::write_image(glint::draw_sheet(result.sheet), f.output);
+  glint::write_image(glint::draw_sheet(result.sheet), f.output, f.threads.value_or(0));
   std::printf("wrote %s (%d x %d cells)\n", f.output.c_str(), result.columns, result.rows);
   return 0;
 }
@@ -403,7 +403,7 @@ int run_compare(const Flags& f) {
   for (const glint::Difference& d : c.differences)
     std::printf("%-26s largest difference %3d/255, %zu pixels differ, shown x%d\n", d.label.c_str(), d.max, d.pixels,
                 d.amplify);
-  glint::write_image(glint::draw_sheet(c.sheet), f.output);
+  glint::write_image(glint::draw_sheet(c.sheet), f.output, f.threads.value_or(0));
   std::printf("wrote %s\n", f.output.c_str());
   return 0;
 }
