@@ -81,6 +81,9 @@ class FrameProbe {
 struct GlintTimes {
   double all_ms = 0, one_ms = 0;
   double scaling = 0, machine_arithmetic = 0, machine_memory = 0;
+  // Then each stage's best in further rounds with the stages timed (one
+  // thread, all): vertex stage, setup and binning, tiles (raster and shading).
+  double stages[2][3] = {{1e300, 1e300, 1e300}, {1e300, 1e300, 1e300}};
 };
 GlintTimes glint_ms(const glint::Scene& scene, int frames, int rounds, int threads, glint::Image* all,
                     glint::Image* one) {
@@ -109,6 +112,17 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, int rounds, int threa
   }
   t.scaling = best_one / best_all;
   t.machine_arithmetic = arithmetic.scaling(), t.machine_memory = memory.scaling();
+  for (int r = 0; r < std::max(1, rounds / 4); ++r)
+    for (int all_threads = 0; all_threads < 2; ++all_threads)
+      for (int f = 0; f < 2; ++f) {
+        glint::RenderTimings timings;
+        if (all_threads)
+          all_renderer.render(scene, all_options, *all, &timings);
+        else
+          one_renderer.render(scene, one_options, *one, &timings);
+        const double stage[3] = {timings.geometry, timings.binning, timings.raster + timings.shading};
+        for (int k = 0; k < 3; ++k) t.stages[all_threads][k] = std::min(t.stages[all_threads][k], stage[k]);
+      }
   return t;
 }
 
@@ -214,6 +228,7 @@ int main(int argc, char** argv) {
   const std::string scaling = std::to_string(threads) + "thr/1thr";
   std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %7s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio",
               "1thr_ms", scaling.c_str(), "arith", "memory", "ppm>2");
+  std::vector<std::pair<std::string, GlintTimes>> stage_rows;
   for (const std::string& path : scenes) {
     try {
       const glint::Scene scene = glint::load_scene(path);
@@ -226,6 +241,7 @@ int main(int argc, char** argv) {
       const double fast = times.all_ms, one = times.one_ms;
       std::string name = path.substr(path.find_last_of('/') + 1);
       name = name.substr(0, name.rfind(".json"));
+      stage_rows.emplace_back(name, times);
       std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %6.2fx %9.1f\n", name.c_str(), triangles, mesa,
                   fast, mesa / fast, one, times.scaling, times.machine_arithmetic, times.machine_memory,
                   ppm_over(ours, reference, 2));
@@ -234,6 +250,19 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "glint_vs_mesa: %s: %s\n", path.c_str(), e.what());
       return 1;
     }
+  }
+  std::printf("\nstages, best of %d rounds of two frames timed by stage (ms; 1 thread / %d):\n",
+              std::max(1, rounds / 4), threads);
+  std::printf("%-24s %17s %17s %17s\n", "scene", "vertex", "setup+binning", "tiles");
+  for (const auto& [name, t] : stage_rows) {
+    std::printf("%-24s", name.c_str());
+    for (int k = 0; k < 3; ++k) {
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%.2f/%.2f %.2fx", t.stages[0][k], t.stages[1][k],
+                    t.stages[0][k] / t.stages[1][k]);
+      std::printf(" %17s", cell);
+    }
+    std::printf("\n");
   }
   print_machine_scaling(threads, "after");
 }

@@ -196,6 +196,60 @@ void BM_RasterizeTile(benchmark::State& state) {
 }
 BENCHMARK(BM_RasterizeTile)->Args({2000, 0})->Args({2000, 1});
 
+// Large triangles through one tile (the tile's pixels are items): two that
+// together cover it, drawn as the pipeline draws triangles too large for
+// rasterize_triangles, writing ids or gouraud colors.
+void BM_RasterizeLarge(benchmark::State& state) {
+  const bool gouraud = state.range(0) != 0;
+  constexpr int pixels = glint::raster_tile_size * glint::raster_tile_size;
+  struct Tile {
+    alignas(64) std::uint32_t depth[pixels], ids[pixels], block_max[pixels / 16];
+  };
+  const auto tile = std::make_unique<Tile>();
+  // Counter-clockwise halves of a 300 x 200 pixel quad around the tile at (64, 64), in 1/256 pixel.
+  const std::int64_t quads[2][2][3] = {{{-100, 200, 200}, {-50, -50, 150}}, {{-100, 200, -100}, {-50, 150, 150}}};
+  glint::LargeTriangle triangles[2];
+  float planes[2][5 + 3 * 3];
+  for (int t = 0; t < 2; ++t) {
+    std::int64_t X[3], Y[3];
+    for (int k = 0; k < 3; ++k) X[k] = (64 + quads[t][0][k]) * 256 + 17, Y[k] = (64 + quads[t][1][k]) * 256 + 5;
+    const float z[3] = {0.3f, 0.5f, 0.4f}, oow[3] = {1.0f, 0.5f, 0.8f};
+    glint::RasterDrawn d;
+    glint::set_up_large(X, Y, z, triangles[t], d);
+    const float colors[3][3] = {{1, 0.5f, 0}, {0, 1, 0.5f}, {0.5f, 0, 1}};
+    const float* const varyings[3] = {colors[0], colors[1], colors[2]};
+    glint::triangle_planes(d, oow, varyings, 3, planes[t]);
+    glint::LargeTriangle& lt = triangles[t];
+    lt.tx0 = lt.ty0 = 64;
+    lt.i0 = lt.j0 = 64, lt.i1 = lt.j1 = 127;
+    lt.zmin = 0;
+    lt.value = static_cast<std::uint32_t>(t);
+    if (gouraud) lt.planes = planes[t];
+  }
+  for (auto _ : state) {
+    std::fill(std::begin(tile->depth), std::end(tile->depth), 0xFFFFFFu);
+    std::fill(std::begin(tile->block_max), std::end(tile->block_max), 0xFFFFFFu);
+    for (const glint::LargeTriangle& t : triangles)
+      benchmark::DoNotOptimize(glint::rasterize_large(t, {tile->depth, tile->ids, tile->block_max}));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pixels));
+}
+BENCHMARK(BM_RasterizeLarge)->Arg(0)->Arg(1);
+
+// A covered tile's colors to the image's rows (the tile's pixels are items).
+void BM_WriteTileColors(benchmark::State& state) {
+  constexpr int pixels = glint::raster_tile_size * glint::raster_tile_size;
+  std::vector<std::uint32_t> colors(pixels, 0x00336699u), depth(pixels, 5u);
+  std::vector<std::uint8_t> image(3 * 1920 * glint::raster_tile_size);
+  for (auto _ : state) {
+    glint::write_tile_colors(colors.data(), depth.data(), 0xFFFFFFu, 0, glint::raster_tile_size,
+                             glint::raster_tile_size, image.data(), 3 * 1920);
+    benchmark::DoNotOptimize(image.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pixels));
+}
+BENCHMARK(BM_WriteTileColors);
+
 // The deferred pass's interpolation over a whole covered tile, a triangle
 // every few pixels along a row.
 void BM_InterpolateTile(benchmark::State& state) {
