@@ -645,6 +645,7 @@ class Pipeline {
     std::vector<PhongBatch> batches;
     std::vector<RasterDrawn> drawn;  // what the rasterizer kernel reports, a bin at a time
     std::vector<std::int32_t> pixels;  // phong: the covered pixels, as interpolate_tile lists them
+    std::vector<float> interpolated;   // phong, several materials: their varyings, 6 planes
     bool drew = false;               // a pixel passed the depth test
   };
 
@@ -934,6 +935,42 @@ class Pipeline {
       shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
                    scene_.light_model, in, soa + 6 * n_max);
       for (std::size_t q = 0; q < n; ++q) s.ids[s.pixels[q]] = batch.packed[q];
+      write_colors(s, w, h, out_pixel);
+      return;
+    }
+    if (!floats_ && !show_normals_) {
+      // Several materials, bytes out: interpolated in SIMD all at once, then
+      // each material's pixels gathered, lit and written back.
+      s.interpolated.resize(6 * n_max);
+      float* const all[6] = {&s.interpolated[0],         &s.interpolated[n_max],     &s.interpolated[2 * n_max],
+                             &s.interpolated[3 * n_max], &s.interpolated[4 * n_max], &s.interpolated[5 * n_max]};
+      s.pixels.resize(n_max);
+      const auto stride = static_cast<std::uint32_t>(plane_stride_);
+      const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), stride, tx0, ty0};
+      const std::size_t n = interpolate_tile(interpolate, all, s.pixels.data());
+      PhongBatch* last = nullptr;
+      for (std::size_t q = 0; q < n; ++q) {
+        const auto p = static_cast<std::size_t>(s.pixels[q]);
+        const std::uint32_t k = s.triangles[s.ids[p]].key;
+        PhongBatch& batch = last && last->key == k ? *last : batch_of(k);
+        last = &batch;
+        const std::size_t at = batch.n++;
+        for (int a = 0; a < 6; ++a) batch.soa[a * n_max + at] = all[a][q];
+        batch.pixels[at] = static_cast<std::uint16_t>(p);  // tile_index
+      }
+      for (std::size_t b = 0; b < used; ++b) {
+        PhongBatch& batch = s.batches[b];
+        float* soa = batch.soa.data();
+        const Object& object = scene_.objects[batch.key >> 1];
+        const bool back = batch.key & 1u;
+        KernelInput in{
+            soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
+            true, true};
+        in.packed = batch.packed.data();
+        shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                     scene_.light_model, in, soa + 6 * n_max);
+        for (std::size_t q = 0; q < batch.n; ++q) s.ids[batch.pixels[q]] = batch.packed[q];
+      }
       write_colors(s, w, h, out_pixel);
       return;
     }
