@@ -469,7 +469,8 @@ TEST(Kernels, VertexTransformIsTheScalarDefinitionBitForBit) {
   EXPECT_LT(outside, 900);
 }
 
-// Large triangles across a tile, some crossing it: the kernel against its
+// Large triangles across a tile, some crossing it, some with vertices far
+// outside (edges far too long for 32-bit steps): the kernel against its
 // scalar definition bit for bit (depths, what each pixel got, the blocks'
 // largest depths), over a tile already drawn in, for ids and for gouraud
 // colors; and on a cleared tile, coverage by the fill rule.
@@ -486,6 +487,10 @@ TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
     for (int k = 0; k < 3; ++k) X[k] = tx0 * 256 + coordinate(rng), Y[k] = ty0 * 256 + coordinate(rng);
     if (n % 4 == 0) X[1] = X[0], Y[2] = Y[0];  // edges along a column and a row of samples
     if (n % 4 == 0) X[0] &= ~255, Y[0] &= ~255, X[2] &= ~255, Y[1] &= ~255;
+    if (n % 4 == 1) {  // vertices far outside the viewport (as clipping to the guard band leaves them)
+      X[1] = tx0 * 256 + (X[1] - tx0 * 256) * 4000, Y[2] = ty0 * 256 + (Y[2] - ty0 * 256) * 3000;
+      if (n % 8 == 1) X[0] = tx0 * 256 - (std::int64_t{1} << 29);
+    }
     const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
     if (area == 0) continue;
     if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);  // counter-clockwise
@@ -493,7 +498,6 @@ TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
     LargeTriangle t;
     RasterDrawn d;
     set_up_large(X, Y, z, t, d);
-    ASSERT_TRUE(fits_rasterize_large(t));
     t.tx0 = tx0, t.ty0 = ty0;
     // The box: the triangle's samples within part of the tile.
     const auto ceil_pixel = [](std::int64_t v) { return (v + 255) >> 8; };

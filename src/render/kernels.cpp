@@ -544,7 +544,8 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
 // rasterize_large_scalar, a stamp (a 4 x 4 block, or the rows of one that
 // fill a vector) at a time: each edge's value at the stamp's first pixel in
 // 64 bits decides whether the stamp is inside it, outside, or crossed, and
-// only a crossed edge is tested lane by lane, in 32 bits (fits_rasterize_large).
+// only a crossed edge is tested lane by lane: in 32 bits where its steps
+// across the stamp fit them, else lane by lane in scalar 64 bits.
 bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
   const hn::CappedTag<std::int32_t, 16> di;
   const hn::Rebind<float, decltype(di)> df;
@@ -558,9 +559,13 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
   // Each edge's offsets over a stamp, and their least and largest (at its corners).
   VI off[3];
   std::int64_t low[3], high[3];
+  bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
   for (int k = 0; k < 3; ++k) {
-    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
-                     hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.eb[k]))));
+    const std::int64_t ea = t.ea[k] < 0 ? -t.ea[k] : t.ea[k], eb = t.eb[k] < 0 ? -t.eb[k] : t.eb[k];
+    narrow[k] = 3 * (ea + eb) < (std::int64_t{1} << 30);
+    off[k] = narrow[k] ? hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
+                                 hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.eb[k]))))
+                       : hn::Zero(di);
     const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
     low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down);
     high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down);
@@ -592,8 +597,16 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
         const std::int64_t e = t.ec[k] + t.ea[k] * i + t.eb[k] * j;
         if (e + low[k] >= 0) continue;  // the whole stamp inside this edge
         outside = e + high[k] < 0;
-        // Crossed: here |e| is below 2^30, and so is each sum.
-        inside = hn::And(inside, hn::Gt(hn::Add(hn::Set(di, static_cast<std::int32_t>(e)), off[k]), hn::Set(di, -1)));
+        if (narrow[k]) {  // crossed: here |e| is below 2^30, and so is each sum
+          inside = hn::And(inside, hn::Gt(hn::Add(hn::Set(di, static_cast<std::int32_t>(e)), off[k]), hn::Set(di, -1)));
+          continue;
+        }
+        std::uint64_t bits = 0;
+        for (int l = 0; l < lanes; ++l)
+          bits |= std::uint64_t{e + t.ea[k] * (l & (sw - 1)) + t.eb[k] * (l >> stamp.width_shift) >= 0} << l;
+        std::uint8_t bytes[8];
+        std::memcpy(bytes, &bits, sizeof bytes);
+        inside = hn::And(inside, hn::LoadMaskBits(di, bytes));
       }
       if (outside || hn::AllFalse(di, inside)) continue;
       const VF fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));

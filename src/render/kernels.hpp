@@ -219,15 +219,6 @@ inline void set_up_large(const std::int64_t X[3], const std::int64_t Y[3], const
   t.x0 = d.x0, t.y0 = d.y0;
 }
 
-// Whether rasterize_large takes t: its edge functions step across a 4 x 4
-// block in 32 bits (every edge below 5461 pixels across).
-inline bool fits_rasterize_large(const LargeTriangle& t) noexcept {
-  for (int k = 0; k < 3; ++k)
-    if (3 * ((t.ea[k] < 0 ? -t.ea[k] : t.ea[k]) + (t.eb[k] < 0 ? -t.eb[k] : t.eb[k])) >= (std::int64_t{1} << 30))
-      return false;
-  return true;
-}
-
 // Draws t pixel by pixel with GL_LESS against 24-bit depth, then sets the
 // largest depth of each block it drew in; returns whether a pixel passed.
 // The definition that rasterize_large computes in SIMD, bit for bit.
@@ -267,7 +258,7 @@ inline bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& o
   return any;
 }
 
-// rasterize_large_scalar in SIMD, 4 x 4 blocks a stamp (t must fit).
+// rasterize_large_scalar in SIMD, 4 x 4 blocks a stamp.
 bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
 
 // A tile's packed colors (RGB in the low 24 bits, tile_index order) to its

@@ -806,8 +806,7 @@ class Pipeline {
       large.secondary = layout_.secondary;
     }
     const RasterTarget target{s.depth, s.ids, s.block_max};
-    const bool any =
-        fits_rasterize_large(large) ? rasterize_large(large, target) : rasterize_large_scalar(large, target);
+    const bool any = rasterize_large(large, target);
     s.drew |= any;
     if (!any || colors_in_raster_) s.triangles.pop_back();
   }
