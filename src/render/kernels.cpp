@@ -583,6 +583,15 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
     const auto rows_in = hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1)));
     const VF fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
     const VF zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
+    // Gouraud: each plane's term in dj, the same along the row of stamps
+    // (q, then the primary colors, then the secondary).
+    VF row_terms[7] = {zero, zero, zero, zero, zero, zero, zero};
+    if (t.planes) {
+      const VF dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
+      row_terms[0] = hn::Mul(hn::Set(df, t.planes[4]), dJ);
+      for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
+        row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
+    }
     for (int u = u0 & ~(sw - 1); u <= u1; u += sw) {
       const int block = tile_index(u, v & ~3) >> 4;
       if (out.block_max[block] <= t.zmin) continue;
@@ -621,17 +630,16 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
       hn::Store(hn::IfThenElse(pass, d, old), di, dp);
       VI written = value;
       if (t.planes) {
-        const float* q = t.planes + 2;
-        const VF dI = hn::Sub(fi, hn::Set(df, t.planes[0])), dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
-        const auto at = [&](const float* p) {
-          return hn::Add(hn::Add(hn::Set(df, p[0]), hn::Mul(hn::Set(df, p[1]), dI)), hn::Mul(hn::Set(df, p[2]), dJ));
+        const VF dI = hn::Sub(fi, hn::Set(df, t.planes[0]));
+        const auto at = [&](const float* p, VF dj_term) {
+          return hn::Add(hn::Add(hn::Set(df, p[0]), hn::Mul(hn::Set(df, p[1]), dI)), dj_term);
         };
-        const VF inv = hn::Div(one, at(q));
+        const VF inv = hn::Div(one, at(t.planes + 2, row_terms[0]));
         VI rgb = hn::Zero(di);
         for (int c = 0; c < 3; ++c) {
           const float* pa = t.planes + 5 + 3 * (t.offset + c);
-          VF color = hn::Mul(at(pa), inv);
-          if (t.secondary) color = hn::Add(color, hn::Mul(at(pa + 9), inv));
+          VF color = hn::Mul(at(pa, row_terms[1 + c]), inv);
+          if (t.secondary) color = hn::Add(color, hn::Mul(at(pa + 9, row_terms[4 + c]), inv));
           rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
         }
         written = rgb;
@@ -641,14 +649,15 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
     }
   }
   bool any = false;
-  for (int b = 0; b < raster_tile_size * raster_tile_size / 16; ++b) {
-    if ((drew[b >> 6] >> (b & 63) & 1) == 0) continue;
-    any = true;
-    const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + b * 16;
-    VI m = hn::Load(di, bp);
-    for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
-    out.block_max[b] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
-  }
+  for (int word = 0; word < int(std::size(drew)); ++word)
+    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
+      any = true;
+      const int b = 64 * word + __builtin_ctzll(bits);
+      const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + b * 16;
+      VI m = hn::Load(di, bp);
+      for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
+      out.block_max[b] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+    }
   return any;
 }
 
