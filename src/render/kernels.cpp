@@ -258,6 +258,29 @@ HWY_INLINE StampShape Stamp() {
   return {width, lanes / width, width == 4 ? 2 : width == 2 ? 1 : 0};
 }
 
+// A stamp's lanes: each one's column lx and row ly in it.
+using StampTag = hn::CappedTag<std::int32_t, 16>;
+using StampInt = hn::Vec<StampTag>;
+using StampFloat = hn::Vec<hn::Rebind<float, StampTag>>;
+struct StampLanes {
+  hn::Vec<StampTag> lx, ly;
+};
+HWY_INLINE StampLanes LanesOf(const StampShape& stamp) {
+  const StampTag di;
+  const auto iota = hn::Iota(di, 0);
+  return {hn::And(iota, hn::Set(di, stamp.width - 1)), hn::ShiftRightSame(iota, stamp.width_shift)};
+}
+
+// The largest of 4 x 4 block b's depths (tile_index order), loaded.
+HWY_INLINE std::uint32_t BlockMax(const std::uint32_t* depth, int b) {
+  const StampTag di;
+  const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(depth) + b * 16;
+  auto m = hn::Load(di, bp);
+  for (int k = static_cast<int>(hn::Lanes(di)); k < 16; k += static_cast<int>(hn::Lanes(di)))
+    m = hn::Max(m, hn::Load(di, bp + k));
+  return static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+}
+
 // Sets up one group of lanes triangles (past m, copies of the last).
 HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
   const D df;
@@ -449,15 +472,14 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
 // of the tile); returns whether a pixel passed the depth test.
 HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
                               std::uint32_t id) {
-  const hn::CappedTag<std::int32_t, 16> di;
+  const StampTag di;
   const hn::Rebind<float, decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
   using VF = hn::Vec<decltype(df)>;
   const int lanes = static_cast<int>(hn::Lanes(di));
   const StampShape stamp = Stamp();
-  const int sw = stamp.width, rows = stamp.rows, sw_shift = stamp.width_shift;
-  const VI iota = hn::Iota(di, 0);
-  const VI lx = hn::And(iota, hn::Set(di, sw - 1)), ly = hn::ShiftRightSame(iota, sw_shift);
+  const int sw = stamp.width, rows = stamp.rows;
+  const auto [lx, ly] = LanesOf(stamp);
   VI off[3];
   for (int k = 0; k < 3; ++k)
     off[k] = hn::Add(hn::Mul(lx, hn::Set(di, g.ea[k][l])), hn::Mul(ly, hn::Set(di, g.eb[k][l])));
@@ -529,13 +551,9 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
       }
       hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
       // The block's largest depth: a stamp of 16 holds the whole block.
-      VI m = hn::IfThenElse(pass, d, old);
-      if (lanes < 16) {
-        const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + block * 16;
-        m = hn::Load(di, bp);
-        for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
-      }
-      out.block_max[block] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+      out.block_max[block] =
+          lanes < 16 ? BlockMax(out.depth, block)
+                     : static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElse(pass, d, old))));
     }
   }
   return any;
@@ -547,17 +565,13 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
 // only a crossed edge is tested lane by lane: in 32 bits where its steps
 // across the stamp fit them, else lane by lane in scalar 64 bits.
 bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
-  const hn::CappedTag<std::int32_t, 16> di;
-  const hn::Rebind<float, decltype(di)> df;
-  using VI = hn::Vec<decltype(di)>;
-  using VF = hn::Vec<decltype(df)>;
-  const int lanes = static_cast<int>(hn::Lanes(di));
+  const StampTag di;
+  const hn::Rebind<float, StampTag> df;
   const StampShape stamp = Stamp();
-  const int sw = stamp.width, rows = stamp.rows;
-  const VI iota = hn::Iota(di, 0);
-  const VI lx = hn::And(iota, hn::Set(di, sw - 1)), ly = hn::ShiftRightSame(iota, stamp.width_shift);
+  const int sw = stamp.width, rows = stamp.rows, lanes = sw * rows;
+  const auto [lx, ly] = LanesOf(stamp);
   // Each edge's offsets over a stamp, and their least and largest (at its corners).
-  VI off[3];
+  StampInt off[3];
   std::int64_t low[3], high[3];
   bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
   for (int k = 0; k < 3; ++k) {
@@ -570,24 +584,25 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
     low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down);
     high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down);
   }
-  const VF x0 = hn::Set(df, t.x0), y0 = hn::Set(df, t.y0), z0 = hn::Set(df, t.z0);
-  const VF za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
-  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
-  const VI value = hn::Set(di, static_cast<std::int32_t>(t.value));
+  const StampFloat x0 = hn::Set(df, t.x0), y0 = hn::Set(df, t.y0), z0 = hn::Set(df, t.z0);
+  const StampFloat za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
+  const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f),
+                   half = hn::Set(df, 0.5f);
+  const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
   const int u0 = t.i0 - t.tx0, u1 = t.i1 - t.tx0, v0 = t.j0 - t.ty0, v1 = t.j1 - t.ty0;
   // The blocks this triangle drew in, their largest depths set at the end:
   // until then each block's skip reads its largest depth as it was before.
   std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
   for (int v = v0 & ~(rows - 1); v <= v1; v += rows) {
-    const VI jl = hn::Add(hn::Set(di, v), ly);
+    const StampInt jl = hn::Add(hn::Set(di, v), ly);
     const auto rows_in = hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1)));
-    const VF fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
-    const VF zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
+    const StampFloat fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
+    const StampFloat zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
     // Gouraud: each plane's term in dj, the same along the row of stamps
     // (q, then the primary colors, then the secondary).
-    VF row_terms[7] = {zero, zero, zero, zero, zero, zero, zero};
+    StampFloat row_terms[7] = {zero, zero, zero, zero, zero, zero, zero};
     if (t.planes) {
-      const VF dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
+      const StampFloat dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
       row_terms[0] = hn::Mul(hn::Set(df, t.planes[4]), dJ);
       for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
         row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
@@ -598,7 +613,7 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
       const std::int64_t i = t.tx0 + u, j = t.ty0 + v;
       auto inside = rows_in;
       if (u < u0 || u + sw - 1 > u1) {
-        const VI il = hn::Add(hn::Set(di, u), lx);
+        const StampInt il = hn::Add(hn::Set(di, u), lx);
         inside = hn::And(inside, hn::And(hn::Gt(il, hn::Set(di, u0 - 1)), hn::Lt(il, hn::Set(di, u1 + 1))));
       }
       bool outside = false;
@@ -618,27 +633,27 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
         inside = hn::And(inside, hn::LoadMaskBits(di, bytes));
       }
       if (outside || hn::AllFalse(di, inside)) continue;
-      const VF fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
-      const VF z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
-      const VI d = hn::ConvertTo(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
+      const StampFloat fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
+      const StampFloat z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
+      const StampInt d = hn::ConvertTo(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
       // Depths are below 2^24 and compare alike as signed integers.
       std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(u, v);
       std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(u, v);
-      const VI old = hn::Load(di, dp);
+      const StampInt old = hn::Load(di, dp);
       const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
       if (hn::AllFalse(di, pass)) continue;
       hn::Store(hn::IfThenElse(pass, d, old), di, dp);
-      VI written = value;
+      StampInt written = value;
       if (t.planes) {
-        const VF dI = hn::Sub(fi, hn::Set(df, t.planes[0]));
-        const auto at = [&](const float* p, VF dj_term) {
+        const StampFloat dI = hn::Sub(fi, hn::Set(df, t.planes[0]));
+        const auto at = [&](const float* p, StampFloat dj_term) {
           return hn::Add(hn::Add(hn::Set(df, p[0]), hn::Mul(hn::Set(df, p[1]), dI)), dj_term);
         };
-        const VF inv = hn::Div(one, at(t.planes + 2, row_terms[0]));
-        VI rgb = hn::Zero(di);
+        const StampFloat inv = hn::Div(one, at(t.planes + 2, row_terms[0]));
+        StampInt rgb = hn::Zero(di);
         for (int c = 0; c < 3; ++c) {
           const float* pa = t.planes + 5 + 3 * (t.offset + c);
-          VF color = hn::Mul(at(pa, row_terms[1 + c]), inv);
+          StampFloat color = hn::Mul(at(pa, row_terms[1 + c]), inv);
           if (t.secondary) color = hn::Add(color, hn::Mul(at(pa + 9, row_terms[4 + c]), inv));
           rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
         }
@@ -653,10 +668,7 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
     for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
       any = true;
       const int b = 64 * word + __builtin_ctzll(bits);
-      const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(out.depth) + b * 16;
-      VI m = hn::Load(di, bp);
-      for (int k = lanes; k < 16; k += lanes) m = hn::Max(m, hn::Load(di, bp + k));
-      out.block_max[b] = static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+      out.block_max[b] = BlockMax(out.depth, b);
     }
   return any;
 }
