@@ -57,20 +57,26 @@ print(f"cold thumbnail: glint {g*1000:.0f} ms, f3d {f*1000:.0f} ms: glint {f/g:.
 PY
 
 echo
-echo "== peak memory: 1080p phong render of the 940k-triangle mesh"
-rss=$( { /usr/bin/time -f "%M" build/glint render bench/scenes/bunny-940k-phong.json -o "$out/m.png" ; } 2>&1 | tail -1)
-python3 - "$rss" build/bench/bunny-940k.obj <<'PY'
+echo "== peak memory: 1080p phong render of the 940k-triangle mesh (the largest of 8 runs)"
+# Peak memory varies from run to run (which thread allocates what, whether
+# the kernel finds huge pages): the largest of several runs is the figure.
+rss=""
+for _ in 1 2 3 4 5 6 7 8; do
+  rss="$rss $( { /usr/bin/time -f "%M" build/glint render bench/scenes/bunny-940k-phong.json -o "$out/m.png" ; } 2>&1 | tail -1)"
+done
+python3 - build/bench/bunny-940k.obj $rss <<'PY'
 import sys
-rss_kib = int(sys.argv[1])
+runs = [int(r) for r in sys.argv[2:]]
+rss_kib = max(runs)
 verts = tris = 0
-with open(sys.argv[2]) as f:
+with open(sys.argv[1]) as f:
     for line in f:
         if line.startswith('v '): verts += 1
         elif line.startswith('f '): tris += 1
 mesh = verts * 24 + tris * 12            # positions + normals (float) + indices (uint32)
 frame = 1920 * 1080 * (4 + 4)            # RGBA color + 32-bit depth
-print(f"peak RSS {rss_kib/1024:.1f} MiB; mesh {mesh/2**20:.1f} MiB + framebuffers {frame/2**20:.1f} MiB"
-      f" = {(mesh+frame)/2**20:.1f} MiB; ratio {rss_kib*1024/(mesh+frame):.2f}")
+print(f"peak RSS {rss_kib/1024:.1f} MiB (runs {min(runs)/1024:.1f}-{rss_kib/1024:.1f}); mesh {mesh/2**20:.1f} MiB"
+      f" + framebuffers {frame/2**20:.1f} MiB = {(mesh+frame)/2**20:.1f} MiB; ratio {rss_kib*1024/(mesh+frame):.2f}")
 PY
 
 echo

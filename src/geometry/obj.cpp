@@ -374,7 +374,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   ObjParser parser(file);
   parser.reserve(static_cast<std::size_t>(st.st_size));
   constexpr std::size_t block = std::size_t{1} << 22;
-  std::vector<char> buffer;
+  uninitialized_vector<char> buffer;
   reserve_huge(buffer, std::clamp<std::size_t>(static_cast<std::size_t>(st.st_size) + 1, 4096, block));
   buffer.resize(buffer.capacity());
   std::size_t kept = 0;  // bytes of an unfinished line carried to the next block
@@ -452,6 +452,10 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     const float len = glm::length(n);
     n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
   }
+  // The room reserved from the file's size and not filled.
+  release_unused(mesh.positions);
+  release_unused(mesh.normals);
+  release_unused(mesh.indices);
   if (!parser.first_material.empty())
     mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);
   if (mesh.indices.empty() && warnings) warnings->push_back(file + ": the OBJ file has no faces");

@@ -82,9 +82,10 @@ struct Chunk {
 struct Renderer::Workspace {
   std::vector<std::size_t> vertex_base, face_base;
   std::vector<Mat4> eye_from_object;
-  std::vector<Screen> screen;
-  std::vector<std::uint8_t> outcodes;
-  std::vector<float> varyings;
+  // Written in full by the vertex stage before they are read.
+  uninitialized_vector<Screen> screen;
+  uninitialized_vector<std::uint8_t> outcodes;
+  uninitialized_vector<float> varyings;
   std::vector<float> face_colors;
   std::vector<Chunk> chunks;
   std::unique_ptr<tbb::task_arena> arena;  // kept while the thread count stays
@@ -1070,9 +1071,9 @@ class Pipeline {
   std::vector<std::size_t>&vertex_base_, &face_base_;
   std::size_t vertex_count_ = 0, face_count_ = 0;
   std::vector<Mat4>& eye_from_object_;
-  std::vector<Screen>& screen_;
-  std::vector<std::uint8_t>& outcodes_;
-  std::vector<float>& varyings_;
+  uninitialized_vector<Screen>& screen_;
+  uninitialized_vector<std::uint8_t>& outcodes_;
+  uninitialized_vector<float>& varyings_;
   std::vector<float>& face_colors_;
   std::vector<Chunk>& chunks_;
   std::unique_ptr<tbb::task_arena>& arena_;

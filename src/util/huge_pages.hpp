@@ -7,6 +7,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace glint {
@@ -21,11 +25,49 @@ inline void advise_huge_pages(const void* p, std::size_t bytes) noexcept {
 
 // Reserves room for n elements, the new storage advised for huge pages
 // before anything is written to it.
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
+template <class T, class A>
+void reserve_huge(std::vector<T, A>& v, std::size_t n) {
   if (v.capacity() >= n) return;
   v.reserve(n);
   advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
+
+// Gives the pages of v's room past its elements back to the kernel (they
+// read as zeros if touched again): where a huge page was only partly
+// written, the rest of it stops counting as memory in use.
+template <class T, class A>
+void release_unused(std::vector<T, A>& v) noexcept {
+  constexpr std::uintptr_t page = 4096;
+  const auto data = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t begin = (data + v.size() * sizeof(T) + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (data + v.capacity() * sizeof(T)) & ~(page - 1);
+  if (begin < end) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
+}
+
+// An allocator that leaves trivially constructible elements uninitialized
+// when a vector grows: for buffers written in full before they are read,
+// which then cost no pass of zeros (and take their page faults where they
+// are written, in parallel).
+template <class T>
+struct uninitialized_allocator : std::allocator<T> {
+  using value_type = T;
+  uninitialized_allocator() noexcept = default;
+  template <class U>
+  uninitialized_allocator(const uninitialized_allocator<U>&) noexcept {}
+  template <class U>
+  struct rebind {
+    using other = uninitialized_allocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using uninitialized_vector = std::vector<T, uninitialized_allocator<T>>;
 
 }  // namespace glint
