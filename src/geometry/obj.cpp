@@ -75,7 +75,8 @@ class ObjParser {
   }
 
   // Room for what a typical file of this size holds (a `v` line is about 30
-  // bytes, an `f` line about 40); reserved but untouched memory costs nothing.
+  // bytes, an `f` line about 40); reserved but untouched memory costs nothing,
+  // and what a huge page holds past the parsed mesh is given back after it.
   void reserve(std::size_t bytes) {
     reserve_huge(positions, bytes / 64);
     reserve_huge(normals, bytes / 64);

@@ -263,7 +263,7 @@ using StampTag = hn::CappedTag<std::int32_t, 16>;
 using StampInt = hn::Vec<StampTag>;
 using StampFloat = hn::Vec<hn::Rebind<float, StampTag>>;
 struct StampLanes {
-  hn::Vec<StampTag> lx, ly;
+  StampInt lx, ly;
 };
 HWY_INLINE StampLanes LanesOf(const StampShape& stamp) {
   const StampTag di;

@@ -1045,8 +1045,6 @@ class Pipeline {
     }
   }
 
-  // round(clamp(c, 0, 1) * 255); NaN gives 0.
-
   const Scene& scene_;
   int width_, height_;
   IlluminationModel model_;
