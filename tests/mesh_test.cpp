@@ -220,6 +220,18 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
       {"bad number late", grid_obj(plain, {{0.9, "v 1 2 x"}})},
       {"two errors", grid_obj(plain, {{0.3, "f 1 2"}, {0.9, "v 1 2 x"}})},
       {"zero index late", grid_obj(plain, {{0.8, "f 0 1 2"}})},
+      {"crlf",
+       [&] {
+         std::string text = grid_obj(paired), out;
+         for (const char c : text) out += c == '\n' ? std::string("\r\n") : std::string(1, c);
+         return out;
+       }()},
+      {"no final newline",
+       [&] {
+         std::string text = grid_obj(plain);
+         text.pop_back();
+         return text;
+       }()},
   };
   const auto load = [&](const std::filesystem::path& path, int threads,
                         Warnings& warnings) -> std::variant<Mesh, std::string> {
