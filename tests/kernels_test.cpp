@@ -494,7 +494,8 @@ TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
     const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
     if (area == 0) continue;
     if (area < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);  // counter-clockwise
-    const float z[3] = {depth(rng), depth(rng), depth(rng)};
+    float z[3] = {depth(rng), depth(rng), depth(rng)};
+    if (n % 10 == 3) z[1] = std::numeric_limits<float>::quiet_NaN();  // NaN depths: 0 in both
     LargeTriangle t;
     RasterDrawn d;
     set_up_large(X, Y, z, t, d);
