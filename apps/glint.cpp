@@ -91,15 +91,6 @@ std::vector<glint::SceneOverride> overrides(const Flags& f) {
 
 // The scene an input names: none (the default scene), a scene file or a bare
 // OBJ; -D overrides need a scene file.
-glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes);
-
-// The same on --threads threads (meshes are parsed in parallel).
-glint::Scene load_input_on_threads(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
-  glint::Scene scene;
-  glint::run_on_threads(f.threads.value_or(0), [&] { scene = load_input(f, warnings, max_bytes); });
-  return scene;
-}
-
 glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
   if (!f.defines.empty() && (f.input.empty() || is_obj(f.input)))
     input_error("-D " + f.defines[0] + ": overrides need a scene file (.json); " +
@@ -109,6 +100,13 @@ glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t m
     return glint::scene_for_model(std::make_shared<const glint::Mesh>(glint::load_obj(f.input, &warnings, max_bytes)));
   const auto o = overrides(f);
   return glint::load_scene(f.input, o, &warnings, max_bytes);
+}
+
+// The same on --threads threads (meshes are parsed in parallel).
+glint::Scene load_input_on_threads(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
+  glint::Scene scene;
+  glint::run_on_threads(f.threads.value_or(0), [&] { scene = load_input(f, warnings, max_bytes); });
+  return scene;
 }
 
 glint::RenderOptions render_options(const Flags& f) {

@@ -1,5 +1,6 @@
 // OBJ loading, its errors, and generated meshes with known normals.
 #include "glint/mesh.hpp"
+#include "util/huge_pages.hpp"
 #include "util/threads.hpp"
 
 #include <gtest/gtest.h>
@@ -279,6 +280,37 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
             }())
                 .find("'x' is not a number"),
             std::string::npos);
+}
+
+// The loader's memory helpers: room past a vector's elements given back (its
+// pages read as zeros again, the elements kept); growth without zeros.
+TEST(LargeBuffers, UnusedRoomIsGivenBackAndTheElementsKept) {
+  std::vector<std::uint8_t> v;
+  v.reserve(std::size_t{64} << 12);  // 64 pages
+  v.resize(v.capacity(), 0xAB);
+  v.resize(5000);  // the elements end inside the second page
+  release_unused(v);
+  for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(v[i], 0xAB) << i;
+  const std::uint8_t* room = v.data();
+  const auto first_free = (reinterpret_cast<std::uintptr_t>(room) + v.size() + 4095) & ~std::uintptr_t{4095};
+  const std::size_t from = first_free - reinterpret_cast<std::uintptr_t>(room);
+  const std::size_t to = ((reinterpret_cast<std::uintptr_t>(room) + v.capacity()) & ~std::uintptr_t{4095}) -
+                         reinterpret_cast<std::uintptr_t>(room);
+  ASSERT_LT(from, to);
+  for (std::size_t i = from; i < to; i += 512) ASSERT_EQ(room[i], 0) << i;      // given back: zeros
+  for (std::size_t i = v.size(); i < from; ++i) ASSERT_EQ(room[i], 0xAB) << i;  // the page still in use: kept
+}
+
+TEST(LargeBuffers, UninitializedVectorsGrowWithoutZeros) {
+  uninitialized_vector<std::uint32_t> v;
+  v.reserve(1000);
+  v.resize(1000);
+  std::fill(v.begin(), v.end(), 7u);
+  v.resize(10);
+  v.resize(1000);  // no zeros written over the room
+  EXPECT_EQ(v[999], 7u);
+  v.resize(2000, 3u);  // a value given is written
+  EXPECT_EQ(v[1500], 3u);
 }
 
 TEST(Generated, SphereNormalsAreRadial) {

@@ -1,6 +1,9 @@
 // The renderer: GL's matrices, the fill rule, clipping, depth, threads; and PNG output.
 #include "glint/render.hpp"
 #include "glint/image.hpp"
+#include "glint/threads.hpp"
+
+#include <tbb/task_arena.h>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -20,6 +23,19 @@ namespace {
 void expect_near(const Mat4& a, const Mat4& b, float eps = 1e-5f) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], eps) << "column " << c << " row " << r;
+}
+
+// run_on_threads: glint's parallel work inside it gets that many threads,
+// more than the cores included, and what it throws comes out.
+TEST(Threads, RunOnThreadsSetsTheCountAndRethrows) {
+  int seen = 0;
+  run_on_threads(5, [&] { seen = tbb::this_task_arena::max_concurrency(); });
+  EXPECT_EQ(seen, 5);
+  run_on_threads(1, [&] { seen = tbb::this_task_arena::max_concurrency(); });
+  EXPECT_EQ(seen, 1);
+  run_on_threads(0, [&] { seen = tbb::this_task_arena::max_concurrency(); });
+  EXPECT_EQ(seen, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  EXPECT_THROW(run_on_threads(2, [] { throw InputError("x.obj", "bad"); }), InputError);
 }
 
 TEST(Transform, LookAtIsGluLookAt) {

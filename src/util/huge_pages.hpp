@@ -1,6 +1,7 @@
-// Large buffers backed by huge pages where the kernel allows it: a hint that
-// spares the page faults of a buffer's first writes (in a single-frame run,
-// such as a thumbnail, those faults are a large part of the time).
+// Large buffers: backed by huge pages where the kernel allows it (a hint that
+// spares the page faults of a buffer's first writes; in a single-frame run,
+// such as a thumbnail, those faults are a large part of the time), their
+// unused room given back, and grown without a pass of zeros.
 #pragma once
 
 #include <sys/mman.h>
