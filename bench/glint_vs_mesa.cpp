@@ -23,21 +23,41 @@
 
 namespace {
 
-// Frame-like jobs for the pool, timed as glint's frames are: 512 tasks of
-// pure arithmetic (about 10 ms on one thread, no memory), or 256 tasks that
-// each stream 1 MiB of a 256 MiB buffer in place (independent loads and
-// stores, as many as the memory system takes; far more than the caches hold). Their scaling is what
-// perfectly parallel work of either kind gets from the same threads at the
-// same moment: the ceilings for glint's.
+// Keeps every floating-point unit of a core busy: 128 independent
+// multiply-add chains, vectorized for the widest SIMD the CPU has (AVX-512,
+// AVX2, or SSE2), so that two threads on one core's units (two hardware
+// threads of one physical core) get no more done than one. Returns the sum
+// of two chains, which depends on every step.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+float busy_units(float scale, float step, int seed, int steps) {
+  float a[128];
+  for (int k = 0; k < 128; ++k) a[k] = 1.0f + 0.001f * float(k + seed);
+  for (int i = 0; i < steps; ++i)
+    for (float& x : a) x = x * scale + step;
+  return a[0] + a[127];
+}
+
+// Frame-like jobs for the pool, timed as glint's frames are: 512 tasks that
+// keep the floating-point units busy (about 10 ms on one thread, no memory),
+// or 256 tasks that each stream 1 MiB of a 256 MiB buffer in place
+// (independent loads and stores, as many as the memory system takes; far
+// more than the caches hold). Their scaling is what perfectly parallel work
+// of either kind gets from the same threads at the same moment: the
+// ceilings for glint's.
 class FrameProbe {
  public:
   enum Kind { arithmetic, memory };
   FrameProbe(Kind kind, int threads)
       : kind_(kind), all_(threads), one_(1), data_(kind == memory ? std::size_t{64} << 20 : 512, 1.0f) {}
-  // One round: two jobs on all threads, then two on one; the best of each is kept.
-  void round() {
-    best_all_ = std::min(best_all_, time(all_));
-    best_one_ = std::min(best_one_, time(one_));
+  // One round: two jobs on all threads, then two on one; returns this
+  // round's scaling, and keeps the best time of each.
+  double round() {
+    const double all = time(all_), one = time(one_);
+    best_all_ = std::min(best_all_, all);
+    best_one_ = std::min(best_one_, one);
+    return one / all;
   }
   double scaling() const { return best_one_ / best_all_; }
 
@@ -57,13 +77,8 @@ class FrameProbe {
       });
       return;
     }
-    tbb::parallel_for(0, 512, [&](int task) {
-      float a[16];
-      for (int k = 0; k < 16; ++k) a[k] = 1.0f + 0.001f * float(k + task);
-      for (int i = 0; i < 12000; ++i)
-        for (float& x : a) x = x * scale + step;
-      data_[static_cast<std::size_t>(task)] = a[0] + a[15];
-    });
+    tbb::parallel_for(0, 512,
+                      [&](int task) { data_[static_cast<std::size_t>(task)] = busy_units(scale, step, task, 10000); });
   }
   Kind kind_;
   tbb::task_arena all_, one_;
@@ -72,15 +87,23 @@ class FrameProbe {
   double best_all_ = 1e300, best_one_ = 1e300;
 };
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 // glint's mean frame time on all threads and on one, over `frames` frames
 // each, in alternating rounds of two frames so that a busy neighbour slows
 // both alike. Then its scaling: `rounds` rounds of two frames on all threads,
-// two on one, and the frame probe, each one's best round kept, so that a
+// two on one, and the frame probes, each one's best round kept, so that a
 // neighbour busy in one round (which slows two threads more than one) does not
-// decide it, and the probes say what the machine gave in those same rounds.
+// decide it, and the probes say what the machine gave in those same rounds;
+// and the medians of the rounds' own scalings, which say how often it was so.
 struct GlintTimes {
   double all_ms = 0, one_ms = 0;
   double scaling = 0, machine_arithmetic = 0, machine_memory = 0;
+  double median_scaling = 0, median_arithmetic = 0, median_memory = 0;
   // Then each stage's best in further rounds with the stages timed (one
   // thread, all): vertex stage, setup and binning, tiles (raster and shading).
   double stages[2][3] = {{1e300, 1e300, 1e300}, {1e300, 1e300, 1e300}};
@@ -105,13 +128,18 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, int rounds, int threa
   t.all_ms /= frames, t.one_ms /= frames;
   FrameProbe arithmetic(FrameProbe::arithmetic, threads), memory(FrameProbe::memory, threads);
   double best_all = 1e300, best_one = 1e300;
+  std::vector<double> scalings, arithmetic_scalings, memory_scalings;
   for (int r = 0; r < rounds; ++r) {
-    best_all = std::min(best_all, time(all_renderer, all_options, all, 2) / 2);
-    best_one = std::min(best_one, time(one_renderer, one_options, one, 2) / 2);
-    arithmetic.round(), memory.round();
+    const double all_ms = time(all_renderer, all_options, all, 2) / 2;
+    const double one_ms = time(one_renderer, one_options, one, 2) / 2;
+    best_all = std::min(best_all, all_ms), best_one = std::min(best_one, one_ms);
+    scalings.push_back(one_ms / all_ms);
+    arithmetic_scalings.push_back(arithmetic.round()), memory_scalings.push_back(memory.round());
   }
   t.scaling = best_one / best_all;
   t.machine_arithmetic = arithmetic.scaling(), t.machine_memory = memory.scaling();
+  t.median_scaling = median(scalings);
+  t.median_arithmetic = median(arithmetic_scalings), t.median_memory = median(memory_scalings);
   for (int r = 0; r < std::max(1, rounds / 4); ++r)
     for (int all_threads = 0; all_threads < 2; ++all_threads)
       for (int f = 0; f < 2; ++f) {
@@ -127,7 +155,7 @@ GlintTimes glint_ms(const glint::Scene& scene, int frames, int rounds, int threa
 }
 
 // The machine's own scaling on `threads` threads over one, each thread running
-// the same work alone (best of 5): arithmetic (independent float multiply-adds,
+// the same work alone (best of 5): arithmetic (busy_units: SIMD multiply-adds,
 // no memory) and memory streaming (each thread scaling its own 64 MiB of
 // floats in place, three passes); and the frame probes (best of 10 rounds).
 struct MachineScaling {
@@ -135,16 +163,7 @@ struct MachineScaling {
 };
 MachineScaling machine_scaling(int threads) {
   volatile float seed = 1e-7f;  // read at run time: no loop below is folded away
-  const auto arithmetic = [&](int t) {
-    float a[64];  // enough independent chains to keep every floating-point unit busy
-    const float step = seed, scale = 1.0f - seed;
-    for (int k = 0; k < 64; ++k) a[k] = 1.0f + 0.001f * float(k + t);
-    for (int i = 0; i < 12000000; ++i)
-      for (float& x : a) x = x * scale + step;
-    float sum = 0;
-    for (const float x : a) sum += x;
-    return sum;
-  };
+  const auto arithmetic = [&](int t) { return busy_units(1.0f - seed, seed, t, 20000000); };
   std::vector<std::vector<float>> buffers(static_cast<std::size_t>(threads),
                                           std::vector<float>(std::size_t{16} << 20, 1.0f));
   const auto memory = [&](int t) {
@@ -221,13 +240,14 @@ int main(int argc, char** argv) {
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::printf(
-      "times are means; %dthr/1thr is glint's best of %d rounds of two frames on one thread over its best on all;\n"
-      "arith and memory: the same for frame-like oneTBB jobs (pure arithmetic; memory streaming) in those rounds\n",
+      "times are means; %dthr/1thr is glint's best of %d rounds of two frames on one thread over its best on all,\n"
+      "median the median of the rounds' own ratios; arith and memory: the same (best/median) for frame-like oneTBB\n"
+      "jobs in those rounds (SIMD multiply-adds keeping a core's floating-point units busy; memory streaming)\n",
       threads, rounds);
   print_machine_scaling(threads, "before");
   const std::string scaling = std::to_string(threads) + "thr/1thr";
-  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %7s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms", "ratio",
-              "1thr_ms", scaling.c_str(), "arith", "memory", "ppm>2");
+  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %12s %12s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms",
+              "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "memory", "ppm>2");
   std::vector<std::pair<std::string, GlintTimes>> stage_rows;
   for (const std::string& path : scenes) {
     try {
@@ -242,8 +262,11 @@ int main(int argc, char** argv) {
       std::string name = path.substr(path.find_last_of('/') + 1);
       name = name.substr(0, name.rfind(".json"));
       stage_rows.emplace_back(name, times);
-      std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %6.2fx %9.1f\n", name.c_str(), triangles, mesa,
-                  fast, mesa / fast, one, times.scaling, times.machine_arithmetic, times.machine_memory,
+      char arith[32], memory[32];
+      std::snprintf(arith, sizeof arith, "%.2fx/%.2fx", times.machine_arithmetic, times.median_arithmetic);
+      std::snprintf(memory, sizeof memory, "%.2fx/%.2fx", times.machine_memory, times.median_memory);
+      std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %12s %12s %9.1f\n", name.c_str(), triangles, mesa,
+                  fast, mesa / fast, one, times.scaling, times.median_scaling, arith, memory,
                   ppm_over(ours, reference, 2));
       std::fflush(stdout);
     } catch (const std::exception& e) {
