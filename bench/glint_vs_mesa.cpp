@@ -2,11 +2,12 @@
 //   glint_vs_mesa [--frames N] [--rounds R] SCENE.json...
 // prints each one's mean frame time over N frames, the ratio, glint on one
 // thread, glint's scaling (its best of R rounds on one thread over its best
-// on all) beside what frame-like jobs of pure arithmetic and of memory
-// streaming got in the same rounds, and the pixel agreement (pixels per million differing by more than
-// 2 levels). Before and after the scenes it prints the machine's own scaling
-// on arithmetic, memory streaming and those frame-like jobs: the ceilings
-// that glint's scaling figure meets.
+// on all, the rounds going over every scene in turn) beside what frame-like
+// jobs of arithmetic and of memory streaming got in the same rounds, and the
+// pixel agreement (pixels per million differing by more than 2 levels).
+// Before and after the scenes it prints the machine's own scaling on
+// arithmetic, memory streaming and those frame-like jobs: the ceilings that
+// glint's scaling figure meets.
 #include "reference/gl_reference.hpp"
 
 #include <tbb/parallel_for.h>
@@ -17,26 +18,30 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 namespace {
 
-// Keeps every floating-point unit of a core busy: 128 independent
-// multiply-add chains, vectorized for the widest SIMD the CPU has (AVX-512,
-// AVX2, or SSE2), so that two threads on one core's units (two hardware
-// threads of one physical core) get no more done than one. Returns the sum
-// of two chains, which depends on every step.
+// Keeps every floating-point unit of a core busy: 256 independent
+// multiply-add chains (16 AVX-512 vectors: twice what it takes to cover the
+// units' latency), vectorized for the widest SIMD the CPU has (AVX-512, AVX2,
+// or SSE2), so that two threads on one core's units (two hardware threads
+// of one physical core) get no more done than one. Returns the sum of every
+// chain, so that none is left out.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 float busy_units(float scale, float step, int seed, int steps) {
-  float a[128];
-  for (int k = 0; k < 128; ++k) a[k] = 1.0f + 0.001f * float(k + seed);
+  float a[256];
+  for (int k = 0; k < 256; ++k) a[k] = 1.0f + 0.001f * float(k + seed);
   for (int i = 0; i < steps; ++i)
     for (float& x : a) x = x * scale + step;
-  return a[0] + a[127];
+  float sum = 0;
+  for (const float x : a) sum += x;
+  return sum;
 }
 
 // Frame-like jobs for the pool, timed as glint's frames are: 512 tasks that
@@ -51,15 +56,11 @@ class FrameProbe {
   enum Kind { arithmetic, memory };
   FrameProbe(Kind kind, int threads)
       : kind_(kind), all_(threads), one_(1), data_(kind == memory ? std::size_t{64} << 20 : 512, 1.0f) {}
-  // One round: two jobs on all threads, then two on one; returns this
-  // round's scaling, and keeps the best time of each.
-  double round() {
-    const double all = time(all_), one = time(one_);
-    best_all_ = std::min(best_all_, all);
-    best_one_ = std::min(best_one_, one);
-    return one / all;
-  }
-  double scaling() const { return best_one_ / best_all_; }
+  struct Times {
+    double all, one;
+  };
+  // One round: two jobs on all threads, then two on one.
+  Times round() { return {time(all_), time(one_)}; }
 
  private:
   double time(tbb::task_arena& arena) {
@@ -78,13 +79,12 @@ class FrameProbe {
       return;
     }
     tbb::parallel_for(0, 512,
-                      [&](int task) { data_[static_cast<std::size_t>(task)] = busy_units(scale, step, task, 10000); });
+                      [&](int task) { data_[static_cast<std::size_t>(task)] = busy_units(scale, step, task, 2500); });
   }
   Kind kind_;
   tbb::task_arena all_, one_;
   std::vector<float> data_;
   volatile float seed_ = 1e-7f;  // read at run time: no loop is folded away
-  double best_all_ = 1e300, best_one_ = 1e300;
 };
 
 double median(std::vector<double> v) {
@@ -93,66 +93,91 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// glint's mean frame time on all threads and on one, over `frames` frames
-// each, in alternating rounds of two frames so that a busy neighbour slows
-// both alike. Then its scaling: `rounds` rounds of two frames on all threads,
-// two on one, and the frame probes, each one's best round kept, so that a
-// neighbour busy in one round (which slows two threads more than one) does not
-// decide it, and the probes say what the machine gave in those same rounds;
-// and the medians of the rounds' own scalings, which say how often it was so.
-struct GlintTimes {
-  double all_ms = 0, one_ms = 0;
-  double scaling = 0, machine_arithmetic = 0, machine_memory = 0;
-  double median_scaling = 0, median_arithmetic = 0, median_memory = 0;
-  // Then each stage's best in further rounds with the stages timed (one
-  // thread, all): vertex stage, setup and binning, tiles (raster and shading).
-  double stages[2][3] = {{1e300, 1e300, 1e300}, {1e300, 1e300, 1e300}};
+// A frame probe's rounds: its best-round scaling and the median of the rounds' own.
+class ProbeRounds {
+ public:
+  void add(FrameProbe::Times t) {
+    best_all_ = std::min(best_all_, t.all), best_one_ = std::min(best_one_, t.one);
+    scalings_.push_back(t.one / t.all);
+  }
+  double scaling() const { return best_one_ / best_all_; }
+  double median_scaling() const { return median(scalings_); }
+
+ private:
+  double best_all_ = 1e300, best_one_ = 1e300;
+  std::vector<double> scalings_;
 };
-GlintTimes glint_ms(const glint::Scene& scene, int frames, int rounds, int threads, glint::Image* all,
-                    glint::Image* one) {
-  glint::Renderer all_renderer, one_renderer;  // like the GL context, each keeps its buffers between frames
-  const glint::RenderOptions all_options{}, one_options{.threads = 1};
-  all_renderer.render(scene, all_options, *all);  // warm-up
-  one_renderer.render(scene, one_options, *one);
-  const auto time = [&](glint::Renderer& renderer, const glint::RenderOptions& options, glint::Image* image, int n) {
+
+// glint on one scene: its renderers on all threads and on one, like the GL
+// context each keeping its buffers from frame to frame.
+class GlintBench {
+ public:
+  explicit GlintBench(const glint::Scene& scene) : scene_(scene) {
+    all_.render(scene_, all_options_, all_image_);  // warm-up
+    one_.render(scene_, one_options_, one_image_);
+  }
+  const glint::Image& image() const { return all_image_; }
+
+  // Mean frame times over `frames` frames on all threads and on one, in
+  // alternating rounds of two frames so that a busy neighbour slows both alike.
+  void means(int frames) {
+    for (int done = 0; done < frames;) {
+      const int n = std::min(2, frames - done);
+      for (int f = 0; f < n; ++f) all_ms += frame(all_, all_options_, all_image_);
+      for (int f = 0; f < n; ++f) one_ms += frame(one_, one_options_, one_image_);
+      done += n;
+    }
+    all_ms /= frames, one_ms /= frames;
+  }
+
+  // One round of the scaling: two frames on all threads, two on one, the
+  // faster of each pair kept (the first may find the caches holding another
+  // scene), then the frame probes in the same round.
+  void round(FrameProbe& arithmetic, FrameProbe& memory) {
+    const double all = std::min(frame(all_, all_options_, all_image_), frame(all_, all_options_, all_image_));
+    const double one = std::min(frame(one_, one_options_, one_image_), frame(one_, one_options_, one_image_));
+    best_all_ = std::min(best_all_, all), best_one_ = std::min(best_one_, one);
+    scalings_.push_back(one / all);
+    arithmetic_.add(arithmetic.round()), memory_.add(memory.round());
+  }
+  double scaling() const { return best_one_ / best_all_; }
+  double median_scaling() const { return median(scalings_); }
+  const ProbeRounds& arithmetic() const { return arithmetic_; }
+  const ProbeRounds& memory() const { return memory_; }
+
+  // Each stage's best over `rounds` rounds of two frames with the stages timed
+  // (one thread, all): vertex stage, setup and binning, tiles (raster and shading).
+  void time_stages(int rounds) {
+    for (int r = 0; r < rounds; ++r)
+      for (int all_threads = 0; all_threads < 2; ++all_threads)
+        for (int f = 0; f < 2; ++f) {
+          glint::RenderTimings timings;
+          if (all_threads)
+            all_.render(scene_, all_options_, all_image_, &timings);
+          else
+            one_.render(scene_, one_options_, one_image_, &timings);
+          const double stage[3] = {timings.geometry, timings.binning, timings.raster + timings.shading};
+          for (int k = 0; k < 3; ++k) stages[all_threads][k] = std::min(stages[all_threads][k], stage[k]);
+        }
+  }
+
+  double all_ms = 0, one_ms = 0;
+  double stages[2][3] = {{1e300, 1e300, 1e300}, {1e300, 1e300, 1e300}};
+
+ private:
+  double frame(glint::Renderer& renderer, const glint::RenderOptions& options, glint::Image& image) {
     const auto start = std::chrono::steady_clock::now();
-    for (int f = 0; f < n; ++f) renderer.render(scene, options, *image);
+    renderer.render(scene_, options, image);
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  };
-  GlintTimes t;
-  for (int done = 0; done < frames;) {
-    const int n = std::min(2, frames - done);
-    t.all_ms += time(all_renderer, all_options, all, n), t.one_ms += time(one_renderer, one_options, one, n);
-    done += n;
   }
-  t.all_ms /= frames, t.one_ms /= frames;
-  FrameProbe arithmetic(FrameProbe::arithmetic, threads), memory(FrameProbe::memory, threads);
-  double best_all = 1e300, best_one = 1e300;
-  std::vector<double> scalings, arithmetic_scalings, memory_scalings;
-  for (int r = 0; r < rounds; ++r) {
-    const double all_ms = time(all_renderer, all_options, all, 2) / 2;
-    const double one_ms = time(one_renderer, one_options, one, 2) / 2;
-    best_all = std::min(best_all, all_ms), best_one = std::min(best_one, one_ms);
-    scalings.push_back(one_ms / all_ms);
-    arithmetic_scalings.push_back(arithmetic.round()), memory_scalings.push_back(memory.round());
-  }
-  t.scaling = best_one / best_all;
-  t.machine_arithmetic = arithmetic.scaling(), t.machine_memory = memory.scaling();
-  t.median_scaling = median(scalings);
-  t.median_arithmetic = median(arithmetic_scalings), t.median_memory = median(memory_scalings);
-  for (int r = 0; r < std::max(1, rounds / 4); ++r)
-    for (int all_threads = 0; all_threads < 2; ++all_threads)
-      for (int f = 0; f < 2; ++f) {
-        glint::RenderTimings timings;
-        if (all_threads)
-          all_renderer.render(scene, all_options, *all, &timings);
-        else
-          one_renderer.render(scene, one_options, *one, &timings);
-        const double stage[3] = {timings.geometry, timings.binning, timings.raster + timings.shading};
-        for (int k = 0; k < 3; ++k) t.stages[all_threads][k] = std::min(t.stages[all_threads][k], stage[k]);
-      }
-  return t;
-}
+  const glint::Scene& scene_;
+  glint::Renderer all_, one_;
+  const glint::RenderOptions all_options_{}, one_options_{.threads = 1};
+  glint::Image all_image_, one_image_;
+  double best_all_ = 1e300, best_one_ = 1e300;
+  std::vector<double> scalings_;
+  ProbeRounds arithmetic_, memory_;
+};
 
 // The machine's own scaling on `threads` threads over one, each thread running
 // the same work alone (best of 5): arithmetic (busy_units: SIMD multiply-adds,
@@ -163,7 +188,7 @@ struct MachineScaling {
 };
 MachineScaling machine_scaling(int threads) {
   volatile float seed = 1e-7f;  // read at run time: no loop below is folded away
-  const auto arithmetic = [&](int t) { return busy_units(1.0f - seed, seed, t, 20000000); };
+  const auto arithmetic = [&](int t) { return busy_units(1.0f - seed, seed, t, 8000000); };
   std::vector<std::vector<float>> buffers(static_cast<std::size_t>(threads),
                                           std::vector<float>(std::size_t{16} << 20, 1.0f));
   const auto memory = [&](int t) {
@@ -193,8 +218,9 @@ MachineScaling machine_scaling(int threads) {
   m.arithmetic = threads * a1 / an;
   m.memory = threads * m1 / mn;
   FrameProbe frame_arithmetic(FrameProbe::arithmetic, threads), frame_memory(FrameProbe::memory, threads);
-  for (int r = 0; r < 10; ++r) frame_arithmetic.round(), frame_memory.round();
-  m.frame_arithmetic = frame_arithmetic.scaling(), m.frame_memory = frame_memory.scaling();
+  ProbeRounds arithmetic_rounds, memory_rounds;
+  for (int r = 0; r < 10; ++r) arithmetic_rounds.add(frame_arithmetic.round()), memory_rounds.add(frame_memory.round());
+  m.frame_arithmetic = arithmetic_rounds.scaling(), m.frame_memory = memory_rounds.scaling();
   return m;
 }
 
@@ -240,49 +266,66 @@ int main(int argc, char** argv) {
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::printf(
-      "times are means; %dthr/1thr is glint's best of %d rounds of two frames on one thread over its best on all,\n"
-      "median the median of the rounds' own ratios; arith and memory: the same (best/median) for frame-like oneTBB\n"
-      "jobs in those rounds (SIMD multiply-adds keeping a core's floating-point units busy; memory streaming)\n",
+      "times are means; %dthr/1thr is glint's best of %d rounds (each over every scene in turn, the faster of two\n"
+      "frames) on one thread over its best on all, median the median of the rounds' own ratios; arith and memory:\n"
+      "the same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a core's\n"
+      "floating-point units busy; memory streaming)\n",
       threads, rounds);
   print_machine_scaling(threads, "before");
-  const std::string scaling = std::to_string(threads) + "thr/1thr";
-  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %12s %12s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms",
-              "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "memory", "ppm>2");
-  std::vector<std::pair<std::string, GlintTimes>> stage_rows;
+  // Every scene first, with llvmpipe's frames and glint's means; then the
+  // scaling rounds, each going over every scene in turn, so that a neighbour
+  // busy for a stretch of the run does not decide one scene's figure.
+  struct Row {
+    std::string name;
+    std::size_t triangles = 0;
+    double mesa_ms = 0, ppm = 0;
+    std::unique_ptr<glint::Scene> scene;
+    std::unique_ptr<GlintBench> glint;
+  };
+  std::vector<Row> rows;
   for (const std::string& path : scenes) {
     try {
-      const glint::Scene scene = glint::load_scene(path);
-      std::size_t triangles = 0;
-      for (const auto& o : scene.objects) triangles += o.mesh->triangle_count();
-      double mesa = 0;
-      const glint::Image reference = glint::reference::render_gl_timed(scene, {}, frames, &mesa);
-      glint::Image ours, single;
-      const GlintTimes times = glint_ms(scene, frames, rounds, threads, &ours, &single);
-      const double fast = times.all_ms, one = times.one_ms;
-      std::string name = path.substr(path.find_last_of('/') + 1);
-      name = name.substr(0, name.rfind(".json"));
-      stage_rows.emplace_back(name, times);
-      char arith[32], memory[32];
-      std::snprintf(arith, sizeof arith, "%.2fx/%.2fx", times.machine_arithmetic, times.median_arithmetic);
-      std::snprintf(memory, sizeof memory, "%.2fx/%.2fx", times.machine_memory, times.median_memory);
-      std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %12s %12s %9.1f\n", name.c_str(), triangles, mesa,
-                  fast, mesa / fast, one, times.scaling, times.median_scaling, arith, memory,
-                  ppm_over(ours, reference, 2));
-      std::fflush(stdout);
+      Row row;
+      row.scene = std::make_unique<glint::Scene>(glint::load_scene(path));
+      for (const auto& o : row.scene->objects) row.triangles += o.mesh->triangle_count();
+      const glint::Image reference = glint::reference::render_gl_timed(*row.scene, {}, frames, &row.mesa_ms);
+      row.glint = std::make_unique<GlintBench>(*row.scene);
+      row.glint->means(frames);
+      row.ppm = ppm_over(row.glint->image(), reference, 2);
+      row.name = path.substr(path.find_last_of('/') + 1);
+      row.name = row.name.substr(0, row.name.rfind(".json"));
+      rows.push_back(std::move(row));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "glint_vs_mesa: %s: %s\n", path.c_str(), e.what());
       return 1;
     }
   }
+  FrameProbe arithmetic(FrameProbe::arithmetic, threads), memory(FrameProbe::memory, threads);
+  for (int r = 0; r < rounds; ++r)
+    for (Row& row : rows) row.glint->round(arithmetic, memory);
+  for (Row& row : rows) row.glint->time_stages(std::max(1, rounds / 4));
+
+  const std::string scaling = std::to_string(threads) + "thr/1thr";
+  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %12s %12s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms",
+              "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "memory", "ppm>2");
+  for (const Row& row : rows) {
+    const GlintBench& g = *row.glint;
+    char arith[32], mem[32];
+    std::snprintf(arith, sizeof arith, "%.2fx/%.2fx", g.arithmetic().scaling(), g.arithmetic().median_scaling());
+    std::snprintf(mem, sizeof mem, "%.2fx/%.2fx", g.memory().scaling(), g.memory().median_scaling());
+    std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %12s %12s %9.1f\n", row.name.c_str(), row.triangles,
+                row.mesa_ms, g.all_ms, row.mesa_ms / g.all_ms, g.one_ms, g.scaling(), g.median_scaling(), arith, mem,
+                row.ppm);
+  }
   std::printf("\nstages, best of %d rounds of two frames timed by stage (ms; 1 thread / %d):\n",
               std::max(1, rounds / 4), threads);
   std::printf("%-24s %17s %17s %17s\n", "scene", "vertex", "setup+binning", "tiles");
-  for (const auto& [name, t] : stage_rows) {
-    std::printf("%-24s", name.c_str());
+  for (const Row& row : rows) {
+    std::printf("%-24s", row.name.c_str());
     for (int k = 0; k < 3; ++k) {
+      const double one = row.glint->stages[0][k], all = row.glint->stages[1][k];
       char cell[64];
-      std::snprintf(cell, sizeof cell, "%.2f/%.2f %.2fx", t.stages[0][k], t.stages[1][k],
-                    t.stages[0][k] / t.stages[1][k]);
+      std::snprintf(cell, sizeof cell, "%.2f/%.2f %.2fx", one, all, one / all);
       std::printf(" %17s", cell);
     }
     std::printf("\n");
