@@ -44,18 +44,35 @@ float busy_units(float scale, float step, int seed, int steps) {
   return sum;
 }
 
-// Frame-like jobs for the pool, timed as glint's frames are: 512 tasks that
-// keep the floating-point units busy (about 10 ms on one thread, no memory),
-// or 256 tasks that each stream 1 MiB of a 256 MiB buffer in place
-// (independent loads and stores, as many as the memory system takes; far
-// more than the caches hold). Their scaling is what perfectly parallel work
-// of either kind gets from the same threads at the same moment: the
-// ceilings for glint's.
+// x[i] = x[i] * scale + step over n floats, `passes` times: independent loads
+// and stores, in the same SIMD as busy_units.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void scale_in_place(float* x, std::size_t n, float scale, float step, int passes) {
+  for (int p = 0; p < passes; ++p)
+    for (std::size_t i = 0; i < n; ++i) x[i] = x[i] * scale + step;
+}
+
+// Frame-like jobs for the pool, timed as glint's frames are, each about 10
+// ms on one thread: 512 tasks that keep the floating-point units busy (no
+// memory); 512 tasks that each stream through their thread's own 256 KiB
+// four times (held in its core's caches, as glint's tiles are); or 256
+// tasks that each stream 1 MiB of a 256 MiB buffer in place (as many loads
+// and stores as the memory system takes; far more than the caches hold).
+// Their scaling is what perfectly parallel work of each kind gets from the
+// same threads at the same moment: the ceilings for glint's.
 class FrameProbe {
  public:
-  enum Kind { arithmetic, memory };
+  enum Kind { arithmetic, cache, memory };
   FrameProbe(Kind kind, int threads)
-      : kind_(kind), all_(threads), one_(1), data_(kind == memory ? std::size_t{64} << 20 : 512, 1.0f) {}
+      : kind_(kind),
+        all_(threads),
+        one_(1),
+        data_(kind == memory  ? std::size_t{64} << 20
+              : kind == cache ? cache_floats * static_cast<std::size_t>(threads)
+                              : 512,
+              1.0f) {}
   struct Times {
     double all, one;
   };
@@ -63,6 +80,7 @@ class FrameProbe {
   Times round() { return {time(all_), time(one_)}; }
 
  private:
+  static constexpr std::size_t cache_floats = 64 << 10;  // 256 KiB a thread
   double time(tbb::task_arena& arena) {
     const auto start = std::chrono::steady_clock::now();
     arena.execute([&] { job(), job(); });
@@ -73,13 +91,17 @@ class FrameProbe {
     if (kind_ == memory) {
       tbb::parallel_for(0, 256, [&](int task) {
         const std::size_t slice = data_.size() / 256;
-        for (float *x = &data_[slice * static_cast<std::size_t>(task)], *end = x + slice; x != end; ++x)
-          *x = *x * scale + step;  // no chain from one element to the next
+        scale_in_place(&data_[slice * static_cast<std::size_t>(task)], slice, scale, step, 1);
       });
-      return;
+    } else if (kind_ == cache) {
+      tbb::parallel_for(0, 512, [&](int) {
+        const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+        scale_in_place(&data_[slot * cache_floats], cache_floats, scale, step, 4);
+      });
+    } else {
+      tbb::parallel_for(0, 512,
+                        [&](int task) { data_[static_cast<std::size_t>(task)] = busy_units(scale, step, task, 2500); });
     }
-    tbb::parallel_for(0, 512,
-                      [&](int task) { data_[static_cast<std::size_t>(task)] = busy_units(scale, step, task, 2500); });
   }
   Kind kind_;
   tbb::task_arena all_, one_;
@@ -108,6 +130,17 @@ class ProbeRounds {
   std::vector<double> scalings_;
 };
 
+// The three frame probes, run in turn in each round.
+struct Probes {
+  static constexpr int kinds = 3;
+  explicit Probes(int threads)
+      : arithmetic(FrameProbe::arithmetic, threads),
+        cache(FrameProbe::cache, threads),
+        memory(FrameProbe::memory, threads) {}
+  FrameProbe& operator[](int k) { return k == 0 ? arithmetic : k == 1 ? cache : memory; }
+  FrameProbe arithmetic, cache, memory;
+};
+
 // glint on one scene: its renderers on all threads and on one, like the GL
 // context each keeping its buffers from frame to frame.
 class GlintBench {
@@ -133,17 +166,17 @@ class GlintBench {
   // One round of the scaling: two frames on all threads, two on one, the
   // faster of each pair kept (the first may find the caches holding another
   // scene), then the frame probes in the same round.
-  void round(FrameProbe& arithmetic, FrameProbe& memory) {
+  void round(Probes& probes) {
     const double all = std::min(frame(all_, all_options_, all_image_), frame(all_, all_options_, all_image_));
     const double one = std::min(frame(one_, one_options_, one_image_), frame(one_, one_options_, one_image_));
     best_all_ = std::min(best_all_, all), best_one_ = std::min(best_one_, one);
     scalings_.push_back(one / all);
-    arithmetic_.add(arithmetic.round()), memory_.add(memory.round());
+    for (int k = 0; k < Probes::kinds; ++k) probe_rounds_[k].add(probes[k].round());
   }
   double scaling() const { return best_one_ / best_all_; }
   double median_scaling() const { return median(scalings_); }
-  const ProbeRounds& arithmetic() const { return arithmetic_; }
-  const ProbeRounds& memory() const { return memory_; }
+  // Probe k's rounds (Probes' order: arithmetic, cache, memory).
+  const ProbeRounds& probe(int k) const { return probe_rounds_[k]; }
 
   // Each stage's best over `rounds` rounds of two frames with the stages timed
   // (one thread, all): vertex stage, setup and binning, tiles (raster and shading).
@@ -176,7 +209,7 @@ class GlintBench {
   glint::Image all_image_, one_image_;
   double best_all_ = 1e300, best_one_ = 1e300;
   std::vector<double> scalings_;
-  ProbeRounds arithmetic_, memory_;
+  ProbeRounds probe_rounds_[Probes::kinds];
 };
 
 // The machine's own scaling on `threads` threads over one, each thread running
@@ -184,7 +217,7 @@ class GlintBench {
 // no memory) and memory streaming (each thread scaling its own 64 MiB of
 // floats in place, three passes); and the frame probes (best of 10 rounds).
 struct MachineScaling {
-  double arithmetic = 0, memory = 0, frame_arithmetic = 0, frame_memory = 0;
+  double arithmetic = 0, memory = 0, frames[Probes::kinds] = {};
 };
 MachineScaling machine_scaling(int threads) {
   volatile float seed = 1e-7f;  // read at run time: no loop below is folded away
@@ -193,9 +226,7 @@ MachineScaling machine_scaling(int threads) {
                                           std::vector<float>(std::size_t{16} << 20, 1.0f));
   const auto memory = [&](int t) {
     std::vector<float>& b = buffers[static_cast<std::size_t>(t)];
-    const float scale = 1.0f - seed, step = seed;
-    for (int pass = 0; pass < 3; ++pass)
-      for (float& x : b) x = x * scale + step;  // no chain from one element to the next
+    scale_in_place(b.data(), b.size(), 1.0f - seed, seed, 3);
     return b[b.size() / 2];
   };
   const auto best_ms = [&](auto work, int n) {
@@ -217,10 +248,11 @@ MachineScaling machine_scaling(int threads) {
   const double m1 = best_ms(memory, 1), mn = best_ms(memory, threads);
   m.arithmetic = threads * a1 / an;
   m.memory = threads * m1 / mn;
-  FrameProbe frame_arithmetic(FrameProbe::arithmetic, threads), frame_memory(FrameProbe::memory, threads);
-  ProbeRounds arithmetic_rounds, memory_rounds;
-  for (int r = 0; r < 10; ++r) arithmetic_rounds.add(frame_arithmetic.round()), memory_rounds.add(frame_memory.round());
-  m.frame_arithmetic = arithmetic_rounds.scaling(), m.frame_memory = memory_rounds.scaling();
+  Probes probes(threads);
+  ProbeRounds rounds[Probes::kinds];
+  for (int r = 0; r < 10; ++r)
+    for (int k = 0; k < Probes::kinds; ++k) rounds[k].add(probes[k].round());
+  for (int k = 0; k < Probes::kinds; ++k) m.frames[k] = rounds[k].scaling();
   return m;
 }
 
@@ -228,8 +260,8 @@ void print_machine_scaling(int threads, const char* when) {
   const MachineScaling m = machine_scaling(threads);
   std::printf(
       "machine scaling %s (%d threads over 1): arithmetic %.2fx and memory %.2fx (each thread the same work), "
-      "frame-like oneTBB jobs %.2fx and %.2fx\n",
-      when, threads, m.arithmetic, m.memory, m.frame_arithmetic, m.frame_memory);
+      "frame-like oneTBB jobs %.2fx, %.2fx and %.2fx (arithmetic, cache, memory)\n",
+      when, threads, m.arithmetic, m.memory, m.frames[0], m.frames[1], m.frames[2]);
   std::fflush(stdout);
 }
 
@@ -267,9 +299,9 @@ int main(int argc, char** argv) {
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::printf(
       "times are means; %dthr/1thr is glint's best of %d rounds (each over every scene in turn, the faster of two\n"
-      "frames) on one thread over its best on all, median the median of the rounds' own ratios; arith and memory:\n"
-      "the same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a core's\n"
-      "floating-point units busy; memory streaming)\n",
+      "frames) on one thread over its best on all, median the median of the rounds' own ratios; arith, cache and\n"
+      "memory: the same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a\n"
+      "core's floating-point units busy; streaming 256 KiB a thread, in its caches; streaming memory)\n",
       threads, rounds);
   print_machine_scaling(threads, "before");
   // Every scene first, with llvmpipe's frames and glint's means; then the
@@ -300,22 +332,24 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  FrameProbe arithmetic(FrameProbe::arithmetic, threads), memory(FrameProbe::memory, threads);
+  Probes probes(threads);
   for (int r = 0; r < rounds; ++r)
-    for (Row& row : rows) row.glint->round(arithmetic, memory);
+    for (Row& row : rows) row.glint->round(probes);
   for (Row& row : rows) row.glint->time_stages(std::max(1, rounds / 4));
 
   const std::string scaling = std::to_string(threads) + "thr/1thr";
-  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %12s %12s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms",
-              "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "memory", "ppm>2");
+  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %12s %12s %12s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms",
+              "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "cache", "memory", "ppm>2");
   for (const Row& row : rows) {
     const GlintBench& g = *row.glint;
-    char arith[32], mem[32];
-    std::snprintf(arith, sizeof arith, "%.2fx/%.2fx", g.arithmetic().scaling(), g.arithmetic().median_scaling());
-    std::snprintf(mem, sizeof mem, "%.2fx/%.2fx", g.memory().scaling(), g.memory().median_scaling());
-    std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx %12s %12s %9.1f\n", row.name.c_str(), row.triangles,
-                row.mesa_ms, g.all_ms, row.mesa_ms / g.all_ms, g.one_ms, g.scaling(), g.median_scaling(), arith, mem,
-                row.ppm);
+    std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx", row.name.c_str(), row.triangles, row.mesa_ms,
+                g.all_ms, row.mesa_ms / g.all_ms, g.one_ms, g.scaling(), g.median_scaling());
+    for (int k = 0; k < Probes::kinds; ++k) {
+      char cell[32];
+      std::snprintf(cell, sizeof cell, "%.2fx/%.2fx", g.probe(k).scaling(), g.probe(k).median_scaling());
+      std::printf(" %12s", cell);
+    }
+    std::printf(" %9.1f\n", row.ppm);
   }
   std::printf("\nstages, best of %d rounds of two frames timed by stage (ms; 1 thread / %d):\n",
               std::max(1, rounds / 4), threads);
