@@ -54,6 +54,11 @@ void scale_in_place(float* x, std::size_t n, float scale, float step, int passes
     for (std::size_t i = 0; i < n; ++i) x[i] = x[i] * scale + step;
 }
 
+// One round's times (ms) of the same work on all threads and on one.
+struct RoundTimes {
+  double all, one;
+};
+
 // Frame-like jobs for the pool, timed as glint's frames are, each about 10
 // ms on one thread: 512 tasks that keep the floating-point units busy (no
 // memory); 512 tasks that each stream through their thread's own 256 KiB
@@ -61,7 +66,7 @@ void scale_in_place(float* x, std::size_t n, float scale, float step, int passes
 // tasks that each stream 1 MiB of a 256 MiB buffer in place (as many loads
 // and stores as the memory system takes; far more than the caches hold).
 // Their scaling is what perfectly parallel work of each kind gets from the
-// same threads at the same moment: the ceilings for glint's.
+// same threads at the same moment: yardsticks for glint's.
 class FrameProbe {
  public:
   enum Kind { arithmetic, cache, memory };
@@ -73,11 +78,8 @@ class FrameProbe {
               : kind == cache ? cache_floats * static_cast<std::size_t>(threads)
                               : 512,
               1.0f) {}
-  struct Times {
-    double all, one;
-  };
   // One round: two jobs on all threads, then two on one.
-  Times round() { return {time(all_), time(one_)}; }
+  RoundTimes round() { return {time(all_), time(one_)}; }
 
  private:
   static constexpr std::size_t cache_floats = 64 << 10;  // 256 KiB a thread
@@ -115,10 +117,11 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// A frame probe's rounds: its best-round scaling and the median of the rounds' own.
-class ProbeRounds {
+// Rounds of the same work on all threads and on one: the scaling of the best
+// rounds, and the median of the rounds' own.
+class Rounds {
  public:
-  void add(FrameProbe::Times t) {
+  void add(RoundTimes t) {
     best_all_ = std::min(best_all_, t.all), best_one_ = std::min(best_one_, t.one);
     scalings_.push_back(t.one / t.all);
   }
@@ -169,14 +172,12 @@ class GlintBench {
   void round(Probes& probes) {
     const double all = std::min(frame(all_, all_options_, all_image_), frame(all_, all_options_, all_image_));
     const double one = std::min(frame(one_, one_options_, one_image_), frame(one_, one_options_, one_image_));
-    best_all_ = std::min(best_all_, all), best_one_ = std::min(best_one_, one);
-    scalings_.push_back(one / all);
+    rounds_.add({all, one});
     for (int k = 0; k < Probes::kinds; ++k) probe_rounds_[k].add(probes[k].round());
   }
-  double scaling() const { return best_one_ / best_all_; }
-  double median_scaling() const { return median(scalings_); }
+  const Rounds& rounds() const { return rounds_; }
   // Probe k's rounds (Probes' order: arithmetic, cache, memory).
-  const ProbeRounds& probe(int k) const { return probe_rounds_[k]; }
+  const Rounds& probe(int k) const { return probe_rounds_[k]; }
 
   // Each stage's best over `rounds` rounds of two frames with the stages timed
   // (one thread, all): vertex stage, setup and binning, tiles (raster and shading).
@@ -207,9 +208,7 @@ class GlintBench {
   glint::Renderer all_, one_;
   const glint::RenderOptions all_options_{}, one_options_{.threads = 1};
   glint::Image all_image_, one_image_;
-  double best_all_ = 1e300, best_one_ = 1e300;
-  std::vector<double> scalings_;
-  ProbeRounds probe_rounds_[Probes::kinds];
+  Rounds rounds_, probe_rounds_[Probes::kinds];
 };
 
 // The machine's own scaling on `threads` threads over one, each thread running
@@ -249,7 +248,7 @@ MachineScaling machine_scaling(int threads) {
   m.arithmetic = threads * a1 / an;
   m.memory = threads * m1 / mn;
   Probes probes(threads);
-  ProbeRounds rounds[Probes::kinds];
+  Rounds rounds[Probes::kinds];
   for (int r = 0; r < 10; ++r)
     for (int k = 0; k < Probes::kinds; ++k) rounds[k].add(probes[k].round());
   for (int k = 0; k < Probes::kinds; ++k) m.frames[k] = rounds[k].scaling();
@@ -343,7 +342,7 @@ int main(int argc, char** argv) {
   for (const Row& row : rows) {
     const GlintBench& g = *row.glint;
     std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx", row.name.c_str(), row.triangles, row.mesa_ms,
-                g.all_ms, row.mesa_ms / g.all_ms, g.one_ms, g.scaling(), g.median_scaling());
+                g.all_ms, row.mesa_ms / g.all_ms, g.one_ms, g.rounds().scaling(), g.rounds().median_scaling());
     for (int k = 0; k < Probes::kinds; ++k) {
       char cell[32];
       std::snprintf(cell, sizeof cell, "%.2fx/%.2fx", g.probe(k).scaling(), g.probe(k).median_scaling());
