@@ -2,12 +2,13 @@
 //   glint_vs_mesa [--frames N] [--rounds R] SCENE.json...
 // prints each one's mean frame time over N frames, the ratio, glint on one
 // thread, glint's scaling (its best of R rounds on one thread over its best
-// on all, the rounds going over every scene in turn) beside what frame-like
-// jobs of arithmetic and of memory streaming got in the same rounds, and the
+// on all, the rounds going over every scene in turn; and the median of the
+// rounds' own ratios) beside what frame-like jobs (arithmetic, streaming in
+// each core's caches, streaming memory) got in the same rounds, and the
 // pixel agreement (pixels per million differing by more than 2 levels).
 // Before and after the scenes it prints the machine's own scaling on
-// arithmetic, memory streaming and those frame-like jobs: the ceilings that
-// glint's scaling figure meets.
+// arithmetic, memory streaming and those frame-like jobs: yardsticks for
+// glint's scaling figure.
 #include "reference/gl_reference.hpp"
 
 #include <tbb/parallel_for.h>
