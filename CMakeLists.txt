@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(glint VERSION 0.1.0 LANGUAGES CXX)
+project(glint VERSION 0.2.0 LANGUAGES CXX
+  DESCRIPTION "Phong and Blinn-Phong local illumination, rendered exactly as OpenGL's fixed-function pipeline")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -9,24 +10,44 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(UNIX)
+  set(glint_default_platform posix)
+else()
+  set(glint_default_platform portable)
+endif()
 option(GLINT_WERROR "Treat warnings as errors" OFF)
 option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(GLINT_TESTS "Build the test suite (needs GoogleTest and OSMesa)" ON)
+option(GLINT_THREADS "Render, load and encode on several threads (oneTBB); OFF: serial, the same pixels" ON)
+option(GLINT_TEACH "Build glint::teach (plots and sheets; cairo, FreeType) and the CLI's teaching commands" ON)
+option(GLINT_CLI "Build the glint command line" ON)
+option(GLINT_TESTS "Build the test suite (GoogleTest)" ON)
+option(GLINT_REFERENCE "Build the Mesa reference: conformance tests and benchmarks (OSMesa)" ON)
 option(GLINT_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+set(GLINT_PLATFORM ${glint_default_platform} CACHE STRING "The platform layer: posix or portable (standard C++ alone)")
+set_property(CACHE GLINT_PLATFORM PROPERTY STRINGS posix portable)
+if(NOT GLINT_PLATFORM MATCHES "^(posix|portable)$")
+  message(FATAL_ERROR "GLINT_PLATFORM must be posix or portable, not '${GLINT_PLATFORM}'")
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
-find_package(Threads REQUIRED)
 pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
-pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
 pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-ft freetype2)
-find_package(TBB REQUIRED)
+if(GLINT_THREADS)
+  find_package(TBB REQUIRED)
+endif()
+if(GLINT_TEACH)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-ft freetype2)
+endif()
 include(cmake/teapot.cmake)
 
-# Warnings and sanitizers travel on an INTERFACE target.
+# Warnings and sanitizers travel on an INTERFACE target (not installed: a
+# consumer's warnings are its own).
 add_library(glint_warnings INTERFACE)
 target_compile_options(glint_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${GLINT_WERROR}>:-Werror>
@@ -43,7 +64,8 @@ if(GLINT_SANITIZE)
   target_link_options(glint_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-add_library(glint_lib
+# glint::core: scenes, geometry, shading, rendering, images.
+add_library(glint_core
   src/shading/shading.cpp
   src/shading/presets.cpp
   src/geometry/mesh.cpp
@@ -56,25 +78,61 @@ add_library(glint_lib
   src/render/render.cpp
   src/render/kernels.cpp
   src/image/image.cpp
-  src/teach/canvas.cpp
-  src/teach/sheet.cpp
-  src/teach/terms.cpp
-  src/teach/lobe.cpp
-  src/teach/sweep.cpp
-  src/util/threads.cpp)
-set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
-# The kernels compute what the scalar code computes, bit for bit where they
-# say so: no products and sums fused into FMAs behind their back.
-set_source_files_properties(src/render/kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_include_directories(glint_lib PUBLIC include PRIVATE src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(glint_lib
-  PUBLIC PkgConfig::GLM glint_warnings
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG Threads::Threads PkgConfig::HWY TBB::tbb
-  PkgConfig::CAIRO)
+  src/render/terms.cpp
+  src/util/threads.cpp
+  src/util/version.cpp
+  src/platform/${GLINT_PLATFORM}.cpp)
+add_library(glint::core ALIAS glint_core)
+set_target_properties(glint_core PROPERTIES OUTPUT_NAME glint EXPORT_NAME core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# The renderer computes what its scalar definitions compute, bit for bit, on
+# every CPU: no products and sums fused into FMAs behind its back (GCC fuses
+# by default on aarch64, clang wherever the target has FMA).
+target_compile_options(glint_core PRIVATE -ffp-contract=off)
+# Internal headers (src/, the tests) read GLINT_THREADS; the public ones do not.
+target_compile_definitions(glint_core PUBLIC $<BUILD_INTERFACE:GLINT_THREADS=$<BOOL:${GLINT_THREADS}>>)
+target_include_directories(glint_core
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(glint_core
+  PUBLIC PkgConfig::GLM $<BUILD_INTERFACE:glint_warnings>
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG PkgConfig::HWY
+  $<$<BOOL:${GLINT_THREADS}>:TBB::tbb>)
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/glint/version.hpp @ONLY)
+target_include_directories(glint_core PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 
-add_executable(glint_cli apps/glint.cpp)
-set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(glint_cli PRIVATE glint_lib PkgConfig::CLI11)
+set(glint_targets glint_core)
+set(glint_pc_libs "-lglint")
+if(GLINT_TEACH)
+  # glint::teach: the teaching pictures (BRDF plots, sheets, sweeps).
+  add_library(glint_teach
+    src/teach/canvas.cpp
+    src/teach/sheet.cpp
+    src/teach/lobe.cpp
+    src/teach/sweep.cpp)
+  add_library(glint::teach ALIAS glint_teach)
+  set_target_properties(glint_teach PROPERTIES OUTPUT_NAME glint-teach EXPORT_NAME teach
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  target_compile_options(glint_teach PRIVATE -ffp-contract=off)
+  target_include_directories(glint_teach PRIVATE src)
+  target_link_libraries(glint_teach PUBLIC glint_core PRIVATE $<BUILD_INTERFACE:glint_warnings> PkgConfig::CAIRO)
+  list(APPEND glint_targets glint_teach)
+  set(glint_pc_libs "-lglint-teach -lglint")
+endif()
+
+if(GLINT_CLI)
+  if(NOT GLINT_TEACH)
+    message(FATAL_ERROR "The CLI's teaching commands need glint::teach: GLINT_CLI=ON needs GLINT_TEACH=ON")
+  endif()
+  add_executable(glint_cli apps/glint.cpp)
+  pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
+  set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(glint_cli PRIVATE src)
+  target_link_libraries(glint_cli PRIVATE glint_core glint_teach glint_warnings PkgConfig::CLI11)
+  install(TARGETS glint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+include(cmake/install.cmake)
 
 if(GLINT_FUZZ)
   add_subdirectory(tests/fuzz)
@@ -83,5 +141,7 @@ endif()
 if(GLINT_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  add_subdirectory(bench)
+  if(GLINT_REFERENCE AND GLINT_THREADS)
+    add_subdirectory(bench)
+  endif()
 endif()

@@ -8,9 +8,10 @@
 #include "glint/terms.hpp"
 #include "glint/threads.hpp"
 
+#include "platform/platform.hpp"
+
 #include <CLI/CLI.hpp>
 
-#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -369,7 +370,7 @@ int run_sweep(const Flags& f) {
     }
   const auto fixed = overrides(f);
   const std::string text = glint::read_scene_text(f.input);
-  const bool tty = isatty(STDERR_FILENO);
+  const bool tty = glint::platform::is_terminal(stderr);
   glint::Warnings warnings;
   const glint::SweepResult result = glint::sweep(
       text, f.input, varies, fixed, options,

@@ -7,7 +7,6 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
-#include <tbb/task_arena.h>
 
 #include <cstring>
 #include <fstream>
@@ -236,9 +235,9 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
   };
   const auto load = [&](const std::filesystem::path& path, int threads,
                         Warnings& warnings) -> std::variant<Mesh, std::string> {
-    tbb::task_arena arena(threads);
+    Arena arena(threads);
     std::variant<Mesh, std::string> out;
-    execute_in(arena, [&] {
+    arena.execute([&] {
       try {
         out = load_obj(path, &warnings);
       } catch (const InputError& e) {
@@ -283,7 +282,8 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
 }
 
 // The loader's memory helpers: room past a vector's elements given back (its
-// pages read as zeros again, the elements kept); growth without zeros.
+// pages read as zeros again where the platform gives memory back, the
+// elements kept); growth without zeros.
 TEST(LargeBuffers, UnusedRoomIsGivenBackAndTheElementsKept) {
   std::vector<std::uint8_t> v;
   v.reserve(std::size_t{64} << 12);  // 64 pages
@@ -297,7 +297,8 @@ TEST(LargeBuffers, UnusedRoomIsGivenBackAndTheElementsKept) {
   const std::size_t to = ((reinterpret_cast<std::uintptr_t>(room) + v.capacity()) & ~std::uintptr_t{4095}) -
                          reinterpret_cast<std::uintptr_t>(room);
   ASSERT_LT(from, to);
-  for (std::size_t i = from; i < to; i += 512) ASSERT_EQ(room[i], 0) << i;      // given back: zeros
+  const int released = platform::releases_pages() ? 0 : 0xAB;
+  for (std::size_t i = from; i < to; i += 512) ASSERT_EQ(room[i], released) << i;  // given back: zeros
   for (std::size_t i = v.size(); i < from; ++i) ASSERT_EQ(room[i], 0xAB) << i;  // the page still in use: kept
 }
 

@@ -2,8 +2,7 @@
 #include "glint/render.hpp"
 #include "glint/image.hpp"
 #include "glint/threads.hpp"
-
-#include <tbb/task_arena.h>
+#include "util/threads.hpp"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -27,14 +26,16 @@ void expect_near(const Mat4& a, const Mat4& b, float eps = 1e-5f) {
 
 // run_on_threads: glint's parallel work inside it gets that many threads,
 // more than the cores included, and what it throws comes out.
+// Built without threads, everything runs on the calling thread alone.
 TEST(Threads, RunOnThreadsSetsTheCountAndRethrows) {
   int seen = 0;
-  run_on_threads(5, [&] { seen = tbb::this_task_arena::max_concurrency(); });
-  EXPECT_EQ(seen, 5);
-  run_on_threads(1, [&] { seen = tbb::this_task_arena::max_concurrency(); });
+  const auto expected = [](int n) { return GLINT_THREADS ? n : 1; };
+  run_on_threads(5, [&] { seen = current_concurrency(); });
+  EXPECT_EQ(seen, expected(5));
+  run_on_threads(1, [&] { seen = current_concurrency(); });
   EXPECT_EQ(seen, 1);
-  run_on_threads(0, [&] { seen = tbb::this_task_arena::max_concurrency(); });
-  EXPECT_EQ(seen, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  run_on_threads(0, [&] { seen = current_concurrency(); });
+  EXPECT_EQ(seen, expected(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
   EXPECT_THROW(run_on_threads(2, [] { throw InputError("x.obj", "bad"); }), InputError);
 }
 

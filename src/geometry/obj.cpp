@@ -4,17 +4,14 @@
 // error naming the file, line and column.
 #include "glint/mesh.hpp"
 
+#include "platform/platform.hpp"
 #include "util/huge_pages.hpp"
+#include "util/threads.hpp"
 
 #include <fast_float/fast_float.h>
-#include <tbb/task_arena.h>
-#include <tbb/task_group.h>
 #include <tiny_obj_loader.h>
 #include <glm/geometric.hpp>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <algorithm>
 #include <charconv>
 #include <climits>
@@ -284,7 +281,7 @@ class ObjParser {
 // where its speculation failed, parsed again in order.
 void parse_block(ObjParser& parser, const std::string& file, std::string_view text) {
   constexpr std::size_t min_part = std::size_t{1} << 18;
-  const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  const auto threads = static_cast<std::size_t>(std::max(1, current_concurrency()));
   const std::size_t count = std::min(threads, text.size() / min_part);
   std::vector<std::string_view> pieces;
   for (std::size_t k = 0, begin = 0; k < count && begin < text.size(); ++k) {
@@ -299,7 +296,7 @@ void parse_block(ObjParser& parser, const std::string& file, std::string_view te
   }
   std::vector<ObjParser> ahead(pieces.size() - 1, ObjParser(file));
   std::vector<char> failed(ahead.size(), 0);
-  tbb::task_group group;
+  TaskGroup group;
   for (std::size_t k = 0; k < ahead.size(); ++k)
     group.run([&, k] {
       ahead[k].speculate();
@@ -363,25 +360,18 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
               const NormalOptions& normal_options) {
   const std::string file = path.string();
   // Read in blocks of whole lines, so the file's text never has to be in memory at once.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(file, "cannot open file");
-  struct FdCloser {
-    int fd;
-    ~FdCloser() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(file, "not a regular file");
-  ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+  platform::SequentialFile in(path);
+  if (in.error()) throw InputError(file, in.error());
   ObjParser parser(file);
-  parser.reserve(static_cast<std::size_t>(st.st_size));
+  parser.reserve(static_cast<std::size_t>(in.size()));
   constexpr std::size_t block = std::size_t{1} << 22;
   uninitialized_vector<char> buffer;
-  reserve_huge(buffer, std::clamp<std::size_t>(static_cast<std::size_t>(st.st_size) + 1, 4096, block));
+  reserve_huge(buffer, std::clamp<std::size_t>(static_cast<std::size_t>(in.size()) + 1, 4096, block));
   buffer.resize(buffer.capacity());
   std::size_t kept = 0;  // bytes of an unfinished line carried to the next block
   for (;;) {
     if (kept == buffer.size()) buffer.resize(buffer.size() * 2);  // a very long line
-    const ssize_t got = ::read(fd, buffer.data() + kept, buffer.size() - kept);
+    const std::ptrdiff_t got = in.read(buffer.data() + kept, buffer.size() - kept);
     if (got < 0) throw InputError(file, "cannot read file");
     const std::size_t have = kept + static_cast<std::size_t>(got);
     if (got == 0) {

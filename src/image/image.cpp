@@ -2,15 +2,12 @@
 
 #include "glint/error.hpp"
 
+#include "platform/platform.hpp"
 #include "util/threads.hpp"
 
 #include <png.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <zlib.h>
 
-#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -78,15 +75,15 @@ std::vector<unsigned char> png_image_data(const Image& image, int threads) {
     band.adler = adler32(1, filtered.data(), static_cast<uInt>(filtered.size()));
   };
   const auto all = [&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int b = r.begin(); b != r.end(); ++b) deflate_band(b);
+    parallel_ranges(0, static_cast<std::size_t>(bands), 1, [&](std::size_t begin, std::size_t end) {
+      for (auto b = static_cast<int>(begin); b != static_cast<int>(end); ++b) deflate_band(b);
     });
   };
   if (threads == 1) {
     for (int b = 0; b < bands; ++b) deflate_band(b);
   } else if (threads > 1) {
-    tbb::task_arena arena(threads);
-    execute_in(arena, all);
+    Arena arena(threads);
+    arena.execute(all);
   } else {
     all();
   }
@@ -149,11 +146,10 @@ void write_atomically(const std::filesystem::path& path, const char* what, Body 
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw InputError(file, "directory does not exist");
-  std::string tmp = (dir / ("." + path.filename().string() + ".XXXXXX")).string();
-  const int fd = mkstemp(tmp.data());
-  if (fd < 0) throw InputError(file, "cannot write here (permission denied or read-only)");
-  File f(fdopen(fd, "wb"));
-  bool ok = f != nullptr;
+  std::string tmp;
+  File f(platform::create_temporary(path, tmp));
+  if (!f) throw InputError(file, "cannot write here (permission denied or read-only)");
+  bool ok = true;
   if (ok) ok = body(f.get());
   if (f) ok = std::fflush(f.get()) == 0 && ok;
   f.reset();
@@ -161,7 +157,7 @@ void write_atomically(const std::filesystem::path& path, const char* what, Body 
     std::remove(tmp.c_str());
     throw InputError(file, std::string("cannot write ") + what);
   }
-  // mkstemp makes the file 0600; give it the usual permissions.
+  // A temporary file may be private to its owner; give it the usual permissions.
   std::filesystem::permissions(path,
                                std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
                                    std::filesystem::perms::group_read | std::filesystem::perms::others_read,
@@ -219,7 +215,7 @@ FloatImage read_pfm(const std::filesystem::path& path) {
     for (float& v : image.rgb) {
       std::uint32_t u;
       std::memcpy(&u, &v, 4);
-      u = __builtin_bswap32(u);
+      u = (u >> 24) | ((u >> 8) & 0xFF00u) | ((u << 8) & 0xFF0000u) | (u << 24);
       std::memcpy(&v, &u, 4);
     }
   return image;

@@ -3,12 +3,14 @@
 #define HWY_TARGET_INCLUDE "render/kernels.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 
+#include <hwy/cache_control.h>
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
 #include "render/kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -441,7 +443,7 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
   for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
-    const int s = __builtin_ctz(bits);
+    const int s = std::countr_zero(bits);
     const int p = tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side);
     const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
     if (depth < out.depth[p]) {  // GL_LESS
@@ -667,7 +669,7 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
   for (int word = 0; word < int(std::size(drew)); ++word)
     for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
       any = true;
-      const int b = 64 * word + __builtin_ctzll(bits);
+      const int b = 64 * word + std::countr_zero(bits);
       out.block_max[b] = BlockMax(out.depth, b);
     }
   return any;
@@ -724,9 +726,9 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
     for (std::size_t k = first + lanes; k < std::min(end, first + 2 * lanes); ++k)
       for (const std::uint32_t v : in.triangles[k].v) {
         const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
-        __builtin_prefetch(in.screen + 4 * vertex);
-        if (colors && colors->varyings) __builtin_prefetch(colors->varyings + vertex * colors->stride);
-        if (in.varyings) __builtin_prefetch(in.varyings + vertex * in.stride);
+        hwy::Prefetch(in.screen + 4 * vertex);
+        if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
+        if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
       }
     SetupGroup(in, tris, g);
     for (std::size_t l = 0; l < m; ++l) {
@@ -883,7 +885,7 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
     // Vertices are scattered: fetch those of a few vectors ahead.
     constexpr std::size_t ahead = 16;
     for (std::size_t k = 3 * (t + ahead); k < 3 * std::min(n, t + ahead + lanes); ++k)
-      __builtin_prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
+      hwy::Prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
     VI v[3];
     hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
     const auto past = hn::Or(hn::Or(hn::Lt(v[0], zero_i), hn::Gt(v[0], last_vertex)),
@@ -1018,7 +1020,7 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
       for (VF& v : value) v = hn::Zero(df);
       std::uint32_t done = 0;
       for (std::uint32_t bits = bytes[0] | std::uint32_t{bytes[1]} << 8; bits; bits &= bits - 1) {
-        const int k = __builtin_ctz(bits);
+        const int k = std::countr_zero(bits);
         if (done >> k & 1u) continue;
         const std::int32_t t = ids[p + k];
         const auto mine = hn::And(covered, hn::Eq(id, hn::Set(di, t)));

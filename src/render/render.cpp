@@ -13,9 +13,6 @@
 #include "util/huge_pages.hpp"
 #include "util/threads.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -25,8 +22,6 @@
 #include <cmath>
 #include <cstring>
 #include <thread>
-
-#include <immintrin.h>
 
 namespace glint {
 namespace {
@@ -43,8 +38,10 @@ static_assert(tile_size == raster_tile_size);
 
 std::int32_t snap(float window) {
   // Pixel centers land on integers: llvmpipe subtracts the half-pixel offset,
-  // then rounds to the nearest 1/256 (ties to even, as cvtps2dq).
-  return _mm_cvt_ss2si(_mm_set_ss((window - 0.5f) * static_cast<float>(subpixel_one)));
+  // then rounds to the nearest 1/256 (ties to even, as cvtps2dq). What has no
+  // 32-bit value (NaN, out of range) gives INT32_MIN, as cvtss2si does.
+  const float r = std::nearbyint((window - 0.5f) * static_cast<float>(subpixel_one));
+  return r >= -2147483648.0f && r < 2147483648.0f ? static_cast<std::int32_t>(r) : INT32_MIN;
 }
 // floor(a / 256) and ceil(a / 256): the first and last pixel index a sample range covers.
 std::int64_t floor_pixel(std::int64_t a) { return a >> 8; }
@@ -88,7 +85,7 @@ struct Renderer::Workspace {
   uninitialized_vector<float> varyings;
   std::vector<float> face_colors;
   std::vector<Chunk> chunks;
-  std::unique_ptr<tbb::task_arena> arena;  // kept while the thread count stays
+  std::unique_ptr<Arena> arena;  // kept while the thread count stays
 };
 
 namespace {
@@ -105,8 +102,9 @@ class Pipeline {
                                                                              : options.shading.value_or(scene.shading)),
         show_normals_(options.shading.value_or(scene.shading) == Shading::normals),
         unclamped_(unclamped),
-        threads_(options.threads > 0 ? options.threads
-                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+        threads_(!GLINT_THREADS       ? 1
+                 : options.threads > 0 ? options.threads
+                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         lights_(eye_space_lights(scene)),
         cancel_(options.cancel),
         tiles_x_((width_ + tile_size - 1) / tile_size),
@@ -153,8 +151,8 @@ class Pipeline {
         floats->rgb[i + 2] = scene_.background.b;
       floats_ = floats->rgb.data();
     }
-    if (!arena_ || arena_->max_concurrency() != threads_) arena_ = std::make_unique<tbb::task_arena>(threads_);
-    execute_in(*arena_, [&] {
+    if (!arena_ || arena_->threads() != threads_) arena_ = std::make_unique<Arena>(threads_);
+    arena_->execute([&] {
       const auto t0 = clock::now();
       vertex_stage();
       check_indices();
@@ -243,12 +241,12 @@ class Pipeline {
       const Mat3 normals = normal_matrix(eye_from_object);
       eye_from_object_.push_back(eye_from_object);
       const std::size_t base = vertex_base_[o];
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096), [&](const auto& r) {
-        transform_vertices(object, eye_from_object, normals, base, r.begin(), r.end());
+      parallel_ranges(0, mesh.positions.size(), 4096, [&](std::size_t begin, std::size_t end) {
+        transform_vertices(object, eye_from_object, normals, base, begin, end);
       });
       if (shading_ == Shading::flat)
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangle_count(), 4096), [&](const auto& r) {
-          light_faces(object, eye_from_object, normals, face_base_[o], r.begin(), r.end());
+        parallel_ranges(0, mesh.triangle_count(), 4096, [&](std::size_t begin, std::size_t end) {
+          light_faces(object, eye_from_object, normals, face_base_[o], begin, end);
         });
     }
   }
@@ -350,7 +348,7 @@ class Pipeline {
     const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(4 * threads_, face_count_ / 2048 + 1));
     chunks_.resize(chunks);
     const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
-    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+    parallel_each(0, chunks, [&](std::size_t c) {
       Chunk& chunk = chunks_[c];
       chunk.screen.clear();
       chunk.varyings.clear();
@@ -658,27 +656,23 @@ class Pipeline {
     bytes_ = image.rgb.data();
     const bool timed = timings != nullptr;
     // One tile per task: tiles differ widely in work (background, silhouettes).
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, tiles_x_ * tiles_y_, 1),
-        [&](const tbb::blocked_range<int>& range) {
-          for (int tile = range.begin(); tile != range.end(); ++tile) {
-            check_cancel();
-            thread_local TileScratch scratch;
-            const auto t0 = std::chrono::steady_clock::now();
-            const bool drawn = rasterize_tile(tile, scratch);
-            const auto t1 = std::chrono::steady_clock::now();
-            if (drawn)
-              shade_tile(tile, scratch, image);
-            else
-              fill_background(tile, image);
-            if (timed) {
-              const auto t2 = std::chrono::steady_clock::now();
-              raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
-              shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
-            }
-          }
-        },
-        tbb::simple_partitioner());
+    parallel_each(0, static_cast<std::size_t>(tiles_x_) * tiles_y_, [&](std::size_t t) {
+      const auto tile = static_cast<int>(t);
+      check_cancel();
+      thread_local TileScratch scratch;
+      const auto t0 = std::chrono::steady_clock::now();
+      const bool drawn = rasterize_tile(tile, scratch);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (drawn)
+        shade_tile(tile, scratch, image);
+      else
+        fill_background(tile, image);
+      if (timed) {
+        const auto t2 = std::chrono::steady_clock::now();
+        raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+        shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+      }
+    });
   }
 
   // Rasterizes the tile's triangles; false when none of them drew a pixel.
@@ -1074,7 +1068,7 @@ class Pipeline {
   uninitialized_vector<float>& varyings_;
   std::vector<float>& face_colors_;
   std::vector<Chunk>& chunks_;
-  std::unique_ptr<tbb::task_arena>& arena_;
+  std::unique_ptr<Arena>& arena_;
   std::atomic<std::int64_t> raster_ns_{0}, shade_ns_{0};
   std::atomic<std::size_t> bad_face_{no_face};  // the first triangle met with an index past its mesh
 };

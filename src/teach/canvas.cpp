@@ -2,6 +2,8 @@
 
 #include "glint/error.hpp"
 
+#include "platform/platform.hpp"
+
 #include <cairo-ft.h>
 #include <ft2build.h>
 #include FT_FREETYPE_H
@@ -39,7 +41,7 @@ const Font& font() {
 
 std::string font_path() {
   if (const char* env = std::getenv("GLINT_FONT"); env && *env) return env;
-  return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  return platform::default_font_path();
 }
 
 Context context(cairo_surface_t* surface) {

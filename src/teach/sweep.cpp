@@ -1,6 +1,7 @@
 #include "glint/sweep.hpp"
 
-#include <tbb/parallel_for.h>
+#include "util/threads.hpp"
+
 
 #include <algorithm>
 #include <atomic>
@@ -106,8 +107,8 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
     }
   };
   if (across) {
-    tbb::task_arena arena(threads);
-    arena.execute([&] { tbb::parallel_for(std::size_t{0}, total, render_cell); });
+    Arena arena(threads);
+    arena.execute([&] { parallel_each(0, total, render_cell); });
   } else {
     for (std::size_t cell = 0; cell < total; ++cell) render_cell(cell);
   }

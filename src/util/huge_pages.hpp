@@ -4,7 +4,7 @@
 // unused room given back, and grown without a pass of zeros.
 #pragma once
 
-#include <sys/mman.h>
+#include "platform/platform.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -17,12 +17,7 @@
 namespace glint {
 
 // Advises the 2 MiB-aligned part of [p, p + bytes), if any, for huge pages.
-inline void advise_huge_pages(const void* p, std::size_t bytes) noexcept {
-  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
-  const auto first = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t begin = (first + huge - 1) & ~(huge - 1), end = (first + bytes) & ~(huge - 1);
-  if (begin < end) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
+inline void advise_huge_pages(const void* p, std::size_t bytes) noexcept { platform::advise_huge_pages(p, bytes); }
 
 // Reserves room for n elements, the new storage advised for huge pages
 // before anything is written to it.
@@ -35,14 +30,11 @@ void reserve_huge(std::vector<T, A>& v, std::size_t n) {
 
 // Gives the pages of v's room past its elements back to the kernel (they
 // read as zeros if touched again): where a huge page was only partly
-// written, the rest of it stops counting as memory in use.
+// written, the rest of it stops counting as memory in use (where the
+// platform can give memory back).
 template <class T, class A>
 void release_unused(std::vector<T, A>& v) noexcept {
-  constexpr std::uintptr_t page = 4096;
-  const auto data = reinterpret_cast<std::uintptr_t>(v.data());
-  const std::uintptr_t begin = (data + v.size() * sizeof(T) + page - 1) & ~(page - 1);
-  const std::uintptr_t end = (data + v.capacity() * sizeof(T)) & ~(page - 1);
-  if (begin < end) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
+  platform::release_pages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
 }
 
 // An allocator that leaves trivially constructible elements uninitialized

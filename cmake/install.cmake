@@ -1,0 +1,33 @@
+# Installing glint: headers, libraries, the CMake package (find_package(glint
+# CONFIG) gives glint::core and glint::teach) and glint.pc for pkg-config.
+set(GLINT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/glint)
+
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/glint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_BINARY_DIR}/generated/glint/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/glint)
+install(TARGETS ${glint_targets} EXPORT glintTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT glintTargets NAMESPACE glint:: DESTINATION ${GLINT_CMAKE_DIR})
+
+set(GLINT_CONFIG_THREADS ${GLINT_THREADS})
+set(GLINT_CONFIG_TEACH ${GLINT_TEACH})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/glintConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/glintConfig.cmake INSTALL_DESTINATION ${GLINT_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/glintConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/glintConfig.cmake ${CMAKE_BINARY_DIR}/glintConfigVersion.cmake
+  DESTINATION ${GLINT_CMAKE_DIR})
+
+# pkg-config: a static glint needs its dependencies' libraries too (Requires.private).
+set(GLINT_PC_REQUIRES "glm")
+set(GLINT_PC_REQUIRES_PRIVATE "libpng tinyobjloader libhwy libhwy-contrib")
+if(GLINT_THREADS)
+  string(APPEND GLINT_PC_REQUIRES_PRIVATE " tbb")
+endif()
+if(GLINT_TEACH)
+  string(APPEND GLINT_PC_REQUIRES_PRIVATE " cairo cairo-svg cairo-ft freetype2")
+endif()
+set(GLINT_PC_LIBS "${glint_pc_libs}")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/glint.pc.in ${CMAKE_BINARY_DIR}/glint.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/glint.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,7 @@
+#include "glint/version.hpp"
+
+namespace glint {
+
+const char* version() noexcept { return GLINT_VERSION_STRING; }
+
+}  // namespace glint
