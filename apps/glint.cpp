@@ -7,6 +7,7 @@
 #include "glint/sweep.hpp"
 #include "glint/terms.hpp"
 #include "glint/threads.hpp"
+#include "glint/version.hpp"
 
 #include "platform/platform.hpp"
 
@@ -431,6 +432,7 @@ int main(int argc, char** argv) {
       "glint: Phong and Blinn-Phong local illumination, rendered as OpenGL does.\n"
       "With no command, renders the built-in default scene to default.png."};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("glint ") + glint::version());
   Flags f;
   CLI::App* render = app.add_subcommand("render", "render a scene file or a bare OBJ model to PNG or PPM");
   render->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
@@ -491,6 +493,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string message = e.what();

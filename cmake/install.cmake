@@ -29,5 +29,7 @@ if(GLINT_TEACH)
   string(APPEND GLINT_PC_REQUIRES_PRIVATE " cairo cairo-svg cairo-ft freetype2")
 endif()
 set(GLINT_PC_LIBS "${glint_pc_libs}")
+# Relocatable: the prefix is found from where glint.pc lies (cmake --install --prefix P).
+file(RELATIVE_PATH GLINT_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/glint.pc.in ${CMAKE_BINARY_DIR}/glint.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/glint.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

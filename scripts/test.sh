@@ -1,20 +1,41 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the whole test suite (warnings are errors).
-# GLINT_SANITIZE=1 builds into build-asan with ASan + UBSan instead.
+# Sets up, builds and runs the whole test suite (warnings are errors), then
+# builds the consumer example against the installed package.
+# GLINT_VARIANT picks another build of the same suite:
+#   asan    ASan + UBSan (build-asan)
+#   clang   clang++ instead of g++ (build-clang)
+#   serial  -DGLINT_THREADS=OFF -DGLINT_PLATFORM=portable: no oneTBB, the
+#           platform layer's standard C++ fallback (build-serial)
+# (GLINT_SANITIZE=1 is the same as GLINT_VARIANT=asan.)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/setup.sh
+variant=${GLINT_VARIANT:-}
+[ "${GLINT_SANITIZE:-0}" = 1 ] && variant=asan
+if [ "$variant" = clang ]; then bash scripts/setup.sh clang; else bash scripts/setup.sh; fi
 bash scripts/fetch-bunny.sh
-if [ "${GLINT_SANITIZE:-0}" = 1 ]; then
-  build=build-asan
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGLINT_SANITIZE=ON -DGLINT_WERROR=ON
-  export ASAN_OPTIONS=detect_leaks=0  # Mesa's llvmpipe keeps allocations for the process lifetime
-  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-else
-  build=build
-  cmake -S . -B "$build" -G Ninja -DGLINT_WERROR=ON
-fi
+args=(-G Ninja -DGLINT_WERROR=ON)
+case "$variant" in
+  "") build=build ;;
+  asan)
+    build=build-asan
+    args+=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGLINT_SANITIZE=ON)
+    export ASAN_OPTIONS=detect_leaks=0  # Mesa's llvmpipe keeps allocations for the process lifetime
+    export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+    ;;
+  clang)
+    build=build-clang
+    export CC=clang CXX=clang++
+    ;;
+  serial)
+    build=build-serial
+    args+=(-DGLINT_THREADS=OFF -DGLINT_PLATFORM=portable)
+    ;;
+  *) echo "test.sh: unknown GLINT_VARIANT '$variant' (asan, clang, serial)" >&2; exit 2 ;;
+esac
+cmake -S . -B "$build" "${args[@]}"
 cmake --build "$build"
-cd "$build"
-ctest --output-on-failure -V
+(cd "$build" && ctest --output-on-failure -j2)
+if [ -z "$variant" ]; then
+  bash scripts/test-consumer.sh "$build"
+fi

@@ -36,7 +36,8 @@ glint_test(glint_examples_tests examples examples_test.cpp)
 
 if(GLINT_CLI)
   glint_test(glint_cli_tests cli cli_test.cpp)
-  target_compile_definitions(glint_cli_tests PRIVATE GLINT_BINARY="$<TARGET_FILE:glint_cli>")
+  target_compile_definitions(glint_cli_tests PRIVATE GLINT_BINARY="$<TARGET_FILE:glint_cli>"
+    GLINT_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(glint_cli_tests glint_cli)
 endif()
 

@@ -1,5 +1,6 @@
 // The command line: exit codes, one-line errors, no half-written output.
 #include "glint/image.hpp"
+#include "glint/version.hpp"
 
 #include <gtest/gtest.h>
 
@@ -117,6 +118,13 @@ TEST_F(Cli, MaterialsListsThePresets) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* name : {"brass", "polished-gold", "yellow-rubber", "metal", "plastic", "planet"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
+}
+
+TEST_F(Cli, VersionIsTheProjectsAndTheLibrarysVersion) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("glint ") + GLINT_PROJECT_VERSION + "\n");
+  EXPECT_EQ(std::string(glint::version()), GLINT_PROJECT_VERSION);
 }
 
 TEST_F(Cli, HelpForEachCommand) {

@@ -90,10 +90,13 @@ TEST(Kernels, ShadePointsMatchesTheScalarDefinition) {
             Vec3 normal = glm::normalize(Vec3(nn[0][i], nn[1][i], nn[2][i]));
             if (negate) normal = -normal;
             const LitColor c = shade(model, mat, enabled, lm, {p[0][i], p[1][i], p[2][i]}, normal);
+            // The kernel's pow is Highway's exp and log, not libm's: within
+            // 3e-5 (a 130th of a level). clang's 128-bit targets come to
+            // 2.14e-5 at one point, g++'s within 2e-5.
             for (int ch = 0; ch < 3; ++ch) {
-              ASSERT_NEAR(out[ch * n + i], c.primary[ch], 2e-5f)
+              ASSERT_NEAR(out[ch * n + i], c.primary[ch], 3e-5f)
                   << "model " << int(model) << " options " << options << " point " << i << " channel " << ch;
-              ASSERT_NEAR(out[(3 + ch) * n + i], c.secondary[ch], 2e-5f);
+              ASSERT_NEAR(out[(3 + ch) * n + i], c.secondary[ch], 3e-5f);
             }
           }
         }
@@ -570,8 +573,9 @@ TEST(Kernels, TileColorsReachTheImageAsTheScalarDefinitionWrites) {
   for (int p = 0; p < 64 * 64; ++p)
     colors[p] = static_cast<std::uint32_t>(rng()), depth[p] = rng() % 3 ? 5u : 0xFFFFFFu;
   constexpr std::ptrdiff_t row = 3 * 70;  // image rows wider than the tile, written bottom row first
-  for (const auto& [w, h] :
+  for (const auto& size :
        {std::pair{64, 64}, std::pair{1, 1}, std::pair{5, 3}, std::pair{63, 64}, std::pair{64, 2}, std::pair{8, 9}}) {
+    const int w = size.first, h = size.second;  // (clang 14 captures no structured bindings)
     SCOPED_TRACE(std::to_string(w) + " x " + std::to_string(h));
     std::vector<std::uint8_t> expected(row * 64, 0xAB);
     std::uint8_t* last_row = expected.data() + row * (h - 1) + 3;

@@ -1,6 +1,7 @@
 // Everything glint asks of the operating system beyond standard C++, in one
 // place: memory advice for large buffers, sequential file reads, temporary
-// files for atomic writes, terminal detection and the default font. Two
+// files for atomic writes and terminal detection. (The teaching pictures'
+// font is a build setting, GLINT_DEFAULT_FONT, and GLINT_FONT at run time.) Two
 // implementations: posix.cpp (Linux, macOS, the BSDs) and portable.cpp (plain
 // C++ for anything else, WebAssembly included); CMake's GLINT_PLATFORM picks
 // one, and the test suite runs on both.
@@ -57,8 +58,5 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
 
 // Whether f writes to a terminal.
 bool is_terminal(std::FILE* f) noexcept;
-
-// The TrueType font the teaching pictures use where GLINT_FONT is not set.
-std::string default_font_path();
 
 }  // namespace glint::platform

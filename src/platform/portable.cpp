@@ -66,6 +66,4 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
 
 bool is_terminal(std::FILE*) noexcept { return false; }
 
-std::string default_font_path() { return "DejaVuSans.ttf"; }
-
 }  // namespace glint::platform

@@ -78,6 +78,4 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
 
 bool is_terminal(std::FILE* f) noexcept { return ::isatty(::fileno(f)) == 1; }
 
-std::string default_font_path() { return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; }
-
 }  // namespace glint::platform

@@ -311,11 +311,11 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const hn::Half<decltype(di)> dh;
     const auto lo = hn::ShiftLeft<1>(hn::PromoteTo(dl, hn::LowerHalf(dh, v[k])));
     const auto hi = hn::ShiftLeft<1>(hn::PromoteTo(dl, hn::UpperHalf(dh, v[k])));
-    const auto* words = reinterpret_cast<const std::int64_t*>(in.screen);
-    const VI xy_lo = hn::BitCast(di, hn::GatherIndex(dl, words, lo));
-    const VI xy_hi = hn::BitCast(di, hn::GatherIndex(dl, words, hi));
-    const V zw_lo = hn::BitCast(df, hn::GatherIndex(dl, words, hn::Add(lo, hn::Set(dl, 1))));
-    const V zw_hi = hn::BitCast(df, hn::GatherIndex(dl, words, hn::Add(hi, hn::Set(dl, 1))));
+    const auto* pairs = reinterpret_cast<const std::int64_t*>(in.screen);
+    const VI xy_lo = hn::BitCast(di, hn::GatherIndex(dl, pairs, lo));
+    const VI xy_hi = hn::BitCast(di, hn::GatherIndex(dl, pairs, hi));
+    const V zw_lo = hn::BitCast(df, hn::GatherIndex(dl, pairs, hn::Add(lo, hn::Set(dl, 1))));
+    const V zw_hi = hn::BitCast(df, hn::GatherIndex(dl, pairs, hn::Add(hi, hn::Set(dl, 1))));
     X[k] = hn::Sub(hn::ConcatEven(di, xy_hi, xy_lo), ox);  // relative to the tile
     Y[k] = hn::Sub(hn::ConcatOdd(di, xy_hi, xy_lo), oy);
     Z[k] = hn::ConcatEven(df, zw_hi, zw_lo);

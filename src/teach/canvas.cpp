@@ -2,8 +2,6 @@
 
 #include "glint/error.hpp"
 
-#include "platform/platform.hpp"
-
 #include <cairo-ft.h>
 #include <ft2build.h>
 #include FT_FREETYPE_H
@@ -41,7 +39,7 @@ const Font& font() {
 
 std::string font_path() {
   if (const char* env = std::getenv("GLINT_FONT"); env && *env) return env;
-  return platform::default_font_path();
+  return GLINT_DEFAULT_FONT;
 }
 
 Context context(cairo_surface_t* surface) {

@@ -48,6 +48,10 @@ struct Gl20 {
   PFNGLUNIFORM3FVPROC Uniform3fv;
   PFNGLUNIFORM4FVPROC Uniform4fv;
   PFNGLUNIFORM1FVPROC Uniform1fv;
+  PFNGLGENBUFFERSPROC GenBuffers;
+  PFNGLBINDBUFFERPROC BindBuffer;
+  PFNGLBUFFERDATAPROC BufferData;
+  PFNGLDELETEBUFFERSPROC DeleteBuffers;
 
   Gl20() {
     auto get = [](const char* name) {
@@ -73,6 +77,10 @@ struct Gl20 {
     GLINT_LOAD(Uniform3fv);
     GLINT_LOAD(Uniform4fv);
     GLINT_LOAD(Uniform1fv);
+    GLINT_LOAD(GenBuffers);
+    GLINT_LOAD(BindBuffer);
+    GLINT_LOAD(BufferData);
+    GLINT_LOAD(DeleteBuffers);
 #undef GLINT_LOAD
   }
 };
@@ -460,6 +468,37 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
     }
   const GLint centroid_location = path == GlPath::glsl_flat ? GetAttribLocation(program, "face_centroid") : -1;
 
+  // Each mesh is uploaded once into buffer objects, as an OpenGL application
+  // keeps its meshes, and drawn from them every frame: positions, normals
+  // (and flat shading's centroids) in array buffers, indices in an element
+  // array buffer.
+  struct Buffers {
+    GLuint positions = 0, normals = 0, centroids = 0, indices = 0;
+    GLsizei count = 0;  // vertices (flat) or indices drawn
+  };
+  std::vector<Buffers> buffers(scene.objects.size());
+  const auto upload = [&](GLenum target, GLuint& name, const void* data, std::size_t bytes) {
+    gl.GenBuffers(1, &name);
+    gl.BindBuffer(target, name);
+    gl.BufferData(target, static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
+  };
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const Mesh& mesh = *scene.objects[o].mesh;
+    Buffers& b = buffers[o];
+    if (path == GlPath::glsl_flat) {
+      upload(GL_ARRAY_BUFFER, b.positions, flat[o].p.data(), flat[o].p.size() * sizeof(Vec3));
+      upload(GL_ARRAY_BUFFER, b.normals, flat[o].n.data(), flat[o].n.size() * sizeof(Vec3));
+      upload(GL_ARRAY_BUFFER, b.centroids, flat[o].c.data(), flat[o].c.size() * sizeof(Vec3));
+      b.count = static_cast<GLsizei>(flat[o].p.size());
+    } else {
+      upload(GL_ARRAY_BUFFER, b.positions, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3));
+      upload(GL_ARRAY_BUFFER, b.normals, mesh.normals.data(), mesh.normals.size() * sizeof(Vec3));
+      upload(GL_ELEMENT_ARRAY_BUFFER, b.indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+      b.count = static_cast<GLsizei>(mesh.indices.size());
+    }
+  }
+  flat.clear();  // the buffer objects hold them now
+
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
   auto draw_frame = [&] {
@@ -475,19 +514,21 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         set_material_uniforms(gl, program, "front_material", object.material);
         set_material_uniforms(gl, program, "back_material", object.back_material);
       }
-      const Mesh& mesh = *object.mesh;
+      const Buffers& b = buffers[o];
+      gl.BindBuffer(GL_ARRAY_BUFFER, b.positions);
+      glVertexPointer(3, GL_FLOAT, 0, nullptr);
+      gl.BindBuffer(GL_ARRAY_BUFFER, b.normals);
+      glNormalPointer(GL_FLOAT, 0, nullptr);
       if (path == GlPath::glsl_flat) {
-        glVertexPointer(3, GL_FLOAT, 0, flat[o].p.data());
-        glNormalPointer(GL_FLOAT, 0, flat[o].n.data());
         if (centroid_location >= 0) {
+          gl.BindBuffer(GL_ARRAY_BUFFER, b.centroids);
           EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
-          VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, flat[o].c.data());
+          VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, nullptr);
         }
-        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(flat[o].p.size()));
+        glDrawArrays(GL_TRIANGLES, 0, b.count);
       } else {
-        glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
-        glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
-        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, mesh.indices.data());
+        gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.indices);
+        glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
       }
       glPopMatrix();
     }
@@ -499,6 +540,11 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
     for (int f = 0; f < frames; ++f) draw_frame();
     const auto elapsed = std::chrono::steady_clock::now() - start;
     if (ms_per_frame) *ms_per_frame = std::chrono::duration<double, std::milli>(elapsed).count() / frames;
+  }
+
+  for (const Buffers& b : buffers) {
+    const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices};
+    gl.DeleteBuffers(4, names);
   }
 
   Image image;

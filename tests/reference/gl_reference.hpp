@@ -20,6 +20,10 @@ Image render_gl(const Scene& scene, const RenderOptions& options = {}, GlPath* p
 
 // The same, drawn once more `frames` times in the same context after that
 // warm-up; the mean time of those frames (draw + glFinish) goes to ms_per_frame.
+// Meshes are uploaded once to buffer objects (GL_STATIC_DRAW) before the
+// first frame and drawn from them with glDrawElements, as an application
+// keeps them: the timed frames are llvmpipe at its best, not re-sending
+// client-side arrays.
 Image render_gl_timed(const Scene& scene, const RenderOptions& options, int frames, double* ms_per_frame,
                       GlPath* path = nullptr);
 

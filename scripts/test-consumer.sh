@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs a glint build into a fresh prefix, builds examples/consumer against
+# it with CMake (find_package) and with pkg-config, and checks that both
+# render a scene exactly as the glint CLI does.
+# Usage: scripts/test-consumer.sh [BUILD_DIR]   (default: build)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+build=${1:-build}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" >/dev/null
+[ -f "$prefix/lib/cmake/glint/glintConfig.cmake" ] || { echo "test-consumer: no CMake package installed"; exit 1; }
+[ -x "$prefix/bin/glint" ] || { echo "test-consumer: the CLI was not installed"; exit 1; }
+
+cmake -S examples/consumer -B "$work/cmake" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$work/cmake" >/dev/null
+PKG_CONFIG_PATH="$prefix/lib/pkgconfig" bash -c \
+  "c++ -std=c++20 examples/consumer/render_scene.cpp \$(pkg-config --cflags --libs --static glint) -o '$work/pkgconfig'"
+
+scene=examples/teapot.json
+"$prefix/bin/glint" render "$scene" -o "$work/cli.png" --width 160 --height 120
+status=0
+for consumer in "$work/cmake/render_scene" "$work/pkgconfig"; do
+  "$consumer" "$scene" "$work/out.png" 160 120 >/dev/null
+  if cmp -s "$work/cli.png" "$work/out.png"; then
+    echo "consumer: $(basename "$consumer") built against the installed glint renders $scene as the CLI does"
+  else
+    echo "consumer: $(basename "$consumer") renders $scene differently from the CLI"
+    status=1
+  fi
+done
+exit $status

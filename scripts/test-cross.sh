@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Cross-builds glint for aarch64 (Highway then compiles NEON and SVE), runs
+# its unit and example tests under qemu-user, and checks that its renders of
+# every conformance scene and gallery example equal the native x86-64 build's
+# bit for bit: once on the emulated CPU's widest SIMD (SVE) and once on a
+# NEON-only CPU (Cortex-A72).
+# Needs the native build (build/, scripts/test.sh makes it).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+arm_packages=(libhwy-dev libtbb-dev libpng-dev libtinyobjloader-dev libgtest-dev libcairo2-dev libfreetype-dev)
+packages=(crossbuild-essential-arm64 qemu-user)
+for p in "${arm_packages[@]}"; do packages+=("$p:arm64"); done
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "test-cross: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  dpkg --add-architecture arm64
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+build=build-arm64
+cmake -S . -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake \
+  -DGLINT_REFERENCE=OFF -DGLINT_WERROR=ON >/dev/null
+cmake --build "$build"
+(cd "$build" && ctest -L 'unit|examples' --output-on-failure -j2)
+
+native=$(mktemp -d)
+trap 'rm -rf "$native"' EXIT
+GLINT="$root/build/glint" bash scripts/render-all.sh "$native/x86-64"
+status=0
+for cpu in max cortex-a72; do
+  QEMU_CPU=$cpu GLINT="qemu-aarch64 $root/$build/glint" bash scripts/render-all.sh "$native/$cpu"
+  same=0 differ=()
+  for f in "$native"/x86-64/*.png; do
+    if cmp -s "$f" "$native/$cpu/$(basename "$f")"; then same=$((same + 1)); else differ+=("$(basename "$f" .png)"); fi
+  done
+  echo "test-cross: aarch64 ($cpu) renders equal x86-64 bit for bit: $same of $((same + ${#differ[@]}))"
+  if [ ${#differ[@]} -gt 0 ]; then
+    echo "test-cross: differing: ${differ[*]}"
+    status=1
+  fi
+done
+exit $status
