@@ -48,6 +48,12 @@ if(GLINT_TEACH)
 endif()
 include(cmake/teapot.cmake)
 
+# The renderer computes what its scalar definitions compute, bit for bit, on
+# every CPU: no products and sums fused into FMAs behind its back (g++ fuses
+# by default on aarch64, clang++ wherever the target has FMA). For every
+# target here: the library, the CLI, and the tests' own scalar definitions.
+add_compile_options(-ffp-contract=off)
+
 # Warnings and sanitizers travel on an INTERFACE target (not installed: a
 # consumer's warnings are its own).
 add_library(glint_warnings INTERFACE)
@@ -87,10 +93,12 @@ add_library(glint_core
 add_library(glint::core ALIAS glint_core)
 set_target_properties(glint_core PROPERTIES OUTPUT_NAME glint EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-# The renderer computes what its scalar definitions compute, bit for bit, on
-# every CPU: no products and sums fused into FMAs behind its back (GCC fuses
-# by default on aarch64, clang wherever the target has FMA).
-target_compile_options(glint_core PRIVATE -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  # The kernels keep vectors in structs and arrays, which SVE's sizeless
+  # types cannot be: aarch64 gets Highway's NEON target (every ARMv8 CPU has it).
+  target_compile_definitions(glint_core PUBLIC
+    "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+endif()
 # Internal headers (src/, the tests) read GLINT_THREADS; the public ones do not.
 target_compile_definitions(glint_core PUBLIC $<BUILD_INTERFACE:GLINT_THREADS=$<BOOL:${GLINT_THREADS}>>)
 target_include_directories(glint_core
@@ -115,7 +123,6 @@ if(GLINT_TEACH)
   add_library(glint::teach ALIAS glint_teach)
   set_target_properties(glint_teach PROPERTIES OUTPUT_NAME glint-teach EXPORT_NAME teach
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-  target_compile_options(glint_teach PRIVATE -ffp-contract=off)
   target_include_directories(glint_teach PRIVATE src)
   target_compile_definitions(glint_teach PRIVATE GLINT_DEFAULT_FONT="${GLINT_DEFAULT_FONT}")
   target_link_libraries(glint_teach PUBLIC glint_core PRIVATE $<BUILD_INTERFACE:glint_warnings> PkgConfig::CAIRO)

@@ -1,6 +1,9 @@
 // glint and Mesa's llvmpipe on the same scenes in the same run:
 //   glint_vs_mesa [--frames N] [--rounds R] SCENE.json...
-// prints each one's mean frame time over N frames, the ratio, glint on one
+// llvmpipe draws each mesh from buffer objects uploaded once (as an OpenGL
+// application keeps its meshes: reference::render_gl_timed), glint through
+// one Renderer that keeps its buffers. It prints each one's mean frame time
+// over N frames, the ratio, glint on one
 // thread, glint's scaling (its best of R rounds on one thread over its best
 // on all, the rounds going over every scene in turn; and the median of the
 // rounds' own ratios) beside what frame-like jobs (arithmetic, streaming in
@@ -298,7 +301,8 @@ int main(int argc, char** argv) {
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::printf(
-      "times are means; %dthr/1thr is glint's best of %d rounds (each over every scene in turn, the faster of two\n"
+      "times are means; mesa_ms is llvmpipe drawing each mesh from buffer objects uploaded once, arrays_ms the\n"
+      "same re-sending client-side arrays every frame; ratio is glint against the faster of the two; %dthr/1thr is glint's best of %d rounds (each over every scene in turn, the faster of two\n"
       "frames) on one thread over its best on all, median the median of the rounds' own ratios; arith, cache and\n"
       "memory: the same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a\n"
       "core's floating-point units busy; streaming 256 KiB a thread, in its caches; streaming memory)\n",
@@ -310,7 +314,7 @@ int main(int argc, char** argv) {
   struct Row {
     std::string name;
     std::size_t triangles = 0;
-    double mesa_ms = 0, ppm = 0;
+    double mesa_ms = 0, arrays_ms = 0, ppm = 0;  // llvmpipe from buffer objects; from client arrays
     std::unique_ptr<glint::Scene> scene;
     std::unique_ptr<GlintBench> glint;
   };
@@ -321,6 +325,8 @@ int main(int argc, char** argv) {
       row.scene = std::make_unique<glint::Scene>(glint::load_scene(path));
       for (const auto& o : row.scene->objects) row.triangles += o.mesh->triangle_count();
       const glint::Image reference = glint::reference::render_gl_timed(*row.scene, {}, frames, &row.mesa_ms);
+      glint::reference::render_gl_timed(*row.scene, {}, frames, &row.arrays_ms, nullptr,
+                                        glint::reference::MeshStorage::client_arrays);
       row.glint = std::make_unique<GlintBench>(*row.scene);
       row.glint->means(frames);
       row.ppm = ppm_over(row.glint->image(), reference, 2);
@@ -338,12 +344,12 @@ int main(int argc, char** argv) {
   for (Row& row : rows) row.glint->time_stages(std::max(1, rounds / 4));
 
   const std::string scaling = std::to_string(threads) + "thr/1thr";
-  std::printf("%-24s %9s %9s %9s %8s %8s %10s %7s %12s %12s %12s %9s\n", "scene", "triangles", "mesa_ms", "glint_ms",
-              "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "cache", "memory", "ppm>2");
+  std::printf("%-24s %9s %9s %9s %9s %8s %8s %10s %7s %12s %12s %12s %9s\n", "scene", "triangles", "mesa_ms",
+              "arrays_ms", "glint_ms", "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "cache", "memory", "ppm>2");
   for (const Row& row : rows) {
     const GlintBench& g = *row.glint;
-    std::printf("%-24s %9zu %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx", row.name.c_str(), row.triangles, row.mesa_ms,
-                g.all_ms, row.mesa_ms / g.all_ms, g.one_ms, g.rounds().scaling(), g.rounds().median_scaling());
+    std::printf("%-24s %9zu %9.2f %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx", row.name.c_str(), row.triangles,
+                row.mesa_ms, row.arrays_ms, g.all_ms, std::min(row.mesa_ms, row.arrays_ms) / g.all_ms, g.one_ms, g.rounds().scaling(), g.rounds().median_scaling());
     for (int k = 0; k < Probes::kinds; ++k) {
       char cell[32];
       std::snprintf(cell, sizeof cell, "%.2fx/%.2fx", g.probe(k).scaling(), g.probe(k).median_scaling());

@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
-# Cross-builds glint for aarch64 (Highway then compiles NEON and SVE), runs
-# its unit and example tests under qemu-user, and checks that its renders of
-# every conformance scene and gallery example equal the native x86-64 build's
-# bit for bit: once on the emulated CPU's widest SIMD (SVE) and once on a
-# NEON-only CPU (Cortex-A72).
+# Cross-builds glint for aarch64 (Highway then compiles its NEON target and
+# the scalar one), runs its unit and example tests under qemu-user, and checks
+# that its renders of every conformance scene and gallery example equal the
+# native x86-64 build's bit for bit, on qemu's default CPU and on a Cortex-A72.
 # Needs the native build (build/, scripts/test.sh makes it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

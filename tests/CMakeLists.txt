@@ -3,6 +3,7 @@
 #   examples     the gallery re-rendered against its committed images
 #   cli          the command line as a user runs it
 #   conformance  glint against Mesa's llvmpipe (OSMesa; GLINT_REFERENCE)
+#   docs         the README and docs/: links resolve inside the repository
 # `ctest -L unit` runs one label; `ctest -R Shading` one group.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -33,6 +34,7 @@ if(GLINT_TEACH)
 endif()
 
 glint_test(glint_examples_tests examples examples_test.cpp)
+glint_test(glint_docs_tests docs docs_test.cpp)
 
 if(GLINT_CLI)
   glint_test(glint_cli_tests cli cli_test.cpp)

@@ -291,7 +291,8 @@ Image render_gl(const Scene& scene, const RenderOptions& options, GlPath* path_o
 }
 
 Image render_gl_timed(const Scene& scene, const RenderOptions& options, int frames, double* ms_per_frame,
-                      GlPath* path_out) {
+                      GlPath* path_out, MeshStorage storage) {
+  const bool vbo = storage == MeshStorage::buffer_objects;
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
   const IlluminationModel model = options.model.value_or(scene.model);
@@ -482,7 +483,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
     gl.BindBuffer(target, name);
     gl.BufferData(target, static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
   };
-  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+  for (std::size_t o = 0; vbo && o < scene.objects.size(); ++o) {
     const Mesh& mesh = *scene.objects[o].mesh;
     Buffers& b = buffers[o];
     if (path == GlPath::glsl_flat) {
@@ -497,7 +498,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       b.count = static_cast<GLsizei>(mesh.indices.size());
     }
   }
-  flat.clear();  // the buffer objects hold them now
+  if (vbo) flat.clear();  // the buffer objects hold them now
 
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
@@ -514,21 +515,28 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         set_material_uniforms(gl, program, "front_material", object.material);
         set_material_uniforms(gl, program, "back_material", object.back_material);
       }
+      const Mesh& mesh = *object.mesh;
       const Buffers& b = buffers[o];
-      gl.BindBuffer(GL_ARRAY_BUFFER, b.positions);
-      glVertexPointer(3, GL_FLOAT, 0, nullptr);
-      gl.BindBuffer(GL_ARRAY_BUFFER, b.normals);
-      glNormalPointer(GL_FLOAT, 0, nullptr);
-      if (path == GlPath::glsl_flat) {
+      // Buffer objects: offsets into them; client arrays: the data itself.
+      const auto at = [&](GLuint name, GLenum target, const void* data) -> const void* {
+        if (!vbo) return data;
+        gl.BindBuffer(target, name);
+        return nullptr;
+      };
+      const bool faces = path == GlPath::glsl_flat;
+      glVertexPointer(3, GL_FLOAT, 0,
+                      at(b.positions, GL_ARRAY_BUFFER, faces ? flat[o].p.data() : mesh.positions.data()));
+      glNormalPointer(GL_FLOAT, 0, at(b.normals, GL_ARRAY_BUFFER, faces ? flat[o].n.data() : mesh.normals.data()));
+      if (faces) {
         if (centroid_location >= 0) {
-          gl.BindBuffer(GL_ARRAY_BUFFER, b.centroids);
+          const void* centroids = at(b.centroids, GL_ARRAY_BUFFER, flat[o].c.data());
           EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
-          VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+          VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, centroids);
         }
-        glDrawArrays(GL_TRIANGLES, 0, b.count);
+        glDrawArrays(GL_TRIANGLES, 0, vbo ? b.count : static_cast<GLsizei>(flat[o].p.size()));
       } else {
-        gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.indices);
-        glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
+        const void* indices = at(b.indices, GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data());
+        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, indices);
       }
       glPopMatrix();
     }
@@ -544,7 +552,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
 
   for (const Buffers& b : buffers) {
     const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices};
-    gl.DeleteBuffers(4, names);
+    if (vbo) gl.DeleteBuffers(4, names);
   }
 
   Image image;

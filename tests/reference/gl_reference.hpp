@@ -24,7 +24,11 @@ Image render_gl(const Scene& scene, const RenderOptions& options = {}, GlPath* p
 // first frame and drawn from them with glDrawElements, as an application
 // keeps them: the timed frames are llvmpipe at its best, not re-sending
 // client-side arrays.
+// MeshStorage::client_arrays instead re-sends the meshes from client memory
+// every frame (glVertexPointer on the mesh's own arrays): the old harness,
+// kept as a second figure.
+enum class MeshStorage { buffer_objects, client_arrays };
 Image render_gl_timed(const Scene& scene, const RenderOptions& options, int frames, double* ms_per_frame,
-                      GlPath* path = nullptr);
+                      GlPath* path = nullptr, MeshStorage storage = MeshStorage::buffer_objects);
 
 }  // namespace glint::reference
