@@ -1,10 +1,10 @@
 // glint's command line: parse flags, call the library, print.
-#include "glint/lobe.hpp"
+#include "glint/teach/lobe.hpp"
 #include "glint/presets.hpp"
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
-#include "glint/sheet.hpp"
-#include "glint/sweep.hpp"
+#include "glint/teach/sheet.hpp"
+#include "glint/teach/sweep.hpp"
 #include "glint/terms.hpp"
 #include "glint/threads.hpp"
 #include "glint/version.hpp"

@@ -2,7 +2,12 @@
 # CONFIG) gives glint::core and glint::teach) and glint.pc for pkg-config.
 set(GLINT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/glint)
 
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/glint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(GLINT_TEACH)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/glint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+else()
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/glint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    PATTERN teach EXCLUDE)
+endif()
 install(FILES ${CMAKE_BINARY_DIR}/generated/glint/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/glint)
 install(TARGETS ${glint_targets} EXPORT glintTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

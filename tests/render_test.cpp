@@ -79,19 +79,19 @@ TEST(Transform, PerspectiveAndOrthoAreGlus) {
 
 TEST(Transform, StepsComposeAsGlCalls) {
   // glTranslate then glRotate: a point is rotated first, then translated.
-  const Mat4 m = object_to_world({{TransformStep::Kind::translate, {5, 0, 0}},
+  const Mat4 m = world_from_object({{TransformStep::Kind::translate, {5, 0, 0}},
                                   {TransformStep::Kind::rotate, {90, 0, 0, 2}},  // axis normalized
                                   {TransformStep::Kind::scale, {2, 1, 1}}});
   const Vec4 p = m * Vec4(1, 0, 0, 1);  // scaled to (2,0,0), rotated to (0,2,0), moved to (5,2,0)
   EXPECT_NEAR(p.x, 5.0f, 1e-5f);
   EXPECT_NEAR(p.y, 2.0f, 1e-5f);
   // A row-major matrix: the translation is the last column of its rows.
-  const Mat4 t = object_to_world({{TransformStep::Kind::matrix, {1, 0, 0, 7, 0, 1, 0, 8, 0, 0, 1, 9, 0, 0, 0, 1}}});
+  const Mat4 t = world_from_object({{TransformStep::Kind::matrix, {1, 0, 0, 7, 0, 1, 0, 8, 0, 0, 1, 9, 0, 0, 0, 1}}});
   EXPECT_EQ(t * Vec4(0, 0, 0, 1), Vec4(7, 8, 9, 1));
 }
 
 TEST(Transform, NormalsUseTheInverseTranspose) {
-  const Mat4 m = object_to_world({{TransformStep::Kind::scale, {4, 1, 1}}});
+  const Mat4 m = world_from_object({{TransformStep::Kind::scale, {4, 1, 1}}});
   // The plane x + y = 0 has normal (1,1,0); after scaling x by 4 its tangent
   // (1,-1,0) becomes (4,-1,0) and the normal must stay perpendicular to it.
   const Vec3 n = normal_matrix(m) * Vec3(1, 1, 0);

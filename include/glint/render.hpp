@@ -42,7 +42,7 @@ struct RenderTimings {
 // The matrices of a scene's camera, as the GL calls build them.
 Mat4 eye_from_world(const Camera& camera);                      // gluLookAt
 Mat4 clip_from_eye(const Camera& camera, float aspect);         // gluPerspective or glOrtho
-Mat4 object_to_world(const std::vector<TransformStep>& steps);  // glTranslate/... in order
+Mat4 world_from_object(const std::vector<TransformStep>& steps);  // glTranslate/... in order
 Mat3 normal_matrix(const Mat4& eye_from_object);                // inverse transpose of the upper 3x3
 
 // The lights of a scene in eye space, as glLight stores them.

@@ -237,7 +237,7 @@ class Pipeline {
     for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
       const Object& object = scene_.objects[o];
       const Mesh& mesh = *object.mesh;
-      const Mat4 eye_from_object = eye_from_world_ * object_to_world(object.transform);
+      const Mat4 eye_from_object = eye_from_world_ * world_from_object(object.transform);
       const Mat3 normals = normal_matrix(eye_from_object);
       eye_from_object_.push_back(eye_from_object);
       const std::size_t base = vertex_base_[o];

@@ -20,7 +20,7 @@ Mat4 clip_from_eye(const Camera& camera, float aspect) {
                                camera.far_plane);  // gluPerspective
 }
 
-Mat4 object_to_world(const std::vector<TransformStep>& steps) {
+Mat4 world_from_object(const std::vector<TransformStep>& steps) {
   // Each call post-multiplies the current matrix: M = M * T, as in GL.
   Mat4 m(1.0f);
   for (const TransformStep& s : steps) {

@@ -1,4 +1,4 @@
-#include "glint/lobe.hpp"
+#include "glint/teach/lobe.hpp"
 
 #include "teach/canvas.hpp"
 

@@ -1,4 +1,4 @@
-#include "glint/sheet.hpp"
+#include "glint/teach/sheet.hpp"
 
 #include "teach/canvas.hpp"
 

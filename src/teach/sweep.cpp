@@ -1,4 +1,4 @@
-#include "glint/sweep.hpp"
+#include "glint/teach/sweep.hpp"
 
 #include "util/threads.hpp"
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "glint/render.hpp"
-#include "glint/sheet.hpp"
+#include "glint/teach/sheet.hpp"
 
 #include <functional>
 #include <span>
