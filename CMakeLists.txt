@@ -84,6 +84,10 @@ add_library(glint_core
   src/scene/default_scene.cpp
   src/render/transform.cpp
   src/render/render.cpp
+  src/render/vertex.cpp
+  src/render/setup.cpp
+  src/render/raster.cpp
+  src/render/shade.cpp
   src/render/kernels.cpp
   src/image/image.cpp
   src/render/terms.cpp

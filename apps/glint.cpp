@@ -1,8 +1,8 @@
 // glint's command line: parse flags, call the library, print.
-#include "glint/teach/lobe.hpp"
 #include "glint/presets.hpp"
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
+#include "glint/teach/lobe.hpp"
 #include "glint/teach/sheet.hpp"
 #include "glint/teach/sweep.hpp"
 #include "glint/terms.hpp"

@@ -302,7 +302,8 @@ int main(int argc, char** argv) {
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::printf(
       "times are means; mesa_ms is llvmpipe drawing each mesh from buffer objects uploaded once, arrays_ms the\n"
-      "same re-sending client-side arrays every frame; ratio is glint against the faster of the two; %dthr/1thr is glint's best of %d rounds (each over every scene in turn, the faster of two\n"
+      "same re-sending client-side arrays every frame; ratio is glint against the faster of the two; %dthr/1thr is "
+      "glint's best of %d rounds (each over every scene in turn, the faster of two\n"
       "frames) on one thread over its best on all, median the median of the rounds' own ratios; arith, cache and\n"
       "memory: the same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a\n"
       "core's floating-point units busy; streaming 256 KiB a thread, in its caches; streaming memory)\n",
@@ -345,11 +346,13 @@ int main(int argc, char** argv) {
 
   const std::string scaling = std::to_string(threads) + "thr/1thr";
   std::printf("%-24s %9s %9s %9s %9s %8s %8s %10s %7s %12s %12s %12s %9s\n", "scene", "triangles", "mesa_ms",
-              "arrays_ms", "glint_ms", "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "cache", "memory", "ppm>2");
+              "arrays_ms", "glint_ms", "ratio", "1thr_ms", scaling.c_str(), "median", "arith", "cache", "memory",
+              "ppm>2");
   for (const Row& row : rows) {
     const GlintBench& g = *row.glint;
-    std::printf("%-24s %9zu %9.2f %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx", row.name.c_str(), row.triangles,
-                row.mesa_ms, row.arrays_ms, g.all_ms, std::min(row.mesa_ms, row.arrays_ms) / g.all_ms, g.one_ms, g.rounds().scaling(), g.rounds().median_scaling());
+    std::printf("%-24s %9zu %9.2f %9.2f %9.2f %7.1fx %8.2f %9.2fx %6.2fx", row.name.c_str(), row.triangles, row.mesa_ms,
+                row.arrays_ms, g.all_ms, std::min(row.mesa_ms, row.arrays_ms) / g.all_ms, g.one_ms,
+                g.rounds().scaling(), g.rounds().median_scaling());
     for (int k = 0; k < Probes::kinds; ++k) {
       char cell[32];
       std::snprintf(cell, sizeof cell, "%.2fx/%.2fx", g.probe(k).scaling(), g.probe(k).median_scaling());

@@ -8,19 +8,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 arm_packages=(libhwy-dev libtbb-dev libpng-dev libtinyobjloader-dev libgtest-dev libcairo2-dev libfreetype-dev)
-packages=(crossbuild-essential-arm64 qemu-user)
-for p in "${arm_packages[@]}"; do packages+=("$p:arm64"); done
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "test-cross: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  dpkg --add-architecture arm64
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+dpkg --print-foreign-architectures | grep -qx arm64 || dpkg --add-architecture arm64
+bash scripts/setup.sh crossbuild-essential-arm64 qemu-user "${arm_packages[@]/%/:arm64}"
 
 build=build-arm64
 cmake -S . -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake \

@@ -43,7 +43,8 @@ TEST(Docs, EveryLinkResolvesInsideTheRepository) {
       target = target.substr(0, target.find('#'));
       const fs::path resolved = fs::weakly_canonical(file.parent_path() / target);
       const std::string rel = fs::relative(resolved, root).string();
-      EXPECT_FALSE(rel.empty() || rel.rfind("..", 0) == 0) << file << ": " << target << " points outside the repository";
+      EXPECT_FALSE(rel.empty() || rel.rfind("..", 0) == 0)
+          << file << ": " << target << " points outside the repository";
       EXPECT_TRUE(fs::exists(resolved)) << file << ": " << target << " does not exist";
       ++links;
     }

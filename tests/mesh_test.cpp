@@ -7,7 +7,6 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
-
 #include <cstring>
 #include <fstream>
 #include <functional>

@@ -80,8 +80,8 @@ TEST(Transform, PerspectiveAndOrthoAreGlus) {
 TEST(Transform, StepsComposeAsGlCalls) {
   // glTranslate then glRotate: a point is rotated first, then translated.
   const Mat4 m = world_from_object({{TransformStep::Kind::translate, {5, 0, 0}},
-                                  {TransformStep::Kind::rotate, {90, 0, 0, 2}},  // axis normalized
-                                  {TransformStep::Kind::scale, {2, 1, 1}}});
+                                    {TransformStep::Kind::rotate, {90, 0, 0, 2}},  // axis normalized
+                                    {TransformStep::Kind::scale, {2, 1, 1}}});
   const Vec4 p = m * Vec4(1, 0, 0, 1);  // scaled to (2,0,0), rotated to (0,2,0), moved to (5,2,0)
   EXPECT_NEAR(p.x, 5.0f, 1e-5f);
   EXPECT_NEAR(p.y, 2.0f, 1e-5f);

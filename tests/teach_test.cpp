@@ -1,8 +1,8 @@
 // The teaching tools: unclamped renders, terms, BRDF lobes, overrides,
 // sweeps and comparisons, checked against closed forms and single renders.
-#include "glint/teach/lobe.hpp"
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
+#include "glint/teach/lobe.hpp"
 #include "glint/teach/sheet.hpp"
 #include "glint/teach/sweep.hpp"
 #include "glint/terms.hpp"

@@ -1,11 +1,11 @@
 // The platform layer on POSIX systems.
 #include "platform/platform.hpp"
 
-#include <cerrno>
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
 
 namespace glint::platform {
 namespace {

@@ -367,7 +367,7 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     for (int k = 0; k < 3; ++k) hn::Store(W[k], df, g.w[k]);
   // No pixel is nearer than the nearest vertex, less a margin for rounding.
   const V zlow = Clamp01(df, hn::Min(Z[0], hn::Min(Z[1], Z[2])));
-  hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, 16777215.0f)), hn::Set(df, 2.0f)))),
+  hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df), hn::Sub(hn::Mul(zlow, hn::Set(df, formats::depth_scale)), hn::Set(df, 2.0f)))),
             di, g.zmin);
   const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
@@ -414,7 +414,7 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const V lx = hn::ConvertTo(df, hn::Sub(x, sx)), ly = hn::ConvertTo(df, hn::Sub(y, sy));
     const V z_origin = hn::Add(hn::Add(zc, hn::Mul(za, hn::ConvertTo(df, sx))), hn::Mul(zb, hn::ConvertTo(df, sy)));
     const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
-    const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, 16777215.0f), hn::Set(df, 0.5f));
+    const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
     hn::Store(hn::ConvertTo(di, depth), di, g.sample_depth[s]);
     if (!gouraud) continue;
     const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), fx0);
@@ -488,7 +488,7 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const VF flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
   const VF za = hn::Set(df, g.za[l]), zb = hn::Set(df, g.zb[l]);
   const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
-  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f), half = hn::Set(df, 0.5f);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale), half = hn::Set(df, 0.5f);
   const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
   {
     // Hidden already where every block of the box is nearer than the
@@ -588,7 +588,7 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
   }
   const StampFloat x0 = hn::Set(df, t.x0), y0 = hn::Set(df, t.y0), z0 = hn::Set(df, t.z0);
   const StampFloat za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
-  const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, 16777215.0f),
+  const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
                    half = hn::Set(df, 0.5f);
   const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
   const int u0 = t.i0 - t.tx0, u1 = t.i1 - t.tx0, v0 = t.j0 - t.ty0, v1 = t.j1 - t.ty0;
@@ -986,7 +986,7 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
   const hn::RebindToSigned<decltype(df)> di;
   using VF = hn::Vec<decltype(df)>;
   const int lanes = static_cast<int>(hn::Lanes(df));
-  const auto cleared = hn::Set(di, 0xFFFFFF);
+  const auto cleared = hn::Set(di, static_cast<std::int32_t>(formats::cleared_depth));
   const VF one = hn::Set(df, 1.0f);
   const auto* ids = reinterpret_cast<const std::int32_t*>(in.ids);
   std::size_t n = 0;

@@ -5,6 +5,8 @@
 
 #include "glint/shading.hpp"
 
+#include "render/formats.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -59,8 +61,8 @@ namespace glint {
 
 // A tile's depth and triangle buffers hold 64 x 64 pixels in 4 x 4 blocks, so
 // that a block of pixels is one run of memory.
-constexpr int raster_tile_shift = 6;
-constexpr int raster_tile_size = 1 << raster_tile_shift;
+constexpr int raster_tile_shift = formats::tile_shift;
+constexpr int raster_tile_size = formats::tile_size;
 constexpr int tile_index(int i, int j) noexcept {
   return ((j >> 2) * (raster_tile_size / 4) + (i >> 2)) * 16 + (j & 3) * 4 + (i & 3);
 }
@@ -74,6 +76,8 @@ struct BinnedTriangle {
   // Counter-clockwise as given (not flipped).
   bool front() const noexcept { return (info & 1u) != 0; }
 };
+// The rasterizer kernel loads bins as runs of 32-bit words, four a triangle.
+static_assert(sizeof(BinnedTriangle) == 4 * sizeof(std::uint32_t) && alignof(BinnedTriangle) == alignof(std::uint32_t));
 
 // Colors the rasterizer writes itself, instead of triangle ids (gouraud and
 // flat shading): each pixel's RGB bytes in the low 24 bits.
@@ -197,7 +201,7 @@ struct LargeTriangle {
 // it when it is a left edge (going down) or a bottom edge (going right).
 inline void set_up_large(const std::int64_t X[3], const std::int64_t Y[3], const float z[3], LargeTriangle& t,
                          RasterDrawn& d) noexcept {
-  constexpr std::int64_t one = 256;
+  constexpr std::int64_t one = formats::subpixel_one;
   for (int k = 0; k < 3; ++k) {  // E_k = (b - a) x (p - a) for edge a -> b
     const int a = k, b = (k + 1) % 3;
     const std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
@@ -235,7 +239,7 @@ inline bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& o
       if ((e[0] | e[1] | e[2]) < 0 || before[p >> 4] <= t.zmin) continue;
       const float z = zrow + t.za * (float(i) - t.x0);
       const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
-      const auto depth = static_cast<std::uint32_t>(clamped * 16777215.0f + 0.5f);
+      const auto depth = static_cast<std::uint32_t>(clamped * formats::depth_scale + 0.5f);
       if (depth < out.depth[p]) {  // GL_LESS
         out.depth[p] = depth;
         std::uint32_t value = t.value;

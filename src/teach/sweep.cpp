@@ -2,7 +2,6 @@
 
 #include "util/threads.hpp"
 
-
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>

@@ -40,8 +40,7 @@ float lobe_value(const Lobe& lobe, float theta_out);
 // `path`: each lobe's curve r = f_r(theta_out) over the half-plane above the
 // surface, N, w_in and the mirror direction marked, a polar grid and a legend.
 // Throws InputError for another extension or an unwritable path.
-void write_lobe_plot(std::span<const Lobe> lobes, const std::filesystem::path& path, int width = 900,
-                     int height = 460);
+void write_lobe_plot(std::span<const Lobe> lobes, const std::filesystem::path& path, int width = 900, int height = 460);
 
 // The lobe as a surface: the point f_r(w_out) w_out for w_out over the upper
 // hemisphere (N = +y, w_in in the plane z = 0, as above), `rings` from N to

@@ -50,10 +50,10 @@ enum class CompareBy {
 };
 
 struct Difference {
-  std::string label;    // "|phong - blinn-phong|"
-  int max = 0;          // largest channel difference, 0..255
+  std::string label;       // "|phong - blinn-phong|"
+  int max = 0;             // largest channel difference, 0..255
   std::size_t pixels = 0;  // pixels that differ in any channel
-  int amplify = 1;      // the difference image is |a - b| times this
+  int amplify = 1;         // the difference image is |a - b| times this
   Image image;
 };
 

@@ -1,0 +1,148 @@
+// Tile rasterization: each tile's bins through the rasterizer kernels into
+// a tile-sized depth and triangle (or color) buffer.
+#include "render/pipeline.hpp"
+
+#include <algorithm>
+
+namespace glint::pipeline {
+
+// Rasterizes the tile's triangles; false when none of them drew a pixel.
+bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
+  s.triangles.clear();
+  s.drew = false;
+  if (std::all_of(w_.chunks.begin(), w_.chunks.end(),
+                  [&](const Chunk& c) { return c.bins[static_cast<std::size_t>(tile)].empty(); }))
+    return false;  // nothing binned here: no buffers to clear
+  std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
+  std::fill(std::begin(s.block_max), std::end(s.block_max), cleared_depth);
+  const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+  const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
+  const RasterTarget target{s.depth, s.ids, s.block_max};
+  for (const Chunk& chunk : w_.chunks) {
+    const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
+    if (!batched_raster_) {
+      for (const Triangle& t : bin) rasterize(chunk, t, tx0, ty0, tx1, ty1, s);
+      continue;
+    }
+    RasterInput in{bin.data(),
+                   reinterpret_cast<const std::int32_t*>(w_.screen.data()),
+                   static_cast<std::uint32_t>(vertex_count_),
+                   chunk.clip_base,
+                   tx0,
+                   ty0,
+                   tx1 - tx0 + 1,
+                   ty1 - ty0 + 1,
+                   colors_in_raster_ ? &raster_colors_ : nullptr,
+                   colors_in_raster_ || !layout_.count ? nullptr : w_.varyings.data(),
+                   layout_.count};
+    // The whole bin in one call, so that the kernel's prefetching runs ahead throughout.
+    if (s.drawn.size() < bin.size()) s.drawn.resize(bin.size());
+    // Room for the planes of every triangle of the bin (each draws at most once).
+    if (!colors_in_raster_ && s.planes.size() < (s.triangles.size() + bin.size()) * plane_stride_)
+      s.planes.resize(2 * (s.triangles.size() + bin.size()) * plane_stride_);
+    RasterDrawn* drawn = s.drawn.data();
+    for (std::size_t k = 0; k < bin.size();) {
+      if (!colors_in_raster_) in.planes = s.planes.data();  // the kernel writes the drawing triangles' planes
+      std::size_t count = 0;
+      const std::size_t stop =
+          rasterize_triangles(in, target, k, bin.size(), static_cast<std::uint32_t>(s.triangles.size()), drawn, count);
+      s.drew |= count > 0;
+      if (!colors_in_raster_)
+        for (std::size_t d = 0; d < count; ++d) add_triangle(bin[drawn[d].index], s);
+      if (stop == bin.size()) break;
+      rasterize(chunk, bin[stop], tx0, ty0, tx1, ty1, s);  // too large for the kernel
+      k = stop + 1;
+    }
+  }
+  return s.drew;
+}
+
+// A drawn triangle as the tile keeps it (its planes apart).
+void Pipeline::add_triangle(const Triangle& t, TileScratch& s) const {
+  s.triangles.push_back({&t, t.source(), (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u)});
+}
+
+// A drawn triangle's interpolation planes, for the deferred pass: q = 1/w
+// and p_a = attribute_a / w are linear in screen space, attribute_a = p_a / q.
+void Pipeline::add_planes(const Chunk& chunk, const Triangle& t, const RasterDrawn& d, TileScratch& s) const {
+  const std::size_t at = s.triangles.size() * plane_stride_;
+  add_triangle(t, s);
+  if (s.planes.size() < at + plane_stride_) s.planes.resize(2 * (at + plane_stride_));
+  const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
+  const float oow[3] = {s0.oow, s1.oow, s2.oow};
+  const float* varyings[3] = {nullptr, nullptr, nullptr};
+  if (layout_.count)
+    for (int k = 0; k < 3; ++k) varyings[k] = varyings_of(chunk, t.v[k]);
+  triangle_planes(d, oow, varyings, layout_.count, s.planes.data() + at);
+}
+
+// One triangle too large for the rasterizer kernel (or any, where the
+// kernel cannot address the vertices), in 64-bit edge functions.
+void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
+                         TileScratch& s) const {
+  const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
+  const std::int64_t X[3] = {s0.x, s1.x, s2.x};
+  const std::int64_t Y[3] = {s0.y, s1.y, s2.y};
+  const std::int64_t i0 = std::max<std::int64_t>(ceil_pixel(std::min({X[0], X[1], X[2]})), tx0);
+  const std::int64_t i1 = std::min<std::int64_t>(floor_pixel(std::max({X[0], X[1], X[2]})), tx1);
+  const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
+  const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
+  if (i0 > i1 || j0 > j1) return;
+  // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
+  // smallest vertex depth (less a margin for rounding), so where every block
+  // is already nearer than that, nothing can pass GL_LESS.
+  const float z[3] = {s0.z, s1.z, s2.z};
+  const float zlow = std::min({z[0], z[1], z[2]});
+  const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
+  LargeTriangle large;
+  large.zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * depth_scale - 2.0f));
+  bool open = false;
+  for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2 && !open; ++by)
+    for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx)
+      if (s.block_max[by * (tile_size / 4) + bx] > large.zmin) {
+        open = true;
+        break;
+      }
+  if (!open) return;
+
+  RasterDrawn d;
+  set_up_large(X, Y, z, large, d);
+  large.tx0 = tx0, large.ty0 = ty0;
+  large.i0 = int(i0), large.i1 = int(i1), large.j0 = int(j0), large.j1 = int(j1);
+  // Colors written here (gouraud, flat) come from the same planes as the deferred pass's.
+  add_planes(chunk, t, d, s);
+  const auto local = static_cast<std::uint32_t>(s.triangles.size() - 1);
+  const TileTriangle& tt = s.triangles.back();
+  large.value = local;
+  if (shading_ == Shading::flat && colors_in_raster_) {
+    large.value = packed_color(tt, planes_of(s, local), 0, 0);
+  } else if (colors_in_raster_) {
+    large.planes = planes_of(s, local);
+    large.offset = scene_.light_model.two_sided && !t.front() ? layout_.back : 0;
+    large.secondary = layout_.secondary;
+  }
+  const RasterTarget target{s.depth, s.ids, s.block_max};
+  const bool any = rasterize_large(large, target);
+  s.drew |= any;
+  if (!any || colors_in_raster_) s.triangles.pop_back();
+}
+
+// A pixel's gouraud or flat color, RGB bytes in the low 24 bits.
+std::uint32_t Pipeline::packed_color(const TileTriangle& t, const float* planes, int i, int j) const {
+  float c[3];
+  triangle_color(t, planes, i, j, c);
+  return std::uint32_t{to_byte(c[0])} | std::uint32_t{to_byte(c[1])} << 8 | std::uint32_t{to_byte(c[2])} << 16;
+}
+
+// The gouraud or flat color of triangle t (its planes) at pixel (i, j), unclamped.
+void Pipeline::triangle_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const {
+  const bool back = scene_.light_model.two_sided && !t.tri->front();
+  if (shading_ == Shading::flat) {
+    const float* f = &w_.face_colors[t.face * (scene_.light_model.two_sided ? 6u : 3u) + (back ? 3 : 0)];
+    c[0] = f[0], c[1] = f[1], c[2] = f[2];
+    return;
+  }
+  plane_color(planes, back ? layout_.back : 0, layout_.secondary, i, j, c);
+}
+
+}  // namespace glint::pipeline

@@ -1,0 +1,236 @@
+// Tile shading: phong lights each visible pixel once (a visibility buffer);
+// gouraud and flat copy the rasterizer's colors; then the tile is written
+// to the image.
+#include "render/pipeline.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cstring>
+
+namespace glint::pipeline {
+
+// A tile with nothing drawn: the clear color.
+void Pipeline::fill_background(int tile, Image& image) const {
+  const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+  const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+  std::uint8_t row[tile_size * 3];
+  for (int i = 0; i < tile_size; ++i)
+    row[3 * i] = to_byte(scene_.background.r), row[3 * i + 1] = to_byte(scene_.background.g),
+            row[3 * i + 2] = to_byte(scene_.background.b);
+  for (int j = 0; j < h; ++j) std::memcpy(image.pixel(tx0, height_ - 1 - (ty0 + j)), row, 3 * std::size_t(w));
+}
+
+void Pipeline::shade_tile(int tile, TileScratch& s, Image& image) const {
+  const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+  const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+  const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
+  auto out_pixel = [&](int i, int j) { return image.pixel(tx0 + i, height_ - 1 - (ty0 + j)); };
+
+  if (shading_ == Shading::phong) {
+    shade_tile_phong(s, tx0, ty0, w, h, out_pixel, bg);
+    return;
+  }
+  if (colors_in_raster_) {  // the rasterizer wrote the colors
+    write_colors(s, w, h, out_pixel);
+    return;
+  }
+  for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
+    float c[3];
+    triangle_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
+    put(out_pixel(i, j), c[0], c[1], c[2]);
+  });
+}
+
+// Writes the tile to the image from the packed colors in s.ids, the
+// background where no triangle drew.
+template <class OutPixel>
+void Pipeline::write_colors(const TileScratch& s, int w, int h, OutPixel out_pixel) const {
+  const std::uint32_t bg = std::uint32_t{to_byte(scene_.background.r)} |
+                           std::uint32_t{to_byte(scene_.background.g)} << 8 |
+                           std::uint32_t{to_byte(scene_.background.b)} << 16;
+  std::uint8_t* first = out_pixel(0, 0);
+  write_tile_colors(s.ids, s.depth, cleared_depth, bg, w, h, first, h > 1 ? out_pixel(0, 1) - first : 0);
+}
+
+// Calls visit(i, j, id) for each covered pixel of the tile in block order,
+// and writes the background elsewhere; empty 4 x 4 blocks are filled at once.
+template <class OutPixel, class Visit>
+void Pipeline::for_each_visible(const TileScratch& s, int w, int h, OutPixel out_pixel, const std::uint8_t bg[3],
+                                Visit visit) {
+  for (int by = 0; by < h; by += 4)
+    for (int bx = 0; bx < w; bx += 4) {
+      const std::uint32_t* ids = &s.ids[tile_index(bx, by)];
+      const std::uint32_t* depth = &s.depth[tile_index(bx, by)];
+      std::uint32_t nearest = cleared_depth;
+      for (int k = 0; k < 16; ++k) nearest = std::min(nearest, depth[k]);
+      const int jn = std::min(4, h - by), in = std::min(4, w - bx);
+      for (int j = by; j < by + jn; ++j) {
+        if (nearest == cleared_depth) {  // no triangle in the block
+          std::uint8_t* out = out_pixel(bx, j);
+          for (int i = 0; i < in; ++i, out += 3) out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
+          continue;
+        }
+        for (int i = bx; i < bx + in; ++i) {
+          const int k = (j - by) * 4 + (i - bx);
+          if (depth[k] != cleared_depth) {
+            visit(i, j, ids[k]);
+          } else {
+            std::uint8_t* out = out_pixel(i, j);
+            out[0] = bg[0], out[1] = bg[1], out[2] = bg[2];
+          }
+        }
+      }
+    }
+}
+
+// Phong shading: interpolate position and normal for every visible pixel
+// into batches that share a material (object and side), then light each
+// batch with the SIMD kernel.
+template <class OutPixel>
+void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, OutPixel out_pixel,
+                                const std::uint8_t bg[3]) const {
+  // Each plane holds a whole tile and room for the kernels' whole-vector stores.
+  constexpr std::size_t n_max = tile_size * tile_size + 16;
+  std::size_t used = 0;  // batches in use; each holds up to a whole tile
+  auto batch_of = [&](std::uint32_t key) -> PhongBatch& {
+    for (std::size_t b = 0; b < used; ++b)
+      if (s.batches[b].key == key) return s.batches[b];
+    if (s.batches.size() <= used) s.batches.emplace_back();
+    PhongBatch& batch = s.batches[used++];
+    batch.key = key;
+    batch.n = 0;
+    batch.soa.resize(12 * n_max);
+    batch.pixels.resize(n_max);
+    batch.packed.resize(n_max);
+    return batch;
+  };
+  // One material in the tile, bytes out: interpolated and written in SIMD.
+  const std::uint32_t key = s.triangles.front().key;
+  if (!floats_ && !show_normals_ &&
+      std::all_of(s.triangles.begin(), s.triangles.end(), [&](const TileTriangle& t) { return t.key == key; })) {
+    PhongBatch& batch = batch_of(key);
+    float* soa = batch.soa.data();
+    float* const planes[6] = {soa, soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max};
+    s.pixels.resize(n_max);
+    const auto stride = static_cast<std::uint32_t>(plane_stride_);
+    const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), stride, tx0, ty0};
+    const std::size_t n = interpolate_tile(interpolate, planes, s.pixels.data());
+    const Object& object = scene_.objects[key >> 1];
+    const bool back = key & 1u;
+    KernelInput in{planes[0], planes[1], planes[2], planes[3], planes[4], planes[5], n, back, true, true};
+    in.packed = batch.packed.data();
+    shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                 scene_.light_model, in, soa + 6 * n_max);
+    for (std::size_t q = 0; q < n; ++q) s.ids[s.pixels[q]] = batch.packed[q];
+    write_colors(s, w, h, out_pixel);
+    return;
+  }
+  if (!floats_ && !show_normals_) {
+    // Several materials, bytes out: interpolated in SIMD all at once, then
+    // each material's pixels gathered, lit and written back.
+    s.interpolated.resize(6 * n_max);
+    float* const all[6] = {&s.interpolated[0],         &s.interpolated[n_max],     &s.interpolated[2 * n_max],
+                           &s.interpolated[3 * n_max], &s.interpolated[4 * n_max], &s.interpolated[5 * n_max]};
+    s.pixels.resize(n_max);
+    const auto stride = static_cast<std::uint32_t>(plane_stride_);
+    const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), stride, tx0, ty0};
+    const std::size_t n = interpolate_tile(interpolate, all, s.pixels.data());
+    PhongBatch* last = nullptr;
+    for (std::size_t q = 0; q < n; ++q) {
+      const auto p = static_cast<std::size_t>(s.pixels[q]);
+      const std::uint32_t k = s.triangles[s.ids[p]].key;
+      PhongBatch& batch = last && last->key == k ? *last : batch_of(k);
+      last = &batch;
+      const std::size_t at = batch.n++;
+      for (int a = 0; a < 6; ++a) batch.soa[a * n_max + at] = all[a][q];
+      batch.pixels[at] = static_cast<std::uint16_t>(p);  // tile_index
+    }
+    for (std::size_t b = 0; b < used; ++b) {
+      PhongBatch& batch = s.batches[b];
+      float* soa = batch.soa.data();
+      const Object& object = scene_.objects[batch.key >> 1];
+      const bool back = batch.key & 1u;
+      KernelInput in{
+          soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
+          true, true};
+      in.packed = batch.packed.data();
+      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                   scene_.light_model, in, soa + 6 * n_max);
+      for (std::size_t q = 0; q < batch.n; ++q) s.ids[batch.pixels[q]] = batch.packed[q];
+    }
+    write_colors(s, w, h, out_pixel);
+    return;
+  }
+  PhongBatch* last = nullptr;
+  for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
+    const TileTriangle& t = s.triangles[id];
+    const float* planes = planes_of(s, id);
+    PhongBatch& batch = last && last->key == t.key ? *last : batch_of(t.key);
+    last = &batch;
+    const float di = float(tx0 + i) - planes[plane_x0], dj = float(ty0 + j) - planes[plane_y0];
+    const float* qp = planes + plane_q;
+    const float inv = 1.0f / (qp[0] + qp[1] * di + qp[2] * dj);
+    float* soa = batch.soa.data();
+    const std::size_t q = batch.n++;
+    for (int a = 0; a < 6; ++a) {
+      const float* pa = planes + plane_p + 3 * a;
+      soa[a * n_max + q] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+    }
+    batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
+  });
+  const bool sep = scene_.light_model.separate_specular || unclamped_;
+  for (std::size_t b = 0; b < used; ++b) {
+    PhongBatch& batch = s.batches[b];
+    const std::size_t n = batch.n;
+    const float* soa = batch.soa.data();
+    float* rgb = batch.soa.data() + 6 * n_max;
+    const Object& object = scene_.objects[batch.key >> 1];
+    const bool back = batch.key & 1u;
+    // The kernel renormalizes the interpolated normal and negates it for back faces.
+    KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
+                   back, true,        !unclamped_};
+    // Bytes from the kernel where only bytes are written.
+    std::uint32_t* packed = floats_ || show_normals_ ? nullptr : batch.packed.data();
+    in.packed = packed;
+    if (show_normals_) {
+      // RGB = (N + 1) / 2 for the unit normal lighting would use.
+      for (std::size_t q = 0; q < n; ++q) {
+        Vec3 normal(in.nx[q], in.ny[q], in.nz[q]);
+        const float len = glm::length(normal);
+        normal = (len > 0.0f ? normal / len : normal) * (back ? -1.0f : 1.0f);
+        for (int c = 0; c < 3; ++c) rgb[c * n + q] = 0.5f * normal[c] + 0.5f, rgb[(3 + c) * n + q] = 0.0f;
+      }
+    } else {
+      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
+                   scene_.light_model, in, rgb);
+    }
+    if (packed) {
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint16_t p = batch.pixels[q];
+        std::uint8_t* out = out_pixel(p % tile_size, p / tile_size);
+        out[0] = static_cast<std::uint8_t>(packed[q]), out[1] = static_cast<std::uint8_t>(packed[q] >> 8),
+        out[2] = static_cast<std::uint8_t>(packed[q] >> 16);
+      }
+      continue;
+    }
+    const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::uint16_t p = batch.pixels[q];
+      std::uint8_t* out = out_pixel(p % tile_size, p / tile_size);
+      const float cr = sep ? r[q] + sr[q] : r[q], cg = sep ? g[q] + sg[q] : g[q], cb = sep ? bl[q] + sb[q] : bl[q];
+      put(out, cr, cg, cb);
+    }
+  }
+}
+
+// Writes a pixel's color: as bytes, and unclamped to the float image when there is one.
+void Pipeline::put(std::uint8_t* out, float r, float g, float b) const {
+  out[0] = to_byte(r), out[1] = to_byte(g), out[2] = to_byte(b);
+  if (floats_) {
+    float* f = floats_ + (out - bytes_);
+    f[0] = r, f[1] = g, f[2] = b;
+  }
+}
+
+}  // namespace glint::pipeline

@@ -1,0 +1,135 @@
+// The vertex stage: every vertex transformed once, its outcodes and window
+// position; gouraud lights each vertex, flat each face.
+#include "render/pipeline.hpp"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <vector>
+
+namespace glint::pipeline {
+
+void Pipeline::vertex_stage() {
+  std::size_t total = 0, faces = 0;
+  for (const Object& o : scene_.objects) {
+    w_.vertex_base.push_back(total);
+    w_.face_base.push_back(faces);
+    total += o.mesh->positions.size();
+    faces += o.mesh->triangle_count();
+  }
+  vertex_count_ = total;
+  face_count_ = faces;
+  w_.eye_from_object.clear();
+  reserve_huge(w_.screen, total);
+  reserve_huge(w_.outcodes, total);
+  reserve_huge(w_.varyings, total * static_cast<std::size_t>(layout_.count));
+  w_.screen.resize(total);
+  w_.outcodes.resize(total);
+  // Per vertex: gouraud's lit colors, phong's eye position and normal.
+  w_.varyings.resize(total * static_cast<std::size_t>(layout_.count));
+  if (shading_ == Shading::flat) w_.face_colors.resize(faces * (scene_.light_model.two_sided ? 6 : 3));
+
+  for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
+    const Object& object = scene_.objects[o];
+    const Mesh& mesh = *object.mesh;
+    const Mat4 eye_from_object = eye_from_world_ * world_from_object(object.transform);
+    const Mat3 normals = normal_matrix(eye_from_object);
+    w_.eye_from_object.push_back(eye_from_object);
+    const std::size_t base = w_.vertex_base[o];
+    parallel_ranges(0, mesh.positions.size(), 4096, [&](std::size_t begin, std::size_t end) {
+      transform_vertices(object, eye_from_object, normals, base, begin, end);
+    });
+    if (shading_ == Shading::flat)
+      parallel_ranges(0, mesh.triangle_count(), 4096, [&](std::size_t begin, std::size_t end) {
+        light_faces(object, eye_from_object, normals, w_.face_base[o], begin, end);
+      });
+  }
+}
+
+void Pipeline::transform_vertices(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
+                                  std::size_t base, std::size_t begin, std::size_t end) {
+  const Mesh& mesh = *object.mesh;
+  const int k = layout_.count;
+  const std::size_t n = end - begin;
+  VertexInput in{};
+  in.positions = &mesh.positions[begin].x;
+  in.normals = shading_ == Shading::flat ? nullptr : &mesh.normals[begin].x;
+  in.n = n;
+  std::copy_n(glm::value_ptr(eye_from_object), 16, in.eye_from_object);
+  std::copy_n(glm::value_ptr(clip_from_eye_), 16, in.clip_from_eye);
+  std::copy_n(glm::value_ptr(normals), 9, in.normal_matrix);
+  in.guard = guard_;
+  in.width = width_, in.height = height_;
+  VertexOutput out{};
+  out.screen = reinterpret_cast<std::int32_t*>(&w_.screen[base + begin]);
+  out.outcodes = &w_.outcodes[base + begin];
+  if (shading_ == Shading::phong) out.eye_and_normal = &w_.varyings[(base + begin) * 6];
+  // Gouraud: eye-space positions and normals of the block, SoA for the lighting kernel.
+  thread_local std::vector<float> soa;
+  if (shading_ == Shading::gouraud) {
+    soa.resize(6 * n);
+    out.px = soa.data(), out.py = out.px + n, out.pz = out.py + n;
+    out.nx = out.pz + n, out.ny = out.nx + n, out.nz = out.ny + n;
+  }
+  glint::transform_vertices(in, out);
+  if (shading_ == Shading::gouraud) {
+    float* colors = w_.varyings.data() + (base + begin) * static_cast<std::size_t>(k);
+    // Lit at each vertex, colors clamped there.
+    const int color = layout_.secondary ? 6 : 3;
+    light_batch(object.material, n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, false, colors, k, color);
+    if (layout_.back >= 0)
+      light_batch(object.back_material, n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, true, colors + layout_.back,
+                  k, color);
+  }
+}
+
+// Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
+void Pipeline::light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz,
+                           const float* nx, const float* ny, const float* nz, bool negate, float* out, int stride,
+                           int color) const {
+  KernelInput in{px, py, pz, nx, ny, nz, n, negate, false, !unclamped_};
+  thread_local std::vector<float> rgb;
+  rgb.resize(6 * n);
+  shade_points(kernel_lights_, make_kernel_material(m), model_, scene_.light_model, in, rgb.data());
+  const float *r = rgb.data(), *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
+  for (std::size_t i = 0; i < n; ++i) {
+    float* o = out + i * static_cast<std::size_t>(stride);
+    o[0] = r[i], o[1] = g[i], o[2] = b[i];
+    if (color == 6) o[3] = sr[i], o[4] = sg[i], o[5] = sb[i];
+  }
+}
+
+void Pipeline::light_faces(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
+                           std::size_t face_base, std::size_t begin, std::size_t end) {
+  const Mesh& mesh = *object.mesh;
+  const bool two_sided = scene_.light_model.two_sided;
+  const std::size_t stride = two_sided ? 6 : 3;
+  if (const std::size_t bad = first_bad_face(mesh, &mesh.indices[3 * begin], begin, end - begin); bad != no_face) {
+    note_bad_face(face_base + bad);
+    end = bad;
+  }
+  for (std::size_t f = begin; f < end; ++f) {
+    const Vec3 p0 = mesh.positions[mesh.indices[3 * f]];
+    const Vec3 p1 = mesh.positions[mesh.indices[3 * f + 1]];
+    const Vec3 p2 = mesh.positions[mesh.indices[3 * f + 2]];
+    // The face normal, by the triangle's winding, lit at the centroid.
+    const Vec3 n = normals * glm::cross(p1 - p0, p2 - p0);
+    const float len = glm::length(n);
+    const Vec3 normal = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
+    const Vec3 centroid = Vec3(eye_from_object * Vec4((p0 + p1 + p2) / 3.0f, 1.0f));
+    float* out = &w_.face_colors[(face_base + f) * stride];
+    const auto color = [&](const Material& m, Vec3 side_normal) {
+      const ShadeTerms terms = shade_terms(model_, m, lights_, scene_.light_model, centroid, side_normal);
+      return unclamped_ ? Vec3(terms.sum()) : Vec3(lit_color(terms, scene_.light_model).combined());
+    };
+    const Vec3 c = color(object.material, normal);
+    out[0] = c.r, out[1] = c.g, out[2] = c.b;
+    if (two_sided) {
+      const Vec3 b = color(object.back_material, -normal);
+      out[3] = b.r, out[4] = b.g, out[5] = b.b;
+    }
+  }
+}
+
+}  // namespace glint::pipeline
