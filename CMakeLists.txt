@@ -88,7 +88,12 @@ add_library(glint_core
   src/render/setup.cpp
   src/render/raster.cpp
   src/render/shade.cpp
-  src/render/kernels.cpp
+  src/render/kernels/shade.cpp
+  src/render/kernels/vertex.cpp
+  src/render/kernels/setup.cpp
+  src/render/kernels/raster.cpp
+  src/render/kernels/raster_large.cpp
+  src/render/kernels/tile_io.cpp
   src/image/image.cpp
   src/render/terms.cpp
   src/util/threads.cpp

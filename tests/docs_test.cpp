@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,13 +31,16 @@ std::vector<fs::path> markdown_files() {
 }
 
 TEST(Docs, EveryLinkResolvesInsideTheRepository) {
-  const std::regex link(R"(\]\(([^)\s]+)\))");  // [text](target) and ![alt](target)
   int links = 0;
   for (const fs::path& file : markdown_files()) {
     ASSERT_TRUE(fs::exists(file)) << file;
     const std::string text = slurp(file);
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {
-      std::string target = (*it)[1];
+    // [text](target) and ![alt](target)
+    for (std::size_t at = text.find("]("); at != std::string::npos; at = text.find("](", at + 2)) {
+      const std::size_t end = text.find_first_of(") \n", at + 2);
+      if (end == std::string::npos || text[end] != ')') continue;
+      std::string target = text.substr(at + 2, end - at - 2);
+      if (target.empty()) continue;
       if (target.rfind("http://", 0) == 0 || target.rfind("https://", 0) == 0 || target[0] == '#') continue;
       target = target.substr(0, target.find('#'));
       const fs::path resolved = fs::weakly_canonical(file.parent_path() / target);

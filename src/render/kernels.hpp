@@ -1,6 +1,8 @@
-// The lighting equation as a SIMD kernel over many points at once (Google
-// Highway, dispatched at run time to the best target the CPU has). It computes
-// exactly what glint::shade defines, and is tested against it.
+// The pipeline's SIMD kernels (Google Highway, dispatched at run time to the
+// best target the CPU has), one translation unit each under render/kernels/:
+// lighting (shade), vertices (vertex), triangle setup (setup), small and large
+// triangles (raster, raster_large), a tile's buffers in and out (tile_io). Each
+// computes exactly what its scalar definition does, and is tested against it.
 #pragma once
 
 #include "glint/shading.hpp"
@@ -226,41 +228,7 @@ inline void set_up_large(const std::int64_t X[3], const std::int64_t Y[3], const
 // Draws t pixel by pixel with GL_LESS against 24-bit depth, then sets the
 // largest depth of each block it drew in; returns whether a pixel passed.
 // The definition that rasterize_large computes in SIMD, bit for bit.
-inline bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& out) noexcept {
-  std::uint32_t before[raster_tile_size * raster_tile_size / 16];
-  std::copy(out.block_max, out.block_max + std::size(before), before);
-  bool any = false;
-  for (int j = t.j0; j <= t.j1; ++j) {
-    std::int64_t e[3];
-    for (int k = 0; k < 3; ++k) e[k] = t.ea[k] * t.i0 + t.eb[k] * j + t.ec[k];
-    const float zrow = t.z0 + t.zb * (float(j) - t.y0);
-    for (int i = t.i0; i <= t.i1; ++i, e[0] += t.ea[0], e[1] += t.ea[1], e[2] += t.ea[2]) {
-      const int p = tile_index(i - t.tx0, j - t.ty0);
-      if ((e[0] | e[1] | e[2]) < 0 || before[p >> 4] <= t.zmin) continue;
-      const float z = zrow + t.za * (float(i) - t.x0);
-      const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
-      const auto depth = static_cast<std::uint32_t>(clamped * formats::depth_scale + 0.5f);
-      if (depth < out.depth[p]) {  // GL_LESS
-        out.depth[p] = depth;
-        std::uint32_t value = t.value;
-        if (t.planes) {
-          float c[3];
-          plane_color(t.planes, t.offset, t.secondary, i, j, c);
-          value = std::uint32_t{to_byte(c[0])} | std::uint32_t{to_byte(c[1])} << 8 | std::uint32_t{to_byte(c[2])} << 16;
-        }
-        out.ids[p] = value;
-        any = true;
-      }
-    }
-  }
-  if (any)
-    for (int by = (t.j0 - t.ty0) >> 2; by <= (t.j1 - t.ty0) >> 2; ++by)
-      for (int bx = (t.i0 - t.tx0) >> 2; bx <= (t.i1 - t.tx0) >> 2; ++bx) {
-        const int b = by * (raster_tile_size / 4) + bx;
-        out.block_max[b] = *std::max_element(out.depth + 16 * b, out.depth + 16 * b + 16);
-      }
-  return any;
-}
+bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& out) noexcept;
 
 // rasterize_large_scalar in SIMD, 4 x 4 blocks a stamp.
 bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
@@ -270,19 +238,9 @@ bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
 // pixels whose depth is still `cleared` get `background`. Writes nothing
 // outside those 3 w bytes of each row. The definition write_tile_colors
 // computes in SIMD.
-inline void write_tile_colors_scalar(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
-                                     std::uint32_t background, int w, int h, std::uint8_t* rows,
-                                     std::ptrdiff_t row_step) noexcept {
-  for (int j = 0; j < h; ++j) {
-    std::uint8_t* out = rows + j * row_step;
-    for (int i = 0; i < w; ++i, out += 3) {
-      const int p = tile_index(i, j);
-      const std::uint32_t rgb = depth[p] != cleared ? colors[p] : background;
-      out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
-      out[2] = static_cast<std::uint8_t>(rgb >> 16);
-    }
-  }
-}
+void write_tile_colors_scalar(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
+                              std::uint32_t background, int w, int h, std::uint8_t* rows,
+                              std::ptrdiff_t row_step) noexcept;
 void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
                        std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step);
 
@@ -317,9 +275,9 @@ struct VertexInput {
   int width, height;  // the viewport
 };
 struct VertexOutput {
-  std::int32_t* screen;    // 4 words a vertex, as in SetupInput (the marker where outside)
-  std::uint8_t* outcodes;  // bit p: outside clip plane p (near, far, left, right, bottom, top)
-  float* eye_and_normal;   // 6 floats a vertex (eye position, unit normal), or null
+  std::int32_t* screen;                // 4 words a vertex, as in SetupInput (the marker where outside)
+  std::uint8_t* outcodes;              // bit p: outside clip plane p (near, far, left, right, bottom, top)
+  float* eye_and_normal;               // 6 floats a vertex (eye position, unit normal), or null
   float *px, *py, *pz, *nx, *ny, *nz;  // the same, structure of arrays, or null
 };
 

@@ -1,0 +1,140 @@
+// Shared by the kernels' translation units: the vector types and the small
+// helpers more than one kernel uses. Highway's per-target header: included once
+// for each SIMD target by every kernel file's foreach_target pass.
+#if defined(GLINT_RENDER_KERNELS_COMMON_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef GLINT_RENDER_KERNELS_COMMON_INL_H_
+#undef GLINT_RENDER_KERNELS_COMMON_INL_H_
+#else
+#define GLINT_RENDER_KERNELS_COMMON_INL_H_
+#endif
+
+#include <hwy/cache_control.h>
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+#include "render/kernels.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+HWY_BEFORE_NAMESPACE();
+namespace glint {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+
+// x^y as GL lighting defines it, for y > 0: 0 for x <= 0. Whole exponents up
+// to 1024 (the usual shininess and spot exponents) by repeated squaring,
+// others as exp(y log x).
+HWY_INLINE V Power(D d, V x, float y) {
+  if (y >= 1.0f && y <= 1024.0f && y == std::floor(y)) {
+    // A square below 1e-18 is taken as 0 (its next square would be below
+    // 1e-36), so that no product is ever a slow subnormal: the result is
+    // x^m >= (that square)^2 >= 1e-36 or 0, far below what a channel shows.
+    auto n = static_cast<unsigned>(y);
+    const V tiny = hn::Set(d, 1e-18f);
+    V result = hn::Set(d, 1.0f), square = hn::Max(x, hn::Zero(d));
+    for (;;) {
+      if (n & 1u) result = hn::Mul(result, square);
+      n >>= 1;
+      if (!n) return result;
+      square = hn::Mul(square, square);
+      square = hn::IfThenZeroElse(hn::Lt(square, tiny), square);
+    }
+  }
+  const auto positive = hn::Gt(x, hn::Zero(d));
+  const V safe = hn::IfThenElse(positive, x, hn::Set(d, 1.0f));
+  // Clamp the exponent where exp underflows: the result is 0 in float anyway.
+  const V e = hn::Max(hn::Mul(hn::Set(d, y), hn::Log(d, safe)), hn::Set(d, -103.0f));
+  return hn::IfThenElseZero(positive, hn::Exp(d, e));
+}
+
+HWY_INLINE V Clamp01(D d, V x) { return hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 1.0f)); }
+
+// round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes.
+template <class DF, class VF>
+HWY_INLINE auto ToByte(DF df, VF c) {
+  const hn::RebindToSigned<DF> di;
+  return hn::ConvertTo(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
+}
+
+// The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
+struct PlaneCoefficients {
+  V a1, b1, a2, b2;
+};
+HWY_INLINE void StorePlane(D d, const PlaneCoefficients& p, V f0, V f1, V f2, float* out, std::size_t stride) {
+  const V d1 = hn::Sub(f1, f0), d2 = hn::Sub(f2, f0);
+  hn::Store(f0, d, out);
+  hn::Store(hn::Add(hn::Mul(p.a1, d1), hn::Mul(p.a2, d2)), d, out + stride);
+  hn::Store(hn::Add(hn::Mul(p.b1, d1), hn::Mul(p.b2, d2)), d, out + 2 * stride);
+}
+
+constexpr std::size_t max_lanes = HWY_MAX_BYTES / sizeof(float);
+
+// What setup found for each triangle of a group, one lane each.
+struct RasterGroup {
+  HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large, 3: by samples
+  HWY_ALIGN std::int32_t x0[max_lanes], x1[max_lanes], y0[max_lanes], y1[max_lanes];  // box in the tile
+  HWY_ALIGN std::int32_t zmin[max_lanes];
+  HWY_ALIGN std::int32_t ea[3][max_lanes], eb[3][max_lanes], ec[3][max_lanes];  // E_k = ec + ea i + eb j
+  HWY_ALIGN float zc[max_lanes], za[max_lanes], zb[max_lanes];
+  HWY_ALIGN float fx0[max_lanes], fy0[max_lanes], a1[max_lanes], b1[max_lanes], a2[max_lanes], b2[max_lanes];
+  HWY_ALIGN float w[3][max_lanes];  // each vertex's 1/w, where the planes are written
+  // Perspective-correct color planes over pixel indices relative to vertex 0:
+  // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
+  HWY_ALIGN float plane[7][3][max_lanes];
+  std::uint32_t flat[max_lanes];  // flat shading: the packed color
+  // Boxes of at most 3 x 3 samples (code 3), sample s at (x0 + s % 3, y0 + s / 3):
+  HWY_ALIGN std::int32_t cover[max_lanes];            // bit s: inside the triangle and the box
+  HWY_ALIGN std::int32_t sample_depth[9][max_lanes];  // 24-bit
+  HWY_ALIGN std::int32_t sample_color[9][max_lanes];  // gouraud: packed RGB
+};
+
+// Triangles whose box is at most this many samples a side are drawn sample
+// by sample.
+constexpr int sample_side = 3;
+
+// A stamp of the rasterizer: `width` pixels of a row (at most 4), `rows`
+// rows, inside one 4 x 4 block of the tile.
+struct StampShape {
+  int width, rows, width_shift;
+};
+HWY_INLINE StampShape Stamp() {
+  const hn::CappedTag<std::int32_t, 16> di;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const int width = std::min(lanes, 4);
+  return {width, lanes / width, width == 4 ? 2 : width == 2 ? 1 : 0};
+}
+
+// A stamp's lanes: each one's column lx and row ly in it.
+using StampTag = hn::CappedTag<std::int32_t, 16>;
+using StampInt = hn::Vec<StampTag>;
+using StampFloat = hn::Vec<hn::Rebind<float, StampTag>>;
+struct StampLanes {
+  StampInt lx, ly;
+};
+HWY_INLINE StampLanes LanesOf(const StampShape& stamp) {
+  const StampTag di;
+  const auto iota = hn::Iota(di, 0);
+  return {hn::And(iota, hn::Set(di, stamp.width - 1)), hn::ShiftRightSame(iota, stamp.width_shift)};
+}
+
+// The largest of 4 x 4 block b's depths (tile_index order), loaded.
+HWY_INLINE std::uint32_t BlockMax(const std::uint32_t* depth, int b) {
+  const StampTag di;
+  const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(depth) + b * 16;
+  auto m = hn::Load(di, bp);
+  for (int k = static_cast<int>(hn::Lanes(di)); k < 16; k += static_cast<int>(hn::Lanes(di)))
+    m = hn::Max(m, hn::Load(di, bp + k));
+  return static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace glint
+HWY_AFTER_NAMESPACE();
+
+#endif  // GLINT_RENDER_KERNELS_COMMON_INL_H_

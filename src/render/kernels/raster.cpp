@@ -1,0 +1,364 @@
+// The rasterizer kernel for small and medium triangles: groups of triangles
+// set up in SIMD, then drawn by samples or by 4 x 4 stamps.
+// Highway's dynamic dispatch: this file is compiled once per SIMD target.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/kernels/raster.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <hwy/highway.h>
+
+#include "render/kernels/common-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace glint {
+namespace HWY_NAMESPACE {
+
+// Sets up one group of lanes triangles (past m, copies of the last).
+HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
+  const auto* words = reinterpret_cast<const std::int32_t*>(tris);
+  VI v[3], info;
+  hn::LoadInterleaved4(di, words, v[0], v[1], v[2], info);
+  const VI count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
+  const VI delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
+  const VI ox = hn::Set(di, in.tx0 * 256), oy = hn::Set(di, in.ty0 * 256);
+  VI X[3], Y[3];
+  V Z[3], W[3];
+  for (int k = 0; k < 3; ++k) {
+    v[k] = hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta));
+#if HWY_TARGET == HWY_SCALAR
+    const float* screen_f = reinterpret_cast<const float*>(in.screen);
+    const VI word = hn::ShiftLeft<2>(v[k]);
+    X[k] = hn::Sub(hn::GatherIndex(di, in.screen, word), ox);  // relative to the tile
+    Y[k] = hn::Sub(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), oy);
+    Z[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 2)));
+    W[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 3)));
+#else
+    // Two words a 64-bit lane (x, y, then z, w): half the gathered lanes.
+    const hn::Repartition<std::int64_t, D> dl;
+    const hn::Half<decltype(di)> dh;
+    const auto lo = hn::ShiftLeft<1>(hn::PromoteTo(dl, hn::LowerHalf(dh, v[k])));
+    const auto hi = hn::ShiftLeft<1>(hn::PromoteTo(dl, hn::UpperHalf(dh, v[k])));
+    const auto* pairs = reinterpret_cast<const std::int64_t*>(in.screen);
+    const VI xy_lo = hn::BitCast(di, hn::GatherIndex(dl, pairs, lo));
+    const VI xy_hi = hn::BitCast(di, hn::GatherIndex(dl, pairs, hi));
+    const V zw_lo = hn::BitCast(df, hn::GatherIndex(dl, pairs, hn::Add(lo, hn::Set(dl, 1))));
+    const V zw_hi = hn::BitCast(df, hn::GatherIndex(dl, pairs, hn::Add(hi, hn::Set(dl, 1))));
+    X[k] = hn::Sub(hn::ConcatEven(di, xy_hi, xy_lo), ox);  // relative to the tile
+    Y[k] = hn::Sub(hn::ConcatOdd(di, xy_hi, xy_lo), oy);
+    Z[k] = hn::ConcatEven(df, zw_hi, zw_lo);
+    W[k] = hn::ConcatOdd(df, zw_hi, zw_lo);
+#endif
+  }
+  const VI min_x = hn::Min(X[0], hn::Min(X[1], X[2])), max_x = hn::Max(X[0], hn::Max(X[1], X[2]));
+  const VI min_y = hn::Min(Y[0], hn::Min(Y[1], Y[2])), max_y = hn::Max(Y[0], hn::Max(Y[1], Y[2]));
+  const VI span = hn::Set(di, raster_tile_size * 256 - 1);
+  const auto large = hn::Or(hn::Gt(hn::Sub(max_x, min_x), span), hn::Gt(hn::Sub(max_y, min_y), span));
+  // The samples the box covers: ceil and floor of coordinate / 256.
+  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, 255);
+  const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
+  const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
+  const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
+  const VI y1 = hn::Min(hn::ShiftRight<8>(max_y), hn::Set(di, in.height - 1));
+  const auto empty = hn::Or(hn::Gt(x0, x1), hn::Gt(y0, y1));
+  hn::Store(hn::IfThenElse(large, hn::Set(di, 2), hn::IfThenZeroElse(empty, hn::Set(di, 1))), di, g.code);
+  hn::Store(x0, di, g.x0), hn::Store(x1, di, g.x1), hn::Store(y0, di, g.y0), hn::Store(y1, di, g.y1);
+  // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside; a
+  // sample on an edge belongs to it when it is a left edge (going down) or a
+  // bottom edge (going right): the others test E - 1 >= 0.
+  for (int k = 0; k < 3; ++k) {
+    const int a = k, b = (k + 1) % 3;
+    const VI dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+    const auto owns_edge = hn::Or(hn::Lt(dy, zero_i), hn::And(hn::Eq(dy, zero_i), hn::Gt(dx, zero_i)));
+    hn::Store(hn::Mul(dy, hn::Set(di, -256)), di, g.ea[k]);
+    hn::Store(hn::ShiftLeft<8>(dx), di, g.eb[k]);
+    const VI c = hn::Sub(hn::Mul(dy, X[a]), hn::Mul(dx, Y[a]));
+    hn::Store(hn::Sub(c, hn::IfThenZeroElse(owns_edge, hn::Set(di, 1))), di, g.ec[k]);
+  }
+  // Barycentric and depth planes over pixel indices, relative to vertex 0.
+  const V sub = hn::Set(df, 1.0f / 256.0f);
+  const V fx0 = hn::Mul(hn::ConvertTo(df, hn::Add(X[0], ox)), sub);
+  const V fy0 = hn::Mul(hn::ConvertTo(df, hn::Add(Y[0], oy)), sub);
+  const V dx1 = hn::Mul(hn::ConvertTo(df, hn::Sub(X[1], X[0])), sub),
+          dy1 = hn::Mul(hn::ConvertTo(df, hn::Sub(Y[1], Y[0])), sub);
+  const V dx2 = hn::Mul(hn::ConvertTo(df, hn::Sub(X[2], X[0])), sub),
+          dy2 = hn::Mul(hn::ConvertTo(df, hn::Sub(Y[2], Y[0])), sub);
+  const V inv_area = hn::Div(hn::Set(df, 1.0f), hn::Sub(hn::Mul(dx1, dy2), hn::Mul(dx2, dy1)));
+  const PlaneCoefficients p{hn::Mul(dy2, inv_area), hn::Mul(hn::Neg(dx2), inv_area), hn::Mul(hn::Neg(dy1), inv_area),
+                            hn::Mul(dx1, inv_area)};
+  hn::Store(fx0, df, g.fx0), hn::Store(fy0, df, g.fy0);
+  hn::Store(p.a1, df, g.a1), hn::Store(p.b1, df, g.b1), hn::Store(p.a2, df, g.a2), hn::Store(p.b2, df, g.b2);
+  const V dz1 = hn::Sub(Z[1], Z[0]), dz2 = hn::Sub(Z[2], Z[0]);
+  const V za = hn::Add(hn::Mul(p.a1, dz1), hn::Mul(p.a2, dz2)), zb = hn::Add(hn::Mul(p.b1, dz1), hn::Mul(p.b2, dz2));
+  const V zc = hn::Add(hn::Add(Z[0], hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
+                       hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
+  hn::Store(za, df, g.za), hn::Store(zb, df, g.zb), hn::Store(zc, df, g.zc);
+  if (in.planes)
+    for (int k = 0; k < 3; ++k) hn::Store(W[k], df, g.w[k]);
+  // No pixel is nearer than the nearest vertex, less a margin for rounding.
+  const V zlow = Clamp01(df, hn::Min(Z[0], hn::Min(Z[1], Z[2])));
+  hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df),
+                                      hn::Sub(hn::Mul(zlow, hn::Set(df, formats::depth_scale)), hn::Set(df, 2.0f)))),
+            di, g.zmin);
+  const RasterColors* colors = in.colors;
+  const bool gouraud = colors && colors->varyings;
+  const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
+  if (gouraud) {
+    StorePlane(df, p, W[0], W[1], W[2], g.plane[0][0], max_lanes);
+    // Each vertex's colors for the triangle's side, divided by w.
+    const VI front = hn::And(info, hn::Set(di, 1));
+    const VI offset = hn::IfThenZeroElse(hn::Eq(front, hn::Set(di, 1)), hn::Set(di, colors->back));
+    VI first[3];
+    for (int k = 0; k < 3; ++k) first[k] = hn::Add(hn::Mul(v[k], hn::Set(di, colors->stride)), offset);
+    for (int c = 0; c < planes; ++c) {
+      V f[3];
+      for (int k = 0; k < 3; ++k)
+        f[k] = hn::Mul(hn::GatherIndex(df, colors->varyings, hn::Add(first[k], hn::Set(di, c))), W[k]);
+      StorePlane(df, p, f[0], f[1], f[2], g.plane[1 + c][0], max_lanes);
+    }
+  }
+
+  // Small boxes: each sample's coverage, depth and color here, across the
+  // group, computed as a stamp would compute them.
+  const VI one_i = hn::Set(di, 1), side = hn::Set(di, sample_side);
+  const VI wide = hn::Sub(x1, x0), tall = hn::Sub(y1, y0);
+  const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i), hn::And(hn::Lt(wide, side), hn::Lt(tall, side)));
+  if (hn::AllFalse(di, tiny)) return;
+  // The samples some lane needs: columns and rows up to the widest and tallest box.
+  const int columns = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, wide)));
+  const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
+  const StampShape stamp = Stamp();
+  const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  VI cover = hn::Zero(di);
+  for (int s = 0; s < sample_side * sample_side; ++s) {
+    if (s % sample_side >= columns || s / sample_side >= rows) continue;
+    const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
+    VI e[3];
+    for (int k = 0; k < 3; ++k)
+      e[k] =
+          hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)), hn::Mul(hn::Load(di, g.eb[k]), y));
+    const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
+                                hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
+    cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
+    // The stamp's origin and the sample's place in it.
+    const VI sx = hn::And(x, hn::Set(di, ~(stamp.width - 1))), sy = hn::And(y, hn::Set(di, ~(stamp.rows - 1)));
+    const V lx = hn::ConvertTo(df, hn::Sub(x, sx)), ly = hn::ConvertTo(df, hn::Sub(y, sy));
+    const V z_origin = hn::Add(hn::Add(zc, hn::Mul(za, hn::ConvertTo(df, sx))), hn::Mul(zb, hn::ConvertTo(df, sy)));
+    const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
+    const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
+    hn::Store(hn::ConvertTo(di, depth), di, g.sample_depth[s]);
+    if (!gouraud) continue;
+    const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), fx0);
+    const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), fy0);
+    const auto at = [&](int c) {
+      return hn::Add(hn::Add(hn::Load(df, g.plane[c][0]), hn::Mul(hn::Load(df, g.plane[c][1]), pi)),
+                     hn::Mul(hn::Load(df, g.plane[c][2]), pj));
+    };
+    const V inv = hn::Div(one, at(0));
+    VI rgb = hn::Zero(di);
+    for (int c = 0; c < 3; ++c) {
+      V color = hn::Mul(at(1 + c), inv);
+      if (planes == 6) color = hn::Add(color, hn::Mul(at(4 + c), inv));
+      rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+    }
+    hn::Store(rgb, di, g.sample_color[s]);
+  }
+  hn::Store(cover, di, g.cover);
+  hn::Store(hn::IfThenElse(tiny, hn::Set(di, 3), hn::Load(di, g.code)), di, g.code);
+}
+
+// Draws lane `l` of a group whose box is at most sample_side samples a side;
+// returns whether a pixel passed the depth test.
+HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
+                            std::uint32_t value) {
+  const bool gouraud = in.colors && in.colors->varyings;
+  bool any = false;
+  for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
+    const int s = std::countr_zero(bits);
+    const int p = tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side);
+    const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
+    if (depth < out.depth[p]) {  // GL_LESS
+      out.depth[p] = depth;
+      out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[s][l]) : value;
+      any = true;
+    }
+  }
+  return any;
+}
+
+// The planes of lane l, a triangle that drew, to out (see RasterInput::planes).
+HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const BinnedTriangle& t, std::size_t l,
+                            float* out) {
+  const RasterDrawn d{0, g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
+  const float oow[3] = {g.w[0][l], g.w[1][l], g.w[2][l]};
+  const float* v[3] = {in.varyings, in.varyings, in.varyings};
+  if (in.stride)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = t.v[k];
+      v[k] += static_cast<std::size_t>(i < in.vertex_count ? i : i - in.vertex_count + in.clip_base) *
+              static_cast<std::size_t>(in.stride);
+    }
+  triangle_planes(d, oow, v, in.stride, out);
+}
+
+// Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
+// of the tile); returns whether a pixel passed the depth test.
+HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
+                              std::uint32_t id) {
+  const StampTag di;
+  const hn::Rebind<float, decltype(di)> df;
+  using VI = hn::Vec<decltype(di)>;
+  using VF = hn::Vec<decltype(df)>;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const StampShape stamp = Stamp();
+  const int sw = stamp.width, rows = stamp.rows;
+  const auto [lx, ly] = LanesOf(stamp);
+  VI off[3];
+  for (int k = 0; k < 3; ++k)
+    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, g.ea[k][l])), hn::Mul(ly, hn::Set(di, g.eb[k][l])));
+  const VF flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
+  const VF za = hn::Set(df, g.za[l]), zb = hn::Set(df, g.zb[l]);
+  const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
+           half = hn::Set(df, 0.5f);
+  const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
+  {
+    // Hidden already where every block of the box is nearer than the
+    // triangle can be: then none of the work below.
+    bool open = false;
+    for (int by = g.y0[l] >> 2; by <= g.y1[l] >> 2 && !open; ++by)
+      for (int bx = g.x0[l] >> 2; bx <= g.x1[l] >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
+    if (!open) return false;
+  }
+  const RasterColors* colors = in.colors;
+  const bool gouraud = colors && colors->varyings;
+  const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
+  VF plane[7][3];
+  for (int c = 0; c < planes; ++c)
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
+  bool any = false;
+  // Edge functions at the stamps' pixels, stepped from stamp to stamp (exact: integers).
+  const int x_first = g.x0[l] & ~(sw - 1);
+  VI row[3], step_x[3], step_y[3];
+  for (int k = 0; k < 3; ++k) {
+    const int y_first = g.y0[l] & ~(rows - 1);
+    row[k] = hn::Add(hn::Set(di, g.ec[k][l] + g.ea[k][l] * x_first + g.eb[k][l] * y_first), off[k]);
+    step_x[k] = hn::Set(di, g.ea[k][l] * sw), step_y[k] = hn::Set(di, g.eb[k][l] * rows);
+  }
+  for (int y = g.y0[l] & ~(rows - 1); y <= g.y1[l]; y += rows) {
+    VI e[3] = {row[0], row[1], row[2]};
+    for (int k = 0; k < 3; ++k) row[k] = hn::Add(row[k], step_y[k]);
+    for (int x = x_first; x <= g.x1[l]; x += sw) {
+      const VI e0 = e[0], e1 = e[1], e2 = e[2];
+      for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], step_x[k]);
+      const int block = tile_index(x, y & ~3) >> 4;
+      // Hidden where the block is nearer throughout: nothing here can pass GL_LESS.
+      if (out.block_max[block] <= zmin) continue;
+      const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
+      if (hn::AllFalse(di, inside)) continue;
+      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(x) + g.zb[l] * float(y)), zoff);
+      z = hn::Min(hn::Max(z, zero), one);
+      // Depths are below 2^24 and compare alike as signed integers.
+      const VI d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
+      std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(x, y);
+      std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(x, y);
+      const VI old = hn::Load(di, dp);
+      const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
+      if (hn::AllFalse(di, pass)) continue;
+      any = true;
+      hn::Store(hn::IfThenElse(pass, d, old), di, dp);
+      VI written = value;
+      if (gouraud) {
+        // Interpolated as the deferred pass would: di, dj from vertex 0, in pixels.
+        const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0 + x), lx)), hn::Set(df, g.fx0[l]));
+        const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + y), ly)), hn::Set(df, g.fy0[l]));
+        const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
+        const VF inv = hn::Div(one, at(plane[0]));
+        VI rgb = hn::Zero(di);
+        for (int c = 0; c < 3; ++c) {
+          VF color = hn::Mul(at(plane[1 + c]), inv);
+          if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
+          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+        }
+        written = rgb;
+      }
+      hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
+      // The block's largest depth: a stamp of 16 holds the whole block.
+      out.block_max[block] =
+          lanes < 16 ? BlockMax(out.depth, block)
+                     : static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElse(pass, d, old))));
+    }
+  }
+  return any;
+}
+
+std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                               std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+  const D df;
+  const std::size_t lanes = hn::Lanes(df);
+  drawn_count = 0;
+  RasterGroup g;
+  HWY_ALIGN BinnedTriangle tail[max_lanes];
+  const RasterColors* colors = in.colors;
+  for (std::size_t first = begin; first < end; first += lanes) {
+    const std::size_t m = std::min(lanes, end - first);
+    const BinnedTriangle* tris = in.triangles + first;
+    if (m < lanes) {  // the last group: padded with copies of its last triangle
+      std::copy_n(tris, m, tail);
+      std::fill(tail + m, tail + lanes, tris[m - 1]);
+      tris = tail;
+    }
+    // The vertices are scattered: fetch the next group's while this one draws.
+    for (std::size_t k = first + lanes; k < std::min(end, first + 2 * lanes); ++k)
+      for (const std::uint32_t v : in.triangles[k].v) {
+        const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
+        hwy::Prefetch(in.screen + 4 * vertex);
+        if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
+        if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
+      }
+    SetupGroup(in, tris, g);
+    for (std::size_t l = 0; l < m; ++l) {
+      if (g.code[l] == 0) continue;
+      if (g.code[l] == 2) return first + l;
+      if (colors && !colors->varyings) {
+        const BinnedTriangle& t = tris[l];
+        const bool back = colors->two_sided && !t.front();
+        const float* f = colors->faces + std::size_t{t.source()} * (colors->two_sided ? 6 : 3) + (back ? 3 : 0);
+        std::uint32_t rgb = 0;
+        for (int c = 0; c < 3; ++c) {
+          const float clamped = f[c] > 0.0f ? (f[c] < 1.0f ? f[c] : 1.0f) : 0.0f;
+          rgb |= static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f)) << (8 * c);
+        }
+        g.flat[l] = rgb;
+      }
+      const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
+      if (g.code[l] == 3 ? !DrawSamples(in, out, g, l, colors && !colors->varyings ? g.flat[l] : id)
+                         : !StampTriangle(in, out, g, l, id))
+        continue;
+      if (in.planes) WritePlanes(in, g, tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
+      drawn[drawn_count++] = {
+          static_cast<std::uint32_t>(first + l), g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
+    }
+  }
+  return end;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace glint
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace glint {
+
+HWY_EXPORT(RasterizeTriangles);
+
+std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeTriangles)(in, out, begin, end, first_id, drawn, drawn_count);
+}
+
+}  // namespace glint
+#endif  // HWY_ONCE

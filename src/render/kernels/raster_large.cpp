@@ -1,0 +1,181 @@
+// The large-triangle kernel, beside its scalar definition
+// (rasterize_large_scalar, in kernels.hpp).
+// Highway's dynamic dispatch: this file is compiled once per SIMD target.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/kernels/raster_large.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <hwy/highway.h>
+
+#include "render/kernels/common-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace glint {
+namespace HWY_NAMESPACE {
+
+// rasterize_large_scalar, a stamp (a 4 x 4 block, or the rows of one that
+// fill a vector) at a time: each edge's value at the stamp's first pixel in
+// 64 bits decides whether the stamp is inside it, outside, or crossed, and
+// only a crossed edge is tested lane by lane: in 32 bits where its steps
+// across the stamp fit them, else lane by lane in scalar 64 bits.
+bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
+  const StampTag di;
+  const hn::Rebind<float, StampTag> df;
+  const StampShape stamp = Stamp();
+  const int sw = stamp.width, rows = stamp.rows, lanes = sw * rows;
+  const auto [lx, ly] = LanesOf(stamp);
+  // Each edge's offsets over a stamp, and their least and largest (at its corners).
+  StampInt off[3];
+  std::int64_t low[3], high[3];
+  bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t ea = t.ea[k] < 0 ? -t.ea[k] : t.ea[k], eb = t.eb[k] < 0 ? -t.eb[k] : t.eb[k];
+    narrow[k] = 3 * (ea + eb) < (std::int64_t{1} << 30);
+    off[k] = narrow[k] ? hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
+                                 hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.eb[k]))))
+                       : hn::Zero(di);
+    const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
+    low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down);
+    high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down);
+  }
+  const StampFloat x0 = hn::Set(df, t.x0), y0 = hn::Set(df, t.y0), z0 = hn::Set(df, t.z0);
+  const StampFloat za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
+  const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
+                   half = hn::Set(df, 0.5f);
+  const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
+  const int u0 = t.i0 - t.tx0, u1 = t.i1 - t.tx0, v0 = t.j0 - t.ty0, v1 = t.j1 - t.ty0;
+  // The blocks this triangle drew in, their largest depths set at the end:
+  // until then each block's skip reads its largest depth as it was before.
+  std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
+  for (int v = v0 & ~(rows - 1); v <= v1; v += rows) {
+    const StampInt jl = hn::Add(hn::Set(di, v), ly);
+    const auto rows_in = hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1)));
+    const StampFloat fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
+    const StampFloat zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
+    // Gouraud: each plane's term in dj, the same along the row of stamps
+    // (q, then the primary colors, then the secondary).
+    StampFloat row_terms[7] = {zero, zero, zero, zero, zero, zero, zero};
+    if (t.planes) {
+      const StampFloat dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
+      row_terms[0] = hn::Mul(hn::Set(df, t.planes[4]), dJ);
+      for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
+        row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
+    }
+    for (int u = u0 & ~(sw - 1); u <= u1; u += sw) {
+      const int block = tile_index(u, v & ~3) >> 4;
+      if (out.block_max[block] <= t.zmin) continue;
+      const std::int64_t i = t.tx0 + u, j = t.ty0 + v;
+      auto inside = rows_in;
+      if (u < u0 || u + sw - 1 > u1) {
+        const StampInt il = hn::Add(hn::Set(di, u), lx);
+        inside = hn::And(inside, hn::And(hn::Gt(il, hn::Set(di, u0 - 1)), hn::Lt(il, hn::Set(di, u1 + 1))));
+      }
+      bool outside = false;
+      for (int k = 0; k < 3 && !outside; ++k) {
+        const std::int64_t e = t.ec[k] + t.ea[k] * i + t.eb[k] * j;
+        if (e + low[k] >= 0) continue;  // the whole stamp inside this edge
+        outside = e + high[k] < 0;
+        if (narrow[k]) {  // crossed: here |e| is below 2^30, and so is each sum
+          inside = hn::And(inside, hn::Gt(hn::Add(hn::Set(di, static_cast<std::int32_t>(e)), off[k]), hn::Set(di, -1)));
+          continue;
+        }
+        std::uint64_t bits = 0;
+        for (int l = 0; l < lanes; ++l)
+          bits |= std::uint64_t{e + t.ea[k] * (l & (sw - 1)) + t.eb[k] * (l >> stamp.width_shift) >= 0} << l;
+        std::uint8_t bytes[8];
+        std::memcpy(bytes, &bits, sizeof bytes);
+        inside = hn::And(inside, hn::LoadMaskBits(di, bytes));
+      }
+      if (outside || hn::AllFalse(di, inside)) continue;
+      const StampFloat fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
+      const StampFloat z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
+      const StampInt d = hn::ConvertTo(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
+      // Depths are below 2^24 and compare alike as signed integers.
+      std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(u, v);
+      std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(u, v);
+      const StampInt old = hn::Load(di, dp);
+      const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
+      if (hn::AllFalse(di, pass)) continue;
+      hn::Store(hn::IfThenElse(pass, d, old), di, dp);
+      StampInt written = value;
+      if (t.planes) {
+        const StampFloat dI = hn::Sub(fi, hn::Set(df, t.planes[0]));
+        const auto at = [&](const float* p, StampFloat dj_term) {
+          return hn::Add(hn::Add(hn::Set(df, p[0]), hn::Mul(hn::Set(df, p[1]), dI)), dj_term);
+        };
+        const StampFloat inv = hn::Div(one, at(t.planes + 2, row_terms[0]));
+        StampInt rgb = hn::Zero(di);
+        for (int c = 0; c < 3; ++c) {
+          const float* pa = t.planes + 5 + 3 * (t.offset + c);
+          StampFloat color = hn::Mul(at(pa, row_terms[1 + c]), inv);
+          if (t.secondary) color = hn::Add(color, hn::Mul(at(pa + 9, row_terms[4 + c]), inv));
+          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+        }
+        written = rgb;
+      }
+      hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
+      drew[block >> 6] |= std::uint64_t{1} << (block & 63);
+    }
+  }
+  bool any = false;
+  for (int word = 0; word < int(std::size(drew)); ++word)
+    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
+      any = true;
+      const int b = 64 * word + std::countr_zero(bits);
+      out.block_max[b] = BlockMax(out.depth, b);
+    }
+  return any;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace glint
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace glint {
+
+HWY_EXPORT(RasterizeLarge);
+
+bool rasterize_large(const LargeTriangle& t, const RasterTarget& out) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeLarge)(t, out);
+}
+
+// The scalar definition.
+bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& out) noexcept {
+  std::uint32_t before[raster_tile_size * raster_tile_size / 16];
+  std::copy(out.block_max, out.block_max + std::size(before), before);
+  bool any = false;
+  for (int j = t.j0; j <= t.j1; ++j) {
+    std::int64_t e[3];
+    for (int k = 0; k < 3; ++k) e[k] = t.ea[k] * t.i0 + t.eb[k] * j + t.ec[k];
+    const float zrow = t.z0 + t.zb * (float(j) - t.y0);
+    for (int i = t.i0; i <= t.i1; ++i, e[0] += t.ea[0], e[1] += t.ea[1], e[2] += t.ea[2]) {
+      const int p = tile_index(i - t.tx0, j - t.ty0);
+      if ((e[0] | e[1] | e[2]) < 0 || before[p >> 4] <= t.zmin) continue;
+      const float z = zrow + t.za * (float(i) - t.x0);
+      const float clamped = z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
+      const auto depth = static_cast<std::uint32_t>(clamped * formats::depth_scale + 0.5f);
+      if (depth < out.depth[p]) {  // GL_LESS
+        out.depth[p] = depth;
+        std::uint32_t value = t.value;
+        if (t.planes) {
+          float c[3];
+          plane_color(t.planes, t.offset, t.secondary, i, j, c);
+          value = std::uint32_t{to_byte(c[0])} | std::uint32_t{to_byte(c[1])} << 8 | std::uint32_t{to_byte(c[2])} << 16;
+        }
+        out.ids[p] = value;
+        any = true;
+      }
+    }
+  }
+  if (any)
+    for (int by = (t.j0 - t.ty0) >> 2; by <= (t.j1 - t.ty0) >> 2; ++by)
+      for (int bx = (t.i0 - t.tx0) >> 2; bx <= (t.i1 - t.tx0) >> 2; ++bx) {
+        const int b = by * (raster_tile_size / 4) + bx;
+        out.block_max[b] = *std::max_element(out.depth + 16 * b, out.depth + 16 * b + 16);
+      }
+  return any;
+}
+
+}  // namespace glint
+#endif  // HWY_ONCE

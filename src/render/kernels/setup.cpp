@@ -1,0 +1,149 @@
+// The setup kernel: area, box and fill rule of a vector of triangles at once.
+// Its scalar definition is the pipeline's setup (render/setup.cpp).
+// Highway's dynamic dispatch: this file is compiled once per SIMD target.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/kernels/setup.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <hwy/highway.h>
+
+#include "render/kernels/common-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace glint {
+namespace HWY_NAMESPACE {
+
+// Triangle setup, a vector of triangles at once, in double: snapped
+// coordinates below 2^24 make every product and difference below exact.
+std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<std::int32_t, decltype(dd)> di;
+  using VD = hn::Vec<decltype(dd)>;
+  using VI = hn::Vec<decltype(di)>;
+  const std::size_t lanes = hn::Lanes(dd);
+  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), subpixel = hn::Set(dd, 256.0);
+  const VD inv_subpixel = hn::Set(dd, 1.0 / 256.0), limit = hn::Set(dd, 16777216.0);
+  const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
+  const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
+  const hn::RebindToSigned<decltype(dd)> dl;
+  const VI zero_i = hn::Zero(di), one_i = hn::Set(di, 1), two_i = hn::Set(di, 2), three_i = hn::Set(di, 3);
+  // Indices are read as signed: those of 2^31 and more are negative.
+  const VI last_vertex = hn::Set(di, static_cast<std::int32_t>(in.vertices) - 1);
+  const auto* screen_xy = reinterpret_cast<const std::int64_t*>(in.screen);
+  const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
+  auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
+  std::size_t kept = 0, t = 0;
+  for (; t + lanes <= n; t += lanes) {
+    // Vertices are scattered: fetch those of a few vectors ahead.
+    constexpr std::size_t ahead = 16;
+    for (std::size_t k = 3 * (t + ahead); k < 3 * std::min(n, t + ahead + lanes); ++k)
+      hwy::Prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
+    VI v[3];
+    hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
+    const auto past = hn::Or(hn::Or(hn::Lt(v[0], zero_i), hn::Gt(v[0], last_vertex)),
+                             hn::Or(hn::Or(hn::Lt(v[1], zero_i), hn::Gt(v[1], last_vertex)),
+                                    hn::Or(hn::Lt(v[2], zero_i), hn::Gt(v[2], last_vertex))));
+    if (!hn::AllFalse(di, past)) {
+      *out.past = t + static_cast<std::size_t>(hn::FindFirstTrue(di, past));
+      return kept;
+    }
+    VD x[3], y[3];
+    VD big = zero;
+    for (int k = 0; k < 3; ++k) {
+      v[k] = hn::Add(v[k], base);
+      // x and y in one 64-bit lane: y << 32 | x.
+      const auto xy = hn::GatherIndex(dl, screen_xy, hn::ShiftLeft<1>(hn::PromoteTo(dl, v[k])));
+      x[k] = hn::ConvertTo(dd, hn::ShiftRight<32>(hn::ShiftLeft<32>(xy)));
+      y[k] = hn::ConvertTo(dd, hn::ShiftRight<32>(xy));
+      big = hn::Max(big, hn::Max(hn::Abs(x[k]), hn::Abs(y[k])));
+    }
+    // Also false for the outside marker. Where x and y are below 2^24, z is a
+    // number: a NaN depth from the vertex stage comes with a NaN (marker-like) x.
+    const auto fast = hn::Lt(big, limit);
+    const VD area =
+        hn::Sub(hn::Mul(hn::Sub(x[1], x[0]), hn::Sub(y[2], y[0])), hn::Mul(hn::Sub(x[2], x[0]), hn::Sub(y[1], y[0])));
+    const VD i_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(x[0], hn::Min(x[1], x[2])), inv_subpixel)), zero);
+    const VD i_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(x[0], hn::Max(x[1], x[2])), inv_subpixel)), last_i);
+    const VD j_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(y[0], hn::Min(y[1], y[2])), inv_subpixel)), zero);
+    const VD j_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(y[0], hn::Max(y[1], y[2])), inv_subpixel)), last_j);
+    auto drawn = hn::And(hn::Ne(area, zero), hn::And(hn::Le(i_lo, i_hi), hn::Le(j_lo, j_hi)));
+    // A box of at most 2 x 2 samples: drawn only where a sample is inside, by
+    // the rasterizer's edge functions and fill rule.
+    const auto tiny = hn::And(hn::Le(hn::Sub(i_hi, i_lo), one), hn::Le(hn::Sub(j_hi, j_lo), one));
+    if (!hn::AllFalse(dd, hn::And(drawn, tiny))) {
+      const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
+      const VD X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
+      const VD Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
+      auto covered = hn::Ne(zero, zero);
+      for (int s = 0; s < 4; ++s) {
+        const VD i = (s & 1) ? hn::Add(i_lo, one) : i_lo, j = (s & 2) ? hn::Add(j_lo, one) : j_lo;
+        auto inside = hn::And(hn::Le(i, i_hi), hn::Le(j, j_hi));
+        const VD px = hn::Mul(i, subpixel), py = hn::Mul(j, subpixel);
+        for (int k = 0; k < 3; ++k) {
+          const int a = k, b = (k + 1) % 3;
+          const VD dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+          const VD e = hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a])));
+          const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
+          inside = hn::And(inside, hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), owns_edge)));
+        }
+        covered = hn::Or(covered, inside);
+      }
+      drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
+    }
+    // 0 culled, 1 front, 2 back, 3 undecided.
+    VD code_d = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, hn::Set(dd, 2.0)));
+    code_d = hn::IfThenElse(fast, code_d, hn::Set(dd, 3.0));
+    const VI code = hn::DemoteTo(di, code_d);
+    const auto keep = hn::Ne(code, zero_i);
+    if (hn::AllFalse(di, keep)) continue;
+    const auto back = hn::Eq(code, two_i), open = hn::Eq(code, three_i);
+    // The record: counter-clockwise vertices, and info.
+    const VI offset = hn::Iota(di, static_cast<std::int32_t>(t));
+    const VI info = hn::Or(hn::Add(hn::Set(di, static_cast<std::int32_t>(in.first_info)),
+                                   hn::Mul(offset, hn::Set(di, static_cast<std::int32_t>(in.info_step)))),
+                           hn::IfThenElseZero(hn::Eq(code, one_i), one_i));
+    const VI v1 = hn::IfThenElse(back, v[2], v[1]), v2 = hn::IfThenElse(back, v[1], v[2]);
+    const VI lo_i = hn::DemoteTo(di, i_lo), hi_i = hn::DemoteTo(di, i_hi);
+    const VI lo_j = hn::DemoteTo(di, j_lo), hi_j = hn::DemoteTo(di, j_hi);
+    const VI tx = hn::ShiftRight<raster_tile_shift>(lo_i), ty = hn::ShiftRight<raster_tile_shift>(lo_j);
+    const auto one_tile = hn::And(hn::Eq(tx, hn::ShiftRight<raster_tile_shift>(hi_i)),
+                                  hn::Eq(ty, hn::ShiftRight<raster_tile_shift>(hi_j)));
+    VI tile = hn::IfThenElse(one_tile, hn::Add(hn::Mul(ty, hn::Set(di, in.tiles_x)), tx), hn::Set(di, several_tiles));
+    tile = hn::IfThenElse(open, hn::Set(di, undecided), tile);
+    hn::StoreInterleaved4(hn::Compress(v[0], keep), hn::Compress(v1, keep), hn::Compress(v2, keep),
+                          hn::Compress(hn::IfThenElse(open, offset, info), keep), di, records + 4 * kept);
+    hn::StoreU(hn::Compress(tile, keep), di, out.tile + kept);
+    hn::StoreU(hn::Compress(lo_i, keep), di, out.i_lo + kept);
+    hn::StoreU(hn::Compress(hi_i, keep), di, out.i_hi + kept);
+    hn::StoreU(hn::Compress(lo_j, keep), di, out.j_lo + kept);
+    hn::StoreU(hn::Compress(hi_j, keep), di, out.j_hi + kept);
+    kept += hn::CountTrue(di, keep);
+  }
+  for (; t < n; ++t, ++kept) {  // the rest, to the scalar path
+    if (std::max({in.indices[3 * t], in.indices[3 * t + 1], in.indices[3 * t + 2]}) >= in.vertices) {
+      *out.past = t;
+      return kept;
+    }
+    BinnedTriangle& r = out.triangles[kept];
+    for (int k = 0; k < 3; ++k) r.v[k] = in.base + in.indices[3 * t + k];
+    r.info = static_cast<std::uint32_t>(t);
+    out.tile[kept] = undecided;
+  }
+  return kept;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace glint
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace glint {
+
+HWY_EXPORT(SetupTriangles);
+
+std::size_t setup_triangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
+  return HWY_DYNAMIC_DISPATCH(SetupTriangles)(in, n, out);
+}
+
+}  // namespace glint
+#endif  // HWY_ONCE
