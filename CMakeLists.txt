@@ -80,6 +80,9 @@ add_library(glint_core
   src/geometry/obj.cpp
   src/geometry/revolve.cpp
   src/geometry/teapot.cpp
+  src/scene/reader.cpp
+  src/scene/overrides.cpp
+  src/scene/shapes.cpp
   src/scene/scene.cpp
   src/scene/default_scene.cpp
   src/render/transform.cpp
