@@ -131,7 +131,8 @@ if(GLINT_TEACH)
     src/teach/canvas.cpp
     src/teach/sheet.cpp
     src/teach/lobe.cpp
-    src/teach/sweep.cpp)
+    src/teach/sweep.cpp
+    src/teach/terms_sheet.cpp)
   add_library(glint::teach ALIAS glint_teach)
   set_target_properties(glint_teach PROPERTIES OUTPUT_NAME glint-teach EXPORT_NAME teach
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
@@ -146,7 +147,8 @@ if(GLINT_CLI)
   if(NOT GLINT_TEACH)
     message(FATAL_ERROR "The CLI's teaching commands need glint::teach: GLINT_CLI=ON needs GLINT_TEACH=ON")
   endif()
-  add_executable(glint_cli apps/glint.cpp)
+  add_executable(glint_cli apps/glint/main.cpp apps/glint/common.cpp apps/glint/render.cpp apps/glint/bench.cpp
+    apps/glint/materials.cpp apps/glint/terms.cpp apps/glint/brdf.cpp apps/glint/sweep.cpp apps/glint/compare.cpp)
   pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
   set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_include_directories(glint_cli PRIVATE src)

@@ -5,6 +5,7 @@
 #include "glint/teach/lobe.hpp"
 #include "glint/teach/sheet.hpp"
 #include "glint/teach/sweep.hpp"
+#include "glint/teach/terms_sheet.hpp"
 #include "glint/terms.hpp"
 
 #include <gtest/gtest.h>
@@ -131,7 +132,7 @@ TEST(Terms, MatchTheirClosedForms) {
   const Material& m = plane.material;
   const Vec3 expected[5] = {Vec3(m.emission), Vec3(m.ambient) * Vec3(scene.light_model.ambient),
                             Vec3(m.ambient) * Vec3(light.light.ambient),
-                            Vec3(m.diffuse) * Vec3(light.light.diffuse),  // N.L = 1
+                            Vec3(m.diffuse) * Vec3(light.light.diffuse),     // N.L = 1
                             Vec3(m.specular) * Vec3(light.light.specular)};  // N.H = 1
   for (std::size_t k = 0; k < all_terms.size(); ++k) {
     SCOPED_TRACE(std::string(to_string(all_terms[k])));
@@ -184,6 +185,60 @@ TEST(Lobe, PeaksAtTheMirrorDirection) {
           EXPECT_LT(lobe_value(lobe, glm::normalize(off)), best);
         }
       }
+}
+
+// lobe_peak finds the mirror direction of the test above, on its own grid
+// (0.025 degrees), and reports the value there.
+TEST(Lobe, PeakSearchFindsTheMirrorDirection) {
+  for (IlluminationModel model : {IlluminationModel::phong, IlluminationModel::blinn_phong})
+    for (float theta_in : {10.0f, 45.0f, 70.0f}) {
+      const Lobe lobe{model, 0.3f, 0.7f, 20.0f, theta_in};
+      const LobePeak peak = lobe_peak(lobe);
+      EXPECT_NEAR(peak.theta_out, theta_in, 0.3f) << to_string(model);
+      EXPECT_EQ(peak.value, lobe_value(lobe, peak.theta_out));
+      EXPECT_GE(peak.value, lobe_value(lobe, theta_in));
+    }
+  // Lambert's lobe is the same in every direction: the first angle of the grid wins.
+  const Lobe lambert{IlluminationModel::lambert, 0.5f, 0.0f, 1.0f, 30.0f};
+  const LobePeak flat = lobe_peak(lambert, 10);
+  EXPECT_EQ(flat.theta_out, -90.0f);
+  EXPECT_EQ(flat.value, lobe_value(lambert, 0.0f));
+  EXPECT_GT(flat.value, 0.0f);
+}
+
+// The sheet's boost: the largest power of two up to 64 keeping a term at or
+// below 1; and the sheet holds each term, then the sum, labelled.
+TEST(TermsSheet, BoostsFaintTermsByPowersOfTwo) {
+  EXPECT_EQ(term_boost(0.0f), 1);
+  EXPECT_EQ(term_boost(0.9f), 1);
+  EXPECT_EQ(term_boost(0.5f), 2);
+  EXPECT_EQ(term_boost(0.3f), 2);
+  EXPECT_EQ(term_boost(0.2f), 4);
+  EXPECT_EQ(term_boost(1.0f / 64.0f), 64);
+  EXPECT_EQ(term_boost(1e-6f), 64);
+  EXPECT_EQ(term_boost(2.0f), 1);
+
+  const Scene scene = test_scene();
+  const TermRenders t = render_terms(scene);
+  for (bool boost : {false, true}) {
+    const TermsSheet sheet = terms_sheet(t, boost);
+    ASSERT_EQ(sheet.sheet.cells.size(), all_terms.size() + 1);
+    for (std::size_t k = 0; k < all_terms.size(); ++k) {
+      float top = 0;
+      for (std::size_t i = 0; i < t.terms[k].rgb.size(); ++i) top = std::max(top, t.terms[k].rgb[i]);
+      EXPECT_EQ(std::max({sheet.largest[k][0], sheet.largest[k][1], sheet.largest[k][2]}), top);
+      EXPECT_EQ(sheet.boost[k], boost ? term_boost(top) : 1);
+      const std::string& label = sheet.sheet.cells[k].label;
+      EXPECT_EQ(label.rfind(std::string(to_string(all_terms[k])), 0), 0u) << label;
+      EXPECT_NE(label.find(term_formula(all_terms[k])), std::string::npos) << label;
+      EXPECT_EQ(label.find("×") != std::string::npos, sheet.boost[k] > 1) << label;
+      if (sheet.boost[k] == 1) {
+        EXPECT_EQ(sheet.sheet.cells[k].image.rgb, t.images[k].rgb);
+      }
+    }
+    EXPECT_EQ(sheet.sum.rgb, to_bytes(t.sum).rgb);
+    EXPECT_EQ(sheet.clamped, differing_bytes(sheet.sum, t.render));
+  }
 }
 
 TEST(Lobe, MeshIsTheLobe) {
@@ -283,8 +338,7 @@ TEST(Sweep, ValuesSplitOutsideBrackets) {
 }
 
 TEST(Sweep, EachCellIsTheSingleRender) {
-  const std::vector<Vary> varies{{"objects[0].material.shininess", {"5", "40", "200"}},
-                                 {"shading", {"flat", "phong"}}};
+  const std::vector<Vary> varies{{"objects[0].material.shininess", {"5", "40", "200"}}, {"shading", {"flat", "phong"}}};
   const SceneOverride fixed[] = {{"lights[2].spotCutoff", "45"}};
   int calls = 0;
   RenderOptions options;

@@ -56,6 +56,9 @@ class SequentialFile {
 // binary writing; its name in `name`. nullptr where none can be made.
 std::FILE* create_temporary(const std::filesystem::path& path, std::string& name);
 
+// Whether files can be created in the folder `dir`.
+bool writable_directory(const std::filesystem::path& dir);
+
 // Whether f writes to a terminal.
 bool is_terminal(std::FILE* f) noexcept;
 

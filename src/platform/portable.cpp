@@ -64,6 +64,16 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
   return nullptr;
 }
 
+bool writable_directory(const std::filesystem::path& dir) {
+  // The one way standard C++ can tell: make a file there, then remove it.
+  std::string name;
+  std::FILE* f = create_temporary(dir / "probe", name);
+  if (!f) return false;
+  std::fclose(f);
+  std::remove(name.c_str());
+  return true;
+}
+
 bool is_terminal(std::FILE*) noexcept { return false; }
 
 }  // namespace glint::platform

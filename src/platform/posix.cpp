@@ -76,6 +76,8 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
   return f;
 }
 
+bool writable_directory(const std::filesystem::path& dir) { return ::access(dir.c_str(), W_OK | X_OK) == 0; }
+
 bool is_terminal(std::FILE* f) noexcept { return ::isatty(::fileno(f)) == 1; }
 
 }  // namespace glint::platform

@@ -54,7 +54,8 @@ void arrow(cairo_t* cr, double cx, double cy, double theta, double length, const
   const double head = 10, spread = 0.4;
   for (double s : {-spread, spread}) {
     cairo_move_to(cr, ex, ey);
-    cairo_line_to(cr, ex - head * (dx * std::cos(s) - dy * std::sin(s)), ey - head * (dx * std::sin(s) + dy * std::cos(s)));
+    cairo_line_to(cr, ex - head * (dx * std::cos(s) - dy * std::sin(s)),
+                  ey - head * (dx * std::sin(s) + dy * std::cos(s)));
   }
   cairo_stroke(cr);
   draw::text(cr, label, ex + dx * 16, ey + dy * 12, 15, draw::Align::center);
@@ -97,7 +98,9 @@ void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) 
   for (int deg = -90; deg <= 90; deg += 30) {
     const double a = deg * pi / 180;
     draw::text(cr, std::to_string(deg) + "°", cx + (radius + 18) * std::sin(a), cy - (radius + 14) * std::cos(a), 13,
-               deg < 0 ? draw::Align::right : deg > 0 ? draw::Align::left : draw::Align::center);
+               deg < 0   ? draw::Align::right
+               : deg > 0 ? draw::Align::left
+                         : draw::Align::center);
   }
   for (double r = step; r <= top + 1e-9; r += step)
     draw::text(cr, number(static_cast<float>(r)), cx + r * scale, cy + 14, 12, draw::Align::center);
@@ -178,7 +181,9 @@ std::string lobe_label(const Lobe& lobe, std::span<const Lobe> together) {
   std::string s;
   auto add = [&](const std::string& part) { s += (s.empty() ? "" : "  ") + part; };
   if (differs([](const Lobe& l) { return l.model; }))
-    add(lobe.model == IlluminationModel::phong ? "Phong" : lobe.model == IlluminationModel::lambert ? "Lambert" : "Blinn-Phong");
+    add(lobe.model == IlluminationModel::phong     ? "Phong"
+        : lobe.model == IlluminationModel::lambert ? "Lambert"
+                                                   : "Blinn-Phong");
   if (differs([](const Lobe& l) { return l.kd; })) add("k_d " + number(lobe.kd));
   if (differs([](const Lobe& l) { return l.ks; })) add("k_s " + number(lobe.ks));
   if (differs([](const Lobe& l) { return l.ns; })) add("n_s " + number(lobe.ns));
@@ -236,7 +241,8 @@ Mesh lobe_mesh(const Lobe& lobe, int rings, int segments) {
   mesh.positions.push_back(point(0.0f, 0.0f));  // the pole, along N
   for (int k = 1; k <= rings; ++k)
     for (int s = 0; s < segments; ++s)
-      mesh.positions.push_back(point(static_cast<float>(pi / 2 * k / rings), static_cast<float>(2 * pi * s / segments)));
+      mesh.positions.push_back(
+          point(static_cast<float>(pi / 2 * k / rings), static_cast<float>(2 * pi * s / segments)));
   auto at = [&](int k, int s) { return static_cast<std::uint32_t>(1 + (k - 1) * segments + (s % segments)); };
   for (int s = 0; s < segments; ++s) mesh.indices.insert(mesh.indices.end(), {0u, at(1, s + 1), at(1, s)});
   for (int k = 1; k < rings; ++k)
@@ -312,6 +318,15 @@ Scene lobe_scene(const Lobe& lobe, int width, int height) {
   fill.light.specular = {0.0f, 0.0f, 0.0f, 1.0f};
   scene.lights = {key, fill};
   return scene;
+}
+
+LobePeak lobe_peak(const Lobe& lobe, int steps) {
+  LobePeak peak{0.0f, -1.0f};
+  for (int k = 0; k <= steps; ++k) {
+    const float theta_out = -90.0f + 180.0f * static_cast<float>(k) / static_cast<float>(steps);
+    if (const float v = lobe_value(lobe, theta_out); v > peak.value) peak = {theta_out, v};
+  }
+  return peak;
 }
 
 }  // namespace glint

@@ -36,6 +36,15 @@ float lobe_value(const Lobe& lobe, Vec3 w_out);
 // f_r in the plane of incidence at theta_out in [-90, 90] degrees.
 float lobe_value(const Lobe& lobe, float theta_out);
 
+// Where f_r in the plane of incidence is largest, and its value there.
+struct LobePeak {
+  float theta_out = 0;  // degrees from N, [-90, 90]
+  float value = 0;      // f_r there
+};
+// Searched at `steps` + 1 evenly spaced angles over [-90, 90] (0.025 degrees
+// apart by default); the first of equal values wins.
+LobePeak lobe_peak(const Lobe& lobe, int steps = 7200);
+
 // The plot as SVG (vector) or PNG (anti-aliased), chosen by the extension of
 // `path`: each lobe's curve r = f_r(theta_out) over the half-plane above the
 // surface, N, w_in and the mirror direction marked, a polar grid and a legend.

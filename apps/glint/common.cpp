@@ -1,0 +1,155 @@
+// What the commands share: flags to options, inputs, outputs, errors.
+#include "cli.hpp"
+
+#include "glint/mesh.hpp"
+#include "glint/threads.hpp"
+
+#include "platform/platform.hpp"
+
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+namespace glint::cli {
+
+[[noreturn]] void input_error(const std::string& message) {
+  std::cerr << "glint: error: " << message << '\n';
+  std::exit(2);
+}
+
+namespace {
+
+std::size_t parse_bytes(const std::string& text) {
+  std::size_t pos = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &pos);
+  } catch (...) {
+    input_error("--max-memory: '" + text + "' is not a size (e.g. 512MiB, 4GiB)");
+  }
+  std::string unit = text.substr(pos);
+  double scale = 1;
+  if (unit.empty() || unit == "B")
+    scale = 1;
+  else if (unit == "K" || unit == "KiB" || unit == "k")
+    scale = 1024.0;
+  else if (unit == "M" || unit == "MiB")
+    scale = 1024.0 * 1024;
+  else if (unit == "G" || unit == "GiB")
+    scale = 1024.0 * 1024 * 1024;
+  else
+    input_error("--max-memory: unknown unit '" + unit + "' (use B, KiB, MiB or GiB)");
+  if (!(value > 0) || value * scale > 1e18) input_error("--max-memory: must be a positive size");
+  return static_cast<std::size_t>(value * scale);
+}
+
+}  // namespace
+
+bool is_obj(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".obj";
+}
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_signal(int) { interrupted.store(true); }
+
+std::vector<glint::SceneOverride> overrides(const Flags& f) {
+  std::vector<glint::SceneOverride> out;
+  for (const std::string& d : f.defines) {
+    try {
+      out.push_back(glint::parse_override(d));
+    } catch (const glint::InputError& e) {
+      input_error(std::string("-D: ") + e.what());
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// The scene an input names; -D overrides need a scene file.
+glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
+  if (!f.defines.empty() && (f.input.empty() || is_obj(f.input)))
+    input_error("-D " + f.defines[0] + ": overrides need a scene file (.json); " +
+                (f.input.empty() ? std::string("the default scene has none") : f.input + " is a model"));
+  if (f.input.empty()) return glint::default_scene();
+  if (is_obj(f.input))
+    return glint::scene_for_model(std::make_shared<const glint::Mesh>(glint::load_obj(f.input, &warnings, max_bytes)));
+  const auto o = overrides(f);
+  return glint::load_scene(f.input, o, &warnings, max_bytes);
+}
+
+}  // namespace
+
+glint::Scene load_input_on_threads(const Flags& f, glint::Warnings& warnings, std::size_t max_bytes) {
+  glint::Scene scene;
+  glint::run_on_threads(f.threads.value_or(0), [&] { scene = load_input(f, warnings, max_bytes); });
+  return scene;
+}
+
+glint::RenderOptions render_options(const Flags& f) {
+  glint::RenderOptions o;
+  o.width = f.width;
+  o.height = f.height;
+  if (f.model) {
+    o.model = glint::illumination_model_from_string(*f.model);
+    if (!o.model)
+      input_error("--model: unknown model '" + *f.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
+  }
+  if (f.shading) {
+    o.shading = glint::shading_from_string(*f.shading);
+    if (!o.shading) input_error("--shading: unknown shading '" + *f.shading + "' (flat, gouraud, phong, normals)");
+  }
+  o.max_memory = parse_bytes(f.max_memory);
+  o.threads = f.threads.value_or(0);
+  o.cancel = &interrupted;
+  return o;
+}
+
+void check_directory(const std::string& output) {
+  const std::filesystem::path path(output);
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) input_error(output + ": directory does not exist");
+  if (!glint::platform::writable_directory(dir)) input_error(output + ": directory is not writable");
+  if (std::filesystem::is_directory(path, ec)) input_error(output + ": is a directory");
+}
+
+void check_output(const std::string& output) {
+  if (!glint::is_image_path(output)) input_error(output + ": unknown image format (use .png or .ppm)");
+  check_directory(output);
+}
+
+void print_warnings(const glint::Warnings& warnings) {
+  for (const auto& w : warnings) std::cerr << "glint: warning: " << w << '\n';
+}
+
+// A comma-separated list of numbers in [lo, hi).
+std::vector<float> number_list(const std::string& flag, const std::string& text, double lo, double hi) {
+  std::vector<float> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !std::isfinite(v))
+      input_error(flag + ": '" + item + "' is not a number");
+    if (v < lo || v >= hi)
+      input_error(flag + ": " + item + " is out of range [" + std::to_string(lo).substr(0, 4) + ", " +
+                  (hi > 1e30 ? std::string("inf") : std::to_string(hi).substr(0, 4)) + ")");
+    out.push_back(static_cast<float>(v));
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace glint::cli
