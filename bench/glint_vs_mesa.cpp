@@ -302,11 +302,11 @@ int main(int argc, char** argv) {
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::printf(
       "times are means; mesa_ms is llvmpipe drawing each mesh from buffer objects uploaded once, arrays_ms the\n"
-      "same re-sending client-side arrays every frame; ratio is glint against the faster of the two; %dthr/1thr is "
-      "glint's best of %d rounds (each over every scene in turn, the faster of two\n"
-      "frames) on one thread over its best on all, median the median of the rounds' own ratios; arith, cache and\n"
-      "memory: the same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a\n"
-      "core's floating-point units busy; streaming 256 KiB a thread, in its caches; streaming memory)\n",
+      "same re-sending client-side arrays every frame; ratio is glint against the faster of the two;\n"
+      "%dthr/1thr is glint's best of %d rounds (each over every scene in turn, the faster of two frames) on one\n"
+      "thread over its best on all, median the median of the rounds' own ratios; arith, cache and memory: the\n"
+      "same (best/median) for frame-like oneTBB jobs in those rounds (SIMD multiply-adds keeping a core's\n"
+      "floating-point units busy; streaming 256 KiB a thread, in its caches; streaming memory)\n",
       threads, rounds);
   print_machine_scaling(threads, "before");
   // Every scene first, with llvmpipe's frames and glint's means; then the

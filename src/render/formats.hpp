@@ -9,6 +9,7 @@ namespace glint::formats {
 // Window coordinates snap to 1/256 pixel, pixel centers on integers.
 inline constexpr int subpixel_bits = 8;
 inline constexpr std::int64_t subpixel_one = std::int64_t{1} << subpixel_bits;
+inline constexpr int subpixel_units = 1 << subpixel_bits;  // the same, for 32-bit lanes
 
 // Depth is 24-bit fixed point: window z in [0, 1] times depth_scale, rounded.
 inline constexpr int depth_bits = 24;

@@ -4,16 +4,19 @@
 
 #include "glint/render.hpp"
 
-#include <unistd.h>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
+#include <random>
 #include <string>
 
 namespace glint::fuzz {
 
+// A folder of this process's own (a random name: the fuzzers run side by side).
 inline std::filesystem::path scratch_dir(const char* name) {
-  auto d =
-      std::filesystem::temp_directory_path() / ("glint-fuzz-" + std::string(name) + "-" + std::to_string(getpid()));
+  std::random_device random;
+  auto d = std::filesystem::temp_directory_path() /
+           ("glint-fuzz-" + std::string(name) + "-" + std::to_string(random()) + std::to_string(random()));
   std::filesystem::create_directories(d);
   return d;
 }
@@ -51,8 +54,8 @@ inline void obj_one(const std::uint8_t* data, std::size_t size) {
   try {
     const Mesh mesh = load_obj(file, nullptr, std::size_t{64} << 20);
     for (std::uint32_t i : mesh.indices)
-      if (i >= mesh.positions.size()) __builtin_trap();
-    if (mesh.normals.size() != mesh.positions.size() || mesh.indices.size() % 3) __builtin_trap();
+      if (i >= mesh.positions.size()) std::abort();
+    if (mesh.normals.size() != mesh.positions.size() || mesh.indices.size() % 3) std::abort();
   } catch (const InputError& e) {
     (void)e.describe();
   }
@@ -80,7 +83,7 @@ inline void render_one(const std::uint8_t* data, std::size_t size) {
     for (auto shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
       options.shading = shading;
       const Image image = render(scene, options);
-      if (image.rgb.size() != std::size_t(*options.width) * std::size_t(*options.height) * 3) __builtin_trap();
+      if (image.rgb.size() != std::size_t(*options.width) * std::size_t(*options.height) * 3) std::abort();
     }
   } catch (const InputError& e) {
     (void)e.describe();

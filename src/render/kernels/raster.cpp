@@ -23,7 +23,7 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   hn::LoadInterleaved4(di, words, v[0], v[1], v[2], info);
   const VI count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
   const VI delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
-  const VI ox = hn::Set(di, in.tx0 * 256), oy = hn::Set(di, in.ty0 * 256);
+  const VI ox = hn::Set(di, in.tx0 * formats::subpixel_units), oy = hn::Set(di, in.ty0 * formats::subpixel_units);
   VI X[3], Y[3];
   V Z[3], W[3];
   for (int k = 0; k < 3; ++k) {
@@ -54,10 +54,10 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   }
   const VI min_x = hn::Min(X[0], hn::Min(X[1], X[2])), max_x = hn::Max(X[0], hn::Max(X[1], X[2]));
   const VI min_y = hn::Min(Y[0], hn::Min(Y[1], Y[2])), max_y = hn::Max(Y[0], hn::Max(Y[1], Y[2]));
-  const VI span = hn::Set(di, raster_tile_size * 256 - 1);
+  const VI span = hn::Set(di, raster_tile_size * formats::subpixel_units - 1);
   const auto large = hn::Or(hn::Gt(hn::Sub(max_x, min_x), span), hn::Gt(hn::Sub(max_y, min_y), span));
   // The samples the box covers: ceil and floor of coordinate / 256.
-  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, 255);
+  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, formats::subpixel_units - 1);
   const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
   const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
   const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
@@ -72,13 +72,13 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const int a = k, b = (k + 1) % 3;
     const VI dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
     const auto owns_edge = hn::Or(hn::Lt(dy, zero_i), hn::And(hn::Eq(dy, zero_i), hn::Gt(dx, zero_i)));
-    hn::Store(hn::Mul(dy, hn::Set(di, -256)), di, g.ea[k]);
+    hn::Store(hn::Mul(dy, hn::Set(di, -formats::subpixel_units)), di, g.ea[k]);
     hn::Store(hn::ShiftLeft<8>(dx), di, g.eb[k]);
     const VI c = hn::Sub(hn::Mul(dy, X[a]), hn::Mul(dx, Y[a]));
     hn::Store(hn::Sub(c, hn::IfThenZeroElse(owns_edge, hn::Set(di, 1))), di, g.ec[k]);
   }
   // Barycentric and depth planes over pixel indices, relative to vertex 0.
-  const V sub = hn::Set(df, 1.0f / 256.0f);
+  const V sub = hn::Set(df, 1.0f / static_cast<float>(formats::subpixel_units));
   const V fx0 = hn::Mul(hn::ConvertTo(df, hn::Add(X[0], ox)), sub);
   const V fy0 = hn::Mul(hn::ConvertTo(df, hn::Add(Y[0], oy)), sub);
   const V dx1 = hn::Mul(hn::ConvertTo(df, hn::Sub(X[1], X[0])), sub),

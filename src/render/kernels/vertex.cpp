@@ -31,7 +31,7 @@ void TransformVertices(const VertexInput& in, const VertexOutput& out) {
   const std::size_t lanes = hn::Lanes(d);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f), guard = hn::Set(d, in.guard);
   const V w2 = hn::Set(d, static_cast<float>(in.width) * 0.5f), h2 = hn::Set(d, static_cast<float>(in.height) * 0.5f);
-  const V subpixel = hn::Set(d, 256.0f);
+  const V subpixel = hn::Set(d, static_cast<float>(formats::subpixel_units));
   HWY_ALIGN float buf[6][max_lanes];  // the last, partial vector
   HWY_ALIGN float soa[6][max_lanes];
   for (std::size_t first = 0; first < in.n; first += lanes) {
