@@ -1,24 +1,16 @@
 #include "glint/teach/terms_sheet.hpp"
 
 #include <algorithm>
+#include <array>
 #include <string>
 
 namespace glint {
 
 std::string_view term_formula(Term term) noexcept {
-  switch (term) {
-    case Term::emission:
-      return "k_e";
-    case Term::global_ambient:
-      return "k_a I_La";
-    case Term::light_ambient:
-      return "sum_j k_a I_La,j";
-    case Term::diffuse:
-      return "sum_j k_d I_Ld,j (N.L)";
-    case Term::specular:
-      return "sum_j k_s I_Ls,j f_s";
-  }
-  return "";
+  // In all_terms order, as the lecture writes them.
+  static constexpr std::array<std::string_view, all_terms.size()> formulas{
+      "k_e", "k_a I_La", "sum_j k_a I_La,j", "sum_j k_d I_Ld,j (N.L)", "sum_j k_s I_Ls,j f_s"};
+  return formulas[static_cast<std::size_t>(term)];
 }
 
 int term_boost(float largest) noexcept {
