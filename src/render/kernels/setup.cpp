@@ -21,7 +21,8 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   using VD = hn::Vec<decltype(dd)>;
   using VI = hn::Vec<decltype(di)>;
   const std::size_t lanes = hn::Lanes(dd);
-  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), subpixel = hn::Set(dd, static_cast<double>(formats::subpixel_units));
+  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0),
+           subpixel = hn::Set(dd, static_cast<double>(formats::subpixel_units));
   const VD inv_subpixel = hn::Set(dd, 1.0 / formats::subpixel_units), limit = hn::Set(dd, 16777216.0);
   const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
   const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
