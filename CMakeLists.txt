@@ -124,7 +124,6 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/glint/version.
 target_include_directories(glint_core PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 
 set(glint_targets glint_core)
-set(glint_pc_libs "-lglint")
 if(GLINT_TEACH)
   # glint::teach: the teaching pictures (BRDF plots, sheets, sweeps).
   add_library(glint_teach
@@ -140,7 +139,6 @@ if(GLINT_TEACH)
   target_compile_definitions(glint_teach PRIVATE GLINT_DEFAULT_FONT="${GLINT_DEFAULT_FONT}")
   target_link_libraries(glint_teach PUBLIC glint_core PRIVATE $<BUILD_INTERFACE:glint_warnings> PkgConfig::CAIRO)
   list(APPEND glint_targets glint_teach)
-  set(glint_pc_libs "-lglint-teach -lglint")
 endif()
 
 if(GLINT_CLI)

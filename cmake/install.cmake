@@ -16,8 +16,6 @@ install(TARGETS ${glint_targets} EXPORT glintTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT glintTargets NAMESPACE glint:: DESTINATION ${GLINT_CMAKE_DIR})
 
-set(GLINT_CONFIG_THREADS ${GLINT_THREADS})
-set(GLINT_CONFIG_TEACH ${GLINT_TEACH})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/glintConfig.cmake.in
   ${CMAKE_BINARY_DIR}/glintConfig.cmake INSTALL_DESTINATION ${GLINT_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/glintConfigVersion.cmake COMPATIBILITY SameMinorVersion)
@@ -27,13 +25,14 @@ install(FILES ${CMAKE_BINARY_DIR}/glintConfig.cmake ${CMAKE_BINARY_DIR}/glintCon
 # pkg-config: a static glint needs its dependencies' libraries too (Requires.private).
 set(GLINT_PC_REQUIRES "glm")
 set(GLINT_PC_REQUIRES_PRIVATE "libpng tinyobjloader libhwy libhwy-contrib")
+set(GLINT_PC_LIBS "-lglint")
 if(GLINT_THREADS)
   string(APPEND GLINT_PC_REQUIRES_PRIVATE " tbb")
 endif()
 if(GLINT_TEACH)
   string(APPEND GLINT_PC_REQUIRES_PRIVATE " cairo cairo-svg cairo-ft freetype2")
+  set(GLINT_PC_LIBS "-lglint-teach -lglint")
 endif()
-set(GLINT_PC_LIBS "${glint_pc_libs}")
 # Relocatable: the prefix is found from where glint.pc lies (cmake --install --prefix P).
 file(RELATIVE_PATH GLINT_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/glint.pc.in ${CMAKE_BINARY_DIR}/glint.pc @ONLY)

@@ -2,7 +2,7 @@
 # Renders every conformance scene and gallery example with one glint binary
 # into OUTDIR (conformance-NAME.png, example-NAME.png), for comparing builds
 # bit for bit. GLINT names the binary, possibly behind an emulator
-# (GLINT="qemu-aarch64 -L /usr/aarch64-linux-gnu build-arm64/glint").
+# (GLINT="qemu-aarch64 build-arm64/glint").
 # Usage: scripts/render-all.sh OUTDIR
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

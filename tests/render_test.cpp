@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +38,36 @@ TEST(Threads, RunOnThreadsSetsTheCountAndRethrows) {
   run_on_threads(0, [&] { seen = current_concurrency(); });
   EXPECT_EQ(seen, expected(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
   EXPECT_THROW(run_on_threads(2, [] { throw InputError("x.obj", "bad"); }), InputError);
+}
+
+// The loops the stages run in: every item exactly once, on any thread count
+// and built without threads; a task's exception comes out of wait().
+TEST(Threads, LoopsCoverEveryItemOnceAndTasksRethrow) {
+  for (int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    std::vector<std::atomic<int>> each(1000), ranges(10007);
+    Arena arena(threads);
+    arena.execute([&] {
+      parallel_each(0, each.size(), [&](std::size_t i) { ++each[i]; });
+      parallel_ranges(0, ranges.size(), 64, [&](std::size_t begin, std::size_t end) {
+        EXPECT_LT(begin, end);
+        for (std::size_t i = begin; i < end; ++i) ++ranges[i];
+      });
+      parallel_each(5, 5, [&](std::size_t) { ADD_FAILURE() << "an empty range ran"; });
+      parallel_ranges(7, 7, 1, [&](std::size_t, std::size_t) { ADD_FAILURE() << "an empty range ran"; });
+    });
+    for (const auto& n : each) ASSERT_EQ(n.load(), 1);
+    for (const auto& n : ranges) ASSERT_EQ(n.load(), 1);
+
+    std::atomic<int> ran{0};
+    TaskGroup group;
+    for (int k = 0; k < 8; ++k) group.run([&] { ++ran; });
+    group.wait();
+    EXPECT_EQ(ran.load(), 8);
+    TaskGroup failing;
+    failing.run([] { throw InputError("x.obj", "bad"); });
+    EXPECT_THROW(failing.wait(), InputError);
+  }
 }
 
 TEST(Transform, LookAtIsGluLookAt) {

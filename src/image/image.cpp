@@ -149,9 +149,8 @@ void write_atomically(const std::filesystem::path& path, const char* what, Body 
   std::string tmp;
   File f(platform::create_temporary(path, tmp));
   if (!f) throw InputError(file, "cannot write here (permission denied or read-only)");
-  bool ok = true;
-  if (ok) ok = body(f.get());
-  if (f) ok = std::fflush(f.get()) == 0 && ok;
+  bool ok = body(f.get());
+  ok = std::fflush(f.get()) == 0 && ok;
   f.reset();
   if (!ok || std::rename(tmp.c_str(), file.c_str()) != 0) {
     std::remove(tmp.c_str());

@@ -15,9 +15,6 @@
 
 namespace glint::platform {
 
-// The implementation built in: "posix" or "portable".
-const char* name() noexcept;
-
 // Asks for [p, p + bytes) to be backed by huge pages where the system offers
 // them (a hint: it spares a large buffer's first writes their page faults).
 void advise_huge_pages(const void* p, std::size_t bytes) noexcept;

@@ -7,8 +7,6 @@
 
 namespace glint::platform {
 
-const char* name() noexcept { return "portable"; }
-
 void advise_huge_pages(const void*, std::size_t) noexcept {}
 
 bool releases_pages() noexcept { return false; }

@@ -15,8 +15,6 @@ constexpr std::uintptr_t page = 4096;
 
 }  // namespace
 
-const char* name() noexcept { return "posix"; }
-
 void advise_huge_pages([[maybe_unused]] const void* p, [[maybe_unused]] std::size_t bytes) noexcept {
 #ifdef MADV_HUGEPAGE
   const auto first = reinterpret_cast<std::uintptr_t>(p);

@@ -16,16 +16,13 @@
 
 namespace glint {
 
-// Advises the 2 MiB-aligned part of [p, p + bytes), if any, for huge pages.
-inline void advise_huge_pages(const void* p, std::size_t bytes) noexcept { platform::advise_huge_pages(p, bytes); }
-
 // Reserves room for n elements, the new storage advised for huge pages
 // before anything is written to it.
 template <class T, class A>
 void reserve_huge(std::vector<T, A>& v, std::size_t n) {
   if (v.capacity() >= n) return;
   v.reserve(n);
-  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+  platform::advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
 // Gives the pages of v's room past its elements back to the kernel (they

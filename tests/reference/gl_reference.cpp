@@ -475,7 +475,6 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   // array buffer.
   struct Buffers {
     GLuint positions = 0, normals = 0, centroids = 0, indices = 0;
-    GLsizei count = 0;  // vertices (flat) or indices drawn
   };
   std::vector<Buffers> buffers(scene.objects.size());
   const auto upload = [&](GLenum target, GLuint& name, const void* data, std::size_t bytes) {
@@ -490,15 +489,12 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       upload(GL_ARRAY_BUFFER, b.positions, flat[o].p.data(), flat[o].p.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.normals, flat[o].n.data(), flat[o].n.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.centroids, flat[o].c.data(), flat[o].c.size() * sizeof(Vec3));
-      b.count = static_cast<GLsizei>(flat[o].p.size());
     } else {
       upload(GL_ARRAY_BUFFER, b.positions, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.normals, mesh.normals.data(), mesh.normals.size() * sizeof(Vec3));
       upload(GL_ELEMENT_ARRAY_BUFFER, b.indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
-      b.count = static_cast<GLsizei>(mesh.indices.size());
     }
   }
-  if (vbo) flat.clear();  // the buffer objects hold them now
 
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
@@ -533,7 +529,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
           EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
           VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, centroids);
         }
-        glDrawArrays(GL_TRIANGLES, 0, vbo ? b.count : static_cast<GLsizei>(flat[o].p.size()));
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(flat[o].p.size()));
       } else {
         const void* indices = at(b.indices, GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data());
         glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, indices);
@@ -552,7 +548,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
 
   for (const Buffers& b : buffers) {
     const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices};
-    if (vbo) gl.DeleteBuffers(4, names);
+    gl.DeleteBuffers(4, names);  // names of 0 (none made) are ignored
   }
 
   Image image;
