@@ -3,6 +3,8 @@
 #include "util/huge_pages.hpp"
 #include "util/threads.hpp"
 
+#include "scratch.hpp"
+
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -21,9 +23,7 @@ using Vec2 = glm::vec2;
 
 class Obj : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("glint_mesh_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  void SetUp() override { std::filesystem::create_directories(dir); }
+  std::filesystem::path dir = testing::scratch_dir("glint-mesh-test");
   void TearDown() override { std::filesystem::remove_all(dir); }
 
   std::filesystem::path write(const std::string& name, const std::string& text) {

@@ -4,6 +4,8 @@
 #include "glint/threads.hpp"
 #include "util/threads.hpp"
 
+#include "scratch.hpp"
+
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -328,8 +330,7 @@ std::string file_bytes(const std::filesystem::path& path) {
 }
 
 TEST(Image, PngRoundTripsAndItsBytesDoNotDependOnTheThreads) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "glint-png-test";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = testing::scratch_dir("glint-png-test");
   std::mt19937 rng(2);
   // Noise (nothing to compress), flat runs, odd sizes, rows not a multiple of a band, one pixel.
   for (const auto& [width, height, noise] :

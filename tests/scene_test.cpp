@@ -1,6 +1,8 @@
 // Scene files: defaults, every key, and the errors for bad input.
 #include "glint/scene.hpp"
 
+#include "scratch.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -203,8 +205,7 @@ TEST(Scene, GeneratedShapes) {
 }
 
 TEST(Scene, NormalOptionsForMeshesWithoutNormals) {
-  const auto tmp = std::filesystem::temp_directory_path() / "glint_scene_normals";
-  std::filesystem::create_directories(tmp);
+  const auto tmp = testing::scratch_dir("glint-scene-normals");
   std::ofstream(tmp / "q.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0\nf 1 2 3\nf 1 3 4\n";
   const Scene s = parse_scene(R"({"objects": [{"mesh": "q.obj"}, {"mesh": "q.obj", "normals": {"faceted": true}},
     {"mesh": "q.obj", "normals": {"weighting": "angle", "creaseAngle": 10}}, {"mesh": "q.obj"}]})",
@@ -224,8 +225,7 @@ TEST(Scene, NormalOptionsForMeshesWithoutNormals) {
 }
 
 TEST(Scene, MeshesAreSharedAndMtlMaterialsUsed) {
-  const auto tmp = std::filesystem::temp_directory_path() / "glint_scene_test";
-  std::filesystem::create_directories(tmp);
+  const auto tmp = testing::scratch_dir("glint-scene-test");
   std::ofstream(tmp / "m.mtl") << "newmtl red\nKa 0.1 0 0\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nKe 0.05 0 0\nNs 42\n";
   std::ofstream(tmp / "t.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
   const Scene s = parse_scene(R"({"objects": [{"mesh": "t.obj"}, {"mesh": "t.obj", "material": {}}]})", tmp / "s.json");
