@@ -4,21 +4,18 @@
 
 #include "glint/render.hpp"
 
+#include "../scratch.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <string>
 
 namespace glint::fuzz {
 
-// A folder of this process's own (a random name: the fuzzers run side by side).
+// A folder of this process's own: the fuzzers run side by side.
 inline std::filesystem::path scratch_dir(const char* name) {
-  std::random_device random;
-  auto d = std::filesystem::temp_directory_path() /
-           ("glint-fuzz-" + std::string(name) + "-" + std::to_string(random()) + std::to_string(random()));
-  std::filesystem::create_directories(d);
-  return d;
+  return testing::scratch_dir("glint-fuzz-" + std::string(name));
 }
 
 // Scene files through the parser and validator; meshes resolve in a folder
