@@ -73,35 +73,8 @@ if(GLINT_SANITIZE)
 endif()
 
 # glint::core: scenes, geometry, shading, rendering, images.
-add_library(glint_core
-  src/shading/shading.cpp
-  src/shading/presets.cpp
-  src/geometry/mesh.cpp
-  src/geometry/obj.cpp
-  src/geometry/revolve.cpp
-  src/geometry/teapot.cpp
-  src/scene/reader.cpp
-  src/scene/overrides.cpp
-  src/scene/shapes.cpp
-  src/scene/scene.cpp
-  src/scene/default_scene.cpp
-  src/render/transform.cpp
-  src/render/render.cpp
-  src/render/vertex.cpp
-  src/render/setup.cpp
-  src/render/raster.cpp
-  src/render/shade.cpp
-  src/render/kernels/shade.cpp
-  src/render/kernels/vertex.cpp
-  src/render/kernels/setup.cpp
-  src/render/kernels/raster.cpp
-  src/render/kernels/raster_large.cpp
-  src/render/kernels/tile_io.cpp
-  src/image/image.cpp
-  src/render/terms.cpp
-  src/util/threads.cpp
-  src/util/version.cpp
-  src/platform/${GLINT_PLATFORM}.cpp)
+include(cmake/core-sources.cmake)
+add_library(glint_core ${GLINT_CORE_SOURCES} src/platform/${GLINT_PLATFORM}.cpp)
 add_library(glint::core ALIAS glint_core)
 set_target_properties(glint_core PROPERTIES OUTPUT_NAME glint EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
@@ -112,6 +85,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
     "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 endif()
 # Internal headers (src/, the tests) read GLINT_THREADS; the public ones do not.
+target_compile_definitions(glint_core PRIVATE GLINT_PNG=1)
 target_compile_definitions(glint_core PUBLIC $<BUILD_INTERFACE:GLINT_THREADS=$<BOOL:${GLINT_THREADS}>>)
 target_include_directories(glint_core
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -38,4 +38,5 @@ cmake --build "$build"
 (cd "$build" && ctest --output-on-failure -j2)
 if [ -z "$variant" ]; then
   bash scripts/test-consumer.sh "$build"
+  bash web/test.sh "$build"
 fi

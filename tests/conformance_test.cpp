@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace glint::testing {
@@ -81,6 +83,57 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, ::testing::ValuesIn(scene_names())
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 });
+
+// A binary PPM (P6, 255) as the WebAssembly tests write it.
+Image read_ppm(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic;
+  int max = 0;
+  Image image;
+  in >> magic >> image.width >> image.height >> max;
+  in.get();
+  if (magic != "P6" || max != 255 || image.width <= 0 || image.height <= 0) return {};
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  in.read(reinterpret_cast<char*>(image.rgb.data()), static_cast<std::streamsize>(image.rgb.size()));
+  return in ? image : Image{};
+}
+
+// The shading explorer's WebAssembly renders (web/test.sh writes them, with a
+// manifest of "scene-file ppm-file" lines, to GLINT_WEB_RENDERS) meet the same
+// bar against Mesa as native glint.
+TEST(WebAssembly, MatchesMesa) {
+  const char* renders = std::getenv("GLINT_WEB_RENDERS");
+  if (!renders) GTEST_SKIP() << "GLINT_WEB_RENDERS is not set (web/test.sh sets it)";
+  std::ifstream manifest(std::filesystem::path(renders) / "manifest.txt");
+  ASSERT_TRUE(manifest) << renders << "/manifest.txt is missing";
+  std::string line;
+  int scenes = 0;
+  while (std::getline(manifest, line)) {
+    std::istringstream fields(line);
+    std::filesystem::path scene_file, ppm;
+    fields >> scene_file >> ppm;
+    const std::string name = scene_file.stem().string();
+    const Image wasm = read_ppm(ppm);
+    ASSERT_GT(wasm.width, 0) << ppm << " is no PPM";
+    const Scene scene = load_scene(scene_file);
+    if (scene.shading == Shading::normals) continue;  // a debug view of glint's own: no GL equivalent
+    const Image mesa = reference::render_gl(scene);
+    ASSERT_EQ(wasm.width, mesa.width) << name;
+    ASSERT_EQ(wasm.height, mesa.height) << name;
+    const ImageDiff d = compare(wasm, mesa, tolerance);
+    std::printf("[conformance] %-28s %8.1f ppm  (%zu of %zu pixels > %d levels, max %d; WebAssembly)\n",
+                name.c_str(), d.ppm(), d.over, d.pixels, tolerance, d.max_difference);
+    if (d.ppm() > bar_ppm) {
+      const std::filesystem::path out = std::filesystem::current_path() / "conformance-diffs";
+      std::filesystem::create_directories(out);
+      write_image(diff_image(wasm, mesa, tolerance), out / (name + "-wasm-diff.png"));
+      ADD_FAILURE() << "scene " << name << " (WebAssembly): " << d.ppm() << " ppm differ from Mesa by more than "
+                    << tolerance << " levels; diff image " << (out / (name + "-wasm-diff.png")).string();
+    }
+    ++scenes;
+  }
+  EXPECT_GT(scenes, 0) << "the manifest names no render";
+}
 
 }  // namespace
 }  // namespace glint::testing

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -27,6 +28,20 @@ struct FloatImage {
   float* pixel(int x, int y) noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
   const float* pixel(int x, int y) const noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
 };
+
+// How two images of one size differ, and a picture of it.
+struct Difference {
+  std::string label;       // "|phong - blinn-phong|"
+  int max = 0;             // largest channel difference, 0..255
+  std::size_t pixels = 0;  // pixels that differ in any channel
+  int amplify = 1;         // the difference image is |a - b| times this
+  Image image;
+};
+
+// The absolute difference of two images of one size, times `amplify`,
+// clamped; `amplify` 0 chooses the largest power of two (up to 64) that keeps
+// the largest difference at most 255. Throws InputError for another size.
+Difference difference(const Image& a, const Image& b, int amplify = 0);
 
 // Bytes as OpenGL writes a color to an 8-bit framebuffer: round(clamp(c, 0, 1) * 255).
 Image to_bytes(const FloatImage& image);

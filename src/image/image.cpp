@@ -5,11 +5,14 @@
 #include "platform/platform.hpp"
 #include "util/threads.hpp"
 
+#if GLINT_PNG
 #include <png.h>
 #include <zlib.h>
+#endif
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -28,6 +31,7 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
+#if GLINT_PNG
 // The PNG's image data: every row "sub"-filtered, as one zlib stream.
 // Fast settings: renders are smooth with flat backgrounds, so the sub filter
 // with run-length deflate at level 1 keeps files small at about a fifth of
@@ -125,6 +129,11 @@ bool write_png(const Image& image, std::FILE* f, int threads) {
   return true;
 }
 
+#else
+// A build without libpng (the WebAssembly one: browsers encode PNG themselves).
+bool write_png(const Image&, std::FILE*, int) { return false; }  // never called: write_image refuses first
+#endif
+
 bool write_ppm(const Image& image, std::FILE* f) {
   if (std::fprintf(f, "P6\n%d %d\n255\n", image.width, image.height) < 0) return false;
   return std::fwrite(image.rgb.data(), 1, image.rgb.size(), f) == image.rgb.size();
@@ -177,9 +186,34 @@ Image to_bytes(const FloatImage& image) {
   return out;
 }
 
+Difference difference(const Image& a, const Image& b, int amplify) {
+  if (a.width != b.width || a.height != b.height) throw InputError("", "images of different sizes");
+  Difference d;
+  d.image.width = a.width, d.image.height = a.height;
+  d.image.rgb.resize(a.rgb.size());
+  for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
+    bool differs = false;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const int delta = std::abs(int(a.rgb[i + c]) - int(b.rgb[i + c]));
+      d.max = std::max(d.max, delta);
+      differs = differs || delta != 0;
+    }
+    d.pixels += differs;
+  }
+  if (amplify <= 0) {
+    amplify = 1;
+    while (amplify < 64 && d.max * amplify * 2 <= 255) amplify *= 2;
+  }
+  d.amplify = amplify;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i)
+    d.image.rgb[i] = static_cast<std::uint8_t>(std::min(255, std::abs(int(a.rgb[i]) - int(b.rgb[i])) * amplify));
+  return d;
+}
+
 void write_image(const Image& image, const std::filesystem::path& path, int threads) {
   if (!is_image_path(path)) throw InputError(path.string(), "unknown image format (use .png or .ppm)");
   const bool png = lower_extension(path) == ".png";
+  if (png && !GLINT_PNG) throw InputError(path.string(), "this build of glint writes no PNG (built without libpng): use .ppm");
   write_atomically(path, "image",
                    [&](std::FILE* f) { return png ? write_png(image, f, threads) : write_ppm(image, f); });
 }
@@ -226,6 +260,7 @@ void write_file(const std::filesystem::path& path, std::string_view bytes) {
 }
 
 Image read_png(const std::filesystem::path& path) {
+#if GLINT_PNG
   const std::string file = path.string();
   File f(std::fopen(file.c_str(), "rb"));
   if (!f) throw InputError(file, "cannot open image");
@@ -249,6 +284,9 @@ Image read_png(const std::filesystem::path& path) {
   for (int y = 0; y < image.height; ++y) png_read_row(png, image.pixel(0, y), nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
   return image;
+#else
+  throw InputError(path.string(), "this build of glint reads no PNG (built without libpng)");
+#endif
 }
 
 }  // namespace glint

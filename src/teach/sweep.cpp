@@ -132,30 +132,6 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
   return out;
 }
 
-Difference difference(const Image& a, const Image& b, int amplify) {
-  if (a.width != b.width || a.height != b.height) throw InputError("", "images of different sizes");
-  Difference d;
-  d.image.width = a.width, d.image.height = a.height;
-  d.image.rgb.resize(a.rgb.size());
-  for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
-    bool differs = false;
-    for (std::size_t c = 0; c < 3; ++c) {
-      const int delta = std::abs(int(a.rgb[i + c]) - int(b.rgb[i + c]));
-      d.max = std::max(d.max, delta);
-      differs = differs || delta != 0;
-    }
-    d.pixels += differs;
-  }
-  if (amplify <= 0) {
-    amplify = 1;
-    while (amplify < 64 && d.max * amplify * 2 <= 255) amplify *= 2;
-  }
-  d.amplify = amplify;
-  for (std::size_t i = 0; i < a.rgb.size(); ++i)
-    d.image.rgb[i] = static_cast<std::uint8_t>(std::min(255, std::abs(int(a.rgb[i]) - int(b.rgb[i])) * amplify));
-  return d;
-}
-
 Comparison compare(const Scene& scene, CompareBy by, const RenderOptions& options, int amplify) {
   Comparison out;
   Renderer renderer;

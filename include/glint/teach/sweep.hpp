@@ -49,14 +49,6 @@ enum class CompareBy {
   shading,  // flat, gouraud, phong
 };
 
-struct Difference {
-  std::string label;       // "|phong - blinn-phong|"
-  int max = 0;             // largest channel difference, 0..255
-  std::size_t pixels = 0;  // pixels that differ in any channel
-  int amplify = 1;         // the difference image is |a - b| times this
-  Image image;
-};
-
 struct Comparison {
   std::vector<std::string> names;  // the renders, left to right
   std::vector<Image> renders;
@@ -68,8 +60,5 @@ struct Comparison {
 // chooses the largest power of two (up to 64) that keeps the largest
 // difference at most 255.
 Comparison compare(const Scene& scene, CompareBy by, const RenderOptions& options, int amplify = 0);
-
-// The absolute difference of two images of one size, times `amplify`, clamped.
-Difference difference(const Image& a, const Image& b, int amplify = 0);
 
 }  // namespace glint

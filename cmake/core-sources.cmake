@@ -1,0 +1,31 @@
+# The sources of glint::core, for the native build and the WebAssembly one
+# (web/CMakeLists.txt), less the platform layer, which each picks.
+set(GLINT_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/../src/shading/shading.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/shading/presets.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/obj.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/revolve.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/teapot.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/scene/reader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/scene/overrides.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/scene/shapes.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/scene/scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/scene/default_scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/transform.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/render.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/vertex.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/setup.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/raster.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/shade.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/kernels/shade.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/kernels/vertex.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/kernels/setup.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/kernels/raster.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/kernels/raster_large.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/kernels/tile_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/image/image.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/terms.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/util/threads.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/util/version.cpp
+)

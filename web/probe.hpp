@@ -1,0 +1,19 @@
+// The pixel probe of the shading explorer.
+#pragma once
+
+#include "glint/image.hpp"
+#include "glint/scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace glint::web {
+
+// The lecture's variables at pixel (x, y) of `image`, the render of `scene`:
+// the triangle drawn there, N, V, and for each light L, H (or R), N.L, N.H
+// (or R.V), B, attenuation and spot factor, then each term, their sum and
+// the clamped color. Phong: at the pixel; gouraud: at the three vertices,
+// and the color interpolated; flat: at the face's centroid. "hit" is false
+// where no triangle covers the pixel's center.
+nlohmann::json probe(const Scene& scene, const Image& image, int x, int y);
+
+}  // namespace glint::web

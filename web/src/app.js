@@ -1,0 +1,743 @@
+// The shading explorer's page: the panel (lil-gui), the view, the probe, the
+// BRDF plot, compare and share. Every number comes from glint in the worker;
+// the page only lays out what it is sent.
+'use strict';
+
+(() => {
+  const GUI = lil.GUI;
+  const gallery = window.GLINT_GALLERY;  // {scenes: [{name, path}], files: {path: text}}
+
+  // ---- the worker -------------------------------------------------------
+  const worker = new Worker(URL.createObjectURL(
+    new Blob([document.getElementById('glint-worker').textContent], { type: 'text/javascript' })));
+  let nextId = 0;
+  const pending = new Map();
+  worker.onmessage = (event) => {
+    const { id, result, error } = event.data;
+    const p = pending.get(id);
+    pending.delete(id);
+    if (error !== undefined) p.reject(new Error(error));
+    else p.resolve(result);
+  };
+  function call(op, args, transfer) {
+    return new Promise((resolve, reject) => {
+      const id = ++nextId;
+      pending.set(id, { resolve, reject });
+      worker.postMessage({ id, op, args }, transfer || []);
+    });
+  }
+
+  // ---- the page's state -------------------------------------------------
+  const el = (id) => document.getElementById(id);
+  const canvas = el('view');
+  const context = canvas.getContext('2d');
+  const state = {
+    scene: '',        // the scene file's text, as glint keeps it
+    file: '',         // the file it is read as (its relative paths from there)
+    base: '',         // the gallery scene it came from, for links ('' for one's own files)
+    values: null,     // every value of the scene, defaults included
+    presets: [],
+    frameMs: 0,
+  };
+  // What the view shows: the render, one term, the sheet, or a comparison.
+  const view = {
+    show: 'sum',
+    compare: false,
+    key: 'shading',
+    a: 'gouraud',
+    b: 'phong',
+    split: 0.5,
+    difference: false,
+    amplify: 0,
+  };
+  const brdf = { object: 0, thetaIn: 45, fromProbe: false, cosine: false };
+  let lastProbe = null;
+
+  const terms = [
+    ['sum', 'the sum (the render)', 'I'],
+    ['emission', 'emission', 'k_e'],
+    ['ambient-global', 'global ambient', 'k_a I_La'],
+    ['ambient-lights', 'the lights\' ambient', 'Σ att spot k_a I_La,j'],
+    ['diffuse', 'diffuse', 'Σ att spot B k_d I_Ld,j (N·L)'],
+    ['specular', 'specular', 'Σ att spot B k_s I_Ls,j f_s'],
+  ];
+
+  function showError(message) {
+    const box = el('error');
+    box.textContent = message || '';
+    box.hidden = !message;
+  }
+
+  function adopt(result) {
+    state.scene = result.scene;
+    state.file = result.file;
+    state.values = result.values;
+  }
+
+  // ---- rendering: one frame at a time, the newest request wins ----------
+  let rendering = null;  // the frame in flight
+  let again = false;     // another change came while it ran
+  let waiters = [];      // render() callers waiting for the next frame drawn
+
+  function views() {
+    if (view.compare) {
+      const a = `${view.key}=${view.a}`, b = `${view.key}=${view.b}`;
+      return { views: [a, b], difference: view.difference, amplify: view.amplify };
+    }
+    if (view.show === 'sheet') return { views: terms.slice(1).map((t) => t[0]).concat(['render']) };
+    return { views: [view.show === 'sum' ? 'render' : view.show] };
+  }
+
+  function frame() {
+    if (rendering) {
+      again = true;
+      return rendering;
+    }
+    const mine = waiters;
+    waiters = [];
+    rendering = call('render', views()).then((r) => {
+      draw(r);
+      state.frameMs = r.ms;
+      el('frame').textContent = `${r.ms.toFixed(1)} ms (${r.images.length > 1 ? `${r.images.length} renders` : 'render'}, one thread, WebAssembly)`;
+      showError('');
+      for (const w of mine) w.resolve();
+    }, (e) => {
+      showError(e.message);
+      for (const w of mine) w.reject(e);
+    }).finally(() => {
+      rendering = null;
+      if (again || waiters.length) {
+        again = false;
+        frame();
+      }
+    });
+    return rendering;
+  }
+  function requestFrame() {
+    return new Promise((resolve, reject) => {
+      waiters.push({ resolve, reject });
+      if (!rendering) frame();
+      else again = true;
+    });
+  }
+
+  function imageData(i) {
+    return new ImageData(new Uint8ClampedArray(i.pixels), i.width, i.height);
+  }
+
+  function draw(r) {
+    const first = r.images[0];
+    if (canvas.width !== first.width || canvas.height !== first.height) {
+      canvas.width = first.width;
+      canvas.height = first.height;
+    }
+    el('legend').textContent = '';
+    if (view.compare) {
+      const a = view.difference ? r.diff.image : r.images[0];
+      context.putImageData(imageData(a), 0, 0);
+      if (!view.difference) {
+        const split = Math.round(view.split * first.width);
+        const b = imageData(r.images[1]);
+        context.putImageData(b, 0, 0, split, 0, first.width - split, first.height);
+        context.fillStyle = '#fff';
+        context.fillRect(split, 0, 1, first.height);
+        el('legend').textContent = `left: ${view.key} ${view.a}   |   right: ${view.key} ${view.b}`;
+      } else {
+        el('legend').textContent = `|${view.key} ${view.a} − ${view.key} ${view.b}| ×${r.diff.amplify}: ` +
+          `largest ${r.diff.max}/255, ${r.diff.pixels} px differ`;
+      }
+      return;
+    }
+    if (r.images.length === 1) {
+      context.putImageData(imageData(first), 0, 0);
+      return;
+    }
+    // The sheet: the five terms and their render, three by two, labelled.
+    const w = first.width, h = first.height;
+    context.fillStyle = '#111';
+    context.fillRect(0, 0, w, h);
+    const pw = Math.floor(w / 3), ph = Math.floor(h / 2);
+    const scratch = document.createElement('canvas');
+    scratch.width = w;
+    scratch.height = h;
+    const sc = scratch.getContext('2d');
+    const labels = terms.slice(1).map((t) => `${t[1]}: ${t[2]}`).concat(['the render: I, clamped']);
+    r.images.forEach((img, k) => {
+      sc.putImageData(imageData(img), 0, 0);
+      const x = (k % 3) * pw, y = Math.floor(k / 3) * ph;
+      context.drawImage(scratch, 0, 0, w, h, x, y, pw, ph);
+      context.fillStyle = 'rgba(0,0,0,0.6)';
+      context.fillRect(x, y + ph - 18, pw, 18);
+      context.fillStyle = '#fff';
+      context.font = '12px sans-serif';
+      context.fillText(labels[k], x + 4, y + ph - 5, pw - 8);
+    });
+  }
+
+  // ---- the scene: loading and changing ----------------------------------
+  async function loadGallery(name) {
+    const entry = gallery.scenes.find((s) => s.name === name);
+    if (!entry) throw new Error(`${name}: no such gallery scene`);
+    const result = await call('load', { text: gallery.files[entry.path], path: `/gallery/${entry.path}` });
+    state.base = entry.path;
+    adopt(result);
+    rebuild();
+    return requestFrame();
+  }
+
+  async function loadScene(text, base) {
+    const path = base ? `/gallery/${base}` : '/files/scene.json';
+    const result = await call('load', { text, path });
+    state.base = base || '';
+    adopt(result);
+    rebuild();
+    return requestFrame();
+  }
+
+  async function loadFiles(files) {
+    const result = await call('files', {
+      files: files.map((f) => ({ name: f.name, bytes: typeof f.bytes === 'string' ? f.bytes : toBuffer(f.bytes) })),
+    });
+    state.base = '';
+    adopt(result);
+    rebuild();
+    return requestFrame();
+  }
+  function toBuffer(bytes) {
+    if (bytes instanceof ArrayBuffer) return bytes.slice(0);
+    if (ArrayBuffer.isView(bytes)) return bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+    return new Uint8Array(bytes).buffer;
+  }
+
+  // A value as `-D` takes it: JSON text, or a bare string.
+  function asValue(value) {
+    return typeof value === 'string' ? value : JSON.stringify(value);
+  }
+
+  async function set(path, value) {
+    const result = await call('set', { path, value: asValue(value) });
+    adopt(result);
+    refresh();
+  }
+
+  // A change from a control: kept and drawn, or the error shown and the
+  // control put back.
+  function change(path, value, structural) {
+    set(path, value).then(() => {
+      showError('');
+      if (structural) rebuild();
+      requestFrame().catch(() => {});
+      updateLink();
+    }, (e) => {
+      showError(e.message);
+      refresh();
+    });
+  }
+
+  // ---- the panel --------------------------------------------------------
+  let gui = null;
+  let bound = {};  // the objects the controllers edit, refilled from state.values
+
+  const round = (v) => Math.round(v * 1e6) / 1e6;
+  const rgb = (c) => [c[0], c[1], c[2]];
+
+  function fill() {
+    const v = state.values;
+    bound.scene.width = v.width;
+    bound.scene.height = v.height;
+    bound.scene.model = v.model;
+    bound.scene.shading = v.shading;
+    bound.scene.background = rgb(v.background);
+    Object.assign(bound.lightModel, v.lightModel, { ambient: rgb(v.lightModel.ambient) });
+    Object.assign(bound.camera, {
+      fovy: v.camera.fovy,
+      orthographic: Boolean(v.camera.orthographic),
+      height: v.camera.orthographic ? v.camera.orthographic.height : 4,
+      near: v.camera.near,
+      far: v.camera.far,
+    });
+    v.lights.forEach((l, i) => {
+      const b = bound.lights[i];
+      if (!b) return;
+      Object.assign(b, {
+        enabled: l.enabled, space: l.space,
+        x: l.position[0], y: l.position[1], z: l.position[2], w: l.position[3],
+        ambient: rgb(l.ambient), diffuse: rgb(l.diffuse), specular: rgb(l.specular),
+        constant: l.attenuation[0], linear: l.attenuation[1], quadratic: l.attenuation[2],
+        sx: l.spotDirection[0], sy: l.spotDirection[1], sz: l.spotDirection[2],
+        cutoff: l.spotCutoff, exponent: l.spotExponent,
+      });
+    });
+    v.objects.forEach((o, i) => {
+      const b = bound.materials[i];
+      if (!b) return;
+      const m = o.material;
+      Object.assign(b, {
+        emission: rgb(m.emission), ambient: rgb(m.ambient), diffuse: rgb(m.diffuse),
+        specular: rgb(m.specular), shininess: m.shininess,
+      });
+    });
+  }
+
+  function refresh() {
+    if (!gui || !state.values) return;
+    fill();
+    for (const c of gui.controllersRecursive()) c.updateDisplay();
+    drawLobe();
+  }
+
+  // The JSON path that edits object i's material: its named material in
+  // `materials` when it names one, else the object's own (inline) material.
+  function materialPath(i) {
+    const doc = JSON.parse(state.scene);
+    const m = doc.objects && doc.objects[i] && doc.objects[i].material;
+    if (typeof m === 'string' && !m.startsWith('preset:')) return `materials.${m}`;
+    return `objects[${i}].material`;
+  }
+  function setMaterialKey(i, key, value) {
+    const path = materialPath(i);
+    if (path.startsWith('materials.')) {
+      change(`${path}.${key}`, value);
+      return;
+    }
+    // An inline material written whole from the values shown: a preset or the
+    // MTL's material becomes an explicit one with this key changed.
+    const m = { ...state.values.objects[i].material, [key]: value };
+    change(path, m);
+  }
+
+  function rebuild() {
+    if (gui) gui.destroy();
+    gui = new GUI({ container: el('panel'), title: 'glint', width: 320 });
+    const v = state.values;
+    bound = { scene: {}, lightModel: {}, camera: {}, lights: v.lights.map(() => ({})), materials: v.objects.map(() => ({})) };
+    fill();
+
+    const sceneFolder = gui.addFolder('Scene');
+    const pick = { gallery: state.base ? gallery.scenes.find((s) => s.path === state.base)?.name || '' : '' };
+    sceneFolder.add(pick, 'gallery', [''].concat(gallery.scenes.map((s) => s.name))).name('gallery')
+      .onChange((name) => name && loadGallery(name).catch((e) => showError(e.message)));
+    sceneFolder.add({ open: () => el('file-input').click() }, 'open').name('open scene or model…');
+    sceneFolder.add(bound.scene, 'width', 1, 4096, 1).onFinishChange((x) => change('width', x));
+    sceneFolder.add(bound.scene, 'height', 1, 4096, 1).onFinishChange((x) => change('height', x));
+    sceneFolder.add(bound.scene, 'model', ['emissive', 'ambient', 'lambert', 'blinn-phong', 'phong'])
+      .onChange((x) => change('model', x));
+    sceneFolder.add(bound.scene, 'shading', ['flat', 'gouraud', 'phong', 'normals']).onChange((x) => change('shading', x));
+    sceneFolder.addColor(bound.scene, 'background').onChange((x) => change('background', x.map(round)));
+
+    const viewFolder = gui.addFolder('View');
+    viewFolder.add(view, 'show', Object.fromEntries(terms.map((t) => [t[1], t[0]]).concat([['the six-panel sheet', 'sheet']])))
+      .name('terms').onChange(() => requestFrame().then(updateLink, () => {}));
+    const cmp = viewFolder.addFolder('Compare');
+    cmp.add(view, 'compare').name('split view').onChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'key').name('key (JSON path)').onFinishChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'a').name('left value').onFinishChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'b').name('right value').onFinishChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'split', 0, 1, 0.01).name('divider').onChange(() => requestFrame().catch(() => {}));
+    cmp.add(view, 'difference').name('amplified difference').onChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'amplify', 0, 64, 1).name('amplify (0: auto)').onFinishChange(() => requestFrame().catch(() => {}));
+    cmp.close();
+
+    const lm = gui.addFolder('Light model');
+    lm.addColor(bound.lightModel, 'ambient').name('global ambient I_La').onChange((x) => change('lightModel.ambient', x.map(round)));
+    lm.add(bound.lightModel, 'localViewer').name('local viewer').onChange((x) => change('lightModel.localViewer', x));
+    lm.add(bound.lightModel, 'twoSided').name('two-sided').onChange((x) => change('lightModel.twoSided', x));
+    lm.add(bound.lightModel, 'separateSpecular').name('separate specular').onChange((x) => change('lightModel.separateSpecular', x));
+    lm.close();
+
+    const cam = gui.addFolder('Camera');
+    cam.add(bound.camera, 'fovy', 1, 179, 0.5).name('fovy °').onChange((x) => change('camera.fovy', x));
+    cam.add(bound.camera, 'orthographic').onChange((on) => {
+      const camera = JSON.parse(state.scene).camera || {};
+      if (on) camera.orthographic = { height: bound.camera.height };
+      else delete camera.orthographic;
+      change('camera', camera);
+    });
+    cam.add(bound.camera, 'height', 0.01, 100, 0.01).name('ortho height').onFinishChange((x) => {
+      if (bound.camera.orthographic) change('camera.orthographic.height', x);
+    });
+    cam.add(bound.camera, 'near', 0.001, 100, 0.001).onFinishChange((x) => change('camera.near', x));
+    cam.add(bound.camera, 'far', 0.01, 10000, 0.01).onFinishChange((x) => change('camera.far', x));
+    cam.add({ reset: () => loadScene(state.scene, state.base) }, 'reset').name('(drag: orbit, shift/right: pan, wheel: zoom)');
+    cam.close();
+
+    const lightsFolder = gui.addFolder('Lights');
+    v.lights.forEach((l, i) => {
+      const f = lightsFolder.addFolder(`light ${i}`);
+      const b = bound.lights[i];
+      const p = `lights[${i}]`;
+      f.add(b, 'enabled').onChange((x) => change(`${p}.enabled`, x));
+      f.add(b, 'space', ['world', 'eye']).onChange((x) => change(`${p}.space`, x));
+      const position = () => change(`${p}.position`, [b.x, b.y, b.z, b.w]);
+      for (const k of ['x', 'y', 'z']) f.add(b, k, -20, 20, 0.01).name(`position ${k}`).onChange(position);
+      f.add(b, 'w', [0, 1]).name('w (0: directional)').onChange((x) => { b.w = Number(x); position(); });
+      for (const k of ['ambient', 'diffuse', 'specular']) {
+        f.addColor(b, k).name(`${k} I_L${k[0]}`).onChange((x) => change(`${p}.${k}`, x.map(round)));
+      }
+      const att = () => change(`${p}.attenuation`, [b.constant, b.linear, b.quadratic]);
+      f.add(b, 'constant', 0, 4, 0.001).name('attenuation a').onChange(att);
+      f.add(b, 'linear', 0, 4, 0.001).name('attenuation b').onChange(att);
+      f.add(b, 'quadratic', 0, 4, 0.001).name('attenuation c').onChange(att);
+      const dir = () => change(`${p}.spotDirection`, [b.sx, b.sy, b.sz]);
+      for (const k of ['sx', 'sy', 'sz']) f.add(b, k, -10, 10, 0.01).name(`spot direction ${k[1]}`).onChange(dir);
+      f.add(b, 'cutoff', 0, 180, 0.5).name('spot cutoff ° (180: none)').onChange((x) => {
+        const c = x > 90 ? 180 : x;
+        change(`${p}.spotCutoff`, c);
+      });
+      f.add(b, 'exponent', 0, 128, 0.1).name('spot exponent').onChange((x) => change(`${p}.spotExponent`, x));
+      f.add({ remove: () => removeLight(i) }, 'remove').name('remove this light');
+      f.close();
+    });
+    lightsFolder.add({ add: addLight }, 'add').name('add a light');
+
+    const materialsFolder = gui.addFolder('Materials');
+    v.objects.forEach((o, i) => {
+      const f = materialsFolder.addFolder(`object ${i}`);
+      const b = bound.materials[i];
+      const preset = { preset: '' };
+      f.add(preset, 'preset', [''].concat(state.presets.map((p) => p.name))).onChange((name) => {
+        if (name) change(`objects[${i}].material`, `preset:${name}`);
+      });
+      for (const k of ['emission', 'ambient', 'diffuse', 'specular']) {
+        const letter = { emission: 'e', ambient: 'a', diffuse: 'd', specular: 's' }[k];
+        f.addColor(b, k).name(`${k} k_${letter}`).onChange((x) => setMaterialKey(i, k, x.map(round)));
+      }
+      f.add(b, 'shininess', 0, 256, 0.1).name('shininess n_s').onChange((x) => setMaterialKey(i, 'shininess', x));
+      if (i > 0) f.close();
+    });
+
+    const brdfFolder = gui.addFolder('BRDF');
+    brdfFolder.add(brdf, 'object', v.objects.map((_, i) => i)).name('material of object').onChange(drawLobe);
+    brdfFolder.add(brdf, 'thetaIn', 0, 89.9, 0.1).name('θ_in °').onChange(drawLobe);
+    brdfFolder.add(brdf, 'fromProbe').name('θ_in from the probe').onChange(drawLobe);
+    brdfFolder.add(brdf, 'cosine').name('× N·L').onChange(drawLobe);
+
+    const probeFolder = gui.addFolder('Probe');
+    const at = { x: 0, y: 0 };
+    probeFolder.add(at, 'x', 0, 4096, 1).onFinishChange(() => probeAt(at.x, at.y));
+    probeFolder.add(at, 'y', 0, 4096, 1).onFinishChange(() => probeAt(at.x, at.y));
+    probeFolder.add({ go: () => probeAt(at.x, at.y) }, 'go').name('probe (or click the view)');
+
+    const share = gui.addFolder('Share');
+    share.add({ link: () => { updateLink(); navigator.clipboard?.writeText(location.href).catch(() => {}); } }, 'link')
+      .name('copy link to this view');
+    share.add({ json: () => download(new Blob([state.scene], { type: 'application/json' }), 'scene.json') }, 'json')
+      .name('download scene JSON');
+    share.add({ png: () => canvas.toBlob((blob) => download(blob, 'glint.png'), 'image/png') }, 'png')
+      .name('download PNG of the view');
+    drawLobe();
+  }
+
+  function addLight() {
+    const n = state.values.lights.length;
+    change(`lights[${n}]`, { position: [1, 1, 1, 0] }, true);
+  }
+  function removeLight(i) {
+    const doc = JSON.parse(state.scene);
+    doc.lights.splice(i, 1);
+    change('lights', doc.lights, true);
+  }
+
+  function download(blob, name) {
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = name;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  }
+
+  // ---- the probe --------------------------------------------------------
+  const fmt = (x) => (x === null || x === undefined ? '–' : typeof x === 'number' ? (Math.abs(x) < 1e-4 && x !== 0 ? x.toExponential(2) : x.toFixed(4)) : String(x));
+  const vec = (v) => (v ? `(${v.map(fmt).join(', ')})` : '–');
+
+  function pointTable(p, title) {
+    let html = `<h3>${title}</h3><table><tr><th>P (eye)</th><td>${vec(p.P)}</td></tr>` +
+      `<tr><th>N</th><td>${vec(p.N)}</td></tr><tr><th>V</th><td>${vec(p.V)}</td></tr></table>`;
+    p.lights.forEach((l, j) => {
+      const spec = l.H ? `<tr><th>H</th><td>${vec(l.H)}</td></tr><tr><th>N·H</th><td>${fmt(l.NdotH)}</td></tr>`
+        : `<tr><th>R</th><td>${vec(l.R)}</td></tr><tr><th>R·V</th><td>${fmt(l.RdotV)}</td></tr>`;
+      html += `<h4>light ${j}</h4><table><tr><th>L</th><td>${vec(l.L)}</td></tr>` +
+        `<tr><th>N·L</th><td>${fmt(l.NdotL)}</td></tr><tr><th>B</th><td>${fmt(l.B)}</td></tr>${spec}` +
+        `<tr><th>f_s</th><td>${fmt(l.fs)}</td></tr><tr><th>attenuation</th><td>${fmt(l.attenuation)}</td></tr>` +
+        `<tr><th>spot</th><td>${fmt(l.spot)}</td></tr><tr><th>ambient</th><td>${vec(l.ambient)}</td></tr>` +
+        `<tr><th>diffuse</th><td>${vec(l.diffuse)}</td></tr><tr><th>specular</th><td>${vec(l.specular)}</td></tr></table>`;
+    });
+    html += '<h4>terms</h4><table>' +
+      `<tr><th>emission k_e</th><td>${vec(p.emission)}</td></tr>` +
+      `<tr><th>global ambient k_a I_La</th><td>${vec(p.globalAmbient)}</td></tr>` +
+      `<tr><th>lights' ambient</th><td>${vec(p.lightsAmbient)}</td></tr>` +
+      `<tr><th>diffuse</th><td>${vec(p.diffuse)}</td></tr><tr><th>specular</th><td>${vec(p.specular)}</td></tr>` +
+      `<tr><th>sum</th><td>${vec(p.sum)}</td></tr><tr><th>clamped</th><td>${vec(p.color)}</td></tr></table>`;
+    return html;
+  }
+
+  async function probe(x, y) {
+    const p = await call('probe', { x: Math.floor(x), y: Math.floor(y) });
+    lastProbe = p;
+    const box = el('probe');
+    if (!p.hit) {
+      box.innerHTML = `<p>pixel (${p.x}, ${p.y})${p.pixel ? `: ${p.pixel.join(' ')}` : ''}: no triangle here</p>`;
+      return p;
+    }
+    let html = `<p>pixel (${p.x}, ${p.y}): ${p.pixel.join(' ')} drawn; object ${p.object}, triangle ${p.triangle}, ` +
+      `${p.front ? 'front' : 'back'} face, ${p.shading} shading, ${p.model}; color ${vec(p.color)} ` +
+      `(×255: ${p.color.map((c) => Math.round(c * 255)).join(' ')})</p>`;
+    if (p.point) html += pointTable(p.point, 'at the pixel');
+    if (p.face) html += pointTable(p.face, 'at the face\'s centroid (flat)');
+    if (p.vertices) {
+      html += `<p>weights ${vec(p.weights)}: the three vertices' clamped colors interpolated</p>`;
+      p.vertices.forEach((v, k) => { html += pointTable(v, `vertex ${k}`); });
+    }
+    box.innerHTML = html;
+    if (brdf.fromProbe) drawLobe();
+    return p;
+  }
+  function probeAt(x, y) {
+    probe(x, y).catch((e) => showError(e.message));
+  }
+
+  // ---- the BRDF plot ----------------------------------------------------
+  let lobeToken = 0;
+  async function drawLobe() {
+    if (!state.values) return;
+    let thetaIn = brdf.thetaIn;
+    const point = lastProbe && (lastProbe.point || lastProbe.face || (lastProbe.vertices && lastProbe.vertices[0]));
+    if (brdf.fromProbe && point && point.lights.length) {
+      thetaIn = Math.acos(Math.max(-1, Math.min(1, point.lights[0].NdotL))) * 180 / Math.PI;
+      thetaIn = Math.min(thetaIn, 89.9);
+    }
+    const token = ++lobeToken;
+    const lobe = await call('lobe', { object: Number(brdf.object), thetaIn, cosine: brdf.cosine, steps: 360 });
+    if (token !== lobeToken || !lobe) return;
+    const c = el('brdf');
+    const g = c.getContext('2d');
+    const w = c.width, h = c.height, cx = w / 2, cy = h - 16;
+    g.fillStyle = '#fff';
+    g.fillRect(0, 0, w, h);
+    const all = lobe.r.concat(lobe.g, lobe.b);
+    const max = Math.max(1e-6, ...all);
+    const scale = (Math.min(cx, cy) - 8) / max;
+    g.strokeStyle = '#ddd';
+    for (let k = 1; k <= 4; ++k) {
+      g.beginPath();
+      g.arc(cx, cy, (k / 4) * max * scale, Math.PI, 2 * Math.PI);
+      g.stroke();
+    }
+    g.strokeStyle = '#888';
+    g.beginPath();
+    g.moveTo(0, cy);
+    g.lineTo(w, cy);
+    g.moveTo(cx, cy);
+    g.lineTo(cx, 8);
+    g.stroke();
+    const a = thetaIn * Math.PI / 180, r = Math.min(cx, cy) - 8;
+    g.strokeStyle = '#e0a000';
+    g.beginPath();
+    g.moveTo(cx, cy);
+    g.lineTo(cx - Math.sin(a) * r, cy - Math.cos(a) * r);
+    g.stroke();
+    g.setLineDash([4, 4]);
+    g.beginPath();
+    g.moveTo(cx, cy);
+    g.lineTo(cx + Math.sin(a) * r, cy - Math.cos(a) * r);
+    g.stroke();
+    g.setLineDash([]);
+    const n = lobe.r.length - 1;
+    for (const [channel, color] of [['r', '#d00'], ['g', '#0a0'], ['b', '#00d']]) {
+      g.strokeStyle = color;
+      g.beginPath();
+      lobe[channel].forEach((f, s) => {
+        const t = (-90 + 180 * s / n) * Math.PI / 180;
+        const x = cx + Math.sin(t) * f * scale, y = cy - Math.cos(t) * f * scale;
+        if (s === 0) g.moveTo(x, y);
+        else g.lineTo(x, y);
+      });
+      g.stroke();
+    }
+    g.fillStyle = '#333';
+    g.font = '11px sans-serif';
+    g.fillText(`f_r${brdf.cosine ? ' · N·L' : ''}, θ_in ${thetaIn.toFixed(1)}°, ${state.values.model}; ` +
+      `largest ${max.toPrecision(4)} (ring ${(max / 4).toPrecision(3)})`, 6, 12);
+    g.fillText('w_in', Math.max(2, cx - Math.sin(a) * r - 30), Math.max(24, cy - Math.cos(a) * r));
+    g.fillText('N', cx + 4, 18);
+  }
+
+  // ---- the camera: orbit, pan, zoom with mouse and touch ----------------
+  const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+  const add3 = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+  const mul = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+  const norm = (a) => mul(a, 1 / Math.hypot(...a));
+  // Rodrigues: v turned by `angle` radians about the unit axis k.
+  const rotate = (v, k, angle) => add3(add3(mul(v, Math.cos(angle)), mul(cross(k, v), Math.sin(angle))),
+    mul(k, dot(k, v) * (1 - Math.cos(angle))));
+
+  function moveCamera(kind, dx, dy) {
+    const c = state.values.camera;
+    let eye = c.eye, target = c.target;
+    const up = norm(c.up);
+    let offset = sub(eye, target);
+    const dist = Math.hypot(...offset);
+    const right = norm(cross(mul(offset, -1), up));
+    if (kind === 'orbit') {
+      offset = rotate(offset, up, -dx * 0.01);
+      const turned = rotate(offset, norm(cross(offset, up)), dy * 0.01);
+      if (Math.abs(dot(norm(turned), up)) < 0.995) offset = turned;
+      eye = add3(target, offset);
+    } else if (kind === 'pan') {
+      const trueUp = norm(cross(right, mul(offset, -1)));
+      const step = dist * 0.002;
+      const shift = add3(mul(right, -dx * step), mul(trueUp, dy * step));
+      eye = add3(eye, shift);
+      target = add3(target, shift);
+    } else {
+      eye = add3(target, mul(offset, Math.exp(dy * 0.002)));
+    }
+    const r6 = (v) => v.map(round);
+    state.values.camera.eye = r6(eye);
+    state.values.camera.target = r6(target);
+    change('camera', { ...JSON.parse(state.scene).camera, eye: r6(eye), target: r6(target) });
+  }
+
+  const pointers = new Map();
+  let dragged = false, pinch = 0;
+  canvas.addEventListener('pointerdown', (e) => {
+    canvas.setPointerCapture(e.pointerId);
+    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, button: e.button, shift: e.shiftKey });
+    dragged = false;
+    if (pointers.size === 2) {
+      const [p, q] = [...pointers.values()];
+      pinch = Math.hypot(p.x - q.x, p.y - q.y);
+    }
+  });
+  canvas.addEventListener('pointermove', (e) => {
+    const p = pointers.get(e.pointerId);
+    if (!p || !state.values) return;
+    const dx = e.clientX - p.x, dy = e.clientY - p.y;
+    if (Math.abs(dx) + Math.abs(dy) < 2) return;
+    dragged = true;
+    if (pointers.size === 2) {
+      p.x = e.clientX;
+      p.y = e.clientY;
+      const [a, b] = [...pointers.values()];
+      const d = Math.hypot(a.x - b.x, a.y - b.y);
+      if (pinch > 0) moveCamera('zoom', 0, (pinch - d) * 2);
+      pinch = d;
+      return;
+    }
+    p.x = e.clientX;
+    p.y = e.clientY;
+    if (view.compare && !view.difference && e.altKey) {
+      view.split = Math.min(1, Math.max(0, view.split + dx / canvas.clientWidth));
+      requestFrame().catch(() => {});
+      return;
+    }
+    moveCamera(p.button === 2 || p.shift || e.shiftKey ? 'pan' : 'orbit', dx, dy);
+  });
+  const release = (e) => {
+    const p = pointers.get(e.pointerId);
+    pointers.delete(e.pointerId);
+    if (p && !dragged && pointers.size === 0) {
+      const rect = canvas.getBoundingClientRect();
+      probeAt((e.clientX - rect.left) * canvas.width / rect.width, (e.clientY - rect.top) * canvas.height / rect.height);
+    }
+  };
+  canvas.addEventListener('pointerup', release);
+  canvas.addEventListener('pointercancel', (e) => pointers.delete(e.pointerId));
+  canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+  canvas.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    if (state.values) moveCamera('zoom', 0, e.deltaY);
+  }, { passive: false });
+  // The keyboard: arrows orbit (with shift: pan), + and - zoom, Enter probes the center.
+  canvas.addEventListener('keydown', (e) => {
+    if (!state.values) return;
+    const steps = { ArrowLeft: [-20, 0], ArrowRight: [20, 0], ArrowUp: [0, -20], ArrowDown: [0, 20] };
+    if (steps[e.key]) {
+      moveCamera(e.shiftKey ? 'pan' : 'orbit', ...steps[e.key]);
+    } else if (e.key === '+' || e.key === '=') {
+      moveCamera('zoom', 0, -100);
+    } else if (e.key === '-') {
+      moveCamera('zoom', 0, 100);
+    } else if (e.key === 'Enter') {
+      probeAt(canvas.width / 2, canvas.height / 2);
+    } else {
+      return;
+    }
+    e.preventDefault();
+  });
+
+  // ---- files: drop and pick ---------------------------------------------
+  // A scene JSON goes first, then the files it names; else a model (OBJ
+  // first, its MTL after).
+  function ordered(list) {
+    const files = [...list];
+    const rank = (f) => (/\.json$/i.test(f.name) ? 0 : /\.obj$/i.test(f.name) ? 1 : 2);
+    return files.sort((a, b) => rank(a) - rank(b));
+  }
+  async function openFiles(list) {
+    const files = ordered(list);
+    if (!files.length) return;
+    const read = await Promise.all(files.map(async (f) => ({ name: f.name, bytes: await f.arrayBuffer() })));
+    try {
+      await loadFiles(read);
+    } catch (e) {
+      showError(e.message);
+    }
+  }
+  el('file-input').addEventListener('change', (e) => openFiles(e.target.files));
+  document.addEventListener('dragover', (e) => e.preventDefault());
+  document.addEventListener('drop', (e) => {
+    e.preventDefault();
+    openFiles(e.dataTransfer.files);
+  });
+
+  // ---- links ------------------------------------------------------------
+  function encode(text) {
+    return btoa(String.fromCharCode(...new TextEncoder().encode(text))).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+  }
+  function decode(text) {
+    const bin = atob(text.replace(/-/g, '+').replace(/_/g, '/'));
+    return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
+  }
+  function updateLink() {
+    const params = new URLSearchParams();
+    if (state.base) params.set('base', state.base);
+    params.set('scene', encode(JSON.stringify(JSON.parse(state.scene))));
+    params.set('view', encode(JSON.stringify(view)));
+    history.replaceState(null, '', `#${params.toString()}`);
+  }
+  async function fromLink() {
+    const params = new URLSearchParams(location.hash.slice(1));
+    if (!params.has('scene')) return false;
+    if (params.has('view')) Object.assign(view, JSON.parse(decode(params.get('view'))));
+    await loadScene(decode(params.get('scene')), params.get('base') || '');
+    return true;
+  }
+
+  // ---- the test and scripting API ---------------------------------------
+  window.glint = {
+    loadScene: (text) => loadScene(text, ''),
+    loadFiles: (files) => loadFiles(files),
+    loadGallery,
+    set,
+    render: () => requestFrame(),
+    scene: () => state.scene,
+    probe: (x, y) => probe(x, y),
+    view,
+    get frameMs() { return state.frameMs; },
+    ready: null,
+  };
+
+  window.glint.ready = call('gallery', { files: gallery.files }).then(async (info) => {
+    state.presets = info.presets;
+    el('version').textContent = `glint ${info.version}`;
+    try {
+      if (await fromLink()) return;
+    } catch (e) {
+      showError(`link: ${e.message}`);
+    }
+    await loadGallery('default');
+  });
+})();

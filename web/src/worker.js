@@ -1,0 +1,115 @@
+// The explorer's worker: glint's WebAssembly module (createGlint, from
+// glint.js, comes before this file in the worker's script) behind messages
+// {id, op, args}, answered {id, result} or {id, error}, one at a time and in
+// order, so that the page never waits on a render.
+'use strict';
+
+let glint = null;
+let explorer = null;
+let uploads = 0;
+const started = createGlint().then((module) => {
+  glint = module;
+  explorer = new module.Explorer();
+});
+
+// Writes files ({name, bytes}) into a fresh folder of the module's file
+// system; returns the folder.
+function writeFiles(files) {
+  const dir = `/files/${++uploads}`;
+  glint.FS.mkdirTree(dir);
+  for (const f of files) {
+    const name = f.name.replace(/^\/+/, '');
+    if (!name || name.split('/').some((part) => part === '..' || part === '')) throw new Error(`${f.name}: not a file name`);
+    const parent = name.includes('/') ? `${dir}/${name.slice(0, name.lastIndexOf('/'))}` : dir;
+    glint.FS.mkdirTree(parent);
+    glint.FS.writeFile(`${dir}/${name}`, typeof f.bytes === 'string' ? f.bytes : new Uint8Array(f.bytes));
+  }
+  return dir;
+}
+
+function checked(error) {
+  if (error) throw new Error(error);
+}
+
+function image(slot) {
+  const pixels = explorer.pixels(slot).slice();  // a copy out of the module's memory
+  return { width: explorer.width(slot), height: explorer.height(slot), pixels: pixels.buffer };
+}
+
+const ops = {
+  // The gallery's files, under their paths in the repository.
+  gallery({ files }) {
+    for (const [name, text] of Object.entries(files)) {
+      const path = `/gallery/${name}`;
+      glint.FS.mkdirTree(path.slice(0, path.lastIndexOf('/')));
+      glint.FS.writeFile(path, text);
+    }
+    return { version: glint.version(), presets: JSON.parse(glint.presets()) };
+  },
+  // A scene file's text, read as the file `path` (its relative paths from there).
+  load({ text, path }) {
+    checked(explorer.load(text, path));
+    return state();
+  },
+  // Files dropped or picked: a scene JSON followed by the files it names, or a model alone.
+  files({ files }) {
+    const dir = writeFiles(files);
+    const first = files[0].name.replace(/^\/+/, '');
+    if (/\.obj$/i.test(first)) {
+      checked(explorer.loadModel(`${dir}/${first}`));
+    } else {
+      checked(explorer.load(new TextDecoder().decode(new Uint8Array(typeof files[0].bytes === 'string'
+        ? new TextEncoder().encode(files[0].bytes) : files[0].bytes)), `${dir}/${first}`));
+    }
+    return state();
+  },
+  set({ path, value }) {
+    checked(explorer.set(path, value));
+    return state();
+  },
+  // Renders views into slots; with `difference`, also glint compare's
+  // amplified difference of slots 0 and 1 into slot 2.
+  render({ views, difference, amplify }) {
+    const started = performance.now();
+    let ms = 0;
+    const images = [];
+    views.forEach((view, slot) => {
+      checked(explorer.render(view, slot));
+      ms += explorer.ms();
+      images.push(image(slot));
+    });
+    let diff = null;
+    if (difference) {
+      diff = JSON.parse(explorer.difference(0, 1, 2, amplify || 0));
+      if (diff.error) throw new Error(diff.error);
+      diff.image = image(2);
+    }
+    return { images, ms, diff, wall: performance.now() - started };
+  },
+  probe({ x, y }) {
+    return JSON.parse(explorer.probe(x, y));
+  },
+  lobe({ object, thetaIn, cosine, steps }) {
+    return JSON.parse(explorer.lobe(object, thetaIn, cosine, steps || 360));
+  },
+};
+
+function state() {
+  return { scene: explorer.scene(), file: explorer.file(), values: JSON.parse(explorer.values()) };
+}
+
+self.onmessage = async (event) => {
+  const { id, op, args } = event.data;
+  await started;
+  try {
+    const result = ops[op](args || {});
+    const transfer = [];
+    if (result && result.images) {
+      for (const i of result.images) transfer.push(i.pixels);
+      if (result.diff) transfer.push(result.diff.image.pixels);
+    }
+    self.postMessage({ id, result }, transfer);
+  } catch (e) {
+    self.postMessage({ id, error: String(e.message || e) });
+  }
+};
