@@ -97,6 +97,7 @@
     waiters = [];
     rendering = call('render', views()).then((r) => {
       draw(r);
+      updateLink();
       state.frameMs = r.ms;
       el('frame').textContent = `${r.ms.toFixed(1)} ms (${r.images.length > 1 ? `${r.images.length} renders` : 'render'}, one thread, WebAssembly)`;
       showError('');
@@ -218,6 +219,7 @@
     const result = await call('set', { path, value: asValue(value) });
     adopt(result);
     refresh();
+    updateLink();
   }
 
   // A change from a control: kept and drawn, or the error shown and the
@@ -227,7 +229,6 @@
       showError('');
       if (structural) rebuild();
       requestFrame().catch(() => {});
-      updateLink();
     }, (e) => {
       showError(e.message);
       refresh();
@@ -307,6 +308,7 @@
   }
 
   function rebuild() {
+    updateLink();
     if (gui) gui.destroy();
     gui = new GUI({ container: el('panel'), title: 'glint', width: 320 });
     const v = state.values;
@@ -327,14 +329,14 @@
 
     const viewFolder = gui.addFolder('View');
     viewFolder.add(view, 'show', Object.fromEntries(terms.map((t) => [t[1], t[0]]).concat([['the six-panel sheet', 'sheet']])))
-      .name('terms').onChange(() => requestFrame().then(updateLink, () => {}));
+      .name('terms').onChange(() => requestFrame().catch(() => {}));
     const cmp = viewFolder.addFolder('Compare');
-    cmp.add(view, 'compare').name('split view').onChange(() => requestFrame().then(updateLink, () => {}));
-    cmp.add(view, 'key').name('key (JSON path)').onFinishChange(() => requestFrame().then(updateLink, () => {}));
-    cmp.add(view, 'a').name('left value').onFinishChange(() => requestFrame().then(updateLink, () => {}));
-    cmp.add(view, 'b').name('right value').onFinishChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'compare').name('split view').onChange(() => requestFrame().catch(() => {}));
+    cmp.add(view, 'key').name('key (JSON path)').onFinishChange(() => requestFrame().catch(() => {}));
+    cmp.add(view, 'a').name('left value').onFinishChange(() => requestFrame().catch(() => {}));
+    cmp.add(view, 'b').name('right value').onFinishChange(() => requestFrame().catch(() => {}));
     cmp.add(view, 'split', 0, 1, 0.01).name('divider').onChange(() => requestFrame().catch(() => {}));
-    cmp.add(view, 'difference').name('amplified difference').onChange(() => requestFrame().then(updateLink, () => {}));
+    cmp.add(view, 'difference').name('amplified difference').onChange(() => requestFrame().catch(() => {}));
     cmp.add(view, 'amplify', 0, 64, 1).name('amplify (0: auto)').onFinishChange(() => requestFrame().catch(() => {}));
     cmp.close();
 

@@ -1,0 +1,298 @@
+// The page in a real browser: controls, files, the probe, the keyboard, and
+// the same pixels as `glint render` of the scene the page exports.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { openPage, canvasRgb, nativeRgb, differ, root } from './browser.mjs';
+
+let browser, page, errors, dir;
+before(async () => {
+  ({ browser, page, errors } = await openPage());
+  // Exported scenes are rendered from here; tests/ is linked in so that the
+  // gallery's relative paths (../tests/conformance/meshes) resolve.
+  dir = fs.mkdtempSync(path.join(os.tmpdir(), 'glint-page-'));
+  fs.mkdirSync(path.join(dir, 'examples'));
+  fs.mkdirSync(path.join(dir, 'web/scenes'), { recursive: true });
+  fs.symlinkSync(path.join(root, 'tests'), path.join(dir, 'tests'));
+});
+after(async () => {
+  await browser?.close();
+  if (dir) fs.rmSync(dir, { recursive: true, force: true });
+});
+
+// Bit for bit, but for the channels WebAssembly rounds the other way for want
+// of a fused multiply-add (web/test/same-pixels.test.mjs names them).
+function assertSamePixels(name, canvas, native) {
+  const d = differ(canvas, native);
+  assert.ok(!d.size, `${name}: the canvas is ${canvas.width}x${canvas.height}, glint render's ${native.width}x${native.height}`);
+  if (d.pixels) console.log(`${name}: ${d.pixels} pixels differ from glint render, by at most ${d.max}`);
+  assert.ok(d.max <= 2 && d.ppm <= 100, `${name}: ${d.pixels} pixels differ from glint render, by up to ${d.max}`);
+}
+
+// A lil-gui controller's widget, found by its folder and name.
+async function control(folder, name) {
+  const handle = await page.evaluateHandle((folder, name) => {
+    for (const f of document.querySelectorAll('#panel .lil-gui')) {
+      const title = f.querySelector(':scope > .lil-title');
+      if (!title || title.textContent.trim() !== folder) continue;
+      if (f.classList.contains('lil-closed')) title.click();
+      for (const c of f.querySelectorAll(':scope > .lil-children > .lil-controller')) {
+        if (c.querySelector('.lil-name').textContent.trim() === name) return c;
+      }
+    }
+    return null;
+  }, folder, name);
+  assert.ok(await handle.evaluate((c) => c !== null), `no control '${name}' in '${folder}'`);
+  return handle;
+}
+
+// Types into a control's text field, as a reader would: all of it replaced.
+async function typeInto(input, text) {
+  await input.focus();
+  await page.keyboard.down('Control');
+  await page.keyboard.press('KeyA');
+  await page.keyboard.up('Control');
+  await page.keyboard.type(text);
+  await page.keyboard.press('Enter');
+}
+
+async function scene() {
+  return JSON.parse(await page.evaluate(() => window.glint.scene()));
+}
+
+async function settle() {
+  await page.evaluate(() => window.glint.render());
+}
+
+test('the default scene opens and matches glint render', async () => {
+  const text = await page.evaluate(() => window.glint.scene());
+  assertSamePixels('default', await canvasRgb(page), nativeRgb(text, path.join(dir, 'web/scenes'), 'default'));
+  assert.deepEqual(errors, []);
+});
+
+test('changes through the controls, then the exported JSON renders the same pixels', async () => {
+  const shading = await control('Scene', 'shading');
+  await (await shading.$('select')).select('gouraud');
+  const width = await control('Scene', 'width');
+  await typeInto(await width.$('input'), '320');
+  await typeInto(await (await control('object 1', 'shininess n_s')).$('input'), '12');
+  await typeInto(await (await control('object 0', 'specular k_s')).$('input[type=text]'), '#40ff80');
+  await page.waitForFunction(() => {
+    const s = JSON.parse(window.glint.scene());
+    return s.width === 320 && s.shading === 'gouraud';
+  });
+  await settle();
+  const s = await scene();
+  assert.equal(s.shading, 'gouraud');
+  assert.equal(s.width, 320);
+  assert.equal(s.materials.metal.shininess, 12);
+  assert.deepEqual(s.materials.plastic.specular.map((c) => Math.round(c * 255)), [0x40, 0xff, 0x80]);
+  const canvas = await canvasRgb(page);
+  assert.equal(canvas.width, 320);
+  assertSamePixels('default, changed in the panel', canvas,
+    nativeRgb(await page.evaluate(() => window.glint.scene()), path.join(dir, 'web/scenes'), 'changed'));
+});
+
+test('set() takes -D paths and resizes the canvas', async () => {
+  await page.evaluate(async () => {
+    await window.glint.set('width', 640);
+    await window.glint.set('height', 480);
+    await window.glint.set('lights[1].diffuse', [0.2, 1, 0.2]);
+    await window.glint.set('model', 'phong');
+    await window.glint.render();
+  });
+  const size = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+  assert.deepEqual(size, [640, 480]);
+  const s = await scene();
+  assert.deepEqual(s.lights[1].diffuse, [0.2, 1, 0.2]);
+  const rejected = await page.evaluate(() => window.glint.set('lights[0].spotCutoff', 100).then(() => '', (e) => e.message));
+  assert.match(rejected, /must be in \[0, 90\] or exactly 180, found 100 at lights\[0\]\.spotCutoff/);
+  assert.deepEqual((await scene()).lights[0].spotCutoff, undefined);
+});
+
+test('every gallery example renders as glint render renders it', async () => {
+  const names = await page.evaluate(() => window.GLINT_GALLERY.scenes.map((s) => s.name));
+  assert.ok(names.length >= 20);
+  for (const name of names.filter((n) => n !== 'default')) {
+    await page.evaluate((n) => window.glint.loadGallery(n), name);
+    const text = await page.evaluate(() => window.glint.scene());
+    assertSamePixels(name, await canvasRgb(page), nativeRgb(text, path.join(dir, 'examples'), name));
+  }
+});
+
+test('a bad scene or model shows the one-line error and keeps the scene and image', async () => {
+  await page.evaluate(() => window.glint.loadGallery('spotlights'));
+  const before = { scene: await page.evaluate(() => window.glint.scene()), image: await canvasRgb(page) };
+  const keeps = async (what) => {
+    assert.equal(await page.evaluate(() => window.glint.scene()), before.scene, `${what}: the scene changed`);
+    assert.equal(differ(await canvasRgb(page), before.image).pixels, 0, `${what}: the image changed`);
+  };
+  // Through the API.
+  const bad = await page.evaluate(() => window.glint.loadScene('{"objects": [{"sphere": {}}], "lights": [{"spotCutof": 20}]}')
+    .then(() => '', (e) => e.message));
+  assert.match(bad, /scene\.json: unknown key 'spotCutof' \(did you mean 'spotCutoff'\?\) at lights\[0\]\.spotCutof/);
+  await keeps('loadScene');
+  // Through the page's file picker, as a reader drops them.
+  const files = path.join(dir, 'dropped');
+  fs.mkdirSync(files, { recursive: true });
+  fs.writeFileSync(path.join(files, 'broken.json'), '{\n  "objects": [\n    {"sphere": {"radius": }}\n  ]\n}\n');
+  const picker = await page.$('#file-input');
+  await picker.uploadFile(path.join(files, 'broken.json'));
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  const shown = await page.$eval('#error', (e) => e.textContent);
+  assert.match(shown, /broken\.json:3:27: invalid JSON/);
+  assert.equal(shown.split('\n').length, 1);
+  await keeps('a broken scene file');
+  fs.writeFileSync(path.join(files, 'broken.obj'), 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n');
+  await page.evaluate(() => { document.getElementById('error').hidden = true; });
+  await picker.uploadFile(path.join(files, 'broken.obj'));
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  assert.match(await page.$eval('#error', (e) => e.textContent), /broken\.obj:4:\d+: .*9/);
+  await keeps('a broken OBJ');
+});
+
+test('a model with its MTL opens framed as glint render frames it', async () => {
+  const files = path.join(dir, 'model');
+  fs.mkdirSync(files, { recursive: true });
+  const obj = fs.readFileSync(path.join(root, 'tests/conformance/meshes/torus.obj'), 'utf8').replace(/^mtllib.*$/m, '');
+  fs.writeFileSync(path.join(files, 'ring.obj'), `mtllib ring.mtl\nusemtl gold\n${obj}`);
+  fs.writeFileSync(path.join(files, 'ring.mtl'), 'newmtl gold\nKa 0.25 0.2 0.07\nKd 0.75 0.6 0.23\nKs 0.63 0.56 0.37\nNs 51.2\n');
+  await page.evaluate((obj, mtl) => window.glint.loadFiles([{ name: 'ring.obj', bytes: obj }, { name: 'ring.mtl', bytes: mtl }]),
+    fs.readFileSync(path.join(files, 'ring.obj'), 'utf8'), fs.readFileSync(path.join(files, 'ring.mtl'), 'utf8'));
+  const canvas = await canvasRgb(page);
+  const out = path.join(files, 'ring.ppm');
+  const { execFileSync } = await import('node:child_process');
+  execFileSync(process.env.GLINT || path.join(root, 'build/glint'), ['render', path.join(files, 'ring.obj'), '-o', out]);
+  const native = nativeRgb(await page.evaluate(() => window.glint.scene()), files, 'exported');
+  assertSamePixels('ring.obj', canvas, native);
+  const direct = fs.readFileSync(out);
+  assert.equal(Buffer.compare(direct, fs.readFileSync(path.join(files, 'exported.ppm'))), 0,
+    'the exported scene renders differently from glint render ring.obj');
+});
+
+// gl_pow as the library defines it: x^0 = 1, 0^y = 0 for y > 0.
+const glPow = (x, y) => (y === 0 ? 1 : x === 0 ? 0 : Math.pow(x, y));
+const close = (a, b, what, eps = 2e-5) => assert.ok(Math.abs(a - b) <= eps * Math.max(1, Math.abs(b)), `${what}: ${a} != ${b}`);
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const normalize = (a) => { const l = Math.hypot(...a); return a.map((x) => x / l); };
+
+test('the probe\'s numbers are the closed forms at the pixel', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  for (const shading of ['phong', 'gouraud', 'flat']) {
+    await page.evaluate((s) => window.glint.set('shading', s).then(() => window.glint.render()), shading);
+    const s = await scene();
+    const p = await page.evaluate(() => window.glint.probe(560, 250));
+    assert.ok(p.hit, `${shading}: the probe missed the sphere`);
+    assert.equal(p.object, 1);
+    const m = s.materials.metal;
+    const points = p.point ? [p.point] : p.face ? [p.face] : p.vertices;
+    for (const q of points) {
+      close(Math.hypot(...q.N), 1, 'N is unit');
+      close(Math.hypot(...q.V), 1, 'V is unit');
+      let diffuse = [0, 0, 0], specular = [0, 0, 0];
+      q.lights.forEach((l, j) => {
+        const light = s.lights[j];
+        close(l.NdotL, dot(q.N, l.L), `light ${j}: N·L`);
+        assert.equal(l.B, l.NdotL > 0 ? 1 : 0);
+        const H = normalize(l.L.map((x, k) => x + q.V[k]));
+        H.forEach((h, k) => close(l.H[k], h, `light ${j}: H`));
+        close(l.NdotH, dot(q.N, H), `light ${j}: N·H`);
+        close(l.fs, l.B * glPow(Math.max(l.NdotH, 0), m.shininess), `light ${j}: f_s`, 1e-4);
+        const att = light.attenuation || [1, 0, 0];
+        close(l.attenuation, light.position[3] === 0 ? 1 : 1 / (att[0] + att[1] * l.distance + att[2] * l.distance ** 2), `light ${j}: attenuation`);
+        const ld = light.diffuse || [1, 1, 1], ls = light.specular || [1, 1, 1];
+        for (let c = 0; c < 3; ++c) {
+          const scale = l.attenuation * l.spot;
+          close(l.diffuse[c], scale * l.B * m.diffuse[c] * ld[c] * Math.max(l.NdotL, 0), `light ${j}: diffuse`);
+          close(l.specular[c], scale * m.specular[c] * ls[c] * l.fs, `light ${j}: specular`, 1e-4);
+          diffuse[c] += l.diffuse[c];
+          specular[c] += l.specular[c];
+        }
+      });
+      for (let c = 0; c < 3; ++c) {
+        close(q.diffuse[c], diffuse[c], 'Σ diffuse');
+        close(q.specular[c], specular[c], 'Σ specular', 1e-4);
+        close(q.globalAmbient[c], m.ambient[c] * s.lightModel.ambient[c], 'k_a I_La');
+        close(q.sum[c], q.emission[c] + q.globalAmbient[c] + q.lightsAmbient[c] + q.diffuse[c] + q.specular[c], 'the sum');
+        close(q.color[c], Math.min(1, Math.max(0, q.sum[c])), 'clamped');
+      }
+    }
+    // The color the probe computes is the pixel drawn.
+    p.color.forEach((c, k) => assert.ok(Math.abs(Math.round(c * 255) - p.pixel[k]) <= 1,
+      `${shading}: the probe's color ${p.color} is not the pixel ${p.pixel}`));
+    const drawn = await page.evaluate(() => Array.from(document.getElementById('view').getContext('2d').getImageData(560, 250, 1, 1).data).slice(0, 3));
+    assert.deepEqual(p.pixel, drawn);
+  }
+});
+
+test('every control can be reached and changed from the keyboard', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  // Open every folder from the keyboard: its title is a button.
+  for (;;) {
+    const closed = await page.$('#panel .lil-title[aria-expanded=false]');
+    if (!closed) break;
+    await closed.focus();
+    await page.keyboard.press('Enter');
+    await page.waitForFunction((t) => t.getAttribute('aria-expanded') === 'true', {}, closed);
+  }
+  const widgets = await page.$$eval('#panel .lil-controller', (cs) => cs.length);
+  // Tab from the panel's first control through all of them.
+  await page.focus('#panel .lil-title');
+  const reached = new Set();
+  for (let i = 0; i < 600; ++i) {
+    const id = await page.evaluate(() => {
+      const c = document.activeElement.closest('.lil-controller');
+      if (!c) return null;
+      if (!c.dataset.probe) c.dataset.probe = String(Math.random());
+      return c.dataset.probe;
+    });
+    if (id) reached.add(id);
+    if (reached.size === widgets) break;
+    await page.keyboard.press('Tab');
+  }
+  assert.equal(reached.size, widgets, `${widgets - reached.size} of ${widgets} controls cannot be reached with Tab`);
+  // Change two from the keyboard: a menu with the arrow keys, a number typed.
+  const model = await (await control('Scene', 'model')).$('select');
+  await model.focus();
+  await page.keyboard.press('ArrowDown');
+  await page.waitForFunction(() => JSON.parse(window.glint.scene()).model === 'phong');
+  await typeInto(await (await control('Camera', 'fovy °')).$('input'), '30');
+  await page.waitForFunction(() => JSON.parse(window.glint.scene()).camera.fovy === 30);
+  // The view orbits from the keyboard.
+  const eye = (await scene()).camera.eye;
+  await page.focus('#view');
+  await page.keyboard.press('ArrowLeft');
+  await page.waitForFunction((e) => JSON.stringify(JSON.parse(window.glint.scene()).camera.eye) !== JSON.stringify(e), {}, eye);
+});
+
+test('a link reopens the same view', async () => {
+  await page.evaluate(async () => {
+    await window.glint.loadGallery('colored-lights');
+    await window.glint.set('objects[0].material.shininess', 7);
+    await window.glint.render();
+  });
+  const url = await page.evaluate(() => location.href);
+  assert.match(url, /#.*scene=/);
+  const text = await page.evaluate(() => window.glint.scene());
+  const image = await canvasRgb(page);
+  const other = await browser.newPage();
+  await other.setViewport({ width: 1400, height: 1000 });
+  await other.goto(url);
+  await other.waitForFunction(() => Boolean(window.glint && window.glint.ready), { timeout: 30000 });
+  await other.evaluate(() => window.glint.ready.then(() => window.glint.render()));
+  assert.equal(await other.evaluate(() => window.glint.scene()), text);
+  assert.equal(differ(await canvasRgb(other), image).pixels, 0);
+  await other.close();
+});
+
+test('the frame time is shown, and a screenshot for the docs', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  await page.evaluate(() => window.glint.probe(420, 300));
+  const ms = await page.evaluate(() => window.glint.frameMs);
+  assert.ok(ms > 0);
+  assert.match(await page.$eval('#frame', (e) => e.textContent), /\d+\.\d ms/);
+  const shot = process.env.GLINT_WEB_SCREENSHOT;
+  if (shot) await page.screenshot({ path: shot });
+});
