@@ -97,6 +97,14 @@ target_link_libraries(glint_core
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/glint/version.hpp @ONLY)
 target_include_directories(glint_core PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 
+# The shading explorer's engine (web/session.cpp), built natively too for its
+# tests and fuzz target; the page's build is web/CMakeLists.txt.
+if(GLINT_TESTS OR GLINT_FUZZ)
+  add_library(glint_web_session STATIC web/session.cpp web/probe.cpp)
+  target_include_directories(glint_web_session PUBLIC web PRIVATE src)
+  target_link_libraries(glint_web_session PUBLIC glint_core nlohmann_json::nlohmann_json PRIVATE glint_warnings)
+endif()
+
 set(glint_targets glint_core)
 if(GLINT_TEACH)
   # glint::teach: the teaching pictures (BRDF plots, sheets, sweeps).

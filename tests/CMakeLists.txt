@@ -24,11 +24,12 @@ function(glint_test name label)
 endfunction()
 
 set(unit_sources shading_test.cpp scene_test.cpp mesh_test.cpp render_test.cpp kernels_test.cpp hostile_test.cpp
-  presets_test.cpp fuzz_regressions_test.cpp)
+  presets_test.cpp fuzz_regressions_test.cpp explorer_test.cpp)
 if(GLINT_TEACH)
   list(APPEND unit_sources teach_test.cpp)
 endif()
 glint_test(glint_unit_tests unit ${unit_sources})
+target_link_libraries(glint_unit_tests PRIVATE glint_web_session)
 if(GLINT_TEACH)
   target_link_libraries(glint_unit_tests PRIVATE glint_teach)
 endif()

@@ -42,5 +42,6 @@ std::size_t replay(const char* target, void (*one)(const std::uint8_t*, std::siz
 TEST(FuzzRegressions, SceneInputs) { EXPECT_GT(replay("scene", glint::fuzz::scene_one), 0u); }
 TEST(FuzzRegressions, ObjInputs) { EXPECT_GT(replay("obj", glint::fuzz::obj_one), 0u); }
 TEST(FuzzRegressions, RenderInputs) { EXPECT_GT(replay("render", glint::fuzz::render_one), 0u); }
+TEST(FuzzRegressions, ExplorerInputs) { EXPECT_GT(replay("explorer", glint::fuzz::explorer_one), 0u); }
 
 }  // namespace

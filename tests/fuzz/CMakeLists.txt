@@ -1,6 +1,6 @@
 # libFuzzer targets (clang): configure a separate build with -DGLINT_FUZZ=ON.
-foreach(target fuzz_scene fuzz_obj fuzz_render)
+foreach(target fuzz_scene fuzz_obj fuzz_render fuzz_explorer)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE glint_core)
+  target_link_libraries(${target} PRIVATE glint_core glint_web_session)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

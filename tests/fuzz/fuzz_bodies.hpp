@@ -4,11 +4,14 @@
 
 #include "glint/render.hpp"
 
+#include "session.hpp"
+
 #include "../scratch.hpp"
 
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace glint::fuzz {
@@ -85,6 +88,67 @@ inline void render_one(const std::uint8_t* data, std::size_t size) {
   } catch (const InputError& e) {
     (void)e.describe();
   }
+}
+
+// The shading explorer's engine as the page drives it: a scene file (or, after
+// a first line "OBJ", a model alone), then a line "----", then one operation a
+// line: "set PATH=VALUE", "render VIEW SLOT", "diff A B AMPLIFY", "probe X Y",
+// "lobe OBJECT THETA COSINE". Images stay tiny; errors come back as text and
+// must leave a scene that still renders.
+inline void explorer_one(const std::uint8_t* data, std::size_t size) {
+  static const std::filesystem::path dir = scratch_dir("explorer");
+  const std::string input(reinterpret_cast<const char*>(data), size);
+  const std::size_t split = input.find("\n----\n");
+  const std::string file = input.substr(0, split);
+  std::istringstream ops(split == std::string::npos ? std::string() : input.substr(split + 6));
+  web::Session s;
+  if (file.rfind("OBJ\n", 0) == 0) {
+    std::ofstream(dir / "m.obj", std::ios::binary | std::ios::trunc) << file.substr(4);
+    (void)s.load_model((dir / "m.obj").string());
+  } else {
+    (void)s.load(file, (dir / "s.json").string());
+  }
+  const auto small = [&] {
+    (void)s.set("width", "12");
+    (void)s.set("height", "9");
+  };
+  std::string line;
+  for (int n = 0; n < 16 && std::getline(ops, line); ++n) {
+    std::istringstream op(line);
+    std::string verb;
+    op >> verb;
+    if (verb == "set") {
+      std::string rest;
+      std::getline(op >> std::ws, rest);
+      const std::size_t eq = rest.find('=');
+      if (eq != std::string::npos) (void)s.set(rest.substr(0, eq), rest.substr(eq + 1));
+    } else if (verb == "render") {
+      std::string view;
+      int slot = 0;
+      op >> view >> slot;
+      small();
+      if (s.render(view, slot).empty() &&
+          std::size_t(s.width(slot)) * std::size_t(s.height(slot)) * 3 != s.rgb(slot).size())
+        std::abort();
+    } else if (verb == "diff") {
+      int a = 0, b = 1, amplify = 0;
+      op >> a >> b >> amplify;
+      (void)s.difference(a, b, 2, amplify);
+    } else if (verb == "probe") {
+      int x = 0, y = 0;
+      op >> x >> y;
+      small();
+      (void)s.render("render", 0);
+      (void)s.probe(x, y);
+    } else if (verb == "lobe") {
+      int object = 0, cosine = 0;
+      float theta = 0;
+      op >> object >> theta >> cosine;
+      (void)s.lobe(object, theta, cosine != 0, 32);
+    }
+  }
+  (void)s.scene();
+  (void)s.values();
 }
 
 }  // namespace glint::fuzz

@@ -179,7 +179,7 @@
   async function loadGallery(name) {
     const entry = gallery.scenes.find((s) => s.name === name);
     if (!entry) throw new Error(`${name}: no such gallery scene`);
-    const result = await call('load', { text: gallery.files[entry.path], path: `/gallery/${entry.path}` });
+    const result = await call('load', {text: gallery.files[entry.path], dir: '/gallery', name: entry.path});
     state.base = entry.path;
     adopt(result);
     rebuild();
@@ -187,8 +187,8 @@
   }
 
   async function loadScene(text, base) {
-    const path = base ? `/gallery/${base}` : '/files/scene.json';
-    const result = await call('load', { text, path });
+    const result =
+        await call('load', base ? {text, dir: '/gallery', name: base} : {text, dir: '/files', name: 'scene.json'});
     state.base = base || '';
     adopt(result);
     rebuild();

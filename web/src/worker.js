@@ -31,6 +31,20 @@ function checked(error) {
   if (error) throw new Error(error);
 }
 
+// Reads a scene from folder `dir`, made the working folder so that errors
+// name the files as the reader knows them; a failure goes back to the folder
+// of the scene that stays.
+function inFolder(dir, read) {
+  const previous = glint.FS.cwd();
+  glint.FS.chdir(dir);
+  try {
+    checked(read());
+  } catch (e) {
+    glint.FS.chdir(previous);
+    throw e;
+  }
+}
+
 function image(slot) {
   const pixels = explorer.pixels(slot).slice();  // a copy out of the module's memory
   return { width: explorer.width(slot), height: explorer.height(slot), pixels: pixels.buffer };
@@ -38,7 +52,7 @@ function image(slot) {
 
 const ops = {
   // The gallery's files, under their paths in the repository.
-  gallery({ files }) {
+  gallery({files}) {
     for (const [name, text] of Object.entries(files)) {
       const path = `/gallery/${name}`;
       glint.FS.mkdirTree(path.slice(0, path.lastIndexOf('/')));
@@ -46,30 +60,29 @@ const ops = {
     }
     return { version: glint.version(), presets: JSON.parse(glint.presets()) };
   },
-  // A scene file's text, read as the file `path` (its relative paths from there).
-  load({ text, path }) {
-    checked(explorer.load(text, path));
+  // A scene file's text, read as the file `name` in folder `dir` (its
+  // relative paths from there): the gallery's, or one's own.
+  load({text, dir, name}) {
+    glint.FS.mkdirTree(dir);
+    inFolder(dir, () => explorer.load(text, name));
     return state();
   },
   // Files dropped or picked: a scene JSON followed by the files it names, or a model alone.
-  files({ files }) {
+  files({files}) {
     const dir = writeFiles(files);
     const first = files[0].name.replace(/^\/+/, '');
-    if (/\.obj$/i.test(first)) {
-      checked(explorer.loadModel(`${dir}/${first}`));
-    } else {
-      checked(explorer.load(new TextDecoder().decode(new Uint8Array(typeof files[0].bytes === 'string'
-        ? new TextEncoder().encode(files[0].bytes) : files[0].bytes)), `${dir}/${first}`));
-    }
+    const bytes = files[0].bytes;
+    const text = typeof bytes === 'string' ? bytes : new TextDecoder().decode(new Uint8Array(bytes));
+    inFolder(dir, () => (/\.obj$/i.test(first) ? explorer.loadModel(first) : explorer.load(text, first)));
     return state();
   },
-  set({ path, value }) {
+  set({path, value}) {
     checked(explorer.set(path, value));
     return state();
   },
   // Renders views into slots; with `difference`, also glint compare's
   // amplified difference of slots 0 and 1 into slot 2.
-  render({ views, difference, amplify }) {
+  render({views, difference, amplify}) {
     const started = performance.now();
     let ms = 0;
     const images = [];
@@ -86,12 +99,8 @@ const ops = {
     }
     return { images, ms, diff, wall: performance.now() - started };
   },
-  probe({ x, y }) {
-    return JSON.parse(explorer.probe(x, y));
-  },
-  lobe({ object, thetaIn, cosine, steps }) {
-    return JSON.parse(explorer.lobe(object, thetaIn, cosine, steps || 360));
-  },
+  probe({x, y}) { return JSON.parse(explorer.probe(x, y)); },
+  lobe({object, thetaIn, cosine, steps}) { return JSON.parse(explorer.lobe(object, thetaIn, cosine, steps || 360)); },
 };
 
 function state() {

@@ -132,7 +132,7 @@ test('a bad scene or model shows the one-line error and keeps the scene and imag
   // Through the API.
   const bad = await page.evaluate(() => window.glint.loadScene('{"objects": [{"sphere": {}}], "lights": [{"spotCutof": 20}]}')
     .then(() => '', (e) => e.message));
-  assert.match(bad, /scene\.json: unknown key 'spotCutof' \(did you mean 'spotCutoff'\?\) at lights\[0\]\.spotCutof/);
+  assert.match(bad, /^scene\.json: unknown key 'spotCutof' \(did you mean 'spotCutoff'\?\) at lights\[0\]\.spotCutof/);
   await keeps('loadScene');
   // Through the page's file picker, as a reader drops them.
   const files = path.join(dir, 'dropped');
@@ -142,15 +142,23 @@ test('a bad scene or model shows the one-line error and keeps the scene and imag
   await picker.uploadFile(path.join(files, 'broken.json'));
   await page.waitForFunction(() => !document.getElementById('error').hidden);
   const shown = await page.$eval('#error', (e) => e.textContent);
-  assert.match(shown, /broken\.json:3:27: invalid JSON/);
+  assert.match(shown, /^broken\.json:3:27: invalid JSON/);
   assert.equal(shown.split('\n').length, 1);
   await keeps('a broken scene file');
   fs.writeFileSync(path.join(files, 'broken.obj'), 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n');
   await page.evaluate(() => { document.getElementById('error').hidden = true; });
   await picker.uploadFile(path.join(files, 'broken.obj'));
   await page.waitForFunction(() => !document.getElementById('error').hidden);
-  assert.match(await page.$eval('#error', (e) => e.textContent), /broken\.obj:4:\d+: .*9/);
+  assert.match(await page.$eval('#error', (e) => e.textContent), /^broken\.obj:4:\d+: .*9/);
   await keeps('a broken OBJ');
+  // Names that would leave the page's folder, and files that are no scene.
+  const escape = await page.evaluate(() => window.glint.loadFiles([{ name: 'a.json', bytes: '{}' }, { name: '../../x.obj', bytes: '' }])
+    .then(() => '', (e) => e.message));
+  assert.match(escape, /\.\.\/\.\.\/x\.obj: not a file name/);
+  const png = await page.evaluate(() => window.glint.loadFiles([{ name: 'photo.png', bytes: new Uint8Array([137, 80, 78, 71]) }])
+    .then(() => '', (e) => e.message));
+  assert.match(png, /^photo\.png:1:\d+: invalid JSON/);
+  await keeps('hostile file names');
 });
 
 test('a model with its MTL opens framed as glint render frames it', async () => {
