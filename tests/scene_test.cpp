@@ -237,6 +237,22 @@ TEST(Scene, MeshesAreSharedAndMtlMaterialsUsed) {
   std::filesystem::remove_all(tmp);
 }
 
+TEST(Scene, ACacheKeepsShapesByTheirParameters) {
+  const std::string text = R"({"objects": [{"sphere": {"slices": 9}}, {"sphere": {"slices": 9}}, {"sphere": {}}]})";
+  MeshCache cache;
+  const Scene a = parse_scene(text, "s.json", {}, nullptr, SIZE_MAX, &cache);
+  const Scene b = parse_scene(text, "s.json", {}, nullptr, SIZE_MAX, &cache);
+  EXPECT_EQ(a.objects[0].mesh, a.objects[1].mesh);
+  EXPECT_EQ(a.objects[0].mesh, b.objects[0].mesh);  // made once
+  EXPECT_NE(a.objects[0].mesh, a.objects[2].mesh);
+  EXPECT_EQ(a.objects[2].mesh->positions, make_sphere(1.0f, 32, 16).positions);
+  // Without one, a read shares them among its objects only.
+  const Scene c = parse_scene(text, "s.json"), d = parse_scene(text, "s.json");
+  EXPECT_EQ(c.objects[0].mesh, c.objects[1].mesh);
+  EXPECT_NE(c.objects[0].mesh, d.objects[0].mesh);
+  EXPECT_EQ(c.objects[0].mesh->positions, a.objects[0].mesh->positions);
+}
+
 TEST(Scene, DefaultSceneIsLitTheLecturesWay) {
   const Scene s = default_scene();
   EXPECT_EQ(s.objects.size(), 2u);

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -215,10 +216,18 @@ std::string Session::difference(int a, int b, int out, int amplify) {
 const std::vector<std::uint8_t>& Session::rgba(int slot) {
   const glint::Image& image = this->image(slot);
   rgba_.resize(image.rgb.size() / 3 * 4);
-  for (std::size_t i = 0, j = 0; i < image.rgb.size(); i += 3, j += 4) {
-    rgba_[j] = image.rgb[i], rgba_[j + 1] = image.rgb[i + 1], rgba_[j + 2] = image.rgb[i + 2];
-    rgba_[j + 3] = 255;
+  // A word a pixel: its three bytes and an opaque alpha (the last pixel's
+  // read stays inside the image).
+  const std::size_t n = image.rgb.size() / 3;
+  const std::uint8_t* in = image.rgb.data();
+  std::uint8_t* out = rgba_.data();
+  for (std::size_t i = 0; i + 1 < n; ++i, in += 3, out += 4) {
+    std::uint32_t word;
+    std::memcpy(&word, in, 4);
+    word = (word & 0x00ffffffu) | 0xff000000u;  // little-endian, as WebAssembly is
+    std::memcpy(out, &word, 4);
   }
+  if (n > 0) out[0] = in[0], out[1] = in[1], out[2] = in[2], out[3] = 255;
   return rgba_;
 }
 
@@ -234,7 +243,9 @@ std::string Session::lobe(int object, float theta_in, bool cosine, int steps) co
     const glint::Vec3 w_out(std::sin(t), std::cos(t), 0.0f);
     glint::Vec3 f = glint::brdf(model, m, n, w_in, w_out);
     if (cosine) f *= std::max(glm::dot(n, w_in), 0.0f);
-    r.push_back(number(f.r)), g.push_back(number(f.g)), b.push_back(number(f.b));
+    // Plain doubles: a plot's samples need no shortest form (and formatting
+    // one costs more than the lobe).
+    r.push_back(double(f.r)), g.push_back(double(f.g)), b.push_back(double(f.b));
   }
   return Json{{"r", r}, {"g", g}, {"b", b}, {"thetaIn", number(theta_in)}}.dump();
 }

@@ -98,8 +98,9 @@ struct SceneOverride {
 // `PATH=VALUE` as a SceneOverride; throws InputError when there is no '='.
 SceneOverride parse_override(const std::string& assignment);
 
-// Meshes already loaded, by file and normal options, for reading many
-// variants of one scene without loading its meshes again.
+// Meshes already loaded, by file and normal options, and generated shapes by
+// their parameters, for reading many variants of one scene without loading or
+// making its meshes again.
 struct MeshCache {
   std::map<std::pair<std::filesystem::path, std::string>, std::shared_ptr<const Mesh>> meshes;
 };

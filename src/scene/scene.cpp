@@ -274,8 +274,12 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
     if (o.contains("material")) obj.material = material_ref(r, o["material"], p + ".material", named);
     if (o.contains("transform")) obj.transform = read_transform(r, o["transform"], p + ".transform");
     if (shapes[0] != "mesh") {
-      obj.mesh =
-          std::make_shared<const Mesh>(read_shape(r, shapes[0], o[shapes[0]], p + "." + shapes[0], max_mesh_bytes));
+      // Cached by kind and parameters: a shape is a function of them.
+      auto& shape = meshes[{"shape:" + shapes[0], o[shapes[0]].dump()}];
+      if (!shape)
+        shape =
+            std::make_shared<const Mesh>(read_shape(r, shapes[0], o[shapes[0]], p + "." + shapes[0], max_mesh_bytes));
+      obj.mesh = shape;
       obj.back_material =
           o.contains("backMaterial") ? material_ref(r, o["backMaterial"], p + ".backMaterial", named) : obj.material;
       scene.objects.push_back(std::move(obj));

@@ -52,6 +52,7 @@
   };
   const brdf = { object: 0, thetaIn: 45, fromProbe: false, cosine: false };
   let lastProbe = null;
+  let lobeDirty = false;
 
   const terms = [
     ['sum', 'the sum (the render)', 'I'],
@@ -99,9 +100,14 @@
       draw(r);
       updateLink();
       state.frameMs = r.ms;
+      state.workerMs = r.wall;
       el('frame').textContent = `${r.ms.toFixed(1)} ms (${r.images.length > 1 ? `${r.images.length} renders` : 'render'}, one thread, WebAssembly)`;
       showError('');
       for (const w of mine) w.resolve();
+      if (lobeDirty) {
+        lobeDirty = false;
+        drawLobe();
+      }
     }, (e) => {
       showError(e.message);
       for (const w of mine) w.reject(e);
@@ -179,7 +185,7 @@
   async function loadGallery(name) {
     const entry = gallery.scenes.find((s) => s.name === name);
     if (!entry) throw new Error(`${name}: no such gallery scene`);
-    const result = await call('load', {text: gallery.files[entry.path], dir: '/gallery', name: entry.path});
+    const result = await call('load', { text: gallery.files[entry.path], dir: '/gallery', name: entry.path });
     state.base = entry.path;
     adopt(result);
     rebuild();
@@ -187,8 +193,8 @@
   }
 
   async function loadScene(text, base) {
-    const result =
-        await call('load', base ? {text, dir: '/gallery', name: base} : {text, dir: '/files', name: 'scene.json'});
+    const where = base ? { dir: '/gallery', name: base } : { dir: '/files', name: 'scene.json' };
+    const result = await call('load', { text, ...where });
     state.base = base || '';
     adopt(result);
     rebuild();
@@ -284,7 +290,7 @@
     if (!gui || !state.values) return;
     fill();
     for (const c of gui.controllersRecursive()) c.updateDisplay();
-    drawLobe();
+    lobeDirty = true;  // drawn after the next frame, which goes first
   }
 
   // The JSON path that edits object i's material: its named material in
@@ -729,6 +735,7 @@
     probe: (x, y) => probe(x, y),
     view,
     get frameMs() { return state.frameMs; },
+    get workerMs() { return state.workerMs; },
     ready: null,
   };
 

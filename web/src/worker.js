@@ -52,7 +52,7 @@ function image(slot) {
 
 const ops = {
   // The gallery's files, under their paths in the repository.
-  gallery({files}) {
+  gallery({ files }) {
     for (const [name, text] of Object.entries(files)) {
       const path = `/gallery/${name}`;
       glint.FS.mkdirTree(path.slice(0, path.lastIndexOf('/')));
@@ -62,13 +62,13 @@ const ops = {
   },
   // A scene file's text, read as the file `name` in folder `dir` (its
   // relative paths from there): the gallery's, or one's own.
-  load({text, dir, name}) {
+  load({ text, dir, name }) {
     glint.FS.mkdirTree(dir);
     inFolder(dir, () => explorer.load(text, name));
     return state();
   },
   // Files dropped or picked: a scene JSON followed by the files it names, or a model alone.
-  files({files}) {
+  files({ files }) {
     const dir = writeFiles(files);
     const first = files[0].name.replace(/^\/+/, '');
     const bytes = files[0].bytes;
@@ -76,13 +76,13 @@ const ops = {
     inFolder(dir, () => (/\.obj$/i.test(first) ? explorer.loadModel(first) : explorer.load(text, first)));
     return state();
   },
-  set({path, value}) {
+  set({ path, value }) {
     checked(explorer.set(path, value));
     return state();
   },
   // Renders views into slots; with `difference`, also glint compare's
   // amplified difference of slots 0 and 1 into slot 2.
-  render({views, difference, amplify}) {
+  render({ views, difference, amplify }) {
     const started = performance.now();
     let ms = 0;
     const images = [];
@@ -99,8 +99,12 @@ const ops = {
     }
     return { images, ms, diff, wall: performance.now() - started };
   },
-  probe({x, y}) { return JSON.parse(explorer.probe(x, y)); },
-  lobe({object, thetaIn, cosine, steps}) { return JSON.parse(explorer.lobe(object, thetaIn, cosine, steps || 360)); },
+  probe({ x, y }) {
+    return JSON.parse(explorer.probe(x, y));
+  },
+  lobe({ object, thetaIn, cosine, steps }) {
+    return JSON.parse(explorer.lobe(object, thetaIn, cosine, steps || 360));
+  },
 };
 
 function state() {
