@@ -38,12 +38,19 @@ async function timeChanges(page, path_) {
     render.push(t.render);
     wall.push(t.wall);
   }
-  return { render: median(render), wall: median(wall) };
+  // The same frames rendered back to back in the worker, nothing else running.
+  const alone = await page.evaluate((n) => window.glint.benchmark(n), frames);
+  const half = (xs) => xs.slice(Math.floor(frames / 2));
+  const stages = {};
+  for (const k of ['geometry', 'binning', 'raster', 'shading']) stages[k] = median(half(alone.stages).map((t) => t[k]));
+  return { render: median(render), wall: median(wall), alone: median(half(alone.ms)), stages };
 }
 
 function native(scene) {
   const out = execFileSync(glint, ['bench', scene, '--threads', '1', '--frames', String(frames)], { encoding: 'utf8' });
-  return Number(out.match(/ms_per_frame: ([\d.]+)/)[1]);
+  const stages = {};
+  for (const k of ['geometry', 'binning', 'raster', 'shading']) stages[k] = Number(out.match(new RegExp(`${k}_ms: ([\\d.]+)`))[1]);
+  return { ms: Number(out.match(/ms_per_frame: ([\d.]+)/)[1]), stages };
 }
 
 const { browser, page } = await openPage();
@@ -59,7 +66,14 @@ await browser.close();
 fs.rmSync(dir, { recursive: true, force: true });
 
 console.log(`${version}, ${os.cpus().length} cores (${os.cpus()[0].model}); median of ${frames} frames after a change of shininess`);
-console.log('scene                              wasm render  change to frame  native 1 thread  wasm/native  bar');
-for (const [name, t, n, bar] of results) {
-  console.log(`${name.padEnd(34)} ${t.render.toFixed(1).padStart(8)} ms ${t.wall.toFixed(1).padStart(13)} ms ${n.toFixed(1).padStart(13)} ms ${(t.render / n).toFixed(2).padStart(10)}x  ${t.wall <= bar ? 'within' : 'over'} ${bar} ms`);
+console.log('render: the render in the worker after a change; change to frame: set() to the frame on the canvas;');
+console.log('worker alone: back-to-back renders in the worker (its second half); native: glint bench --threads 1');
+console.log('scene                              render  change to frame  worker alone  native 1 thread  alone/native  bar (change to frame)');
+for (const [name, t, nat, bar] of results) {
+  const n = nat.ms;
+  console.log(`${name.padEnd(32)} ${t.render.toFixed(1).padStart(6)} ms ${t.wall.toFixed(1).padStart(13)} ms ${t.alone.toFixed(1).padStart(10)} ms ${n.toFixed(1).padStart(13)} ms ${(t.alone / n).toFixed(2).padStart(11)}x  ${t.wall <= bar ? 'within' : 'over'} ${bar} ms`);
+}
+console.log('stages (worker alone | native 1 thread), ms:');
+for (const [name, t, nat] of results) {
+  console.log(`  ${name.padEnd(32)} ${Object.keys(t.stages).map((k) => `${k} ${t.stages[k].toFixed(2)} | ${nat.stages[k].toFixed(2)}`).join('   ')}`);
 }

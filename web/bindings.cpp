@@ -33,6 +33,7 @@ EMSCRIPTEN_BINDINGS(glint) {
       .function("width", &Session::width)
       .function("height", &Session::height)
       .function("ms", &Session::ms)
+      .function("timings", &Session::timings)
       .function("probe", &Session::probe)
       .function("values", &Session::values)
       .function("lobe", &Session::lobe);

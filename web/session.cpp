@@ -124,6 +124,14 @@ Image& Session::image(int slot) {
 }
 const Image& Session::image(int slot) const { return const_cast<Session*>(this)->image(slot); }
 
+std::string Session::timings() const {
+  return Json{{"geometry", timings_.geometry},
+              {"binning", timings_.binning},
+              {"raster", timings_.raster},
+              {"shading", timings_.shading}}
+      .dump();
+}
+
 std::string Session::scene() const { return doc_.dump(1); }
 
 std::string Session::probe(int x, int y) const { return glint::web::probe(scene_, probe_image_, x, y).dump(); }
@@ -194,7 +202,7 @@ std::string Session::render(const std::string& view, int slot) {
       other = glint::scene_of_term(scene_, *term);
       scene = &other;
     }
-    renderer_.render(*scene, options, image);
+    renderer_.render(*scene, options, image, &timings_);
     if (scene == &scene_) probe_image_ = image;
     ms_ = now_ms() - start;
     return {};

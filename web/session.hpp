@@ -59,6 +59,8 @@ class Session {
   int width(int slot) const { return image(slot).width; }
   int height(int slot) const { return image(slot).height; }
   double ms() const { return ms_; }
+  // The last render's stages in milliseconds ({"geometry", "binning", "raster", "shading"}), as JSON text.
+  std::string timings() const;
 
   // The pixel probe at (x, y) of the last "render" view, as JSON text.
   std::string probe(int x, int y) const;
@@ -89,6 +91,7 @@ class Session {
   Image probe_image_;  // the last render of the scene itself
   std::vector<std::uint8_t> rgba_;
   double ms_ = 0;
+  RenderTimings timings_;
 };
 
 // glint's version, and the material presets (name, description, material) as JSON text.

@@ -53,6 +53,7 @@
   const brdf = { object: 0, thetaIn: 45, fromProbe: false, cosine: false };
   let lastProbe = null;
   let lobeDirty = false;
+  let lastFrame = null;  // the last frame's images, to redraw when only the divider moves
 
   const terms = [
     ['sum', 'the sum (the render)', 'I'],
@@ -98,7 +99,10 @@
     waiters = [];
     rendering = call('render', views()).then((r) => {
       draw(r);
-      updateLink();
+      // The split view keeps its two renders to move the divider over; other
+      // frames hand their buffers back to the worker.
+      if (lastFrame && lastFrame !== r && !view.compare) recycle(lastFrame);
+      lastFrame = r;
       state.frameMs = r.ms;
       state.workerMs = r.wall;
       el('frame').textContent = `${r.ms.toFixed(1)} ms (${r.images.length > 1 ? `${r.images.length} renders` : 'render'}, one thread, WebAssembly)`;
@@ -126,6 +130,18 @@
       if (!rendering) frame();
       else again = true;
     });
+  }
+
+  function recycle(frame) {
+    const buffers = frame.images.map((i) => i.pixels);
+    if (frame.diff) buffers.push(frame.diff.image.pixels);
+    worker.postMessage({ op: 'recycle', args: { buffers } }, buffers);
+  }
+
+  // The divider moved: the same renders, split elsewhere.
+  function redraw() {
+    if (lastFrame && view.compare && !view.difference && lastFrame.images.length === 2) draw(lastFrame);
+    else requestFrame().catch(() => {});
   }
 
   function imageData(i) {
@@ -341,7 +357,7 @@
     cmp.add(view, 'key').name('key (JSON path)').onFinishChange(() => requestFrame().catch(() => {}));
     cmp.add(view, 'a').name('left value').onFinishChange(() => requestFrame().catch(() => {}));
     cmp.add(view, 'b').name('right value').onFinishChange(() => requestFrame().catch(() => {}));
-    cmp.add(view, 'split', 0, 1, 0.01).name('divider').onChange(() => requestFrame().catch(() => {}));
+    cmp.add(view, 'split', 0, 1, 0.01).name('divider').onChange(redraw);
     cmp.add(view, 'difference').name('amplified difference').onChange(() => requestFrame().catch(() => {}));
     cmp.add(view, 'amplify', 0, 64, 1).name('amplify (0: auto)').onFinishChange(() => requestFrame().catch(() => {}));
     cmp.close();
@@ -427,7 +443,7 @@
     probeFolder.add({ go: () => probeAt(at.x, at.y) }, 'go').name('probe (or click the view)');
 
     const share = gui.addFolder('Share');
-    share.add({ link: () => { updateLink(); navigator.clipboard?.writeText(location.href).catch(() => {}); } }, 'link')
+    share.add({ link: () => { writeLink(); navigator.clipboard?.writeText(location.href).catch(() => {}); } }, 'link')
       .name('copy link to this view');
     share.add({ json: () => download(new Blob([state.scene], { type: 'application/json' }), 'scene.json') }, 'json')
       .name('download scene JSON');
@@ -610,9 +626,15 @@
 
   const pointers = new Map();
   let dragged = false, pinch = 0;
+  // In the split view, a drag that starts on the divider moves it.
+  const onDivider = (e) => {
+    if (!view.compare || view.difference) return false;
+    const rect = canvas.getBoundingClientRect();
+    return Math.abs(e.clientX - rect.left - view.split * rect.width) <= 8;
+  };
   canvas.addEventListener('pointerdown', (e) => {
     canvas.setPointerCapture(e.pointerId);
-    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, button: e.button, shift: e.shiftKey });
+    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, button: e.button, shift: e.shiftKey, divider: onDivider(e) });
     dragged = false;
     if (pointers.size === 2) {
       const [p, q] = [...pointers.values()];
@@ -620,6 +642,7 @@
     }
   });
   canvas.addEventListener('pointermove', (e) => {
+    canvas.style.cursor = onDivider(e) ? 'col-resize' : '';
     const p = pointers.get(e.pointerId);
     if (!p || !state.values) return;
     const dx = e.clientX - p.x, dy = e.clientY - p.y;
@@ -636,9 +659,11 @@
     }
     p.x = e.clientX;
     p.y = e.clientY;
-    if (view.compare && !view.difference && e.altKey) {
-      view.split = Math.min(1, Math.max(0, view.split + dx / canvas.clientWidth));
-      requestFrame().catch(() => {});
+    if (p.divider) {
+      const rect = canvas.getBoundingClientRect();
+      view.split = Math.min(1, Math.max(0, (e.clientX - rect.left) / rect.width));
+      for (const c of gui.controllersRecursive()) if (c.property === 'split') c.updateDisplay();
+      redraw();
       return;
     }
     moveCamera(p.button === 2 || p.shift || e.shiftKey ? 'pan' : 'orbit', dx, dy);
@@ -709,7 +734,14 @@
     const bin = atob(text.replace(/-/g, '+').replace(/_/g, '/'));
     return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
   }
+  // The link follows the view, a quarter second behind: the browser keeps
+  // each URL, which costs more than a frame while a parameter is dragged.
+  let linkTimer = 0;
   function updateLink() {
+    clearTimeout(linkTimer);
+    linkTimer = setTimeout(writeLink, 250);
+  }
+  function writeLink() {
     const params = new URLSearchParams();
     if (state.base) params.set('base', state.base);
     params.set('scene', encode(JSON.stringify(JSON.parse(state.scene))));
@@ -732,7 +764,9 @@
     set,
     render: () => requestFrame(),
     scene: () => state.scene,
+    link: () => { writeLink(); return location.href; },
     probe: (x, y) => probe(x, y),
+    benchmark: (frames) => call('benchmark', { frames }),
     view,
     get frameMs() { return state.frameMs; },
     get workerMs() { return state.workerMs; },

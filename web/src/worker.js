@@ -45,9 +45,16 @@ function inFolder(dir, read) {
   }
 }
 
+// Buffers the page has drawn and sent back, to copy the next frames into:
+// a fresh 1 MB buffer a frame costs more than the copy.
+const spare = [];
+
 function image(slot) {
-  const pixels = explorer.pixels(slot).slice();  // a copy out of the module's memory
-  return { width: explorer.width(slot), height: explorer.height(slot), pixels: pixels.buffer };
+  const view = explorer.pixels(slot);  // into the module's memory, valid until the next call
+  const at = spare.findIndex((b) => b.byteLength === view.length);
+  const buffer = at >= 0 ? spare.splice(at, 1)[0] : new ArrayBuffer(view.length);
+  new Uint8Array(buffer).set(view);
+  return { width: explorer.width(slot), height: explorer.height(slot), pixels: buffer };
 }
 
 const ops = {
@@ -99,6 +106,16 @@ const ops = {
     }
     return { images, ms, diff, wall: performance.now() - started };
   },
+  // The scene rendered `frames` times in a row, nothing else: each render's ms.
+  benchmark({ frames }) {
+    const ms = [], stages = [];
+    for (let i = 0; i < frames; ++i) {
+      checked(explorer.render('render', 0));
+      ms.push(explorer.ms());
+      stages.push(JSON.parse(explorer.timings()));
+    }
+    return { ms, stages };
+  },
   probe({ x, y }) {
     return JSON.parse(explorer.probe(x, y));
   },
@@ -113,6 +130,11 @@ function state() {
 
 self.onmessage = async (event) => {
   const { id, op, args } = event.data;
+  if (op === 'recycle') {
+    spare.push(...args.buffers);
+    spare.splice(0, Math.max(0, spare.length - 8));
+    return;
+  }
   await started;
   try {
     const result = ops[op](args || {});

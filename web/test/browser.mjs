@@ -13,7 +13,7 @@ export async function openPage({ width = 1400, height = 1000 } = {}) {
   const browser = await puppeteer.launch({
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
     headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--allow-file-access-from-files'],
+    args: ['--no-sandbox', '--allow-file-access-from-files', ...(process.env.CHROMIUM_FLAGS || '').split(' ').filter(Boolean)],
   });
   const page = await browser.newPage();
   const errors = [];

@@ -275,13 +275,48 @@ test('every control can be reached and changed from the keyboard', async () => {
   await page.waitForFunction((e) => JSON.stringify(JSON.parse(window.glint.scene()).camera.eye) !== JSON.stringify(e), {}, eye);
 });
 
+test('compare: a split view of two settings, and the amplified difference as glint compare makes it', async () => {
+  await page.evaluate(() => window.glint.loadGallery('interpolation-phong'));
+  const text = await page.evaluate(() => window.glint.scene());
+  const doc = JSON.parse(text);
+  const gouraud = nativeRgb(JSON.stringify({ ...doc, shading: 'gouraud' }), path.join(dir, 'examples'), 'cmp-gouraud');
+  const phong = nativeRgb(JSON.stringify({ ...doc, shading: 'phong' }), path.join(dir, 'examples'), 'cmp-phong');
+  // Through the panel: the split view on, the divider at a quarter.
+  await (await control('Compare', 'split view')).$eval('input', (box) => box.click());
+  await typeInto(await (await control('Compare', 'divider')).$('input'), '0.25');
+  await settle();
+  const split = await canvasRgb(page);
+  const w = split.width, cut = Math.round(0.25 * w);
+  const side = (img, x0, x1) => {
+    const rows = [];
+    for (let y = 0; y < img.height; ++y) rows.push(img.rgb.subarray((y * w + x0) * 3, (y * w + x1) * 3));
+    return { width: x1 - x0, height: img.height, rgb: Buffer.concat(rows) };
+  };
+  assertSamePixels('left of the divider: gouraud', side(split, 0, cut), side(gouraud, 0, cut));
+  assertSamePixels('right of the divider: phong', side(split, cut + 1, w), side(phong, cut + 1, w));
+  // The difference, amplified by the largest power of two up to 64 that keeps it in range.
+  await (await control('Compare', 'amplified difference')).$eval('input', (box) => box.click());
+  await settle();
+  const diff = await canvasRgb(page);
+  let max = 0;
+  for (let i = 0; i < phong.rgb.length; ++i) max = Math.max(max, Math.abs(gouraud.rgb[i] - phong.rgb[i]));
+  let amplify = 1;
+  while (amplify < 64 && max * amplify * 2 <= 255) amplify *= 2;
+  const expected = Buffer.alloc(phong.rgb.length);
+  for (let i = 0; i < phong.rgb.length; ++i) expected[i] = Math.min(255, Math.abs(gouraud.rgb[i] - phong.rgb[i]) * amplify);
+  const d = differ(diff, { width: phong.width, height: phong.height, rgb: expected });
+  assert.ok(d.max <= 2 * amplify && d.ppm <= 100, `the difference image differs in ${d.pixels} pixels, by up to ${d.max}`);
+  assert.match(await page.$eval('#legend', (e) => e.textContent), new RegExp(`×${amplify}: largest ${max}/255`));
+  await page.evaluate(() => { window.glint.view.compare = false; window.glint.view.difference = false; });
+});
+
 test('a link reopens the same view', async () => {
   await page.evaluate(async () => {
     await window.glint.loadGallery('colored-lights');
     await window.glint.set('objects[0].material.shininess', 7);
     await window.glint.render();
   });
-  const url = await page.evaluate(() => location.href);
+  const url = await page.evaluate(() => window.glint.link());
   assert.match(url, /#.*scene=/);
   const text = await page.evaluate(() => window.glint.scene());
   const image = await canvasRgb(page);
