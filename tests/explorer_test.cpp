@@ -134,7 +134,8 @@ TEST(Explorer, ProbeIsTheClosedFormAtThePixel) {
 
 TEST(Explorer, LobeIsTheBrdf) {
   Session s = default_session();
-  const Material& m = default_scene().objects[0].material;
+  const Scene scene = default_scene();
+  const Material& m = scene.objects[0].material;
   // theta_out = theta_in on the mirror side: N.H = 1.
   const Json lobe = Json::parse(s.lobe(0, 30.0f, false, 180));
   const float cos_in = std::cos(30.0f * 3.14159265f / 180.0f);

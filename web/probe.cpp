@@ -20,14 +20,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-Json json_number(float v) {
-  if (!std::isfinite(v)) return nullptr;
-  char buf[32];
-  for (int digits = 1;; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(v));
-    if (std::strtof(buf, nullptr) == v || digits == 9) return Json::parse(buf);
-  }
-}
 Json json_vec(Vec3 v) { return {json_number(v.x), json_number(v.y), json_number(v.z)}; }
 
 // The frontmost triangle at the pixel's center, as GL_LESS depth testing
@@ -131,6 +123,14 @@ Json point_at(const Scene& scene, const std::vector<Light>& lights, const Materi
 
 }  // namespace
 
+nlohmann::json json_number(float v) {
+  if (!std::isfinite(v)) return nullptr;
+  char buf[32];
+  for (int digits = 1;; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(v));
+    if (std::strtof(buf, nullptr) == v || digits == 9) return Json::parse(buf);
+  }
+}
 Json probe(const Scene& scene, const Image& image, int x, int y) {
   Json out = {{"x", x}, {"y", y}, {"shading", std::string(to_string(scene.shading))},
               {"model", std::string(to_string(scene.model))}};

@@ -8,6 +8,10 @@
 
 namespace glint::web {
 
+// A float as the shortest decimal that reads back as the same float; null
+// for NaN and infinities.
+nlohmann::json json_number(float v);
+
 // The lecture's variables at pixel (x, y) of `image`, the render of `scene`:
 // the triangle drawn there, N, V, and for each light L, H (or R), N.L, N.H
 // (or R.V), B, attenuation and spot factor, then each term, their sum and

@@ -29,17 +29,9 @@ namespace {
 
 using glint::scene_io::Json;
 
-// A float as the shortest decimal that reads back as the same float.
-Json number(float v) {
-  char buf[32];
-  for (int digits = 1;; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(v));
-    if (std::strtof(buf, nullptr) == v || digits == 9) return Json::parse(buf);
-  }
-}
 Json numbers(const float* v, int n) {
   Json a = Json::array();
-  for (int i = 0; i < n; ++i) a.push_back(number(v[i]));
+  for (int i = 0; i < n; ++i) a.push_back(json_number(v[i]));
   return a;
 }
 Json color(const glint::Color& c) { return c.a == 1.0f ? numbers(&c.r, 3) : numbers(&c.r, 4); }
@@ -50,7 +42,7 @@ Json material_json(const glint::Material& m) {
           {"ambient", color(m.ambient)},
           {"diffuse", color(m.diffuse)},
           {"specular", color(m.specular)},
-          {"shininess", number(m.shininess)}};
+          {"shininess", json_number(m.shininess)}};
 }
 
 Json light_json(const glint::SceneLight& l) {
@@ -60,21 +52,24 @@ Json light_json(const glint::SceneLight& l) {
           {"ambient", color(g.ambient)},
           {"diffuse", color(g.diffuse)},
           {"specular", color(g.specular)},
-          {"attenuation", Json::array({number(g.constant_attenuation), number(g.linear_attenuation),
-                                       number(g.quadratic_attenuation)})},
+          {"attenuation", Json::array({json_number(g.constant_attenuation), json_number(g.linear_attenuation),
+                                       json_number(g.quadratic_attenuation)})},
           {"spotDirection", vec3(g.spot_direction)},
-          {"spotCutoff", number(g.spot_cutoff)},
-          {"spotExponent", number(g.spot_exponent)},
+          {"spotCutoff", json_number(g.spot_cutoff)},
+          {"spotExponent", json_number(g.spot_exponent)},
           {"enabled", g.enabled}};
 }
 
 // Every value of a scene, defaults included, in the scene file's keys: what
 // the page's controls show. Objects carry their materials, not their meshes.
 Json scene_values(const glint::Scene& s) {
-  Json camera = {
-      {"eye", vec3(s.camera.eye)},     {"target", vec3(s.camera.target)},     {"up", vec3(s.camera.up)},
-      {"fovy", number(s.camera.fovy)}, {"near", number(s.camera.near_plane)}, {"far", number(s.camera.far_plane)}};
-  if (s.camera.orthographic_height) camera["orthographic"] = {{"height", number(*s.camera.orthographic_height)}};
+  Json camera = {{"eye", vec3(s.camera.eye)},
+                 {"target", vec3(s.camera.target)},
+                 {"up", vec3(s.camera.up)},
+                 {"fovy", json_number(s.camera.fovy)},
+                 {"near", json_number(s.camera.near_plane)},
+                 {"far", json_number(s.camera.far_plane)}};
+  if (s.camera.orthographic_height) camera["orthographic"] = {{"height", json_number(*s.camera.orthographic_height)}};
   Json lights = Json::array();
   for (const glint::SceneLight& l : s.lights) lights.push_back(light_json(l));
   Json objects = Json::array();
@@ -255,7 +250,7 @@ std::string Session::lobe(int object, float theta_in, bool cosine, int steps) co
     // one costs more than the lobe).
     r.push_back(double(f.r)), g.push_back(double(f.g)), b.push_back(double(f.b));
   }
-  return Json{{"r", r}, {"g", g}, {"b", b}, {"thetaIn", number(theta_in)}}.dump();
+  return Json{{"r", r}, {"g", g}, {"b", b}, {"thetaIn", json_number(theta_in)}}.dump();
 }
 
 glint::Scene Session::read(const Json& doc, const std::string& file, glint::MeshCache& cache) const {
