@@ -118,6 +118,9 @@ TEST(Explorer, ProbeIsTheClosedFormAtThePixel) {
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(std::round(p["color"][c].get<float>() * 255.0f), pixel[c].get<int>(), 1.0) << shading;
     const Json point = p.contains("point") ? p["point"] : p.contains("face") ? p["face"] : p["vertices"][0];
+    if (!p.contains("vertices")) {
+      EXPECT_EQ(p["N"], point["N"]) << shading;
+    }
     const Vec3 P(point["P"][0], point["P"][1], point["P"][2]), N(point["N"][0], point["N"][1], point["N"][2]);
     const ShadeTerms t =
         shade_terms(scene.model, scene.objects[1].material, eye_space_lights(scene), scene.light_model, P, N);

@@ -171,7 +171,7 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
     const Vec3 normal = glm::length(face) > 0.0f ? face / glm::length(face) : Vec3(0.0f, 0.0f, 1.0f);
     const Vec3 centroid = Vec3(eye_from_object * Vec4((o0 + o1 + o2) / 3.0f, 1.0f));
     out["face"] = point_at(scene, lights, m, centroid, side * normal);
-    out["color"] = out["face"]["color"];
+    out.update(out["face"]);  // its variables at the top level too
   } else if (scene.shading == Shading::gouraud) {
     // Each corner's clamped colors, primary and secondary interpolated apart
     // and summed at the pixel (GL_COLOR_SUM).
@@ -191,7 +191,7 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
     const float len = glm::length(interpolated);
     const Vec3 normal = side * (len > 0.0f ? interpolated / len : interpolated);
     out["point"] = point_at(scene, lights, m, position, normal);
-    out["color"] = out["point"]["color"];
+    out.update(out["point"]);  // its variables at the top level too
   }
   return out;
 }

@@ -430,6 +430,7 @@
       if (i > 0) f.close();
     });
 
+    if (Number(brdf.object) >= v.objects.length) brdf.object = 0;
     const brdfFolder = gui.addFolder('BRDF');
     brdfFolder.add(brdf, 'object', v.objects.map((_, i) => i)).name('material of object').onChange(drawLobe);
     brdfFolder.add(brdf, 'thetaIn', 0, 89.9, 0.1).name('θ_in °').onChange(drawLobe);
