@@ -1,16 +1,15 @@
 // The shading explorer's engine (see session.hpp).
 #include "session.hpp"
 
+#include "glint/presets.hpp"
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
+#include "glint/shading.hpp"
 #include "glint/terms.hpp"
 #include "glint/version.hpp"
 
-#include "scene/scene_io.hpp"
-
-#include "glint/presets.hpp"
-#include "glint/shading.hpp"
 #include "probe.hpp"
+#include "scene/scene_io.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -18,8 +17,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>

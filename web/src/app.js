@@ -104,7 +104,6 @@
       if (lastFrame && lastFrame !== r && !view.compare) recycle(lastFrame);
       lastFrame = r;
       state.frameMs = r.ms;
-      state.workerMs = r.wall;
       el('frame').textContent = `${r.ms.toFixed(1)} ms (${r.images.length > 1 ? `${r.images.length} renders` : 'render'}, one thread, WebAssembly)`;
       showError('');
       for (const w of mine) w.resolve();
@@ -770,7 +769,6 @@
     benchmark: (frames) => call('benchmark', { frames }),
     view,
     get frameMs() { return state.frameMs; },
-    get workerMs() { return state.workerMs; },
     ready: null,
   };
 

@@ -78,9 +78,9 @@ const ops = {
   files({ files }) {
     const dir = writeFiles(files);
     const first = files[0].name.replace(/^\/+/, '');
-    const bytes = files[0].bytes;
-    const text = typeof bytes === 'string' ? bytes : new TextDecoder().decode(new Uint8Array(bytes));
-    inFolder(dir, () => (/\.obj$/i.test(first) ? explorer.loadModel(first) : explorer.load(text, first)));
+    // A model is read from the file system; only a scene's text is decoded here.
+    const text = (bytes) => (typeof bytes === 'string' ? bytes : new TextDecoder().decode(new Uint8Array(bytes)));
+    inFolder(dir, () => (/\.obj$/i.test(first) ? explorer.loadModel(first) : explorer.load(text(files[0].bytes), first)));
     return state();
   },
   set({ path, value }) {
@@ -90,7 +90,6 @@ const ops = {
   // Renders views into slots; with `difference`, also glint compare's
   // amplified difference of slots 0 and 1 into slot 2.
   render({ views, difference, amplify }) {
-    const started = performance.now();
     let ms = 0;
     const images = [];
     views.forEach((view, slot) => {
@@ -104,7 +103,7 @@ const ops = {
       if (diff.error) throw new Error(diff.error);
       diff.image = image(2);
     }
-    return { images, ms, diff, wall: performance.now() - started };
+    return { images, ms, diff };
   },
   // The scene rendered `frames` times in a row, nothing else: each render's ms.
   benchmark({ frames }) {
