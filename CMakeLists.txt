@@ -113,7 +113,8 @@ if(GLINT_TEACH)
     src/teach/sheet.cpp
     src/teach/lobe.cpp
     src/teach/sweep.cpp
-    src/teach/terms_sheet.cpp)
+    src/teach/terms_sheet.cpp
+    src/teach/spectrum_plot.cpp)
   add_library(glint::teach ALIAS glint_teach)
   set_target_properties(glint_teach PROPERTIES OUTPUT_NAME glint-teach EXPORT_NAME teach
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
@@ -128,7 +129,8 @@ if(GLINT_CLI)
     message(FATAL_ERROR "The CLI's teaching commands need glint::teach: GLINT_CLI=ON needs GLINT_TEACH=ON")
   endif()
   add_executable(glint_cli apps/glint/main.cpp apps/glint/common.cpp apps/glint/render.cpp apps/glint/bench.cpp
-    apps/glint/materials.cpp apps/glint/terms.cpp apps/glint/brdf.cpp apps/glint/sweep.cpp apps/glint/compare.cpp)
+    apps/glint/materials.cpp apps/glint/terms.cpp apps/glint/brdf.cpp apps/glint/sweep.cpp apps/glint/compare.cpp
+    apps/glint/spectrum.cpp)
   pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
   set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_include_directories(glint_cli PRIVATE src)

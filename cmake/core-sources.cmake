@@ -3,6 +3,8 @@
 set(GLINT_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/../src/shading/shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/shading/presets.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/spectral/spectral.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/spectral/cie_files.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/mesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/obj.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/geometry/revolve.cpp

@@ -123,7 +123,8 @@ TEST(Scene, EveryBadValueNamesItsPath) {
       {R"("lights": [{"attenuation": [1, -1, 0]}],)", "at lights[0].attenuation[1]", "must be >= 0"},
       {R"("lights": [{"space": "camera"}],)", "at lights[0].space", "\"world\" or \"eye\""},
       {R"("materials": {"m": {"shininess": -2}},)", "at materials.m.shininess", "must be >= 0"},
-      {R"("materials": {"m": {"diffuse": "red"}},)", "at materials.m.diffuse", "expected an array"},
+      {R"("materials": {"m": {"diffuse": "red"}},)", "at materials.m.diffuse",
+       "expected a color ([r, g, b]) or a spectrum"},
   };
   for (const BadCase& c : cases) {
     const std::string e = error_of(std::string("{") + c.json + sphere + "}");

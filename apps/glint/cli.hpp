@@ -17,7 +17,7 @@ struct Flags {
   std::string input;
   std::string output;
   std::optional<int> width, height, threads;
-  std::optional<std::string> model, shading;
+  std::optional<std::string> model, shading, color;
   std::string max_memory = "4GiB";
   int frames = 10;
   std::vector<std::string> defines;  // -D PATH=VALUE
@@ -26,6 +26,7 @@ struct Flags {
   std::vector<std::string> varies;   // sweep --vary
   std::string by = "shading";        // compare --by
   int amplify = 0;                   // compare --amplify
+  int object = 0;                    // spectrum --object
   // brdf
   std::string lobe_models = "blinn-phong", kd = "0.5", ks = "0.5", ns = "1,10,100", theta_in = "45";
   bool three_d = false;
@@ -63,5 +64,6 @@ int run_terms(const Flags& f);
 int run_brdf(const Flags& f);
 int run_sweep(const Flags& f);
 int run_compare(const Flags& f);
+int run_spectrum(const Flags& f);
 
 }  // namespace glint::cli

@@ -103,6 +103,15 @@ glint::RenderOptions render_options(const Flags& f) {
     o.shading = glint::shading_from_string(*f.shading);
     if (!o.shading) input_error("--shading: unknown shading '" + *f.shading + "' (flat, gouraud, phong, normals)");
   }
+  if (f.color) {
+    o.color = glint::color_mode_from_string(*f.color);
+    if (!o.color) input_error("--color: unknown color '" + *f.color + "' (rgb, spectral)");
+    if (*o.color == glint::ColorMode::spectral) try {
+        (void)glint::spectrum_xyz(glint::Spectrum{{560.0f}, {1.0f}});
+      } catch (const glint::InputError& e) {
+        input_error("--color spectral needs the CIE tables: " + e.describe());
+      }
+  }
   o.max_memory = parse_bytes(f.max_memory);
   o.threads = f.threads.value_or(0);
   o.cancel = &interrupted;

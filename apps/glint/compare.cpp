@@ -14,8 +14,10 @@ int run_compare(const Flags& f) {
   glint::CompareBy by = glint::CompareBy::shading;
   if (f.by == "model")
     by = glint::CompareBy::model;
+  else if (f.by == "color")
+    by = glint::CompareBy::color;
   else if (f.by != "shading")
-    input_error("--by: unknown '" + f.by + "' (use model or shading)");
+    input_error("--by: unknown '" + f.by + "' (use model, shading or color)");
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
   const glint::Scene scene = load_input_on_threads(f, warnings, options.max_memory);

@@ -26,6 +26,7 @@ void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--height", f.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--model", f.model, "illumination model: emissive, ambient, lambert, blinn-phong, phong");
   app->add_option("--shading", f.shading, "shading: flat, gouraud, phong, or normals (N as RGB)");
+  app->add_option("--color", f.color, "color: rgb (per channel, as OpenGL) or spectral (per wavelength, CIE 1931)");
   app->add_option("--threads", f.threads, "worker threads (default: one per core)")->check(CLI::Range(1, 1024));
   app->add_option("--max-memory", f.max_memory,
                   "memory allowed for the image and for each mesh, e.g. 512MiB (default 4GiB)");
@@ -90,12 +91,24 @@ int main(int argc, char** argv) {
 
   CLI::App* compare = app.add_subcommand("compare", "renders side by side with their amplified differences");
   compare->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
-  compare->add_option("--by", f.by, "model (blinn-phong vs phong) or shading (flat vs gouraud vs phong, the default)");
+  compare->add_option("--by", f.by,
+                      "model (blinn-phong vs phong), shading (flat vs gouraud vs phong, the default) or color (rgb vs "
+                      "spectral)");
   compare->add_option("--amplify", f.amplify, "multiply differences by this (default: as much as fits, up to 64)")
       ->check(CLI::Range(1, 255));
   compare->add_option("-o,--output", f.output, "contact sheet, .png or .ppm")->required();
   add_render_flags(compare, f);
   add_define_flag(compare, f);
+
+  CLI::App* spectrum = app.add_subcommand("spectrum",
+                                          "plot an object's reflectance, the lights' spectra, their product "
+                                          "and the CIE 1931 functions");
+  spectrum->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
+  spectrum->add_option("--object", f.object, "the object, by its index in objects (default 0)");
+  spectrum->add_option("-o,--output", f.output, "plot file: .svg or .png")->required();
+  spectrum->add_option("--width", f.width, "plot width (default 900)")->check(CLI::Range(64, 16384));
+  spectrum->add_option("--height", f.height, "plot height (default 520)")->check(CLI::Range(64, 16384));
+  add_define_flag(spectrum, f);
 
   try {
     app.parse(argc, argv);
@@ -120,6 +133,7 @@ int main(int argc, char** argv) {
     if (brdf->parsed()) return run_brdf(f);
     if (sweep->parsed()) return run_sweep(f);
     if (compare->parsed()) return run_compare(f);
+    if (spectrum->parsed()) return run_spectrum(f);
     return run_render(f);
   } catch (const glint::Cancelled&) {
     std::cerr << "glint: interrupted; nothing written\n";

@@ -26,6 +26,8 @@ struct RenderOptions {
   std::optional<int> height;                      // overrides Scene::height
   std::optional<IlluminationModel> model;         // overrides Scene::model
   std::optional<Shading> shading;                 // overrides Scene::shading
+  std::optional<ColorMode> color;                 // overrides Scene::color
+  SpectralSampling spectral_sampling;             // the wavelengths of spectral color
   std::size_t max_memory = std::size_t{4} << 30;  // bytes the framebuffers may take
   int threads = 0;                                // 0: one per hardware thread
   const std::atomic<bool>* cancel = nullptr;      // when it turns true, the render throws Cancelled

@@ -5,6 +5,7 @@
 #include "glint/error.hpp"
 #include "glint/mesh.hpp"
 #include "glint/shading.hpp"
+#include "glint/spectral.hpp"
 
 #include <array>
 #include <filesystem>
@@ -72,6 +73,7 @@ struct Scene {
   Camera camera;
   IlluminationModel model = IlluminationModel::blinn_phong;
   Shading shading = Shading::phong;
+  ColorMode color = ColorMode::rgb;  // per RGB channel, or per wavelength
   LightModel light_model;
   std::vector<SceneLight> lights;  // any number
   std::vector<Object> objects;

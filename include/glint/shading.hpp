@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -21,6 +22,11 @@ namespace glint {
 using Vec3 = glm::vec3;
 using Vec4 = glm::vec4;
 using Color = glm::vec4;  // linear RGBA, any real value (GL allows <0 and >1)
+
+// Colors given as spectra, for spectral scenes (glint/spectral.hpp).
+struct Spectrum;
+struct MaterialSpectra;
+struct LightSpectra;
 
 // The illumination model: the lecture's iterations, each including the ones before.
 enum class IlluminationModel {
@@ -42,6 +48,7 @@ struct Material {
   Color diffuse{0.8f, 0.8f, 0.8f, 1.0f};   // k_d, GL_DIFFUSE; its alpha is the fragment's alpha
   Color specular{0.0f, 0.0f, 0.0f, 1.0f};  // k_s, GL_SPECULAR
   float shininess = 0.0f;                  // n_s >= 0, GL_SHININESS (no upper limit of 128 here)
+  std::shared_ptr<const MaterialSpectra> spectra;  // colors given as spectra, or null: only RGB
 };
 
 // glLight: one light, with GL_LIGHT0's defaults. Position and spot direction are
@@ -58,6 +65,7 @@ struct Light {
   float linear_attenuation = 0.0f;         // b_j >= 0, per unit of distance
   float quadratic_attenuation = 0.0f;      // c_j >= 0, per unit of distance squared
   bool enabled = true;                     // a disabled light contributes nothing
+  std::shared_ptr<const LightSpectra> spectra;  // colors given as spectra, or null: only RGB
 };
 
 // glLightModel, with OpenGL's defaults.
@@ -66,6 +74,7 @@ struct LightModel {
   bool local_viewer = false;              // V = normalize(-P) instead of (0,0,1)
   bool two_sided = false;                 // back faces lit with the back material and -N
   bool separate_specular = false;         // GL_SEPARATE_SPECULAR_COLOR
+  std::shared_ptr<const Spectrum> ambient_spectrum;  // I_La as a spectrum, or null: only RGB
 };
 
 // A shaded color split into its terms; they sum to the color before clamping.

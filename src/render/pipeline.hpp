@@ -116,14 +116,26 @@ class Pipeline {
 
   void vertex_stage();
 
-  void transform_vertices(const Object& object, const Mat4& eye_from_object, const Mat3& normals, std::size_t base,
+  void transform_vertices(std::size_t o, const Mat4& eye_from_object, const Mat3& normals, std::size_t base,
                           std::size_t begin, std::size_t end);
 
-  // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
-  void light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz, const float* nx,
-                   const float* ny, const float* nz, bool negate, float* out, int stride, int color) const;
+  // What one side of object `o` is lit with: its material and the scene's
+  // lights, or, in spectral color, the RGB material and lights that hold the
+  // spectral integrals (glint::spectral_lighting).
+  struct Lighting {
+    const Material& material;
+    const LightModel& light_model;
+    const std::vector<Light>& lights;
+    const KernelLights& kernel;
+  };
+  Lighting lighting(std::size_t o, bool back) const;
 
-  void light_faces(const Object& object, const Mat4& eye_from_object, const Mat3& normals, std::size_t face_base,
+  // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
+  void light_batch(const Lighting& lit, std::size_t n, const float* px, const float* py, const float* pz,
+                   const float* nx, const float* ny, const float* nz, bool negate, float* out, int stride,
+                   int color) const;
+
+  void light_faces(std::size_t o, const Mat4& eye_from_object, const Mat3& normals, std::size_t face_base,
                    std::size_t begin, std::size_t end);
 
   // The viewport transform, then snapping.
@@ -278,6 +290,12 @@ class Pipeline {
   std::vector<Light> lights_;
   const std::atomic<bool>* cancel_;
   KernelLights kernel_lights_;
+  // Spectral color: each object's front and back lighting, 2 o + back.
+  struct SpectralSide {
+    SpectralLighting lit;
+    KernelLights kernel;
+  };
+  std::vector<SpectralSide> spectral_;
   int tiles_x_, tiles_y_;
   Mat4 clip_from_eye_{1.0f}, eye_from_world_{1.0f};
   float guard_ = 1.0f;

@@ -46,8 +46,25 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
   }
   plane_stride_ = plane_p + 3 * static_cast<std::size_t>(layout_.count);
   kernel_lights_ = make_kernel_lights(lights_);
+  if (options.color.value_or(scene.color) == ColorMode::spectral) {
+    for (const Object& o : scene.objects)
+      for (const Material* m : {&o.material, &o.back_material}) {
+        SpectralSide side{spectral_lighting(*m, lights_, scene.light_model, options.spectral_sampling), {}};
+        side.kernel = make_kernel_lights(side.lit.lights);
+        spectral_.push_back(std::move(side));
+      }
+  }
   // Unclamped renders keep the deferred pass, which writes floats too.
   colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_;
+}
+
+Pipeline::Lighting Pipeline::lighting(std::size_t o, bool back) const {
+  if (!spectral_.empty()) {
+    const SpectralSide& s = spectral_[2 * o + (back ? 1 : 0)];
+    return {s.lit.material, s.lit.light_model, s.lit.lights, s.kernel};
+  }
+  const Object& object = scene_.objects[o];
+  return {back ? object.back_material : object.material, scene_.light_model, lights_, kernel_lights_};
 }
 
 void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {

@@ -116,12 +116,11 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     const auto stride = static_cast<std::uint32_t>(plane_stride_);
     const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), stride, tx0, ty0};
     const std::size_t n = interpolate_tile(interpolate, planes, s.pixels.data());
-    const Object& object = scene_.objects[key >> 1];
     const bool back = key & 1u;
+    const Lighting lit = lighting(key >> 1, back);
     KernelInput in{planes[0], planes[1], planes[2], planes[3], planes[4], planes[5], n, back, true, true};
     in.packed = batch.packed.data();
-    shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
-                 scene_.light_model, in, soa + 6 * n_max);
+    shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
     for (std::size_t q = 0; q < n; ++q) s.ids[s.pixels[q]] = batch.packed[q];
     write_colors(s, w, h, out_pixel);
     return;
@@ -149,14 +148,13 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     for (std::size_t b = 0; b < used; ++b) {
       PhongBatch& batch = s.batches[b];
       float* soa = batch.soa.data();
-      const Object& object = scene_.objects[batch.key >> 1];
       const bool back = batch.key & 1u;
+      const Lighting lit = lighting(batch.key >> 1, back);
       KernelInput in{
           soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
           true, true};
       in.packed = batch.packed.data();
-      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
-                   scene_.light_model, in, soa + 6 * n_max);
+      shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
       for (std::size_t q = 0; q < batch.n; ++q) s.ids[batch.pixels[q]] = batch.packed[q];
     }
     write_colors(s, w, h, out_pixel);
@@ -185,7 +183,6 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     const std::size_t n = batch.n;
     const float* soa = batch.soa.data();
     float* rgb = batch.soa.data() + 6 * n_max;
-    const Object& object = scene_.objects[batch.key >> 1];
     const bool back = batch.key & 1u;
     // The kernel renormalizes the interpolated normal and negates it for back faces.
     KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
@@ -202,8 +199,8 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
         for (int c = 0; c < 3; ++c) rgb[c * n + q] = 0.5f * normal[c] + 0.5f, rgb[(3 + c) * n + q] = 0.0f;
       }
     } else {
-      shade_points(kernel_lights_, make_kernel_material(back ? object.back_material : object.material), model_,
-                   scene_.light_model, in, rgb);
+      const Lighting lit = lighting(batch.key >> 1, back);
+      shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, rgb);
     }
     if (packed) {
       for (std::size_t q = 0; q < n; ++q) {

@@ -1,18 +1,33 @@
 #include "glint/terms.hpp"
 
+#include <memory>
+
 namespace glint {
 namespace {
 
 const Color black{0.0f, 0.0f, 0.0f, 1.0f};
 
-// The material with only the colors `term` uses.
+// The material with only the colors `term` uses (spectra too: a color
+// dropped is black at every wavelength).
 Material keep(const Material& m, Term term) {
   Material out = m;
-  if (term != Term::emission) out.emission = black;
-  if (term != Term::global_ambient && term != Term::light_ambient) out.ambient = {0.0f, 0.0f, 0.0f, m.ambient.a};
-  if (term != Term::diffuse) out.diffuse = {0.0f, 0.0f, 0.0f, m.diffuse.a};
-  if (term != Term::specular) out.specular = black;
+  MaterialSpectra spectra = m.spectra ? *m.spectra : MaterialSpectra{};
+  if (term != Term::emission) out.emission = black, spectra.emission.reset();
+  if (term != Term::global_ambient && term != Term::light_ambient)
+    out.ambient = {0.0f, 0.0f, 0.0f, m.ambient.a}, spectra.ambient.reset();
+  if (term != Term::diffuse) out.diffuse = {0.0f, 0.0f, 0.0f, m.diffuse.a}, spectra.diffuse.reset();
+  if (term != Term::specular) out.specular = black, spectra.specular.reset();
+  if (m.spectra) out.spectra = std::make_shared<const MaterialSpectra>(std::move(spectra));
   return out;
+}
+
+// A light without its ambient color.
+void drop_ambient(Light& l) {
+  l.ambient = black;
+  if (!l.spectra) return;
+  LightSpectra s = *l.spectra;
+  s.ambient.reset();
+  l.spectra = std::make_shared<const LightSpectra>(std::move(s));
 }
 
 }  // namespace
@@ -41,8 +56,8 @@ Scene scene_of_term(const Scene& scene, Term term) {
     o.back_material = keep(o.back_material, term);
   }
   if (term == Term::global_ambient)
-    for (SceneLight& l : out.lights) l.light.ambient = black;
-  if (term == Term::light_ambient) out.light_model.ambient = black;
+    for (SceneLight& l : out.lights) drop_ambient(l.light);
+  if (term == Term::light_ambient) out.light_model.ambient = black, out.light_model.ambient_spectrum = nullptr;
   return out;
 }
 
@@ -59,7 +74,10 @@ TermRenders render_terms(const Scene& scene, const RenderOptions& options) {
   // What is drawn: every material emitting white and nothing else, on black.
   Scene coverage = scene_of_term(scene, Term::emission);
   coverage.model = IlluminationModel::emissive;
-  for (Object& o : coverage.objects) o.material.emission = o.back_material.emission = {1.0f, 1.0f, 1.0f, 1.0f};
+  for (Object& o : coverage.objects) {
+    o.material.emission = o.back_material.emission = {1.0f, 1.0f, 1.0f, 1.0f};
+    o.material.spectra = o.back_material.spectra = nullptr;
+  }
   RenderOptions coverage_options = options;
   coverage_options.model.reset();
   coverage_options.shading = Shading::flat;

@@ -38,18 +38,18 @@ void Pipeline::vertex_stage() {
     w_.eye_from_object.push_back(eye_from_object);
     const std::size_t base = w_.vertex_base[o];
     parallel_ranges(0, mesh.positions.size(), 4096, [&](std::size_t begin, std::size_t end) {
-      transform_vertices(object, eye_from_object, normals, base, begin, end);
+      transform_vertices(o, eye_from_object, normals, base, begin, end);
     });
     if (shading_ == Shading::flat)
       parallel_ranges(0, mesh.triangle_count(), 4096, [&](std::size_t begin, std::size_t end) {
-        light_faces(object, eye_from_object, normals, w_.face_base[o], begin, end);
+        light_faces(o, eye_from_object, normals, w_.face_base[o], begin, end);
       });
   }
 }
 
-void Pipeline::transform_vertices(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
-                                  std::size_t base, std::size_t begin, std::size_t end) {
-  const Mesh& mesh = *object.mesh;
+void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, const Mat3& normals, std::size_t base,
+                                  std::size_t begin, std::size_t end) {
+  const Mesh& mesh = *scene_.objects[o].mesh;
   const int k = layout_.count;
   const std::size_t n = end - begin;
   VertexInput in{};
@@ -77,21 +77,21 @@ void Pipeline::transform_vertices(const Object& object, const Mat4& eye_from_obj
     float* colors = w_.varyings.data() + (base + begin) * static_cast<std::size_t>(k);
     // Lit at each vertex, colors clamped there.
     const int color = layout_.secondary ? 6 : 3;
-    light_batch(object.material, n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, false, colors, k, color);
+    light_batch(lighting(o, false), n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, false, colors, k, color);
     if (layout_.back >= 0)
-      light_batch(object.back_material, n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, true, colors + layout_.back,
-                  k, color);
+      light_batch(lighting(o, true), n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, true, colors + layout_.back, k,
+                  color);
   }
 }
 
 // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
-void Pipeline::light_batch(const Material& m, std::size_t n, const float* px, const float* py, const float* pz,
+void Pipeline::light_batch(const Lighting& lit, std::size_t n, const float* px, const float* py, const float* pz,
                            const float* nx, const float* ny, const float* nz, bool negate, float* out, int stride,
                            int color) const {
   KernelInput in{px, py, pz, nx, ny, nz, n, negate, false, !unclamped_};
   thread_local std::vector<float> rgb;
   rgb.resize(6 * n);
-  shade_points(kernel_lights_, make_kernel_material(m), model_, scene_.light_model, in, rgb.data());
+  shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, rgb.data());
   const float *r = rgb.data(), *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
   for (std::size_t i = 0; i < n; ++i) {
     float* o = out + i * static_cast<std::size_t>(stride);
@@ -100,9 +100,9 @@ void Pipeline::light_batch(const Material& m, std::size_t n, const float* px, co
   }
 }
 
-void Pipeline::light_faces(const Object& object, const Mat4& eye_from_object, const Mat3& normals,
-                           std::size_t face_base, std::size_t begin, std::size_t end) {
-  const Mesh& mesh = *object.mesh;
+void Pipeline::light_faces(std::size_t o, const Mat4& eye_from_object, const Mat3& normals, std::size_t face_base,
+                           std::size_t begin, std::size_t end) {
+  const Mesh& mesh = *scene_.objects[o].mesh;
   const bool two_sided = scene_.light_model.two_sided;
   const std::size_t stride = two_sided ? 6 : 3;
   if (const std::size_t bad = first_bad_face(mesh, &mesh.indices[3 * begin], begin, end - begin); bad != no_face) {
@@ -119,14 +119,14 @@ void Pipeline::light_faces(const Object& object, const Mat4& eye_from_object, co
     const Vec3 normal = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
     const Vec3 centroid = Vec3(eye_from_object * Vec4((p0 + p1 + p2) / 3.0f, 1.0f));
     float* out = &w_.face_colors[(face_base + f) * stride];
-    const auto color = [&](const Material& m, Vec3 side_normal) {
-      const ShadeTerms terms = shade_terms(model_, m, lights_, scene_.light_model, centroid, side_normal);
+    const auto color = [&](const Lighting& lit, Vec3 side_normal) {
+      const ShadeTerms terms = shade_terms(model_, lit.material, lit.lights, lit.light_model, centroid, side_normal);
       return unclamped_ ? Vec3(terms.sum()) : Vec3(lit_color(terms, scene_.light_model).combined());
     };
-    const Vec3 c = color(object.material, normal);
+    const Vec3 c = color(lighting(o, false), normal);
     out[0] = c.r, out[1] = c.g, out[2] = c.b;
     if (two_sided) {
-      const Vec3 b = color(object.back_material, -normal);
+      const Vec3 b = color(lighting(o, true), -normal);
       out[3] = b.r, out[4] = b.g, out[5] = b.b;
     }
   }

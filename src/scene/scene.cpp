@@ -12,6 +12,8 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 namespace glint {
@@ -74,10 +76,66 @@ Camera read_camera(const Reader& r, const Json& j, const std::string& path) {
   return c;
 }
 
+// A color where a spectrum may stand: "spectrum:NAME" or [[nm, value], ...].
+// `rgb` gets the color (for a spectrum, a reflectance's under D65, a light's
+// own); the spectrum is returned, or nothing for an RGB color.
+enum class ColorKind { reflectance, light };
+std::optional<Spectrum> read_color(const Reader& r, const Json& j, const std::string& path, Color& rgb,
+                                   ColorKind kind) {
+  const bool named = j.is_string();
+  if (!named && !(j.is_array() && !j.empty() && j[0].is_array())) {
+    rgb = r.color(j, path);
+    return std::nullopt;
+  }
+  Spectrum s;
+  if (named) {
+    const std::string& text = j.get_ref<const std::string&>();
+    if (text.rfind("spectrum:", 0) != 0)
+      r.fail(path, "expected a color ([r, g, b]) or a spectrum (\"spectrum:NAME\" or [[nm, value], ...]), found \"" +
+                       text + "\"");
+    const std::string name = text.substr(9);
+    const auto names = spectrum_names();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+      r.fail(path, "no spectrum named '" + name + "'" + suggestion(name, names, "spectrum:") + "; known: " + list);
+    }
+    try {
+      s = named_spectrum(name);
+    } catch (const InputError& e) {
+      r.fail(path, "cannot read spectrum:" + name + ": " + e.describe());
+    }
+  } else {
+    if (j.size() > 100000) r.fail(path, "more than 100000 [nm, value] pairs");
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string p = Reader::index(path, i);
+      if (!j[i].is_array() || j[i].size() != 2)
+        r.fail(p, std::string("expected a pair [nm, value], found ") +
+                      (j[i].is_array() ? "an array of " + std::to_string(j[i].size()) : std::string(type_name(j[i]))));
+      const float nm = r.number(j[i][0], Reader::index(p, 0)), v = r.number(j[i][1], Reader::index(p, 1));
+      if (!(nm > 0.0f && nm <= 100000.0f))
+        r.fail(Reader::index(p, 0), "a wavelength in nm must be in (0, 100000], found " + Reader::format(nm));
+      if (!s.nm.empty() && !(nm > s.nm.back()))
+        r.fail(Reader::index(p, 0),
+               "wavelengths must increase: " + Reader::format(nm) + " after " + Reader::format(s.nm.back()));
+      s.nm.push_back(nm), s.value.push_back(v);
+    }
+  }
+  try {
+    const Vec3 c = kind == ColorKind::light ? rgb_of_light(s) : rgb_of_reflectance(s);
+    rgb = Color(c, 1.0f);
+  } catch (const InputError& e) {
+    r.fail(path, "a spectrum needs the CIE tables: " + e.describe());
+  }
+  return s;
+}
+
 LightModel read_light_model(const Reader& r, const Json& j, const std::string& path) {
   r.expect_object(j, path, {"ambient", "localViewer", "twoSided", "separateSpecular"});
   LightModel m;
-  if (j.contains("ambient")) m.ambient = r.color(j["ambient"], path + ".ambient");
+  if (j.contains("ambient"))
+    if (auto s = read_color(r, j["ambient"], path + ".ambient", m.ambient, ColorKind::light))
+      m.ambient_spectrum = std::make_shared<const Spectrum>(std::move(*s));
   if (j.contains("localViewer")) m.local_viewer = r.boolean(j["localViewer"], path + ".localViewer");
   if (j.contains("twoSided")) m.two_sided = r.boolean(j["twoSided"], path + ".twoSided");
   if (j.contains("separateSpecular"))
@@ -98,9 +156,15 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
   if (j.contains("space"))
     s.space =
         r.choice<LightSpace>(j["space"], path + ".space", {{"world", LightSpace::world}, {"eye", LightSpace::eye}});
-  if (j.contains("ambient")) l.ambient = r.color(j["ambient"], path + ".ambient");
-  if (j.contains("diffuse")) l.diffuse = r.color(j["diffuse"], path + ".diffuse");
-  if (j.contains("specular")) l.specular = r.color(j["specular"], path + ".specular");
+  LightSpectra spectra;
+  if (j.contains("ambient"))
+    spectra.ambient = read_color(r, j["ambient"], path + ".ambient", l.ambient, ColorKind::light);
+  if (j.contains("diffuse"))
+    spectra.diffuse = read_color(r, j["diffuse"], path + ".diffuse", l.diffuse, ColorKind::light);
+  if (j.contains("specular"))
+    spectra.specular = read_color(r, j["specular"], path + ".specular", l.specular, ColorKind::light);
+  if (spectra.ambient || spectra.diffuse || spectra.specular)
+    l.spectra = std::make_shared<const LightSpectra>(std::move(spectra));
   if (j.contains("attenuation")) {
     const std::string p = path + ".attenuation";
     const auto a = r.numbers(j["attenuation"], p, 3, 3);
@@ -126,10 +190,17 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
 Material read_material(const Reader& r, const Json& j, const std::string& path) {
   r.expect_object(j, path, {"emission", "ambient", "diffuse", "specular", "shininess"});
   Material m;
-  if (j.contains("emission")) m.emission = r.color(j["emission"], path + ".emission");
-  if (j.contains("ambient")) m.ambient = r.color(j["ambient"], path + ".ambient");
-  if (j.contains("diffuse")) m.diffuse = r.color(j["diffuse"], path + ".diffuse");
-  if (j.contains("specular")) m.specular = r.color(j["specular"], path + ".specular");
+  // k_e is light given off; k_a, k_d and k_s are reflectances.
+  MaterialSpectra spectra;
+  const auto slot = [&](const char* key, Color& rgb, std::optional<Spectrum>& spectrum, ColorKind kind) {
+    if (j.contains(key)) spectrum = read_color(r, j[key], path + "." + key, rgb, kind);
+  };
+  slot("emission", m.emission, spectra.emission, ColorKind::light);
+  slot("ambient", m.ambient, spectra.ambient, ColorKind::reflectance);
+  slot("diffuse", m.diffuse, spectra.diffuse, ColorKind::reflectance);
+  slot("specular", m.specular, spectra.specular, ColorKind::reflectance);
+  if (spectra.emission || spectra.ambient || spectra.diffuse || spectra.specular)
+    m.spectra = std::make_shared<const MaterialSpectra>(std::move(spectra));
   if (j.contains("shininess")) m.shininess = r.number_at_least(j["shininess"], path + ".shininess", 0.0f);
   return m;
 }
@@ -211,9 +282,9 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
                  MeshCache* cache) {
   const std::string name = file.string();
   const Reader r(name, file.parent_path());
-  r.expect_object(
-      root, "",
-      {"width", "height", "background", "camera", "model", "shading", "lightModel", "lights", "materials", "objects"});
+  r.expect_object(root, "",
+                  {"width", "height", "background", "camera", "model", "shading", "color", "lightModel", "lights",
+                   "materials", "objects"});
   Scene scene;
   if (root.contains("width")) scene.width = r.integer(root["width"], "width", 1, 1 << 20);
   if (root.contains("height")) scene.height = r.integer(root["height"], "height", 1, 1 << 20);
@@ -234,6 +305,15 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
       r.fail("shading", "unknown shading \"" + s + "\"; expected flat, gouraud, phong or normals" +
                             suggestion(s, {"flat", "gouraud", "phong", "normals"}));
     scene.shading = *shading;
+  }
+  if (root.contains("color")) {
+    scene.color =
+        r.choice<ColorMode>(root["color"], "color", {{"rgb", ColorMode::rgb}, {"spectral", ColorMode::spectral}});
+    if (scene.color == ColorMode::spectral) try {
+        (void)spectrum_xyz(Spectrum{{560.0f}, {1.0f}});
+      } catch (const InputError& e) {
+        r.fail("color", "spectral color needs the CIE tables: " + e.describe());
+      }
   }
   if (root.contains("lightModel")) scene.light_model = read_light_model(r, root["lightModel"], "lightModel");
   if (root.contains("lights")) {

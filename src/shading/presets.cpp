@@ -9,7 +9,7 @@
 namespace glint {
 namespace {
 
-constexpr Material make(Vec3 ka, Vec3 kd, Vec3 ks, float shininess_fraction) {
+Material make(Vec3 ka, Vec3 kd, Vec3 ks, float shininess_fraction) {
   return {
       .ambient = {ka, 1.0f}, .diffuse = {kd, 1.0f}, .specular = {ks, 1.0f}, .shininess = shininess_fraction * 128.0f};
 }

@@ -3,9 +3,13 @@
 #include "glint/error.hpp"
 
 #include <cairo-ft.h>
+#include <cairo-svg.h>
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -112,6 +116,46 @@ void text(cairo_t* cr, std::string_view s, double x, double y, double size, Alig
 
 void set_color(cairo_t* cr, unsigned rgb, double alpha) {
   cairo_set_source_rgba(cr, ((rgb >> 16) & 255) / 255.0, ((rgb >> 8) & 255) / 255.0, (rgb & 255) / 255.0, alpha);
+}
+
+namespace {
+
+cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+double nice_step(double x) {
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= x) return m * p;
+  return 10 * p;
+}
+
+void write_plot(const std::filesystem::path& path, int width, int height, const std::function<void(cairo_t*)>& draw) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".svg") {
+    std::string svg;
+    {
+      Surface surface(cairo_svg_surface_create_for_stream(append, &svg, width, height));
+      Context cr = context(surface.get());
+      draw(cr.get());
+      cr.reset();
+      cairo_surface_finish(surface.get());
+    }
+    write_file(path, svg);
+  } else if (ext == ".png" || ext == ".ppm") {
+    Surface surface = blank(width, height, 0xFFFFFF);
+    Context cr = context(surface.get());
+    draw(cr.get());
+    cr.reset();
+    write_image(to_image(surface.get()), path);
+  } else {
+    throw InputError(path.string(), "unknown plot format (use .svg or .png)");
+  }
 }
 
 }  // namespace glint::draw

@@ -6,6 +6,8 @@
 
 #include <cairo.h>
 
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -44,5 +46,12 @@ void text(cairo_t* cr, std::string_view s, double x, double y, double size, Alig
 double text_width(cairo_t* cr, std::string_view s, double size);
 
 void set_color(cairo_t* cr, unsigned rgb, double alpha = 1.0);
+
+// The smallest of 1, 2, 5 x 10^k at least `x`: a step for an axis's ticks.
+double nice_step(double x);
+
+// Draws a width x height plot with `draw` and writes it to `path`: .svg as
+// vectors, .png or .ppm as pixels. Throws InputError for another extension.
+void write_plot(const std::filesystem::path& path, int width, int height, const std::function<void(cairo_t*)>& draw);
 
 }  // namespace glint::draw

@@ -2,7 +2,6 @@
 
 #include "teach/canvas.hpp"
 
-#include <cairo-svg.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
@@ -29,14 +28,6 @@ std::string number(float v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
   return buf;
-}
-
-// The smallest of 1, 2, 5 x 10^k at least `x`.
-double nice_step(double x) {
-  const double p = std::pow(10.0, std::floor(std::log10(x)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= x) return m * p;
-  return 10 * p;
 }
 
 // An arrow from the plot's origin along the angle `theta` (degrees from N), `length` pixels.
@@ -78,7 +69,7 @@ void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) 
       fmax = std::max(fmax, values[l].back());
     }
   if (!(fmax > 0)) fmax = 1;
-  const double step = nice_step(fmax / 4), top = std::ceil(fmax / step - 1e-9) * step;
+  const double step = draw::nice_step(fmax / 4), top = std::ceil(fmax / step - 1e-9) * step;
   const double scale = radius / top;
 
   // Grid: rings of equal f_r, spokes every 30 degrees.
@@ -166,11 +157,6 @@ void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) 
   draw::text(cr, "radius: f_r = B [k_d (N·L) + k_s f_s]", lx, ly + 26.0 * static_cast<double>(lobes.size()) + 10, 12);
 }
 
-cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 }  // namespace
 
 std::string lobe_label(const Lobe& lobe, std::span<const Lobe> together) {
@@ -208,27 +194,7 @@ float lobe_value(const Lobe& lobe, Vec3 w_out) {
 float lobe_value(const Lobe& lobe, float theta_out) { return lobe_value(lobe, lobe_w_out(theta_out)); }
 
 void write_lobe_plot(std::span<const Lobe> lobes, const std::filesystem::path& path, int width, int height) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".svg") {
-    std::string svg;
-    {
-      draw::Surface surface(cairo_svg_surface_create_for_stream(append, &svg, width, height));
-      draw::Context cr = draw::context(surface.get());
-      draw_plot(cr.get(), lobes, width, height);
-      cr.reset();
-      cairo_surface_finish(surface.get());
-    }
-    write_file(path, svg);
-  } else if (ext == ".png" || ext == ".ppm") {
-    draw::Surface surface = draw::blank(width, height, 0xFFFFFF);
-    draw::Context cr = draw::context(surface.get());
-    draw_plot(cr.get(), lobes, width, height);
-    cr.reset();
-    write_image(draw::to_image(surface.get()), path);
-  } else {
-    throw InputError(path.string(), "unknown plot format (use .svg or .png)");
-  }
+  draw::write_plot(path, width, height, [&](cairo_t* cr) { draw_plot(cr, lobes, width, height); });
 }
 
 Mesh lobe_mesh(const Lobe& lobe, int rings, int segments) {

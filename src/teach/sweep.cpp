@@ -142,6 +142,13 @@ Comparison compare(const Scene& scene, CompareBy by, const RenderOptions& option
       out.names.emplace_back(to_string(m));
       out.renders.push_back(renderer.render(scene, o));
     }
+  } else if (by == CompareBy::color) {
+    for (ColorMode c : {ColorMode::rgb, ColorMode::spectral}) {
+      RenderOptions o = options;
+      o.color = c;
+      out.names.emplace_back(to_string(c));
+      out.renders.push_back(renderer.render(scene, o));
+    }
   } else {
     for (Shading s : {Shading::flat, Shading::gouraud, Shading::phong}) {
       RenderOptions o = options;
@@ -157,8 +164,9 @@ Comparison compare(const Scene& scene, CompareBy by, const RenderOptions& option
     out.differences.push_back(std::move(d));
   }
   out.sheet.columns = static_cast<int>(out.renders.size());
-  out.sheet.title = by == CompareBy::model ? "illumination model: Blinn-Phong vs Phong"
-                                           : "interpolation: flat vs Gouraud vs Phong";
+  out.sheet.title = by == CompareBy::model   ? "illumination model: Blinn-Phong vs Phong"
+                    : by == CompareBy::color ? "color: per RGB channel vs per wavelength (CIE 1931)"
+                                             : "interpolation: flat vs Gouraud vs Phong";
   for (std::size_t i = 0; i < out.renders.size(); ++i) out.sheet.cells.push_back({out.renders[i], out.names[i]});
   for (const Difference& d : out.differences)
     out.sheet.cells.push_back({d.image, d.label + " ×" + std::to_string(d.amplify) + "\nlargest " +

@@ -47,6 +47,7 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
 enum class CompareBy {
   model,    // blinn-phong, phong
   shading,  // flat, gouraud, phong
+  color,    // rgb, spectral
 };
 
 struct Comparison {
