@@ -40,6 +40,21 @@ for s in bench/scenes/*.json; do
 done
 
 echo
+echo "== spectral color: the 1080p 235k bunny in phong, RGB and spectral frames interleaved (ms per frame)"
+scene=bench/scenes/bunny-235k-phong.json
+# The scene's RGB colors as Smits spectra, then named spectra in every slot.
+named=(-D 'lights[0].diffuse="spectrum:D65"' -D 'lights[1].diffuse="spectrum:A"' -D 'lights[2].diffuse="spectrum:F2"'
+       -D 'objects[0].material.diffuse="spectrum:TCS05"')
+ms() { build/glint bench "$@" --frames "$frames" | sed -n 's/^ms_per_frame: //p'; }
+for round in 1 2 3; do
+  rgb=$(ms "$scene")
+  smits=$(ms "$scene" --color spectral)
+  spectra=$(ms "$scene" --color spectral "${named[@]}")
+  awk -v r="$rgb" -v s="$smits" -v n="$spectra" -v k="$round" 'BEGIN {
+    printf "round %d: rgb %.2f, spectral %.2f (%.2fx), spectral with named spectra %.2f (%.2fx)\n", k, r, s, s / r, n, n / r }'
+done
+
+echo
 echo "== cold thumbnail: a bare 235k-triangle OBJ (18 MB) to a 1920x1080 PNG, whole process"
 Xvfb :97 -screen 0 1920x1080x24 >/dev/null 2>&1 &
 xvfb=$!

@@ -20,11 +20,12 @@ cmake --build build-fuzz >/dev/null
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
-for target in scene obj render explorer; do
+for target in scene obj render explorer spectral; do
   corpus="build-fuzz/corpus/$target"
   mkdir -p "$corpus" "build-fuzz/artifacts/$target"
   seeds=("tests/fuzz/seeds/$target" "tests/fuzz/regressions/$target")
   [ "$target" = scene ] && seeds+=(tests/conformance)
+  [ "$target" = spectral ] && seeds+=(/usr/share/colord/cmf /usr/share/colord/illuminant /usr/share/colord/ref)
   existing=()
   for d in "${seeds[@]}"; do [ -d "$d" ] && existing+=("$d"); done
   log="build-fuzz/fuzz_$target.log"

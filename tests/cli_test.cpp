@@ -128,8 +128,8 @@ TEST_F(Cli, VersionIsTheProjectsAndTheLibrarysVersion) {
 }
 
 TEST_F(Cli, HelpForEachCommand) {
-  for (const char* args : {"--help", "render --help", "bench --help", "materials --help", "terms --help",
-                           "brdf --help", "sweep --help", "compare --help"}) {
+  for (const char* args : {"--help", "render --help", "bench --help", "materials --help", "terms --help", "brdf --help",
+                           "sweep --help", "compare --help", "spectrum --help"}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 0) << args;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
@@ -283,6 +283,51 @@ TEST_F(Cli, CompareShowsDifferences) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("|gouraud − phong|"), std::string::npos) << r.out;
   expect_bad("compare '" + scene.string() + "' --by colour", "--by: unknown 'colour'");
+}
+
+const std::string spectral_scene = R"({"width": 48, "height": 36, "camera": {"eye": [0, 0, 4]}, "color": "spectral",
+  "lights": [{"position": [1, 1, 1, 0], "diffuse": "spectrum:F2", "specular": "spectrum:A"}],
+  "objects": [{"sphere": {"radius": 1}, "material": {"diffuse": "spectrum:TCS09", "specular": [0.3, 0.3, 0.3],
+                                                    "shininess": 20}}]})";
+
+TEST_F(Cli, SpectralColorRendersComparesPlotsAndSplitsTerms) {
+  const auto scene = write("s.json", spectral_scene);
+  ASSERT_EQ(run("render '" + scene.string() + "' -o '" + (dir / "s.png").string() + "'").code, 0);
+  ASSERT_EQ(run("render '" + scene.string() + "' --color rgb -o '" + (dir / "r.png").string() + "'").code, 0);
+  const auto plain = write("p.json", replaced(spectral_scene, R"("color": "spectral",)", ""));
+  ASSERT_EQ(run("render '" + plain.string() + "' --color spectral -o '" + (dir / "p.png").string() + "'").code, 0);
+  EXPECT_EQ(glint::read_png(dir / "s.png").rgb, glint::read_png(dir / "p.png").rgb);
+  EXPECT_NE(glint::read_png(dir / "s.png").rgb, glint::read_png(dir / "r.png").rgb);
+
+  Result r = run("compare '" + scene.string() + "' --by color -o '" + (dir / "c.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("|rgb − spectral|"), std::string::npos) << r.out;
+
+  r = run("terms '" + scene.string() + "' -o '" + (dir / "t").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("differs from the render: 0"), std::string::npos) << r.out;
+  EXPECT_EQ(glint::read_png(dir / "t-sum.png").rgb, glint::read_png(dir / "s.png").rgb);
+
+  for (const char* plot : {"sp.svg", "sp.png"}) {
+    r = run("spectrum '" + scene.string() + "' --object 0 -o '" + (dir / plot).string() + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("per wavelength: ("), std::string::npos) << r.out;
+  }
+  EXPECT_NE(slurp(dir / "sp.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(glint::read_png(dir / "sp.png").width, 900);
+
+  expect_bad("render --color cmyk", "--color: unknown color 'cmyk' (rgb, spectral)");
+  expect_bad("spectrum '" + scene.string() + "' --object 3", "--object 3: the scene has 1 objects");
+  r = run("spectrum '" + scene.string() + "' -o '" + (dir / "x.txt").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("x.txt: unknown plot format (use .svg or .png)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.txt"));
+  const auto bad = write("b.json", replaced(spectral_scene, "spectrum:F2", "spectrum:F13"));
+  expect_bad("render '" + bad.string() + "'", "no spectrum named 'F13'");
+  setenv("GLINT_COLORD_DIR", (dir / "none").c_str(), 1);
+  expect_bad("render --color spectral", "--color spectral needs the CIE tables: ");
+  expect_bad("render '" + scene.string() + "'", "spectral color needs the CIE tables: ");
+  unsetenv("GLINT_COLORD_DIR");
 }
 
 }  // namespace

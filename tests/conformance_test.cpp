@@ -117,6 +117,7 @@ TEST(WebAssembly, MatchesMesa) {
     ASSERT_GT(wasm.width, 0) << ppm << " is no PPM";
     const Scene scene = load_scene(scene_file);
     if (scene.shading == Shading::normals) continue;  // a debug view of glint's own: no GL equivalent
+    if (scene.color == ColorMode::spectral) continue;  // OpenGL computes per channel: no reference
     const Image mesa = reference::render_gl(scene);
     ASSERT_EQ(wasm.width, mesa.width) << name;
     ASSERT_EQ(wasm.height, mesa.height) << name;

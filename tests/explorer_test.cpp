@@ -135,6 +135,32 @@ TEST(Explorer, ProbeIsTheClosedFormAtThePixel) {
   EXPECT_FALSE(Json::parse(s.probe(5, 100000))["hit"]);
 }
 
+TEST(Explorer, ProbeInSpectralColorIsTheEquationPerWavelength) {
+  Session s = default_session();
+  ASSERT_EQ(s.set("color", "\"spectral\""), "");
+  ASSERT_EQ(s.set("lights[0].diffuse", "\"spectrum:F2\""), "");
+  ASSERT_EQ(s.set("materials.plastic.diffuse", "\"spectrum:TCS09\""), "");
+  const Scene scene = parse_scene(s.scene(), "explorer.json");
+  ASSERT_EQ(scene.color, ColorMode::spectral);
+  for (const char* shading : {"phong", "flat"}) {
+    ASSERT_EQ(s.set("shading", shading), "");
+    ASSERT_EQ(s.render("render", 0), "");
+    const Json p = Json::parse(s.probe(560, 250));
+    ASSERT_TRUE(p["hit"]) << shading;
+    const Json& pixel = p["pixel"];
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(std::round(p["color"][c].get<float>() * 255.0f), pixel[c].get<int>(), 1.0) << shading;
+    const Json point = p.contains("point") ? p["point"] : p["face"];
+    const Vec3 P(point["P"][0], point["P"][1], point["P"][2]), N(point["N"][0], point["N"][1], point["N"][2]);
+    const ShadeTerms t = shade_terms_spectral(scene.model, scene.objects[p["object"].get<int>()].material,
+                                              eye_space_lights(scene), scene.light_model, P, N);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(point["diffuse"][c].get<float>(), t.diffuse[c], 1e-5f) << shading;
+      EXPECT_NEAR(point["sum"][c].get<float>(), t.sum()[c], 1e-5f) << shading;
+    }
+  }
+}
+
 TEST(Explorer, LobeIsTheBrdf) {
   Session s = default_session();
   const Scene scene = default_scene();

@@ -18,6 +18,9 @@ std::vector<fs::path> input_dirs(const std::string& target) {
   const fs::path tests = fs::path(GLINT_SOURCE_DIR) / "tests";
   std::vector<fs::path> dirs = {tests / "fuzz" / "regressions" / target, tests / "fuzz" / "seeds" / target};
   if (target == "scene") dirs.push_back(tests / "conformance");
+  if (target == "spectral")  // seeded with colord-data's own files
+    for (const char* d : {"/usr/share/colord/cmf", "/usr/share/colord/illuminant", "/usr/share/colord/ref"})
+      dirs.push_back(d);
   return dirs;
 }
 
@@ -43,5 +46,6 @@ TEST(FuzzRegressions, SceneInputs) { EXPECT_GT(replay("scene", glint::fuzz::scen
 TEST(FuzzRegressions, ObjInputs) { EXPECT_GT(replay("obj", glint::fuzz::obj_one), 0u); }
 TEST(FuzzRegressions, RenderInputs) { EXPECT_GT(replay("render", glint::fuzz::render_one), 0u); }
 TEST(FuzzRegressions, ExplorerInputs) { EXPECT_GT(replay("explorer", glint::fuzz::explorer_one), 0u); }
+TEST(FuzzRegressions, SpectralInputs) { EXPECT_GT(replay("spectral", glint::fuzz::spectral_one), 0u); }
 
 }  // namespace

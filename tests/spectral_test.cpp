@@ -9,7 +9,10 @@
 #include "spectral/cie_files.hpp"
 
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -217,6 +220,8 @@ TEST(Spectral, FinerSamplingChangesTheImageByUnderOneLevel) {
     const FloatImage a = render_unclamped(scene, coarse), b = render_unclamped(scene, fine);
     float worst = 0;
     for (std::size_t i = 0; i < a.rgb.size(); ++i) worst = std::max(worst, std::fabs(a.rgb[i] - b.rgb[i]));
+    std::printf("[spectral] %-8s 1 nm against 5 nm: largest change %.3f of a level\n",
+                std::string(to_string(shading)).c_str(), double(worst) * 255.0);
     EXPECT_LT(worst * 255.0f, 1.0f) << to_string(shading);
     EXPECT_GT(worst, 0.0f) << "the sampling must reach the render";
   }
@@ -357,6 +362,8 @@ TEST(Spectral, DamagedTableFilesAreErrorsWithTheLine) {
   EXPECT_EQ(error(std::string("SPECTRAL\0x", 10)), "t.sp:1:1: a NUL byte: not a CGATS text file");
   EXPECT_EQ(error("SPECTRAL_START_NM 700\nSPECTRAL_END_NM 400\nSPECTRAL_BANDS 2\nBEGIN_DATA\n1 2\nEND_DATA\n"),
             "t.sp:7:1: SPECTRAL_START_NM and SPECTRAL_END_NM must be positive and increasing");
+  EXPECT_EQ(error(head + "BEGIN_DATA\n1 2 3\nEND_DATA\nSPECTRAL_BANDS 2\nBEGIN_DATA\n1 2\nEND_DATA\n"),
+            "t.sp:7:1: SPECTRAL_BANDS after the data: every set has one grid");
   EXPECT_EQ(error("SPECTRAL_BANDS 1e9\n"), "t.sp:1:1: SPECTRAL_BANDS must be an integer in [1, 100000]");
   const auto ok = parse_spectral_file(head + "BEGIN_DATA\nS1 1 2 3\nEND_DATA\n", "t.sp");
   ASSERT_EQ(ok.sets.size(), 1u);
@@ -371,6 +378,39 @@ TEST(Spectral, SpectrumIsLinearBetweenKnotsAndFlatBeyond) {
   EXPECT_FLOAT_EQ(s.at(550), 0.75f);
   EXPECT_FLOAT_EQ(s.at(900), 0.5f);
   EXPECT_FLOAT_EQ((Spectrum{{500}, {0.3f}}).at(10), 0.3f);
+}
+
+TEST(Spectral, TheMetamerismExampleMatchesUnderD65AndNotUnderA) {
+  const Scene scene = load_scene(std::filesystem::path(GLINT_SOURCE_DIR) / "examples" / "metamerism.json");
+  ASSERT_EQ(scene.objects.size(), 4u);
+  const Spectrum first = *scene.objects[0].material.spectra->diffuse,
+                 second = *scene.objects[1].material.spectra->diffuse;
+  const Vec3 d1 = spectrum_xyz(first, named_spectrum("D65")), d2 = spectrum_xyz(second, named_spectrum("D65"));
+  const Vec3 a1 = spectrum_xyz(first, named_spectrum("A")), a2 = spectrum_xyz(second, named_spectrum("A"));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(d1[c], d2[c], 1e-4f) << c;
+  EXPECT_GT(glm::length(a1 - a2), 0.02f);
+  // In the render: the pair in the top row (D65) alike, the bottom row (A) not.
+  const Image img = render(scene);
+  const auto mean = [&](float x, float y) {
+    // The sphere at (x, y) in the world, projected as the camera does: fovy 40 at distance 7.
+    const float scale = static_cast<float>(img.height) / 2.0f / (7.0f * std::tan(glm::radians(20.0f)));
+    const int cx = static_cast<int>(float(img.width / 2) + x * scale),
+              cy = static_cast<int>(float(img.height / 2) - y * scale);
+    Vec3 sum(0.0f);
+    int n = 0;
+    for (int j = cy - 15; j <= cy + 15; ++j)
+      for (int i = cx - 15; i <= cx + 15; ++i, ++n) {
+        const std::uint8_t* p = img.pixel(i, j);
+        sum += Vec3(p[0], p[1], p[2]);
+      }
+    return sum / float(n);
+  };
+  const Vec3 top = mean(-0.72f, 1.05f) - mean(0.72f, 1.05f), bottom = mean(-0.72f, -1.05f) - mean(0.72f, -1.05f);
+  EXPECT_LT(glm::length(top), 1.0f) << top.r << " " << top.g << " " << top.b;
+  EXPECT_GT(glm::length(bottom), 10.0f) << bottom.r << " " << bottom.g << " " << bottom.b;
+  // RGB cannot tell them apart: as RGB colors (their colors under D65) they are one.
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(scene.objects[0].material.diffuse[c], scene.objects[1].material.diffuse[c], 1e-4f) << c;
 }
 
 }  // namespace

@@ -59,8 +59,17 @@ set(module_flags --bind -sMODULARIZE=1 -sEXPORT_NAME=createGlint -sALLOW_MEMORY_
 add_executable(glint_explorer bindings.cpp session.cpp probe.cpp)
 target_include_directories(glint_explorer PRIVATE ${root}/src)
 target_link_libraries(glint_explorer PRIVATE glint_core)
+# The CIE tables of spectral color: colord-data's files, embedded where the
+# library looks for them (Node reads the real ones).
+set(colord /usr/share/colord)
+foreach(f cmf/CIE1931-2deg-XYZ.cmf illuminant ref/CIE-TCS.sp)
+  if(NOT EXISTS ${colord}/${f})
+    message(FATAL_ERROR "${colord}/${f} is missing: install Debian's colord-data")
+  endif()
+  list(APPEND colord_files "SHELL:--embed-file ${colord}/${f}@${colord}/${f}")
+endforeach()
 target_link_options(glint_explorer PRIVATE ${module_flags} -sENVIRONMENT=worker -sSINGLE_FILE=1
-  -sFILESYSTEM=1 -sEXPORTED_RUNTIME_METHODS=FS)
+  -sFILESYSTEM=1 -sEXPORTED_RUNTIME_METHODS=FS ${colord_files})
 set_target_properties(glint_explorer PROPERTIES SUFFIX .js OUTPUT_NAME glint)
 add_executable(glint_explorer_node bindings.cpp session.cpp probe.cpp)
 target_include_directories(glint_explorer_node PRIVATE ${root}/src)

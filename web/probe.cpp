@@ -147,9 +147,18 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
   const Mesh& mesh = *object.mesh;
   const Mat4 eye_from_object = eye_from_world(scene.camera) * world_from_object(object.transform);
   const Mat3 normals = normal_matrix(eye_from_object);
-  const std::vector<Light> lights = eye_space_lights(scene);
   const bool back = !hit->front && scene.light_model.two_sided;
-  const Material& m = back ? object.back_material : object.material;
+  std::vector<Light> lights = eye_space_lights(scene);
+  Material m = back ? object.back_material : object.material;
+  // In spectral color, the RGB material and lights that hold the spectral
+  // integrals, as the renderer lights them (glint::spectral_lighting).
+  Scene lit_scene;
+  lit_scene.model = scene.model;
+  lit_scene.light_model = scene.light_model;
+  if (scene.color == ColorMode::spectral) {
+    SpectralLighting lit = spectral_lighting(m, lights, scene.light_model);
+    m = lit.material, lights = std::move(lit.lights), lit_scene.light_model = lit.light_model;
+  }
   const float side = back ? -1.0f : 1.0f;
   out["object"] = hit->object;
   out["triangle"] = hit->triangle;
@@ -170,7 +179,7 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
     const Vec3 face = normals * glm::cross(o1 - o0, o2 - o0);
     const Vec3 normal = glm::length(face) > 0.0f ? face / glm::length(face) : Vec3(0.0f, 0.0f, 1.0f);
     const Vec3 centroid = Vec3(eye_from_object * Vec4((o0 + o1 + o2) / 3.0f, 1.0f));
-    out["face"] = point_at(scene, lights, m, centroid, side * normal);
+    out["face"] = point_at(lit_scene, lights, m, centroid, side * normal);
     out.update(out["face"]);  // its variables at the top level too
   } else if (scene.shading == Shading::gouraud) {
     // Each corner's clamped colors, primary and secondary interpolated apart
@@ -178,8 +187,8 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
     Json corners = Json::array();
     LitColor at_pixel{Color(0.0f), Vec3(0.0f)};
     for (int k = 0; k < 3; ++k) {
-      corners.push_back(point_at(scene, lights, m, p[k], side * n[k]));
-      const LitColor lit = shade(scene.model, m, lights, scene.light_model, p[k], side * n[k]);
+      corners.push_back(point_at(lit_scene, lights, m, p[k], side * n[k]));
+      const LitColor lit = shade(scene.model, m, lights, lit_scene.light_model, p[k], side * n[k]);
       at_pixel.primary += w[k] * lit.primary;
       at_pixel.secondary += w[k] * lit.secondary;
     }
@@ -190,7 +199,7 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
     const Vec3 interpolated = w.x * n[0] + w.y * n[1] + w.z * n[2];
     const float len = glm::length(interpolated);
     const Vec3 normal = side * (len > 0.0f ? interpolated / len : interpolated);
-    out["point"] = point_at(scene, lights, m, position, normal);
+    out["point"] = point_at(lit_scene, lights, m, position, normal);
     out.update(out["point"]);  // its variables at the top level too
   }
   return out;

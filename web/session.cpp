@@ -79,6 +79,7 @@ Json scene_values(const glint::Scene& s) {
           {"camera", camera},
           {"model", std::string(glint::to_string(s.model))},
           {"shading", std::string(glint::to_string(s.shading))},
+          {"color", std::string(glint::to_string(s.color))},
           {"lightModel",
            {{"ambient", color(lm.ambient)},
             {"localViewer", lm.local_viewer},

@@ -3,10 +3,10 @@
 
 #include "glint/error.hpp"
 
+#include <fast_float/fast_float.h>
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -50,7 +50,7 @@ std::string read_file(const std::filesystem::path& path) {
 
 bool parse_float(std::string_view token, float& out) {
   double v = 0;
-  const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+  const auto [end, ec] = fast_float::from_chars(token.data(), token.data() + token.size(), v);
   if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(v) || std::fabs(v) > 3.0e38)
     return false;
   out = static_cast<float>(v);
@@ -133,6 +133,8 @@ SpectralFile parse_spectral_file(const std::string& text, const std::string& fil
       if (out.sets.size() > 10000) fail("more than 10000 sets");
       continue;
     }
+    const bool header = t[0] == "SPECTRAL_START_NM" || t[0] == "SPECTRAL_END_NM" || t[0] == "SPECTRAL_BANDS";
+    if (header && !out.sets.empty()) fail(std::string(t[0]) + " after the data: every set has one grid");
     const auto number = [&](float& into) {
       if (t.size() < 2 || !parse_float(t[1], into)) fail(std::string(t[0]) + " needs a number");
     };

@@ -5,6 +5,7 @@
 #include "glint/render.hpp"
 
 #include "session.hpp"
+#include "spectral/cie_files.hpp"
 
 #include "../scratch.hpp"
 
@@ -149,6 +150,23 @@ inline void explorer_one(const std::uint8_t* data, std::size_t size) {
   }
   (void)s.scene();
   (void)s.values();
+}
+
+// colord-data's spectral files (CGATS text) through their reader; every set
+// read must have the file's band count and a spectrum that can be sampled.
+inline void spectral_one(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const spectral_io::SpectralFile f = spectral_io::parse_spectral_file(text, "fuzz.sp");
+    if (f.sets.empty() || f.names.size() != f.sets.size()) std::abort();
+    for (std::size_t i = 0; i < f.sets.size(); ++i) {
+      if (f.sets[i].size() != f.sets[0].size()) std::abort();
+      const Spectrum s = f.spectrum(i);
+      for (float nm = 300.0f; nm <= 900.0f; nm += 50.0f) (void)s.at(nm);
+    }
+  } catch (const InputError& e) {
+    (void)e.describe();
+  }
 }
 
 }  // namespace glint::fuzz

@@ -269,6 +269,7 @@
     bound.scene.height = v.height;
     bound.scene.model = v.model;
     bound.scene.shading = v.shading;
+    bound.scene.color = v.color;
     bound.scene.background = rgb(v.background);
     Object.assign(bound.lightModel, v.lightModel, { ambient: rgb(v.lightModel.ambient) });
     Object.assign(bound.camera, {
@@ -346,6 +347,8 @@
     sceneFolder.add(bound.scene, 'model', ['emissive', 'ambient', 'lambert', 'blinn-phong', 'phong'])
       .onChange((x) => change('model', x));
     sceneFolder.add(bound.scene, 'shading', ['flat', 'gouraud', 'phong', 'normals']).onChange((x) => change('shading', x));
+    sceneFolder.add(bound.scene, 'color', ['rgb', 'spectral']).name('color (per channel or wavelength)')
+      .onChange((x) => change('color', x));
     sceneFolder.addColor(bound.scene, 'background').onChange((x) => change('background', x.map(round)));
 
     const viewFolder = gui.addFolder('View');

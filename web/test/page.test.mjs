@@ -95,6 +95,18 @@ test('changes through the controls, then the exported JSON renders the same pixe
     nativeRgb(await page.evaluate(() => window.glint.scene()), path.join(dir, 'web/scenes'), 'changed'));
 });
 
+test('spectral color from the panel renders as glint render renders the exported JSON', async () => {
+  await (await (await control('Scene', 'color (per channel or wavelength)')).$('select')).select('spectral');
+  await page.waitForFunction(() => JSON.parse(window.glint.scene()).color === 'spectral');
+  await page.evaluate(() => window.glint.set('lights[0].diffuse', 'spectrum:F2'));
+  await settle();
+  const text = await page.evaluate(() => window.glint.scene());
+  assert.equal(JSON.parse(text).lights[0].diffuse, 'spectrum:F2');
+  assertSamePixels('default, spectral', await canvasRgb(page), nativeRgb(text, path.join(dir, 'web/scenes'), 'spectral'));
+  await page.evaluate(() => window.glint.set('color', 'rgb').then(() => window.glint.set('lights[0].diffuse', [0.8, 0.8, 0.8])));
+  await settle();
+});
+
 test('set() takes -D paths and resizes the canvas', async () => {
   await page.evaluate(async () => {
     await window.glint.set('width', 640);
