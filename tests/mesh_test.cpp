@@ -138,6 +138,108 @@ TEST_F(Obj, ErrorsNameFileAndLine) {
   }
 }
 
+// A polygon's corners as one OBJ face.
+std::string polygon_obj(const std::vector<Vec3>& corners) {
+  std::string text, face = "f";
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    text += "v " + std::to_string(corners[i].x) + " " + std::to_string(corners[i].y) + " " +
+            std::to_string(corners[i].z) + "\n";
+    face += " " + std::to_string(i + 1);
+  }
+  return text + face + "\n";
+}
+
+// Twice the signed area of a triangle in the xy plane.
+float area2(Vec3 a, Vec3 b, Vec3 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+bool inside_polygon(const std::vector<Vec3>& poly, Vec3 p) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+TEST_F(Obj, ConcaveFacesAreCutByEarClippingInTheirPlane) {
+  std::vector<std::pair<std::string, std::vector<Vec3>>> shapes;
+  // A ring with a notch cut out of it (a C): the outer arc, then the inner one back.
+  std::vector<Vec3> ring;
+  for (int k = 0; k <= 20; ++k) {
+    const float a = 0.4f + 5.5f * float(k) / 20.0f;
+    ring.emplace_back(2.0f * std::cos(a), 2.0f * std::sin(a), 0.0f);
+  }
+  for (int k = 20; k >= 0; --k) {
+    const float a = 0.4f + 5.5f * float(k) / 20.0f;
+    ring.emplace_back(1.2f * std::cos(a), 1.2f * std::sin(a), 0.0f);
+  }
+  shapes.emplace_back("ring", ring);
+  shapes.emplace_back("L", std::vector<Vec3>{{0, 0, 0}, {3, 0, 0}, {3, 1, 0}, {1, 1, 0}, {1, 3, 0}, {0, 3, 0}});
+  std::vector<Vec3> star, bent_star;
+  for (int k = 0; k < 10; ++k) {
+    const float a = float(k) * std::numbers::pi_v<float> / 5.0f, r = k % 2 ? 0.8f : 2.0f;
+    star.emplace_back(r * std::cos(a), r * std::sin(a), 0.0f);
+    bent_star.emplace_back(r * std::cos(a), r * std::sin(a), k % 3 == 0 ? 0.15f : -0.1f);  // not planar
+  }
+  shapes.emplace_back("star", star);
+  shapes.emplace_back("bent star", bent_star);
+  for (const auto& [name, poly] : shapes) {
+    SCOPED_TRACE(name);
+    const Mesh m = load_obj(write("p.obj", polygon_obj(poly)));
+    ASSERT_EQ(m.triangle_count(), poly.size() - 2);
+    float polygon_area = 0, triangles_area = 0;
+    for (std::size_t i = 0; i < poly.size(); ++i)
+      polygon_area += area2({0, 0, 0}, poly[i], poly[(i + 1) % poly.size()]);
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const Vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]],
+                 c = m.positions[m.indices[3 * t + 2]];
+      const float twice = area2(a, b, c);
+      EXPECT_GE(twice, 0.0f) << "triangle " << t << " winds against the face";
+      triangles_area += std::fabs(twice);
+      EXPECT_TRUE(inside_polygon(poly, (a + b + c) / 3.0f)) << "triangle " << t << " lies outside the face";
+    }
+    // Covering the face once: no triangle outside it, none over another.
+    EXPECT_NEAR(triangles_area, polygon_area, 1e-3f * polygon_area);
+  }
+  // Convex faces keep the fan around their first corner.
+  std::vector<Vec3> pentagon;
+  for (int k = 0; k < 5; ++k) pentagon.emplace_back(std::cos(float(k) * 1.2566f), std::sin(float(k) * 1.2566f), 0.0f);
+  const Mesh m = load_obj(write("c.obj", polygon_obj(pentagon)));
+  EXPECT_EQ(m.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 3, 4}));
+}
+
+TEST_F(Obj, LenientWhereRealFilesNeedItStrictWhereBroken) {
+  // A bare `s` changes nothing (as tinyobjloader and assimp read it).
+  Warnings warnings;
+  const Mesh bare = load_obj(write("s.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\ns\nf 1 2 3\n"), &warnings);
+  EXPECT_EQ(bare.triangle_count(), 1u);
+  EXPECT_TRUE(warnings.empty());
+  // `usemtl` with no name: the default material, with a warning.
+  std::ofstream(dir / "m.mtl") << "newmtl red\nKd 1 0 0\n";
+  const Mesh none = load_obj(write("u.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl\nf 1 2 3\n"), &warnings);
+  EXPECT_FALSE(none.material.has_value());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("u.obj: line 5: 'usemtl' without a name; the faces after it get the default material"),
+            std::string::npos)
+      << warnings[0];
+  // UTF-8's byte order mark is skipped.
+  EXPECT_EQ(load_obj(write("b.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).triangle_count(), 1u);
+  // Nothing to draw, or no text at all: errors naming the file and why.
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\n").find("bad.obj: nothing to draw: the OBJ file has no faces"),
+            std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nl 1 2\np 1\n").find("no faces, only lines and points (2 l and p statements)"),
+            std::string::npos);
+  EXPECT_NE(error_of("").find("nothing to draw"), std::string::npos);
+  EXPECT_NE(error_of(std::string("\xFF\xFEv\0 \0", 6)).find("bad.obj: the file is UTF-16 (little-endian) text"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string("\xFE\xFF\0v", 4)).find("UTF-16 (big-endian)"), std::string::npos);
+  EXPECT_NE(error_of(std::string("\xFF\xFE\0\0v\0\0\0", 8)).find("UTF-32 (little-endian)"), std::string::npos);
+  EXPECT_NE(
+      error_of(std::string("v 0 0 0\nv 1 \0 0\n", 17)).find("bad.obj:2:5: a NUL byte: this is not a text OBJ file"),
+      std::string::npos)
+      << error_of(std::string("v 0 0 0\nv 1 \0 0\n", 17));
+}
+
 TEST_F(Obj, NonFiniteNumbersAreCountedInAWarning) {
   Warnings warnings;
   const Mesh m = load_obj(write("n.obj", "v 0 0 0\nv 1 0 0\nv nan 1 inf\nv 0 -inf 0\nf 1 2 3\nf 1 2 4\n"), &warnings);
@@ -219,6 +321,9 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
       {"bad number late", grid_obj(plain, {{0.9, "v 1 2 x"}})},
       {"two errors", grid_obj(plain, {{0.3, "f 1 2"}, {0.9, "v 1 2 x"}})},
       {"zero index late", grid_obj(plain, {{0.8, "f 0 1 2"}})},
+      {"concave late", grid_obj(plain, {{0.6, "f 1 3 2 152 151"}, {0.8, "f -1 -4 -2 -3"}})},
+      {"bare s and nameless usemtl late", grid_obj(plain, {{0.5, "s"}, {0.7, "usemtl"}})},
+      {"nul late", grid_obj(plain, {{0.9, std::string("v 1 2\0", 6)}})},
       {"crlf",
        [&] {
          std::string text = grid_obj(paired), out;

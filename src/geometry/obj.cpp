@@ -13,12 +13,14 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <climits>
 #include <cmath>
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -49,6 +51,9 @@ class ObjParser {
     if (part.need_positions > positions.size() || part.need_normals > normals.size() || part.need_texcoords > texcoords)
       return false;
     const std::size_t faces = part.corner_position.size() / 3;
+    const std::size_t base = corner_position.size() / 3;
+    for (const Polygon& q : part.polygons) polygons.push_back({q.first_triangle + base, q.corners});
+    not_drawn += part.not_drawn;
     positions.insert(positions.end(), part.positions.begin(), part.positions.end());
     normals.insert(normals.end(), part.normals.begin(), part.normals.end());
     texcoords += part.texcoords;
@@ -115,6 +120,17 @@ class ObjParser {
   std::vector<std::string> mtllibs;
   std::string first_material;  // the usemtl in force at the first face
   std::string current_material;
+  // Faces of more than three corners, first laid out as a fan around their
+  // first corner: the fan's first triangle and the corner count. Those that
+  // are not convex are cut again by ear clipping once every position is known.
+  struct Polygon {
+    std::size_t first_triangle;
+    std::size_t corners;
+  };
+  std::vector<Polygon> polygons;
+  std::size_t not_drawn = 0;  // `l` and `p` statements: lines and points, which glint does not draw
+  Warnings notes;             // what the file does that is read leniently, by line
+  int lines() const noexcept { return line_; }
 
  private:
   [[noreturn]] void fail(std::size_t at, const std::string& what) const {
@@ -223,6 +239,7 @@ class ObjParser {
       ++corners;
     }
     if (corners < 3) fail(kind_at, "a face needs at least 3 vertices, found " + std::to_string(corners));
+    if (corners > 3) polygons.push_back({corner_position.size() / 3 - std::size_t(corners - 2), std::size_t(corners)});
     if (first_material.empty() && !current_material.empty()) first_material = current_material;
   }
 
@@ -242,9 +259,13 @@ class ObjParser {
       face(pos, end, kind_at);
     } else if (speculative_ && (kind == "s" || kind == "mtllib" || kind == "usemtl")) {
       throw Speculation{};  // state that the parts in front decide
+    } else if (kind == "l" || kind == "p") {
+      ++not_drawn;
     } else if (kind == "s") {
       std::string_view value;
-      if (!token(pos, end, value)) fail(kind_at, "'s' needs a smoothing group (a number or off)");
+      // A bare `s`: tinyobjloader skips it and assimp ignores smoothing
+      // groups altogether; here too it changes nothing.
+      if (!token(pos, end, value)) return;
       if (!has_groups) face_groups.assign(corner_position.size() / 3, 0);  // faces so far: no group
       has_groups = true;
       if (value == "off") {
@@ -260,13 +281,19 @@ class ObjParser {
       std::size_t stop = end;
       while (stop > pos && is_space(text_[stop - 1])) --stop;
       const std::string name(text_.substr(pos, stop - pos));
+      if (name.empty() && kind == "usemtl") {
+        notes.push_back("line " + std::to_string(line_) +
+                        ": 'usemtl' without a name; the faces after it get the default material");
+        current_material.clear();
+        return;
+      }
       if (name.empty()) fail(kind_at, "'" + std::string(kind) + "' needs a name");
       if (kind == "mtllib")
         mtllibs.push_back(name);
       else
         current_material = name;
     }
-    // o, g, s, l, p and the rest carry nothing glint draws.
+    // o, g and the rest carry nothing glint draws.
   }
 
   std::string_view text_;  // the lines being parsed
@@ -322,6 +349,99 @@ void parse_block(ObjParser& parser, const std::string& file, std::string_view te
     if (failed[k] || !parser.join(ahead[k])) parser.parse(pieces[k + 1]);
 }
 
+// A polygon laid out as a fan (ObjParser::Polygon) cut again by ear clipping
+// in its plane (Newell's normal), unless it is convex there: then the fan
+// stays. Either way it is n - 2 triangles in the polygon's winding, so the
+// triangles after it keep their places.
+void triangulate(ObjParser& parser, const ObjParser::Polygon& q) {
+  constexpr std::size_t most = 8192;  // ear clipping is O(n^2): larger polygons keep their fan
+  const std::size_t n = q.corners;
+  if (n > most) {
+    parser.notes.push_back("a face of " + std::to_string(n) + " corners is cut as a fan, not checked for concavity");
+    return;
+  }
+  std::uint32_t* tri = &parser.corner_position[3 * q.first_triangle];
+  std::int32_t* tri_n = parser.paired ? nullptr : &parser.corner_normal[3 * q.first_triangle];
+  std::vector<std::uint32_t> p(n);
+  std::vector<std::int32_t> nrm(tri_n ? n : 0);
+  p[0] = tri[0], p[1] = tri[1];
+  for (std::size_t k = 0; k + 2 < n; ++k) p[k + 2] = tri[3 * k + 2];
+  if (tri_n) {
+    nrm[0] = tri_n[0], nrm[1] = tri_n[1];
+    for (std::size_t k = 0; k + 2 < n; ++k) nrm[k + 2] = tri_n[3 * k + 2];
+  }
+  // Newell's normal, then the corners in a 2D basis of its plane, where the
+  // polygon winds counter-clockwise.
+  glm::dvec3 normal(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 a(parser.positions[p[i]]), b(parser.positions[p[(i + 1) % n]]);
+    normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+  }
+  const double len = glm::length(normal);
+  if (!(len > 0.0) || !std::isfinite(len)) return;  // degenerate: the fan is as good as any
+  normal /= len;
+  const glm::dvec3 u = glm::normalize(std::fabs(normal.x) < 0.9 ? glm::cross(normal, glm::dvec3(1, 0, 0))
+                                                                : glm::cross(normal, glm::dvec3(0, 1, 0)));
+  const glm::dvec3 v = glm::cross(normal, u);
+  std::vector<glm::dvec2> at(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 x(parser.positions[p[i]]);
+    at[i] = {glm::dot(x, u), glm::dot(x, v)};
+  }
+  const auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
+    const glm::dvec2 e = at[b] - at[a], f = at[c] - at[b];
+    return e.x * f.y - e.y * f.x;
+  };
+  bool convex = true;
+  for (std::size_t i = 0; i < n && convex; ++i) convex = turn(i, (i + 1) % n, (i + 2) % n) >= 0.0;
+  if (convex) return;
+
+  // Ear clipping: a convex corner whose triangle holds no other corner is cut
+  // off, until a triangle is left.
+  std::vector<std::size_t> ring(n);
+  for (std::size_t i = 0; i < n; ++i) ring[i] = i;
+  const auto inside = [&](std::size_t a, std::size_t b, std::size_t c, std::size_t x) {
+    if (at[x] == at[a] || at[x] == at[b] || at[x] == at[c]) return false;
+    const auto side = [&](std::size_t i, std::size_t j) {
+      const glm::dvec2 e = at[j] - at[i], f = at[x] - at[i];
+      return e.x * f.y - e.y * f.x;
+    };
+    return side(a, b) >= 0.0 && side(b, c) >= 0.0 && side(c, a) >= 0.0;
+  };
+  std::vector<std::array<std::size_t, 3>> out;
+  out.reserve(n - 2);
+  std::size_t i = 0;
+  while (ring.size() > 3) {
+    const std::size_t m = ring.size();
+    std::size_t ear = m, best = 0;
+    double best_turn = -std::numeric_limits<double>::infinity();
+    for (std::size_t step = 0; step < m; ++step) {
+      const std::size_t k = (i + step) % m;
+      const std::size_t a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
+      const double t = turn(a, b, c);
+      if (t > best_turn) best_turn = t, best = k;
+      if (!(t > 0.0)) continue;
+      bool empty = true;
+      for (std::size_t r = 0; r < m && empty; ++r)
+        if (r != k && r != (k + m - 1) % m && r != (k + 1) % m) empty = !inside(a, b, c, ring[r]);
+      if (empty) {
+        ear = k;
+        break;
+      }
+    }
+    if (ear == m) ear = best;  // no clean ear (a self-crossing or degenerate polygon): the most convex corner
+    out.push_back({ring[(ear + m - 1) % m], ring[ear], ring[(ear + 1) % m]});
+    ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(ear));
+    i = ear == 0 ? ring.size() - 1 : ear - 1;
+  }
+  out.push_back({ring[0], ring[1], ring[2]});
+  for (std::size_t t = 0; t < out.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      tri[3 * t + k] = p[out[t][k]];
+      if (tri_n) tri_n[3 * t + k] = nrm[out[t][k]];
+    }
+}
+
 Material material_from_mtl(const tinyobj::material_t& m) {
   Material mat;
   mat.emission = {m.emission[0], m.emission[1], m.emission[2], 1.0f};
@@ -354,6 +474,19 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
   return std::nullopt;
 }
 
+// Text that is no OBJ: UTF-16 or UTF-32 (by their byte order marks).
+void check_text_start(const char* data, std::size_t size, const std::string& file) {
+  const auto starts = [&](const char* mark, std::size_t n) { return size >= n && std::memcmp(data, mark, n) == 0; };
+  const char* what = starts("\xFF\xFE\x00\x00", 4)   ? "UTF-32 (little-endian)"
+                     : starts("\x00\x00\xFE\xFF", 4) ? "UTF-32 (big-endian)"
+                     : starts("\xFF\xFE", 2)         ? "UTF-16 (little-endian)"
+                     : starts("\xFE\xFF", 2)         ? "UTF-16 (big-endian)"
+                                                     : nullptr;
+  if (what)
+    throw InputError(file, std::string("the file is ") + what +
+                               " text (by its byte order mark); OBJ files are read as ASCII or UTF-8");
+}
+
 }  // namespace
 
 Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t max_bytes,
@@ -369,11 +502,28 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   reserve_huge(buffer, std::clamp<std::size_t>(static_cast<std::size_t>(in.size()) + 1, 4096, block));
   buffer.resize(buffer.capacity());
   std::size_t kept = 0;  // bytes of an unfinished line carried to the next block
+  bool first = true;
   for (;;) {
     if (kept == buffer.size()) buffer.resize(buffer.size() * 2);  // a very long line
     const std::ptrdiff_t got = in.read(buffer.data() + kept, buffer.size() - kept);
     if (got < 0) throw InputError(file, "cannot read file");
-    const std::size_t have = kept + static_cast<std::size_t>(got);
+    std::size_t have = kept + static_cast<std::size_t>(got);
+    if (first) {
+      first = false;
+      check_text_start(buffer.data(), have, file);
+      if (have >= 3 && std::memcmp(buffer.data(), "\xEF\xBB\xBF", 3) == 0) {  // UTF-8's byte order mark
+        std::memmove(buffer.data(), buffer.data() + 3, have - 3);
+        have -= 3;
+      }
+    }
+    if (const void* nul = std::memchr(buffer.data() + kept, 0, have - kept)) {
+      const std::string_view before(buffer.data(),
+                                    static_cast<std::size_t>(static_cast<const char*>(nul) - buffer.data()));
+      const std::size_t line_start = before.rfind('\n') == std::string_view::npos ? 0 : before.rfind('\n') + 1;
+      throw InputError(file, "a NUL byte: this is not a text OBJ file",
+                       parser.lines() + 1 + static_cast<int>(std::count(before.begin(), before.end(), '\n')),
+                       static_cast<int>(before.size() - line_start) + 1);
+    }
     if (got == 0) {
       if (have > 0) parse_block(parser, file, std::string_view(buffer.data(), have));
       break;
@@ -391,6 +541,14 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     kept = have - (last_newline + 1);
     std::memmove(buffer.data(), buffer.data() + last_newline + 1, kept);
   }
+  for (const ObjParser::Polygon& q : parser.polygons) triangulate(parser, q);
+  if (parser.corner_position.empty())
+    throw InputError(file, parser.not_drawn > 0 ? "nothing to draw: no faces, only lines and points (" +
+                                                      std::to_string(parser.not_drawn) +
+                                                      " l and p statements), which glint does not draw"
+                                                : "nothing to draw: the OBJ file has no faces");
+  if (warnings)
+    for (const std::string& note : parser.notes) warnings->push_back(file + ": " + note);
   Mesh mesh;
   const std::size_t corners = parser.corner_position.size();
   if (parser.all_normals && parser.paired && corners > 0) {
@@ -449,7 +607,6 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   release_unused(mesh.indices);
   if (!parser.first_material.empty())
     mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);
-  if (mesh.indices.empty() && warnings) warnings->push_back(file + ": the OBJ file has no faces");
   if (parser.non_finite && warnings)
     warnings->push_back(file + ": " + std::to_string(parser.non_finite) +
                         " NaN or infinite numbers; triangles with such vertices are not drawn");
