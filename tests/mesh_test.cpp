@@ -208,6 +208,53 @@ TEST_F(Obj, ConcaveFacesAreCutByEarClippingInTheirPlane) {
   EXPECT_EQ(m.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 3, 4}));
 }
 
+TEST_F(Obj, EachUsemtlRunHasItsMaterialAndItsOwnVertices) {
+  std::ofstream(dir / "m.mtl") << "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\nKs 0.5 0.5 0.5\nNs 20\n";
+  // A strip of four quads sharing edges: red, blue, red again, then a name no library has.
+  std::string text = "mtllib m.mtl\nusemtl blue\n";
+  for (int i = 0; i <= 4; ++i) text += "v " + std::to_string(i) + " 0 0\nv " + std::to_string(i) + " 1 0\n";
+  const auto quad = [](int i) {
+    return "f " + std::to_string(2 * i + 1) + " " + std::to_string(2 * i + 3) + " " + std::to_string(2 * i + 4) + " " +
+           std::to_string(2 * i + 2) + "\n";
+  };
+  text += "usemtl red\n" + quad(0) + "usemtl red\nusemtl blue\n" + quad(1) + "usemtl red\n" + quad(2) +
+          "usemtl nowhere\n" + quad(3) + "usemtl blue\n";
+  Warnings warnings;
+  const Mesh m = load_obj(write("runs.obj", text), &warnings);
+  ASSERT_EQ(m.runs.size(), 4u);  // the usemtl before any face and the one after the last start no run
+  EXPECT_EQ(m.runs[0].name, "red");
+  EXPECT_EQ(m.runs[1].name, "blue");
+  EXPECT_EQ(m.runs[2].name, "red");
+  EXPECT_EQ(m.runs[3].name, "nowhere");
+  ASSERT_TRUE(m.runs[0].material && m.runs[1].material && m.runs[2].material);
+  EXPECT_EQ(m.runs[0].material->diffuse, Color(1, 0, 0, 1));
+  EXPECT_EQ(m.runs[1].material->diffuse, Color(0, 0, 1, 1));
+  EXPECT_EQ(m.runs[1].material->shininess, 20.0f);
+  EXPECT_FALSE(m.runs[3].material.has_value());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("material 'nowhere' is not in its material libraries"), std::string::npos);
+  EXPECT_EQ(m.material->diffuse, Color(1, 0, 0, 1));  // the first used, as before
+  // Each run's triangles in file order, using only the run's own vertices:
+  // copies where runs share an edge, as each draw call lights its own.
+  ASSERT_EQ(m.triangle_count(), 8u);
+  for (std::size_t r = 0; r < m.runs.size(); ++r) {
+    EXPECT_EQ(m.runs[r].first_triangle, 2 * r);
+    const std::size_t lo = m.runs[r].first_vertex,
+                      hi = r + 1 < m.runs.size() ? m.runs[r + 1].first_vertex : m.positions.size();
+    EXPECT_EQ(hi - lo, 4u);
+    for (std::size_t c = 6 * r; c < 6 * r + 6; ++c) {
+      EXPECT_GE(m.indices[c], lo);
+      EXPECT_LT(m.indices[c], hi);
+    }
+    EXPECT_EQ(m.positions[m.indices[6 * r]], Vec3(float(r), 0, 0));
+  }
+  EXPECT_EQ(m.normals.size(), m.positions.size());
+  // One material throughout: no runs, nothing copied.
+  const Mesh one = load_obj(write("one.obj", "mtllib m.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+  EXPECT_TRUE(one.runs.empty());
+  EXPECT_EQ(one.positions.size(), 3u);
+}
+
 TEST_F(Obj, LenientWhereRealFilesNeedItStrictWhereBroken) {
   // A bare `s` changes nothing (as tinyobjloader and assimp read it).
   Warnings warnings;
@@ -303,7 +350,7 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
     for (const int v : {a, b, c}) out += " " + std::to_string(v) + "/" + std::to_string(v) + "/" + std::to_string(v);
     return out;
   };
-  std::ofstream(dir / "m.mtl") << "newmtl red\nKd 1 0 0\n";
+  std::ofstream(dir / "m.mtl") << "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n";
   const std::vector<std::pair<std::string, std::string>> files = {
       {"paired", grid_obj(paired)},
       {"plain", grid_obj(plain)},
@@ -312,6 +359,10 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
       {"no normals late", grid_obj(paired, {{0.7, "f 1 2 3"}})},
       {"groups late", grid_obj(plain, {{0.4, "s 1"}, {0.9, "s off"}})},
       {"material late", grid_obj(plain, {{0.1, "mtllib m.mtl"}, {0.75, "usemtl red"}})},
+      {"material runs",
+       grid_obj(
+           plain,
+           {{0.1, "mtllib m.mtl"}, {0.2, "usemtl red"}, {0.5, "usemtl blue"}, {0.55, "usemtl red"}, {0.9, "usemtl"}})},
       {"negative late", grid_obj(plain, {{0.85, "f -1 -2 -3"}})},
       {"comments and names", grid_obj(plain, {{0.3, "g part # named"}, {0.6, "   # indented"}, {0.9, "l 1 2"}})},
       {"non-finite late", grid_obj(plain, {{0.8, "v nan 0 inf"}})},
@@ -374,6 +425,12 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
       EXPECT_EQ(0, std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)));
       EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)));
       EXPECT_EQ(a.material.has_value(), b.material.has_value());
+      ASSERT_EQ(a.runs.size(), b.runs.size());
+      for (std::size_t r = 0; r < a.runs.size(); ++r) {
+        EXPECT_EQ(a.runs[r].first_triangle, b.runs[r].first_triangle);
+        EXPECT_EQ(a.runs[r].first_vertex, b.runs[r].first_vertex);
+        EXPECT_EQ(a.runs[r].name, b.runs[r].name);
+      }
     }
   }
   // Where they are errors, the errors name the line in question.

@@ -99,6 +99,23 @@ struct BadCase {
   const char* words;  // expected part of the message
 };
 
+TEST(Scene, UsemtlRunsGetTheirMaterialsUnlessTheObjectNamesOne) {
+  const Scene s = parse(R"({"objects": [{"mesh": "meshes/materials.obj"},
+    {"mesh": "meshes/materials.obj", "backMaterial": {"diffuse": [1, 1, 0]}},
+    {"mesh": "meshes/materials.obj", "material": {"diffuse": [0, 1, 1]}}]})");
+  const Mesh& mesh = *s.objects[0].mesh;
+  ASSERT_EQ(mesh.runs.size(), 9u);
+  ASSERT_EQ(s.objects[0].run_materials.size(), 9u);
+  EXPECT_EQ(s.objects[0].material_of(0, false).diffuse, Color(0.8f, 0.1f, 0.1f, 1.0f));  // red
+  EXPECT_EQ(s.objects[0].material_of(2, false).diffuse, Color(0.1f, 0.2f, 0.8f, 1.0f));  // blue
+  EXPECT_EQ(s.objects[0].material_of(4, false).diffuse, Material{}.diffuse);             // in no library: GL's default
+  EXPECT_EQ(s.objects[0].material_of(2, true).diffuse, s.objects[0].material_of(2, false).diffuse);
+  EXPECT_EQ(s.objects[1].material_of(2, true).diffuse, Color(1, 1, 0, 1));  // backMaterial for every run's back
+  EXPECT_EQ(s.objects[1].material_of(2, false).diffuse, Color(0.1f, 0.2f, 0.8f, 1.0f));
+  EXPECT_TRUE(s.objects[2].run_materials.empty());  // the object's material over all of them
+  EXPECT_EQ(s.objects[2].material_of(5, false).diffuse, Color(0, 1, 1, 1));
+}
+
 TEST(Scene, EveryBadValueNamesItsPath) {
   const BadCase cases[] = {
       {R"("width": 0,)", "at width", "must be in [1"},

@@ -107,6 +107,21 @@ TEST(Terms, SumToTheUnclampedRender) {
       }
 }
 
+TEST(Terms, SplitEveryUsemtlRunsMaterial) {
+  const Scene scene =
+      load_scene(std::filesystem::path(GLINT_SOURCE_DIR) / "tests" / "conformance" / "usemtl-phong.json");
+  for (Shading s : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    SCOPED_TRACE(to_string(s));
+    RenderOptions o;
+    o.shading = s;
+    const TermRenders t = render_terms(scene, o);
+    EXPECT_LT(largest_difference(t.sum, render_unclamped(scene, o)), 2e-6f);
+    float top = 0;  // the green run's emission reaches the emission term
+    for (float v : t.terms[0].rgb) top = std::max(top, v);
+    EXPECT_GT(top, 0.0f);
+  }
+}
+
 TEST(Terms, MatchTheirClosedForms) {
   // A plane facing an orthographic camera, lit head-on from a directional
   // light: every pixel of it has N = L = V = (0, 0, 1).

@@ -149,7 +149,10 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
   const Mat3 normals = normal_matrix(eye_from_object);
   const bool back = !hit->front && scene.light_model.two_sided;
   std::vector<Light> lights = eye_space_lights(scene);
-  Material m = back ? object.back_material : object.material;
+  std::size_t run = 0;  // the usemtl run of the triangle, where the object has them
+  if (!object.run_materials.empty())
+    while (run + 1 < mesh.runs.size() && hit->triangle >= mesh.runs[run + 1].first_triangle) ++run;
+  Material m = object.material_of(run, back);
   // In spectral color, the RGB material and lights that hold the spectral
   // integrals, as the renderer lights them (glint::spectral_lighting).
   Scene lit_scene;

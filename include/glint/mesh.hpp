@@ -8,16 +8,29 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace glint {
+
+// A run of triangles one OBJ `usemtl` gives a material: OpenGL draws each
+// run as a draw call of its own, in file order.
+struct MeshRun {
+  std::size_t first_triangle = 0;    // up to the next run's first triangle
+  std::size_t first_vertex = 0;      // its triangles use only vertices from here to the next run's first
+  std::string name;                  // the usemtl name ("" for the default material)
+  std::optional<Material> material;  // from the MTL libraries, when one defines it
+};
 
 // An indexed triangle mesh in object space; normals are per vertex, unit length.
 struct Mesh {
   std::vector<Vec3> positions;         // object-space vertex positions
   std::vector<Vec3> normals;           // one per position
   std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise front faces
-  std::optional<Material> material;    // the OBJ's MTL material, when it has one
+  std::optional<Material> material;    // the OBJ's first MTL material used by a face, when it has one
+  // Two or more runs of faces with their own materials, in file order, from
+  // triangle 0 and vertex 0 on; empty: one material for the whole mesh.
+  std::vector<MeshRun> runs;
 
   std::size_t triangle_count() const noexcept { return indices.size() / 3; }
 };
@@ -34,7 +47,8 @@ struct NormalOptions {
 
 // Loads an OBJ file. `vn` normals are used where every face corner has one;
 // otherwise smooth normals are computed. The first MTL material used by a face
-// becomes `material` (Ke, Ka, Kd, Ks, Ns). Errors name the file and line; a
+// becomes `material` (Ke, Ka, Kd, Ks, Ns); where `usemtl` changes the
+// material, `runs` holds each run's, its vertices apart. Errors name the file and line; a
 // mesh that would take more than max_bytes is refused while it is read.
 // Without `vn` normals, they are made with `normals` (default: area-weighted,
 // smooth) and the file's smoothing groups, when it has `s` statements.

@@ -63,6 +63,16 @@ struct Object {
   Material material;                     // front material
   Material back_material;                // used for back faces with two-sided lighting
   std::vector<TransformStep> transform;  // glTranslate/glRotate/glScale/glMultMatrix, in order
+  // Where the mesh has runs (OBJ usemtl) and the object names no material:
+  // each run's front and back material, one per mesh->runs. Empty: `material`
+  // and `back_material` for every triangle.
+  std::vector<Material> run_materials, run_back_materials;
+
+  // The front or back material of run `run` (0 where the mesh has no runs).
+  const Material& material_of(std::size_t run, bool back) const noexcept {
+    if (run_materials.empty()) return back ? back_material : material;
+    return back ? run_back_materials[run] : run_materials[run];
+  }
 };
 
 // A whole scene, everything a render needs.

@@ -120,6 +120,16 @@ class ObjParser {
   std::vector<std::string> mtllibs;
   std::string first_material;  // the usemtl in force at the first face
   std::string current_material;
+  // Where `usemtl` changed the material: the first triangle after it and the name.
+  std::vector<std::pair<std::size_t, std::string>> run_starts{{0, ""}};
+  void use_material(const std::string& name) {
+    current_material = name;
+    if (run_starts.back().second == name) return;
+    if (run_starts.back().first == corner_position.size() / 3)
+      run_starts.back().second = name;  // no face since the last usemtl
+    else
+      run_starts.emplace_back(corner_position.size() / 3, name);
+  }
   // Faces of more than three corners, first laid out as a fan around their
   // first corner: the fan's first triangle and the corner count. Those that
   // are not convex are cut again by ear clipping once every position is known.
@@ -291,7 +301,7 @@ class ObjParser {
       if (kind == "mtllib")
         mtllibs.push_back(name);
       else
-        current_material = name;
+        use_material(name);
     }
     // o, g and the rest carry nothing glint draws.
   }
@@ -455,6 +465,7 @@ Material material_from_mtl(const tinyobj::material_t& m) {
 // The named material from the OBJ's MTL libraries, if one defines it.
 std::optional<Material> find_material(const std::vector<std::string>& libraries, const std::string& name,
                                       const std::filesystem::path& dir, const std::string& file, Warnings* warnings) {
+  if (name.empty()) return std::nullopt;  // the default material
   for (const std::string& lib : libraries) {
     std::ifstream in(dir / lib);
     if (!in) {
@@ -472,6 +483,45 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
   }
   if (warnings) warnings->push_back(file + ": material '" + name + "' is not in its material libraries");
   return std::nullopt;
+}
+
+// The runs of faces `usemtl` gave materials, each with its vertices apart
+// (copies of those it shares with another run): OpenGL lights a vertex once
+// per draw call that uses it, with that call's material.
+void split_runs(Mesh& mesh, const ObjParser& parser, const std::filesystem::path& dir, const std::string& file,
+                Warnings* warnings) {
+  std::vector<std::pair<std::size_t, std::string>> starts = parser.run_starts;
+  const std::size_t triangles = mesh.triangle_count();
+  while (!starts.empty() && starts.back().first >= triangles) starts.pop_back();  // a usemtl after the last face
+  if (starts.size() < 2) return;
+  std::map<std::string, std::optional<Material>> found;
+  found[parser.first_material] = mesh.material;
+  std::vector<Vec3> positions, normals;
+  positions.reserve(mesh.positions.size()), normals.reserve(mesh.normals.size());
+  std::vector<std::uint32_t> run_of(mesh.positions.size(), UINT32_MAX), local(mesh.positions.size());
+  for (std::size_t r = 0; r < starts.size(); ++r) {
+    MeshRun run;
+    run.first_triangle = starts[r].first;
+    run.first_vertex = positions.size();
+    run.name = starts[r].second;
+    auto [it, inserted] = found.try_emplace(run.name);
+    if (inserted) it->second = find_material(parser.mtllibs, run.name, dir, file, warnings);
+    run.material = it->second;
+    const std::size_t end = r + 1 < starts.size() ? starts[r + 1].first : triangles;
+    for (std::size_t c = 3 * run.first_triangle; c < 3 * end; ++c) {
+      const std::uint32_t v = mesh.indices[c];
+      if (run_of[v] != r) {
+        run_of[v] = static_cast<std::uint32_t>(r);
+        local[v] = static_cast<std::uint32_t>(positions.size());
+        positions.push_back(mesh.positions[v]);
+        normals.push_back(mesh.normals[v]);
+      }
+      mesh.indices[c] = local[v];
+    }
+    mesh.runs.push_back(std::move(run));
+  }
+  mesh.positions = std::move(positions);
+  mesh.normals = std::move(normals);
 }
 
 // Text that is no OBJ: UTF-16 or UTF-32 (by their byte order marks).
@@ -607,6 +657,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
   release_unused(mesh.indices);
   if (!parser.first_material.empty())
     mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);
+  split_runs(mesh, parser, path.parent_path(), file, warnings);
   if (parser.non_finite && warnings)
     warnings->push_back(file + ": " + std::to_string(parser.non_finite) +
                         " NaN or infinite numbers; triangles with such vertices are not drawn");

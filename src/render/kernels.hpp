@@ -73,7 +73,8 @@ constexpr int tile_index(int i, int j) noexcept {
 struct BinnedTriangle {
   std::uint32_t v[3];  // vertices, counter-clockwise in window coordinates
   std::uint32_t info;  // source << 1 | front
-  // The object (gouraud, phong) or the source triangle (flat).
+  // The material slot (gouraud, phong: an object, or one usemtl run of its
+  // mesh) or the source triangle (flat).
   std::uint32_t source() const noexcept { return info >> 1; }
   // Counter-clockwise as given (not flipped).
   bool front() const noexcept { return (info & 1u) != 0; }

@@ -119,16 +119,21 @@ class Pipeline {
   void transform_vertices(std::size_t o, const Mat4& eye_from_object, const Mat3& normals, std::size_t base,
                           std::size_t begin, std::size_t end);
 
-  // What one side of object `o` is lit with: its material and the scene's
-  // lights, or, in spectral color, the RGB material and lights that hold the
-  // spectral integrals (glint::spectral_lighting).
+  // What one side of material slot `slot` (an object, or one run of its
+  // mesh) is lit with: its material and the scene's lights, or, in spectral
+  // color, the RGB material and lights that hold the spectral integrals
+  // (glint::spectral_lighting).
   struct Lighting {
     const Material& material;
     const LightModel& light_model;
     const std::vector<Light>& lights;
     const KernelLights& kernel;
   };
-  Lighting lighting(std::size_t o, bool back) const;
+  Lighting lighting(std::size_t slot, bool back) const;
+  // The material slot of object `o`'s run `run` (0 where its mesh has none).
+  std::uint32_t slot_of(std::size_t o, std::size_t run) const noexcept {
+    return slot_base_[o] + static_cast<std::uint32_t>(run);
+  }
 
   // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
   void light_batch(const Lighting& lit, std::size_t n, const float* px, const float* py, const float* pz,
@@ -149,9 +154,12 @@ class Pipeline {
   // the rasterizer kernel finds them (chunk.clip_base on).
   void gather_clip_vertices();
 
-  // Sets up faces [begin, end) of one object, in order, a batch at a time;
-  // false where it met an index past the mesh's vertices.
+  // Sets up faces [begin, end) of one object, in order, run by run (each
+  // usemtl run is a draw call of its own); false where it met an index past
+  // the mesh's vertices.
   bool setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end);
+  // The same for faces of one run, material slot `slot`, a batch at a time.
+  bool setup_run(Chunk& chunk, std::uint32_t object, std::uint32_t slot, std::size_t begin, std::size_t end);
 
   // Signed distance of a clip-space point to clip plane p (inside >= 0).
   float plane_distance(const Vec4& c, int plane) const;
@@ -165,7 +173,8 @@ class Pipeline {
     return v < vertex_count_ ? w_.screen[v] : chunk.screen[v - vertex_count_];
   }
 
-  void assemble(Chunk& chunk, const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object);
+  // `object` gives the geometry, `slot` the material the triangle is lit with.
+  void assemble(Chunk& chunk, const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object, std::uint32_t slot);
 
   // A vertex's clip coordinates, computed as the vertex stage computed them
   // (bit for bit: clipping needs the same values its outcodes came from).
@@ -173,14 +182,14 @@ class Pipeline {
 
   // Sutherland-Hodgman against each plane the triangle crosses, in homogeneous
   // space; new vertices go to the chunk.
-  void clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned planes, std::uint32_t face,
-                    std::uint32_t object);
+  void clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned planes, std::uint32_t face, std::uint32_t object,
+                    std::uint32_t slot);
 
   void setup(Chunk& chunk, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, std::uint32_t face,
-             std::uint32_t object);
+             std::uint32_t slot);
 
   // A drawn triangle, counter-clockwise.
-  Triangle make_triangle(const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object, bool front) const;
+  Triangle make_triangle(const std::uint32_t idx[3], std::uint32_t face, std::uint32_t slot, bool front) const;
 
   // Adds a triangle to the bins of every tile its pixel box [i_lo, i_hi] x [j_lo, j_hi] touches.
   void bin(Chunk& chunk, const Triangle& t, std::int64_t i_lo, std::int64_t i_hi, std::int64_t j_lo,
@@ -290,7 +299,13 @@ class Pipeline {
   std::vector<Light> lights_;
   const std::atomic<bool>* cancel_;
   KernelLights kernel_lights_;
-  // Spectral color: each object's front and back lighting, 2 o + back.
+  // Material slots: every object's runs in order (one for a mesh without).
+  struct Slot {
+    std::uint32_t object, run;
+  };
+  std::vector<Slot> slots_;
+  std::vector<std::uint32_t> slot_base_;  // each object's first slot
+  // Spectral color: each slot's front and back lighting, 2 slot + back.
   struct SpectralSide {
     SpectralLighting lit;
     KernelLights kernel;

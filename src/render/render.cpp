@@ -46,10 +46,17 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
   }
   plane_stride_ = plane_p + 3 * static_cast<std::size_t>(layout_.count);
   kernel_lights_ = make_kernel_lights(lights_);
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    slot_base_.push_back(static_cast<std::uint32_t>(slots_.size()));
+    const std::size_t runs = scene.objects[o].run_materials.size();
+    for (std::size_t r = 0; r < std::max<std::size_t>(1, runs); ++r)
+      slots_.push_back({static_cast<std::uint32_t>(o), static_cast<std::uint32_t>(r)});
+  }
   if (options.color.value_or(scene.color) == ColorMode::spectral) {
-    for (const Object& o : scene.objects)
-      for (const Material* m : {&o.material, &o.back_material}) {
-        SpectralSide side{spectral_lighting(*m, lights_, scene.light_model, options.spectral_sampling), {}};
+    for (const Slot& slot : slots_)
+      for (const bool back : {false, true}) {
+        const Material& m = scene.objects[slot.object].material_of(slot.run, back);
+        SpectralSide side{spectral_lighting(m, lights_, scene.light_model, options.spectral_sampling), {}};
         side.kernel = make_kernel_lights(side.lit.lights);
         spectral_.push_back(std::move(side));
       }
@@ -58,13 +65,13 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
   colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_;
 }
 
-Pipeline::Lighting Pipeline::lighting(std::size_t o, bool back) const {
+Pipeline::Lighting Pipeline::lighting(std::size_t slot, bool back) const {
   if (!spectral_.empty()) {
-    const SpectralSide& s = spectral_[2 * o + (back ? 1 : 0)];
+    const SpectralSide& s = spectral_[2 * slot + (back ? 1 : 0)];
     return {s.lit.material, s.lit.light_model, s.lit.lights, s.kernel};
   }
-  const Object& object = scene_.objects[o];
-  return {back ? object.back_material : object.material, scene_.light_model, lights_, kernel_lights_};
+  const Slot& at = slots_[slot];
+  return {scene_.objects[at.object].material_of(at.run, back), scene_.light_model, lights_, kernel_lights_};
 }
 
 void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {

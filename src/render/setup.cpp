@@ -82,9 +82,24 @@ void Pipeline::gather_clip_vertices() {
   }
 }
 
-// Sets up faces [begin, end) of one object, in order, a batch at a time;
-// false where it met an index past the mesh's vertices.
 bool Pipeline::setup_object(Chunk& chunk, std::uint32_t object, std::size_t begin, std::size_t end) {
+  const Object& o = scene_.objects[object];
+  const std::vector<MeshRun>& runs = o.mesh->runs;
+  if (o.run_materials.empty()) return setup_run(chunk, object, slot_of(object, 0), begin, end);
+  const std::size_t base = w_.face_base[object];
+  for (std::size_t f = begin; f < end;) {
+    const std::size_t r = static_cast<std::size_t>(
+        std::upper_bound(runs.begin(), runs.end(), f - base,
+                         [](std::size_t face, const MeshRun& run) { return face < run.first_triangle; }) -
+        runs.begin() - 1);
+    const std::size_t run_end = r + 1 < runs.size() ? std::min(end, base + runs[r + 1].first_triangle) : end;
+    if (!setup_run(chunk, object, slot_of(object, r), f, run_end)) return false;
+    f = run_end;
+  }
+  return true;
+}
+
+bool Pipeline::setup_run(Chunk& chunk, std::uint32_t object, std::uint32_t slot, std::size_t begin, std::size_t end) {
   const Mesh& mesh = *scene_.objects[object].mesh;
   const auto base = static_cast<std::uint32_t>(w_.vertex_base[object]);
   const bool flat = shading_ == Shading::flat;
@@ -106,7 +121,7 @@ bool Pipeline::setup_object(Chunk& chunk, std::uint32_t object, std::size_t begi
       }
       for (std::size_t k = 0; k < n; ++k) {
         const std::uint32_t idx[3] = {base + indices[3 * k], base + indices[3 * k + 1], base + indices[3 * k + 2]};
-        assemble(chunk, idx, static_cast<std::uint32_t>(f + k), object);
+        assemble(chunk, idx, static_cast<std::uint32_t>(f + k), object, slot);
       }
       continue;
     }
@@ -116,7 +131,7 @@ bool Pipeline::setup_object(Chunk& chunk, std::uint32_t object, std::size_t begi
                         reinterpret_cast<const std::int32_t*>(w_.screen.data()),
                         width_,
                         height_,
-                        static_cast<std::uint32_t>(flat ? f : object) << 1,
+                        static_cast<std::uint32_t>(flat ? f : slot) << 1,
                         flat ? 2u : 0u,
                         tiles_x_};
     const std::size_t kept = setup_triangles(in, n, out);
@@ -130,7 +145,7 @@ bool Pipeline::setup_object(Chunk& chunk, std::uint32_t object, std::size_t begi
       } else if (tile[k] == several_tiles) {
         bin(chunk, triangles[k], i_lo[k], i_hi[k], j_lo[k], j_hi[k]);
       } else {
-        assemble(chunk, triangles[k].v, static_cast<std::uint32_t>(f + triangles[k].info), object);
+        assemble(chunk, triangles[k].v, static_cast<std::uint32_t>(f + triangles[k].info), object, slot);
       }
     }
   }
@@ -155,14 +170,15 @@ float Pipeline::plane_distance(const Vec4& c, int plane) const {
   }
 }
 
-void Pipeline::assemble(Chunk& chunk, const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object) {
+void Pipeline::assemble(Chunk& chunk, const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object,
+                        std::uint32_t slot) {
   const unsigned c0 = w_.outcodes[idx[0]], c1 = w_.outcodes[idx[1]], c2 = w_.outcodes[idx[2]];
   if (c0 & c1 & c2) return;  // wholly outside one plane
   if (!(c0 | c1 | c2)) {
-    setup(chunk, idx[0], idx[1], idx[2], face, object);
+    setup(chunk, idx[0], idx[1], idx[2], face, slot);
     return;
   }
-  clip_polygon(chunk, idx, c0 | c1 | c2, face, object);
+  clip_polygon(chunk, idx, c0 | c1 | c2, face, object, slot);
 }
 
 // A vertex's clip coordinates, computed as the vertex stage computed them
@@ -176,7 +192,7 @@ Vec4 Pipeline::clip_of(std::uint32_t object, std::uint32_t vertex) const {
 // Sutherland-Hodgman against each plane the triangle crosses, in homogeneous
 // space; new vertices go to the chunk.
 void Pipeline::clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned planes, std::uint32_t face,
-                            std::uint32_t object) {
+                            std::uint32_t object, std::uint32_t slot) {
   struct ClipVertex {
     Vec4 clip;
     float varyings[12];
@@ -222,11 +238,11 @@ void Pipeline::clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned p
     chunk.screen.push_back(to_screen(v.clip));
     chunk.varyings.insert(chunk.varyings.end(), v.varyings, v.varyings + k);
   }
-  for (std::size_t i = 1; i + 1 < ids.size(); ++i) setup(chunk, ids[0], ids[i], ids[i + 1], face, object);
+  for (std::size_t i = 1; i + 1 < ids.size(); ++i) setup(chunk, ids[0], ids[i], ids[i + 1], face, slot);
 }
 
 void Pipeline::setup(Chunk& chunk, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, std::uint32_t face,
-                     std::uint32_t object) {
+                     std::uint32_t slot) {
   const Screen &s0 = screen_of(chunk, i0), &s1 = screen_of(chunk, i1), &s2 = screen_of(chunk, i2);
   const std::int64_t x0 = s0.x, y0 = s0.y, x1 = s1.x, y1 = s1.y, x2 = s2.x, y2 = s2.y;
   // Inside the guard band coordinates stay below 2^30; anything else came
@@ -246,15 +262,14 @@ void Pipeline::setup(Chunk& chunk, std::uint32_t i0, std::uint32_t i1, std::uint
   const float z0 = s0.z, z1 = s1.z, z2 = s2.z;
   if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw
   const std::uint32_t idx[3] = {i0, i1, i2};
-  bin(chunk, make_triangle(idx, face, object, area > 0), i_lo, i_hi, j_lo, j_hi);
+  bin(chunk, make_triangle(idx, face, slot, area > 0), i_lo, i_hi, j_lo, j_hi);
 }
 
 // A drawn triangle, counter-clockwise.
-Triangle Pipeline::make_triangle(const std::uint32_t idx[3], std::uint32_t face, std::uint32_t object,
-                                 bool front) const {
+Triangle Pipeline::make_triangle(const std::uint32_t idx[3], std::uint32_t face, std::uint32_t slot, bool front) const {
   Triangle t;
   t.v[0] = idx[0], t.v[1] = front ? idx[1] : idx[2], t.v[2] = front ? idx[2] : idx[1];
-  t.info = ((shading_ == Shading::flat ? face : object) << 1) | (front ? 1u : 0u);
+  t.info = ((shading_ == Shading::flat ? face : slot) << 1) | (front ? 1u : 0u);
   return t;
 }
 

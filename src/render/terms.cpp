@@ -54,6 +54,8 @@ Scene scene_of_term(const Scene& scene, Term term) {
   for (Object& o : out.objects) {
     o.material = keep(o.material, term);
     o.back_material = keep(o.back_material, term);
+    for (Material& m : o.run_materials) m = keep(m, term);
+    for (Material& m : o.run_back_materials) m = keep(m, term);
   }
   if (term == Term::global_ambient)
     for (SceneLight& l : out.lights) drop_ambient(l.light);
@@ -77,6 +79,7 @@ TermRenders render_terms(const Scene& scene, const RenderOptions& options) {
   for (Object& o : coverage.objects) {
     o.material.emission = o.back_material.emission = {1.0f, 1.0f, 1.0f, 1.0f};
     o.material.spectra = o.back_material.spectra = nullptr;
+    o.run_materials.clear(), o.run_back_materials.clear();
   }
   RenderOptions coverage_options = options;
   coverage_options.model.reset();

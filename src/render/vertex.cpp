@@ -77,10 +77,27 @@ void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, co
     float* colors = w_.varyings.data() + (base + begin) * static_cast<std::size_t>(k);
     // Lit at each vertex, colors clamped there.
     const int color = layout_.secondary ? 6 : 3;
-    light_batch(lighting(o, false), n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, false, colors, k, color);
-    if (layout_.back >= 0)
-      light_batch(lighting(o, true), n, out.px, out.py, out.pz, out.nx, out.ny, out.nz, true, colors + layout_.back, k,
-                  color);
+    // Each run's vertices with its material (a run's vertices are its own).
+    const std::vector<MeshRun>& runs = mesh.runs;
+    const bool by_run = !scene_.objects[o].run_materials.empty();
+    for (std::size_t v = begin; v < end;) {
+      std::size_t r = 0, stop = end;
+      if (by_run) {
+        r = static_cast<std::size_t>(
+            std::upper_bound(runs.begin(), runs.end(), v,
+                             [](std::size_t vertex, const MeshRun& run) { return vertex < run.first_vertex; }) -
+            runs.begin() - 1);
+        if (r + 1 < runs.size()) stop = std::min(end, runs[r + 1].first_vertex);
+      }
+      const std::size_t at = v - begin, m = stop - v;
+      float* c = colors + at * static_cast<std::size_t>(k);
+      light_batch(lighting(slot_of(o, r), false), m, out.px + at, out.py + at, out.pz + at, out.nx + at, out.ny + at,
+                  out.nz + at, false, c, k, color);
+      if (layout_.back >= 0)
+        light_batch(lighting(slot_of(o, r), true), m, out.px + at, out.py + at, out.pz + at, out.nx + at, out.ny + at,
+                    out.nz + at, true, c + layout_.back, k, color);
+      v = stop;
+    }
   }
 }
 
@@ -105,6 +122,10 @@ void Pipeline::light_faces(std::size_t o, const Mat4& eye_from_object, const Mat
   const Mesh& mesh = *scene_.objects[o].mesh;
   const bool two_sided = scene_.light_model.two_sided;
   const std::size_t stride = two_sided ? 6 : 3;
+  const std::vector<MeshRun>& runs = mesh.runs;
+  const bool by_run = !scene_.objects[o].run_materials.empty();
+  std::size_t run = 0;
+  while (by_run && run + 1 < runs.size() && begin >= runs[run + 1].first_triangle) ++run;
   if (const std::size_t bad = first_bad_face(mesh, &mesh.indices[3 * begin], begin, end - begin); bad != no_face) {
     note_bad_face(face_base + bad);
     end = bad;
@@ -123,10 +144,13 @@ void Pipeline::light_faces(std::size_t o, const Mat4& eye_from_object, const Mat
       const ShadeTerms terms = shade_terms(model_, lit.material, lit.lights, lit.light_model, centroid, side_normal);
       return unclamped_ ? Vec3(terms.sum()) : Vec3(lit_color(terms, scene_.light_model).combined());
     };
-    const Vec3 c = color(lighting(o, false), normal);
+    // The face's run (faces come in order: the run only moves forward).
+    while (by_run && run + 1 < runs.size() && f >= runs[run + 1].first_triangle) ++run;
+    const std::uint32_t slot = slot_of(o, by_run ? run : 0);
+    const Vec3 c = color(lighting(slot, false), normal);
     out[0] = c.r, out[1] = c.g, out[2] = c.b;
     if (two_sided) {
-      const Vec3 b = color(lighting(o, true), -normal);
+      const Vec3 b = color(lighting(slot, true), -normal);
       out[3] = b.r, out[4] = b.g, out[5] = b.b;
     }
   }

@@ -100,11 +100,14 @@ Scene scene_for_model(std::shared_ptr<const Mesh> mesh) {
   scene.light_model.two_sided = true;  // models from the wild are not always closed or consistently wound
 
   Object object;
-  object.material = mesh->material.value_or(Material{.ambient = {0.3f, 0.3f, 0.3f, 1.0f},
-                                                     .diffuse = {0.75f, 0.75f, 0.72f, 1.0f},
-                                                     .specular = {0.4f, 0.4f, 0.4f, 1.0f},
-                                                     .shininess = 32.0f});
+  const Material plastic{.ambient = {0.3f, 0.3f, 0.3f, 1.0f},
+                         .diffuse = {0.75f, 0.75f, 0.72f, 1.0f},
+                         .specular = {0.4f, 0.4f, 0.4f, 1.0f},
+                         .shininess = 32.0f};
+  object.material = mesh->material.value_or(plastic);
   object.back_material = object.material;
+  for (const MeshRun& run : mesh->runs) object.run_materials.push_back(run.material.value_or(plastic));
+  object.run_back_materials = object.run_materials;
   object.mesh = std::move(mesh);
   scene.objects.push_back(std::move(object));
   return scene;

@@ -384,6 +384,11 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
     if (!o.contains("material") && mesh->material) obj.material = *mesh->material;
     obj.back_material =
         o.contains("backMaterial") ? material_ref(r, o["backMaterial"], p + ".backMaterial", named) : obj.material;
+    if (!o.contains("material"))  // each usemtl run its MTL material (GL's default where none is found)
+      for (const MeshRun& run : mesh->runs) {
+        obj.run_materials.push_back(run.material.value_or(Material{}));
+        obj.run_back_materials.push_back(o.contains("backMaterial") ? obj.back_material : obj.run_materials.back());
+      }
     scene.objects.push_back(std::move(obj));
   }
   return scene;

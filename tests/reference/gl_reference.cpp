@@ -303,8 +303,11 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
     if (l.light.enabled) lights.push_back(&l);
   bool fixed_ok = shading == Shading::gouraud && model != IlluminationModel::phong && lights.size() <= 8;
   for (const SceneLight* l : lights) fixed_ok = fixed_ok && l->light.spot_exponent <= 128.0f;
-  for (const Object& o : scene.objects)
+  for (const Object& o : scene.objects) {
     fixed_ok = fixed_ok && o.material.shininess <= 128.0f && o.back_material.shininess <= 128.0f;
+    for (std::size_t r = 0; r < o.run_materials.size(); ++r)
+      fixed_ok = fixed_ok && o.material_of(r, false).shininess <= 128.0f && o.material_of(r, true).shininess <= 128.0f;
+  }
   const GlPath path = fixed_ok                    ? GlPath::fixed_function
                       : shading == Shading::phong ? GlPath::glsl_per_fragment
                       : shading == Shading::flat  ? GlPath::glsl_flat
@@ -504,13 +507,6 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       const Object& object = scene.objects[o];
       glPushMatrix();
       apply_transform(object.transform);
-      if (path == GlPath::fixed_function) {
-        gl_material(GL_FRONT, object.material);
-        gl_material(GL_BACK, object.back_material);
-      } else {
-        set_material_uniforms(gl, program, "front_material", object.material);
-        set_material_uniforms(gl, program, "back_material", object.back_material);
-      }
       const Mesh& mesh = *object.mesh;
       const Buffers& b = buffers[o];
       // Buffer objects: offsets into them; client arrays: the data itself.
@@ -523,16 +519,35 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       glVertexPointer(3, GL_FLOAT, 0,
                       at(b.positions, GL_ARRAY_BUFFER, faces ? flat[o].p.data() : mesh.positions.data()));
       glNormalPointer(GL_FLOAT, 0, at(b.normals, GL_ARRAY_BUFFER, faces ? flat[o].n.data() : mesh.normals.data()));
-      if (faces) {
-        if (centroid_location >= 0) {
-          const void* centroids = at(b.centroids, GL_ARRAY_BUFFER, flat[o].c.data());
-          EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
-          VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, centroids);
+      if (faces && centroid_location >= 0) {
+        const void* centroids = at(b.centroids, GL_ARRAY_BUFFER, flat[o].c.data());
+        EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
+        VertexAttribPointer(static_cast<GLuint>(centroid_location), 3, GL_FLOAT, GL_FALSE, 0, centroids);
+      }
+      const void* indices = faces ? nullptr : at(b.indices, GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data());
+      // One draw call per usemtl run, in file order, each with its material
+      // (one for a mesh without runs).
+      const std::size_t runs = std::max<std::size_t>(1, object.run_materials.size());
+      for (std::size_t r = 0; r < runs; ++r) {
+        const std::size_t first = object.run_materials.empty() ? 0 : mesh.runs[r].first_triangle;
+        const std::size_t last =
+            r + 1 < runs && !object.run_materials.empty() ? mesh.runs[r + 1].first_triangle : mesh.triangle_count();
+        if (path == GlPath::fixed_function) {
+          gl_material(GL_FRONT, object.material_of(r, false));
+          gl_material(GL_BACK, object.material_of(r, true));
+        } else {
+          set_material_uniforms(gl, program, "front_material", object.material_of(r, false));
+          set_material_uniforms(gl, program, "back_material", object.material_of(r, true));
         }
-        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(flat[o].p.size()));
-      } else {
-        const void* indices = at(b.indices, GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data());
-        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, indices);
+        const auto count = static_cast<GLsizei>(3 * (last - first));
+        if (faces) {
+          glDrawArrays(GL_TRIANGLES, static_cast<GLint>(3 * first), count);
+        } else {
+          // An offset into the bound buffer, or into the client array (no arithmetic on a null pointer).
+          const auto base = reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(indices) +
+                                                          3 * first * sizeof(std::uint32_t));
+          glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, base);
+        }
       }
       glPopMatrix();
     }
