@@ -330,4 +330,23 @@ TEST_F(Cli, SpectralColorRendersComparesPlotsAndSplitsTerms) {
   unsetenv("GLINT_COLORD_DIR");
 }
 
+TEST_F(Cli, BareModelsAreFramedByUpAxisAndView) {
+  const fs::path out = dir / "m.png";
+  for (const char* flags : {"--up +Z", "--up -x --view left", "--view top", "--view bottom --crease 10"}) {
+    const Result r = run("render '" + sphere_obj + "' " + flags + " --width 64 --height 48 -o '" + out.string() + "'");
+    ASSERT_EQ(r.code, 0) << flags << ": " << r.err;
+    EXPECT_EQ(glint::read_png(out).width, 64);
+  }
+  // The view changes the picture; the up axis turns it.
+  ASSERT_EQ(run("render '" + sphere_obj + "' --view front -o '" + (dir / "a.png").string() + "'").code, 0);
+  ASSERT_EQ(run("render '" + sphere_obj + "' --view front --up +X -o '" + (dir / "b.png").string() + "'").code, 0);
+  EXPECT_NE(glint::read_png(dir / "a.png").rgb, glint::read_png(dir / "b.png").rgb);
+  expect_bad("render '" + sphere_obj + "' --up +W", "--up: '+W' is not an axis (+X, -X, +Y, -Y, +Z, -Z)");
+  expect_bad("render '" + sphere_obj + "' --view side", "--view: unknown view 'side'");
+  expect_bad("render '" + sphere_obj + "' --crease 200", "--crease");
+  const auto scene = write("s.json", small_scene);
+  expect_bad("render '" + scene.string() + "' --view top", "--view frames a bare model (.obj)");
+  expect_bad("render --up +Z", "--up frames a bare model (.obj); the default scene is a scene with its own camera");
+}
+
 }  // namespace

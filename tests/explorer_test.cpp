@@ -85,6 +85,20 @@ TEST(Explorer, ABareModelIsFramedAsGlintRenderFramesIt) {
   EXPECT_EQ(s.width(0), expected.width);
   EXPECT_EQ(s.rgb(0), expected.rgb);
   EXPECT_EQ(Json::parse(s.scene())["objects"][0]["mesh"], "ring.obj");
+  // A box without normals in three usemtl runs: creased as glint render creases it, each run its material.
+  std::ofstream(dir / "box.mtl")
+      << "newmtl red\nKd 0.8 0.1 0.1\nnewmtl white\nKd 0.7 0.7 0.7\nnewmtl green\nKd 0.1 0.7 0.1\n";
+  std::ofstream(dir / "box.obj") << "mtllib box.mtl\nv -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\n"
+                                    "v 1 1 1\nv -1 1 1\nusemtl white\nf 1 4 3 2\nf 1 2 6 5\nusemtl red\nf 1 5 8 4\n"
+                                    "usemtl green\nf 2 3 7 6\nusemtl white\nf 4 8 7 3\nf 5 6 7 8\n";
+  ASSERT_EQ(s.load_model((dir / "box.obj").string()), "");
+  ASSERT_EQ(s.render("render", 0), "");
+  NormalOptions creased;
+  creased.crease_angle = model_crease_angle;
+  const Image box =
+      render(scene_for_model(std::make_shared<const Mesh>(load_obj(dir / "box.obj", nullptr, SIZE_MAX, creased))),
+             {.threads = 1});
+  EXPECT_EQ(s.rgb(0), box.rgb);
 }
 
 TEST(Explorer, TermsAndDifference) {

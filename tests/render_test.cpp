@@ -30,6 +30,27 @@ void expect_near(const Mat4& a, const Mat4& b, float eps = 1e-5f) {
 // run_on_threads: glint's parallel work inside it gets that many threads,
 // more than the cores included, and what it throws comes out.
 // Built without threads, everything runs on the calling thread alone.
+// The front axis scene_for_model gives a model with this up axis.
+Vec3 front_of(Vec3 up) {
+  if (up.z > 0.5f) return {0, -1, 0};
+  if (up.z < -0.5f) return {0, 1, 0};
+  return {0, 0, 1};
+}
+
+// "f 1//1 2//2 3//3" as "f 1 2 3".
+std::string strip_normals(const std::string& face) {
+  std::string out;
+  for (std::size_t i = 0; i < face.size(); ++i) {
+    if (face[i] == '/') {
+      while (i < face.size() && face[i] != ' ') ++i;
+      if (i < face.size()) out += ' ';
+      continue;
+    }
+    out += face[i];
+  }
+  return out;
+}
+
 TEST(Threads, RunOnThreadsSetsTheCountAndRethrows) {
   int seen = 0;
   const auto expected = [](int n) { return GLINT_THREADS ? n : 1; };
@@ -256,6 +277,77 @@ TEST(Raster, FlatShadingGivesOneColorPerTriangle) {
   const std::uint8_t* c = img.pixel(32, 32);
   EXPECT_EQ(img.pixel(25, 40)[0], c[0]);
   EXPECT_EQ(img.pixel(40, 25)[0], c[0]);
+}
+
+// Where a world point lands in the image, in normalized device coordinates.
+Vec3 ndc_of(const Scene& s, Vec3 p, float aspect) {
+  const Vec4 c = clip_from_eye(s.camera, aspect) * eye_from_world(s.camera) * Vec4(p, 1.0f);
+  return Vec3(c) / c.w;
+}
+
+TEST(Framing, EveryViewAndUpAxisFitsTheBoundingBoxTightly) {
+  // A box 4 long in x, 1 in y, 2 in z, off the origin.
+  auto mesh = std::make_shared<Mesh>(make_cube(1.0f));
+  for (Vec3& p : mesh->positions) p = p * Vec3(4, 1, 2) + Vec3(10, -3, 5);
+  const std::shared_ptr<const Mesh> box = mesh;
+  using View = Framing::View;
+  for (const char* up : {"+X", "-X", "+Y", "-Y", "+Z", "-Z"})
+    for (View view : {View::iso, View::front, View::back, View::left, View::right, View::top, View::bottom})
+      for (float aspect : {16.0f / 9.0f, 1.0f, 0.5f}) {
+        SCOPED_TRACE(std::string(up) + " view " + std::to_string(int(view)) + " aspect " + std::to_string(aspect));
+        const Framing framing{.up = *axis_from_string(up), .view = view, .aspect = aspect};
+        const Scene s = scene_for_model(box, framing);
+        float most = 0;
+        for (const Vec3& p : box->positions) {
+          const Vec3 n = ndc_of(s, p, aspect);
+          EXPECT_LE(std::fabs(n.x), 1.0f);
+          EXPECT_LE(std::fabs(n.y), 1.0f);
+          EXPECT_GT(n.z, -1.0f);  // between the near and far planes
+          EXPECT_LT(n.z, 1.0f);
+          most = std::max({most, std::fabs(n.x), std::fabs(n.y)});
+        }
+        EXPECT_GT(most, 0.8f) << "not a tight fit";  // a bounding sphere gives this box about 0.4
+        // The model's up axis points up the image (the front, for top and bottom views).
+        const Vec3 center(10, -3, 5);
+        const Vec3 along = view == View::top      ? -front_of(framing.up)
+                           : view == View::bottom ? front_of(framing.up)
+                                                  : framing.up;
+        EXPECT_GT(ndc_of(s, center + 0.5f * along, aspect).y, ndc_of(s, center, aspect).y);
+      }
+  EXPECT_FALSE(axis_from_string("+W"));
+  EXPECT_FALSE(axis_from_string("xy"));
+  EXPECT_FALSE(view_from_string("side"));
+}
+
+TEST(Framing, BareModelsWithoutNormalsKeepBoxesBoxes) {
+  const auto dir = testing::scratch_dir("glint-framing");
+  std::ofstream(dir / "box.obj")
+      << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+         "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+  NormalOptions creased;
+  creased.crease_angle = model_crease_angle;
+  const Mesh box = load_obj(dir / "box.obj", nullptr, SIZE_MAX, creased);
+  // Every face its own four corners, each with the face's normal.
+  EXPECT_EQ(box.positions.size(), 24u);
+  for (std::size_t t = 0; t < box.triangle_count(); ++t) {
+    const Vec3 a = box.positions[box.indices[3 * t]], b = box.positions[box.indices[3 * t + 1]],
+               c = box.positions[box.indices[3 * t + 2]];
+    const Vec3 face = glm::normalize(glm::cross(b - a, c - a));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::dot(box.normals[box.indices[3 * t + k]], face), 1.0f, 1e-5f);
+  }
+  // A torus of 24 x 12 faces (15 and 30 degrees apart) stays smooth: one normal a position.
+  save_obj(make_torus(1.0f, 0.4f, 24, 12), dir / "sphere.obj");
+  std::string text;
+  {
+    std::ifstream in(dir / "sphere.obj");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("vn", 0) != 0) text += (line.rfind("f ", 0) == 0 ? strip_normals(line) : line) + "\n";
+  }
+  std::ofstream(dir / "bare.obj") << text;
+  const Mesh sphere = load_obj(dir / "bare.obj", nullptr, SIZE_MAX, creased);
+  const Mesh smooth = load_obj(dir / "bare.obj");
+  EXPECT_EQ(sphere.positions.size(), smooth.positions.size());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Render, TheNormalsViewShowsNAsRgb) {

@@ -93,7 +93,10 @@ Json scene_values(const glint::Scene& s) {
 // draws, written out so that it can be edited and saved.
 Json model_scene_json(const glint::Scene& s, const std::string& model_file) {
   Json doc = scene_values(s);
-  doc["objects"] = Json::array({{{"mesh", model_file}, {"material", material_json(s.objects.at(0).material)}}});
+  Json object = {{"mesh", model_file}, {"normals", {{"creaseAngle", glint::model_crease_angle}}}};
+  // One material for the model; where usemtl gives its runs theirs, the MTL's.
+  if (s.objects.at(0).run_materials.empty()) object["material"] = material_json(s.objects.at(0).material);
+  doc["objects"] = Json::array({object});
   return doc;
 }
 
@@ -146,7 +149,9 @@ std::string Session::load(const std::string& text, const std::string& file) {
 std::string Session::load_model(const std::string& file) {
   try {
     glint::Warnings warnings;
-    auto mesh = std::make_shared<const glint::Mesh>(glint::load_obj(file, &warnings));
+    glint::NormalOptions normals;
+    normals.crease_angle = glint::model_crease_angle;
+    auto mesh = std::make_shared<const glint::Mesh>(glint::load_obj(file, &warnings, SIZE_MAX, normals));
     const glint::Scene framed = glint::scene_for_model(mesh);
     const std::filesystem::path path(file);
     Json doc = model_scene_json(framed, path.filename().string());

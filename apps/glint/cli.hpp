@@ -18,6 +18,8 @@ struct Flags {
   std::string output;
   std::optional<int> width, height, threads;
   std::optional<std::string> model, shading, color;
+  std::optional<std::string> up, view;  // framing of a bare model
+  std::optional<float> crease;          // a bare model's crease angle
   std::string max_memory = "4GiB";
   int frames = 10;
   std::vector<std::string> defines;  // -D PATH=VALUE

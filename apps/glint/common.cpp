@@ -75,9 +75,31 @@ glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t m
   if (!f.defines.empty() && (f.input.empty() || is_obj(f.input)))
     input_error("-D " + f.defines[0] + ": overrides need a scene file (.json); " +
                 (f.input.empty() ? std::string("the default scene has none") : f.input + " is a model"));
+  const bool model = !f.input.empty() && is_obj(f.input);
+  for (const auto& [flag, given] : {std::pair{"--up", f.up.has_value()}, std::pair{"--view", f.view.has_value()},
+                                    std::pair{"--crease", f.crease.has_value()}})
+    if (given && !model)
+      input_error(std::string(flag) + " frames a bare model (.obj); " +
+                  (f.input.empty() ? std::string("the default scene") : f.input) + " is a scene with its own camera");
   if (f.input.empty()) return glint::default_scene();
-  if (is_obj(f.input))
-    return glint::scene_for_model(std::make_shared<const glint::Mesh>(glint::load_obj(f.input, &warnings, max_bytes)));
+  if (model) {
+    glint::Framing framing;
+    if (f.up) {
+      const auto axis = glint::axis_from_string(*f.up);
+      if (!axis) input_error("--up: '" + *f.up + "' is not an axis (+X, -X, +Y, -Y, +Z, -Z)");
+      framing.up = *axis;
+    }
+    if (f.view) {
+      const auto view = glint::view_from_string(*f.view);
+      if (!view) input_error("--view: unknown view '" + *f.view + "' (iso, front, back, left, right, top, bottom)");
+      framing.view = *view;
+    }
+    framing.aspect = static_cast<float>(f.width.value_or(1920)) / static_cast<float>(f.height.value_or(1080));
+    glint::NormalOptions normals;
+    normals.crease_angle = f.crease.value_or(glint::model_crease_angle);
+    return glint::scene_for_model(
+        std::make_shared<const glint::Mesh>(glint::load_obj(f.input, &warnings, max_bytes, normals)), framing);
+  }
   const auto o = overrides(f);
   return glint::load_scene(f.input, o, &warnings, max_bytes);
 }

@@ -27,6 +27,11 @@ void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--model", f.model, "illumination model: emissive, ambient, lambert, blinn-phong, phong");
   app->add_option("--shading", f.shading, "shading: flat, gouraud, phong, or normals (N as RGB)");
   app->add_option("--color", f.color, "color: rgb (per channel, as OpenGL) or spectral (per wavelength, CIE 1931)");
+  app->add_option("--up", f.up, "a bare model's up axis: +Y (default), +Z, -X, ...");
+  app->add_option("--view", f.view, "a bare model's view: iso (default), front, back, left, right, top, bottom");
+  app->add_option("--crease", f.crease,
+                  "a bare model without normals: degrees beyond which faces keep apart normals (default 60)")
+      ->check(CLI::Range(0.0, 180.0));
   app->add_option("--threads", f.threads, "worker threads (default: one per core)")->check(CLI::Range(1, 1024));
   app->add_option("--max-memory", f.max_memory,
                   "memory allowed for the image and for each mesh, e.g. 512MiB (default 4GiB)");

@@ -14,6 +14,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace glint {
@@ -133,8 +134,32 @@ std::string read_scene_text(const std::filesystem::path& path);
 // The built-in default scene: a torus and a sphere lit the lecture's way.
 Scene default_scene();
 
-// A scene that frames a bare model: camera on its bounding sphere, a headlight
-// and a key light, its MTL material (or a plastic one).
-Scene scene_for_model(std::shared_ptr<const Mesh> mesh);
+// How a bare model is framed.
+struct Framing {
+  Vec3 up{0.0f, 1.0f, 0.0f};  // the model's up axis, a signed unit axis (+Y: OBJ's usual; +Z: CAD's)
+  enum class View {
+    iso,     // from in front, a little above and to the right
+    front,   // along the model's front axis (+Z for +Y up; -Y for +Z up)
+    back,    // from behind
+    left,    // from the model's left
+    right,   // from its right
+    top,     // from above, its front at the bottom of the image
+    bottom,  // from below, its front at the top
+  } view = View::iso;
+  float aspect = 16.0f / 9.0f;  // of the image the framing fills
+};
+std::optional<Framing::View> view_from_string(std::string_view name) noexcept;
+// "+Z", "-x", "y" (a sign is optional): the axis, or nothing.
+std::optional<Vec3> axis_from_string(std::string_view name) noexcept;
+
+// Bare models without `vn` normals: faces meeting at more than this many
+// degrees keep apart normals (a box keeps its edges, a tessellated curve
+// stays smooth).
+constexpr float model_crease_angle = 60.0f;
+
+// A scene that frames a bare model: its bounding box fitted into the view
+// (perspective, 40 degrees vertically), a headlight and a key light, its MTL
+// materials (or a plastic one).
+Scene scene_for_model(std::shared_ptr<const Mesh> mesh, const Framing& framing = {});
 
 }  // namespace glint

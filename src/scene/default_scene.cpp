@@ -4,6 +4,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -62,27 +63,97 @@ Scene default_scene() {
   return scene;
 }
 
-Scene scene_for_model(std::shared_ptr<const Mesh> mesh) {
+std::optional<Framing::View> view_from_string(std::string_view name) noexcept {
+  using View = Framing::View;
+  constexpr std::pair<std::string_view, View> views[] = {
+      {"iso", View::iso},     {"front", View::front}, {"back", View::back},    {"left", View::left},
+      {"right", View::right}, {"top", View::top},     {"bottom", View::bottom}};
+  for (const auto& [n, v] : views)
+    if (n == name) return v;
+  return std::nullopt;
+}
+
+std::optional<Vec3> axis_from_string(std::string_view name) noexcept {
+  float sign = 1.0f;
+  if (!name.empty() && (name[0] == '+' || name[0] == '-')) sign = name[0] == '-' ? -1.0f : 1.0f, name.remove_prefix(1);
+  if (name.size() != 1) return std::nullopt;
+  switch (name[0]) {
+    case 'x':
+    case 'X':
+      return Vec3(sign, 0.0f, 0.0f);
+    case 'y':
+    case 'Y':
+      return Vec3(0.0f, sign, 0.0f);
+    case 'z':
+    case 'Z':
+      return Vec3(0.0f, 0.0f, sign);
+  }
+  return std::nullopt;
+}
+
+Scene scene_for_model(std::shared_ptr<const Mesh> mesh, const Framing& framing) {
   Scene scene;
   scene.width = 1920;
   scene.height = 1080;
   scene.background = {0.12f, 0.12f, 0.14f, 1.0f};
   Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (const Vec3& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  if (mesh->positions.empty()) lo = hi = Vec3(0.0f);
+  for (const Vec3& p : mesh->positions)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  if (!(lo.x <= hi.x)) lo = hi = Vec3(0.0f);
   const Vec3 center = 0.5f * (lo + hi);
-  float radius = 0.0f;
-  for (const Vec3& p : mesh->positions) radius = std::max(radius, glm::length(p - center));
+  float radius = 0.5f * glm::length(hi - lo);
   if (!(radius > 0.0f)) radius = 1.0f;
 
-  // Frame the bounding sphere: it fits the vertical field of view, from a
-  // little above and in front (+z, OBJ's usual forward).
+  // The model's frame: up as given, front the axis +Y-up models face (+Z)
+  // turned with it (the shortest turn from +Y to up), right = up x front.
+  const Vec3 up = framing.up;
+  Vec3 front(0.0f, 0.0f, 1.0f);
+  if (up.z > 0.5f) front = {0.0f, -1.0f, 0.0f};
+  if (up.z < -0.5f) front = {0.0f, 1.0f, 0.0f};
+  const Vec3 right = glm::cross(up, front);
+  Vec3 towards_eye = glm::normalize(0.35f * right + 0.3f * up + front), camera_up = up;
+  using View = Framing::View;
+  switch (framing.view) {
+    case View::iso:
+      break;
+    case View::front:
+      towards_eye = front;
+      break;
+    case View::back:
+      towards_eye = -front;
+      break;
+    case View::left:
+      towards_eye = -right;
+      break;
+    case View::right:
+      towards_eye = right;
+      break;
+    case View::top:
+      towards_eye = up, camera_up = -front;
+      break;
+    case View::bottom:
+      towards_eye = -up, camera_up = front;
+      break;
+  }
+
+  // The bounding box's corners fitted into the frustum: the least distance
+  // at which each corner is inside both fields of view, plus a margin.
   scene.camera.fovy = 40.0f;
-  const float distance = 1.1f * radius / std::sin(glm::radians(scene.camera.fovy / 2.0f));
-  const Vec3 direction = glm::normalize(Vec3(0.35f, 0.3f, 1.0f));
-  scene.camera.eye = center + distance * direction;
+  const float tan_y = std::tan(glm::radians(scene.camera.fovy / 2.0f)), tan_x = tan_y * framing.aspect;
+  const Vec3 side = glm::normalize(glm::cross(-towards_eye, camera_up)), vertical = glm::cross(side, -towards_eye);
+  float distance = 0.0f;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+    const Vec3 d = corner - center;
+    const float toward = glm::dot(d, towards_eye);
+    distance = std::max(
+        {distance, toward + std::fabs(glm::dot(d, vertical)) / tan_y, toward + std::fabs(glm::dot(d, side)) / tan_x});
+  }
+  distance = std::max(1.08f * distance, 1e-3f * radius);
+  if (!(distance > 0.0f) || !std::isfinite(distance)) distance = 2.0f * radius / tan_y;
+  scene.camera.eye = center + distance * towards_eye;
   scene.camera.target = center;
-  scene.camera.up = {0.0f, 1.0f, 0.0f};
+  scene.camera.up = camera_up;
   scene.camera.near_plane = std::max(distance - 1.5f * radius, distance * 0.01f);
   scene.camera.far_plane = distance + 1.5f * radius;
 
