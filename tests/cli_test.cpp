@@ -349,4 +349,21 @@ TEST_F(Cli, BareModelsAreFramedByUpAxisAndView) {
   expect_bad("render --up +Z", "--up frames a bare model (.obj); the default scene is a scene with its own camera");
 }
 
+TEST_F(Cli, RenderWritesPngToStandardOutputAndNothingElse) {
+  const auto scene = write("s.json", small_scene);
+  Result r = run("render '" + scene.string() + "' -o -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run("render '" + scene.string() + "' -o '" + (dir / "f.png").string() + "'").code, 0);
+  EXPECT_EQ(r.out, slurp(dir / "f.png"));
+  r = run("render -o -");  // the default scene: no "wrote" line either
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  r = run("render '" + (dir / "missing.json").string() + "' -o -");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  r = run("compare '" + scene.string() + "' -o -");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("-o -: only glint render writes to standard output"), std::string::npos);
+}
+
 }  // namespace

@@ -150,6 +150,7 @@ void check_directory(const std::string& output) {
 }
 
 void check_output(const std::string& output) {
+  if (output == "-") input_error("-o -: only glint render writes to standard output");
   if (!glint::is_image_path(output)) input_error(output + ": unknown image format (use .png or .ppm)");
   check_directory(output);
 }

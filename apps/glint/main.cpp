@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   Flags f;
   CLI::App* render = app.add_subcommand("render", "render a scene file or a bare OBJ model to PNG or PPM");
   render->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
-  render->add_option("-o,--output", f.output, "output image, .png or .ppm (default: default.png)");
+  render->add_option("-o,--output", f.output,
+                     "output image, .png or .ppm, or - for PNG on standard output (default: default.png)");
   add_render_flags(render, f);
   add_define_flag(render, f);
   CLI::App* materials = app.add_subcommand("materials", "list the material presets (\"material\": \"preset:NAME\")");

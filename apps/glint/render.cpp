@@ -3,19 +3,25 @@
 
 #include "glint/image.hpp"
 
+#include <cstdio>
 #include <iostream>
 
 namespace glint::cli {
 
 int run_render(const Flags& f) {
   const std::string output = f.output.empty() ? "default.png" : f.output;
-  check_output(output);
+  const bool to_stdout = output == "-";  // PNG on standard output, and nothing else there
+  if (!to_stdout) check_output(output);
   glint::RenderOptions options = render_options(f);
   glint::Warnings warnings;
   const glint::Scene scene = load_input_on_threads(f, warnings, options.max_memory);
   print_warnings(warnings);
   const glint::Image image = glint::render(scene, options);
   if (interrupted) throw glint::Cancelled();
+  if (to_stdout) {
+    glint::write_image(image, stdout, "png", "standard output", options.threads);
+    return 0;
+  }
   glint::write_image(image, output, options.threads);
   if (f.input.empty()) std::cout << "wrote " << output << " (the default scene)\n";
   return 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -52,6 +53,11 @@ Image to_bytes(const FloatImage& image);
 // PNG is compressed on `threads` threads (0: one per core); its bytes are the
 // same on any number.
 void write_image(const Image& image, const std::filesystem::path& path, int threads = 0);
+
+// The same to an open stream (standard output): `format` "png" or "ppm".
+// Throws InputError naming `name` when it cannot be written.
+void write_image(const Image& image, std::FILE* stream, std::string_view format, const std::string& name,
+                 int threads = 0);
 
 // True when `path` ends in an extension write_image knows.
 bool is_image_path(const std::filesystem::path& path);

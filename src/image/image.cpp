@@ -218,6 +218,14 @@ void write_image(const Image& image, const std::filesystem::path& path, int thre
                    [&](std::FILE* f) { return png ? write_png(image, f, threads) : write_ppm(image, f); });
 }
 
+void write_image(const Image& image, std::FILE* stream, std::string_view format, const std::string& name, int threads) {
+  const bool png = format == "png";
+  if (!png && format != "ppm") throw InputError(name, "unknown image format (use png or ppm)");
+  if (png && !GLINT_PNG) throw InputError(name, "this build of glint writes no PNG (built without libpng): use ppm");
+  const bool ok = png ? write_png(image, stream, threads) : write_ppm(image, stream);
+  if (!ok || std::fflush(stream) != 0) throw InputError(name, "cannot write the image");
+}
+
 void write_pfm(const FloatImage& image, const std::filesystem::path& path) {
   write_atomically(path, "image", [&](std::FILE* f) {
     // A negative scale says little-endian; rows go from the bottom up.
