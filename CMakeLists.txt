@@ -130,12 +130,14 @@ if(GLINT_CLI)
   endif()
   add_executable(glint_cli apps/glint/main.cpp apps/glint/common.cpp apps/glint/render.cpp apps/glint/bench.cpp
     apps/glint/materials.cpp apps/glint/terms.cpp apps/glint/brdf.cpp apps/glint/sweep.cpp apps/glint/compare.cpp
-    apps/glint/spectrum.cpp)
+    apps/glint/spectrum.cpp apps/glint/thumbnail.cpp)
   pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
   set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_include_directories(glint_cli PRIVATE src)
   target_link_libraries(glint_cli PRIVATE glint_core glint_teach glint_warnings PkgConfig::CLI11)
   install(TARGETS glint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The desktop thumbnailer entry (freedesktop thumbnail specification).
+  install(FILES apps/glint/glint.thumbnailer DESTINATION ${CMAKE_INSTALL_DATADIR}/thumbnailers)
 endif()
 
 include(cmake/install.cmake)

@@ -13,6 +13,9 @@ prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" >/dev/null
 [ -f "$prefix/lib/cmake/glint/glintConfig.cmake" ] || { echo "test-consumer: no CMake package installed"; exit 1; }
 [ -x "$prefix/bin/glint" ] || { echo "test-consumer: the CLI was not installed"; exit 1; }
+thumbnailer="$prefix/share/thumbnailers/glint.thumbnailer"
+grep -qx 'Exec=glint thumbnail --size %s %i %o' "$thumbnailer" 2>/dev/null ||
+  { echo "test-consumer: no thumbnailer entry installed at $thumbnailer"; exit 1; }
 
 cmake -S examples/consumer -B "$work/cmake" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build "$work/cmake" >/dev/null

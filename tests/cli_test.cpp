@@ -129,7 +129,7 @@ TEST_F(Cli, VersionIsTheProjectsAndTheLibrarysVersion) {
 
 TEST_F(Cli, HelpForEachCommand) {
   for (const char* args : {"--help", "render --help", "bench --help", "materials --help", "terms --help", "brdf --help",
-                           "sweep --help", "compare --help", "spectrum --help"}) {
+                           "sweep --help", "compare --help", "spectrum --help", "thumbnail --help"}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 0) << args;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
@@ -364,6 +364,53 @@ TEST_F(Cli, RenderWritesPngToStandardOutputAndNothingElse) {
   r = run("compare '" + scene.string() + "' -o -");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("-o -: only glint render writes to standard output"), std::string::npos);
+}
+
+// The thumbnailer as a file manager's thumbnail factory runs it: the Exec line
+// of glint.thumbnailer with a temporary copy of the file and an output path
+// in a folder of its own; a failure leaves no file.
+TEST_F(Cli, ThumbnailerRunsAsAFileManagerRunsIt) {
+  const std::string entry = slurp(fs::path(GLINT_SOURCE_DIR) / "apps/glint/glint.thumbnailer");
+  const std::string exec = "Exec=glint thumbnail --size %s %i %o";
+  ASSERT_NE(entry.find(exec + "\n"), std::string::npos) << entry;
+  EXPECT_NE(entry.find("MimeType=model/obj;"), std::string::npos);
+  const auto as_factory = [&](const fs::path& input, int size) {
+    std::string args = exec.substr(std::string("Exec=glint ").size());
+    const auto put = [&](const std::string& key, const std::string& value) { args.replace(args.find(key), 2, value); };
+    put("%s", std::to_string(size));
+    put("%i", "'" + input.string() + "'");
+    put("%o", "'" + (dir / "out" / "thumb.png").string() + "'");
+    fs::create_directories(dir / "out");
+    return run(args);
+  };
+  fs::copy_file(fs::path(GLINT_SOURCE_DIR) / "tests/conformance/meshes/materials.obj", dir / "tmp-1234.obj");
+  fs::copy_file(fs::path(GLINT_SOURCE_DIR) / "tests/conformance/meshes/materials.mtl", dir / "materials.mtl");
+  Result r = as_factory(dir / "tmp-1234.obj", 128);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const glint::Image thumb = glint::read_png(dir / "out" / "thumb.png");
+  EXPECT_EQ(thumb.width, 128);
+  EXPECT_EQ(thumb.height, 128);
+  ASSERT_EQ(thumb.alpha.size(), 128u * 128u);
+  EXPECT_EQ(thumb.alpha[0], 0);  // transparent around the model
+  EXPECT_EQ(thumb.alpha.back(), 0);
+  const auto opaque = std::count(thumb.alpha.begin(), thumb.alpha.end(), std::uint8_t{255});
+  EXPECT_GT(opaque, 128 * 128 / 5);  // the torus fills the square (its bounding box fitted)
+  EXPECT_LT(opaque, 128 * 128 * 9 / 10);
+  // Broken, empty or foreign files: a non-zero exit and no file, nothing half written.
+  for (const std::string& bad : {std::string("v 1 2\n"), std::string(), std::string("\xFF\xFEv\0", 4),
+                                 std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")}) {
+    fs::remove_all(dir / "out");
+    std::ofstream(dir / "bad.obj", std::ios::binary) << bad;
+    r = as_factory(dir / "bad.obj", 256);
+    EXPECT_NE(r.code, 0);
+    EXPECT_FALSE(fs::exists(dir / "out" / "thumb.png"));
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "out"), fs::directory_iterator()), 0) << "a file left behind";
+  }
+  fs::remove_all(dir / "out");
+  r = as_factory(dir / "s.json", 64);
+  EXPECT_EQ(r.code, 2);
+  r = run("thumbnail --size 0 '" + (dir / "tmp-1234.obj").string() + "' '" + (dir / "t.png").string() + "'");
+  EXPECT_EQ(r.code, 2);
 }
 
 }  // namespace

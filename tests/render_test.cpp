@@ -350,6 +350,48 @@ TEST(Framing, BareModelsWithoutNormalsKeepBoxesBoxes) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Render, ATransparentBackgroundGivesAlphaFromCoverage) {
+  Scene scene = default_scene();
+  scene.width = 160, scene.height = 120;
+  const Image opaque = render(scene);
+  EXPECT_TRUE(opaque.alpha.empty());
+  scene.background = {0.1f, 0.2f, 0.3f, 0.0f};
+  for (Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    SCOPED_TRACE(to_string(shading));
+    RenderOptions o;
+    o.shading = shading;
+    const Image img = render(scene, o);
+    ASSERT_EQ(img.alpha.size(), std::size_t(160 * 120));
+    // Opaque exactly where the opaque render differs from the clear color.
+    Scene drawn = scene;
+    drawn.background = {0, 0, 0, 1};
+    for (Object& obj : drawn.objects) {
+      obj.material = obj.back_material = Material{.emission = {1, 1, 1, 1}};
+      obj.run_materials.clear(), obj.run_back_materials.clear();
+    }
+    drawn.model = IlluminationModel::emissive;
+    const Image mask = render(drawn, o);
+    std::size_t covered = 0;
+    for (std::size_t p = 0; p < img.alpha.size(); ++p) {
+      ASSERT_EQ(img.alpha[p], mask.rgb[3 * p] == 255 ? 255 : 0) << p;
+      covered += img.alpha[p] == 255;
+    }
+    EXPECT_GT(covered, 1000u);
+    EXPECT_LT(covered, img.alpha.size() - 1000);
+    // Written as RGBA and read back the same.
+    const auto dir = testing::scratch_dir("glint-alpha");
+    write_image(img, dir / "a.png");
+    const Image back = read_png(dir / "a.png");
+    EXPECT_EQ(back.rgb, img.rgb);
+    EXPECT_EQ(back.alpha, img.alpha);
+    std::filesystem::remove_all(dir);
+  }
+  // A half-transparent background: its alpha, rounded as GL rounds.
+  scene.background.a = 0.5f;
+  const Image half = render(scene);
+  EXPECT_EQ(*std::min_element(half.alpha.begin(), half.alpha.end()), 128);
+}
+
 TEST(Render, TheNormalsViewShowsNAsRgb) {
   Scene s;
   s.width = s.height = 33;

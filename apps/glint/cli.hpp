@@ -29,6 +29,7 @@ struct Flags {
   std::string by = "shading";        // compare --by
   int amplify = 0;                   // compare --amplify
   int object = 0;                    // spectrum --object
+  int size = 256;                    // thumbnail --size
   // brdf
   std::string lobe_models = "blinn-phong", kd = "0.5", ks = "0.5", ns = "1,10,100", theta_in = "45";
   bool three_d = false;
@@ -67,5 +68,6 @@ int run_brdf(const Flags& f);
 int run_sweep(const Flags& f);
 int run_compare(const Flags& f);
 int run_spectrum(const Flags& f);
+int run_thumbnail(const Flags& f);
 
 }  // namespace glint::cli

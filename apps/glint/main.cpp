@@ -116,6 +116,15 @@ int main(int argc, char** argv) {
   spectrum->add_option("--height", f.height, "plot height (default 520)")->check(CLI::Range(64, 16384));
   add_define_flag(spectrum, f);
 
+  CLI::App* thumbnail = app.add_subcommand(
+      "thumbnail", "a desktop thumbnail (freedesktop spec): a square PNG of a model, transparent around it");
+  thumbnail->add_option("input", f.input, "the model (.obj)")->required();
+  thumbnail->add_option("output", f.output, "the thumbnail (.png)")->required();
+  thumbnail->add_option("-s,--size", f.size, "the thumbnail's side in pixels (default 256)")
+      ->check(CLI::Range(1, 4096));
+  thumbnail->add_option("--threads", f.threads, "worker threads (default: one per core)")->check(CLI::Range(1, 1024));
+  thumbnail->add_option("--max-memory", f.max_memory, "memory allowed for the model and the image (default 512MiB)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -140,6 +149,10 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) return run_sweep(f);
     if (compare->parsed()) return run_compare(f);
     if (spectrum->parsed()) return run_spectrum(f);
+    if (thumbnail->parsed()) {
+      if (thumbnail->count("--max-memory") == 0) f.max_memory = "512MiB";  // a lower cap for what was downloaded
+      return run_thumbnail(f);
+    }
     return run_render(f);
   } catch (const glint::Cancelled&) {
     std::cerr << "glint: interrupted; nothing written\n";

@@ -10,11 +10,13 @@
 
 namespace glint {
 
-// An 8-bit RGB image, first row at the top.
+// An 8-bit RGB image, first row at the top, with an alpha channel where the
+// render has one.
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<std::uint8_t> rgb;  // width * height * 3 bytes
+  std::vector<std::uint8_t> rgb;    // width * height * 3 bytes
+  std::vector<std::uint8_t> alpha;  // width * height bytes, or empty: opaque
 
   std::uint8_t* pixel(int x, int y) noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
   const std::uint8_t* pixel(int x, int y) const noexcept { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
@@ -47,7 +49,8 @@ Difference difference(const Image& a, const Image& b, int amplify = 0);
 // Bytes as OpenGL writes a color to an 8-bit framebuffer: round(clamp(c, 0, 1) * 255).
 Image to_bytes(const FloatImage& image);
 
-// Writes PNG or PPM, chosen by the extension (.png, .ppm). The image is written
+// Writes PNG or PPM, chosen by the extension (.png, .ppm); PNG with an alpha
+// channel where the image has one (PPM has none). The image is written
 // to a temporary file beside `path` and renamed into place, so a failure never
 // leaves a partial image. Throws InputError when the path cannot be written.
 // PNG is compressed on `threads` threads (0: one per core); its bytes are the

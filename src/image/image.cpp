@@ -41,7 +41,8 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 // not depend on the thread count, nor do the file's bytes.
 std::vector<unsigned char> png_image_data(const Image& image, int threads) {
   constexpr int band_rows = 32;
-  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+  const std::size_t channels = image.alpha.empty() ? 3 : 4;
+  const std::size_t row = static_cast<std::size_t>(image.width) * channels;
   const int bands = std::max(1, (image.height + band_rows - 1) / band_rows);
   struct Band {
     std::unique_ptr<unsigned char[]> deflated;  // room for the worst case, written only as far as needed
@@ -56,11 +57,19 @@ std::vector<unsigned char> png_image_data(const Image& image, int threads) {
     thread_local std::vector<unsigned char> filtered;
     filtered.resize(static_cast<std::size_t>(std::max(0, y1 - y0)) * (row + 1));
     unsigned char* o = filtered.data();
+    thread_local std::vector<std::uint8_t> rgba;
     for (int y = y0; y < y1; ++y) {
       const std::uint8_t* in = image.pixel(0, y);
+      if (channels == 4) {  // RGB and alpha interleaved
+        rgba.resize(row);
+        const std::uint8_t* a = &image.alpha[static_cast<std::size_t>(y) * image.width];
+        for (int x = 0; x < image.width; ++x)
+          std::memcpy(&rgba[4 * std::size_t(x)], in + 3 * std::size_t(x), 3), rgba[4 * std::size_t(x) + 3] = a[x];
+        in = rgba.data();
+      }
       *o++ = 1;  // sub: each byte less the same channel of the pixel to its left
-      std::memcpy(o, in, std::min<std::size_t>(3, row));
-      for (std::size_t i = 3; i < row; ++i) o[i] = static_cast<unsigned char>(in[i] - in[i - 3]);
+      std::memcpy(o, in, std::min(channels, row));
+      for (std::size_t i = channels; i < row; ++i) o[i] = static_cast<unsigned char>(in[i] - in[i - channels]);
       o += row;
     }
     z_stream z{};
@@ -117,7 +126,8 @@ bool write_png(const Image& image, std::FILE* f, int threads) {
   }
   png_init_io(png, f);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
-               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+               image.alpha.empty() ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
   png_write_info(png, info);  // signature and header
   // The image data, already compressed, in chunks of at most 1 MiB; then the end.
   constexpr std::size_t chunk = std::size_t{1} << 20;
@@ -283,13 +293,25 @@ Image read_png(const std::filesystem::path& path) {
   png_read_info(png, info);
   png_set_expand(png);
   png_set_strip_16(png);
-  png_set_strip_alpha(png);
   png_set_gray_to_rgb(png);
   png_read_update_info(png, info);
   image.width = static_cast<int>(png_get_image_width(png, info));
   image.height = static_cast<int>(png_get_image_height(png, info));
+  const bool has_alpha = png_get_channels(png, info) == 4;
   image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
-  for (int y = 0; y < image.height; ++y) png_read_row(png, image.pixel(0, y), nullptr);
+  if (has_alpha) image.alpha.resize(static_cast<std::size_t>(image.width) * image.height);
+  std::vector<std::uint8_t> rgba(has_alpha ? static_cast<std::size_t>(image.width) * 4 : 0);
+  for (int y = 0; y < image.height; ++y) {
+    if (!has_alpha) {
+      png_read_row(png, image.pixel(0, y), nullptr);
+      continue;
+    }
+    png_read_row(png, rgba.data(), nullptr);
+    for (int x = 0; x < image.width; ++x) {
+      std::memcpy(image.pixel(x, y), &rgba[4 * std::size_t(x)], 3);
+      image.alpha[static_cast<std::size_t>(y) * image.width + x] = rgba[4 * std::size_t(x) + 3];
+    }
+  }
   png_destroy_read_struct(&png, &info, nullptr);
   return image;
 #else

@@ -251,6 +251,8 @@ class Pipeline {
 
   // A tile with nothing drawn: the clear color.
   void fill_background(int tile, Image& image) const;
+  // The tile's alpha channel: opaque where `depth` (the tile's, or null: nothing drawn) was written.
+  void write_alpha(int tile, const std::uint32_t* depth, std::uint8_t background, Image& image) const;
 
   // One triangle too large for the rasterizer kernel (or any, where the
   // kernel cannot address the vertices), in 64-bit edge functions.

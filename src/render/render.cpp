@@ -138,6 +138,14 @@ void Pipeline::tile_stage(Image& image, RenderTimings* timings) {
   reserve_huge(image.rgb, static_cast<std::size_t>(width_) * height_ * 3);
   image.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
   bytes_ = image.rgb.data();
+  // A background with alpha below 1 gives the image an alpha channel: the
+  // background's alpha where nothing drew, opaque where something did (glint
+  // draws without blending; a material's alpha is not written).
+  const std::uint8_t bg_alpha = to_byte(scene_.background.a);
+  if (bg_alpha < 255)
+    image.alpha.resize(static_cast<std::size_t>(width_) * height_);
+  else
+    image.alpha.clear();
   const bool timed = timings != nullptr;
   // One tile per task: tiles differ widely in work (background, silhouettes).
   parallel_each(0, static_cast<std::size_t>(tiles_x_) * tiles_y_, [&](std::size_t t) {
@@ -151,12 +159,23 @@ void Pipeline::tile_stage(Image& image, RenderTimings* timings) {
       shade_tile(tile, scratch, image);
     else
       fill_background(tile, image);
+    if (!image.alpha.empty()) write_alpha(tile, drawn ? scratch.depth : nullptr, bg_alpha, image);
     if (timed) {
       const auto t2 = std::chrono::steady_clock::now();
       raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
       shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
     }
   });
+}
+
+// A tile's alpha: opaque where its depth was written, else the background's.
+void Pipeline::write_alpha(int tile, const std::uint32_t* depth, std::uint8_t background, Image& image) const {
+  const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+  const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+  for (int j = 0; j < h; ++j) {
+    std::uint8_t* row = &image.alpha[static_cast<std::size_t>(height_ - 1 - (ty0 + j)) * width_ + tx0];
+    for (int i = 0; i < w; ++i) row[i] = depth && depth[tile_index(i, j)] < cleared_depth ? 255 : background;
+  }
 }
 
 }  // namespace glint::pipeline
