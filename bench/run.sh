@@ -72,7 +72,7 @@ print(f"cold thumbnail: glint {g*1000:.0f} ms, f3d {f*1000:.0f} ms: glint {f/g:.
 PY
 
 echo
-echo "== desktop thumbnail: the 940k-triangle bunny OBJ (73 MB) to a 256x256 PNG, whole process"
+echo "== desktop thumbnail: the 940k-triangle bunny OBJ (79 MB) to a 256x256 PNG, whole process"
 hyperfine --warmup 1 --runs 5 "build/glint thumbnail --size 256 build/bench/bunny-940k.obj $out/thumb.png" 2>&1 |
   grep -E "Time|±" || true
 
