@@ -26,6 +26,7 @@ option(GLINT_CLI "Build the glint command line" ON)
 option(GLINT_TESTS "Build the test suite (GoogleTest)" ON)
 option(GLINT_REFERENCE "Build the Mesa reference: conformance tests and benchmarks (OSMesa)" ON)
 option(GLINT_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+option(GLINT_PYTHON "Build the Python module glint (pybind11, numpy)" OFF)
 set(GLINT_DEFAULT_FONT /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf CACHE FILEPATH
   "The TrueType font of the teaching pictures where GLINT_FONT is not set")
 set(GLINT_PLATFORM ${glint_default_platform} CACHE STRING "The platform layer: posix or portable (standard C++ alone)")
@@ -76,6 +77,9 @@ endif()
 include(cmake/core-sources.cmake)
 add_library(glint_core ${GLINT_CORE_SOURCES} src/platform/${GLINT_PLATFORM}.cpp)
 add_library(glint::core ALIAS glint_core)
+if(GLINT_PYTHON)
+  set_target_properties(glint_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the module
+endif()
 set_target_properties(glint_core PROPERTIES OUTPUT_NAME glint EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
@@ -105,6 +109,15 @@ if(GLINT_TESTS OR GLINT_FUZZ)
   target_link_libraries(glint_web_session PUBLIC glint_core nlohmann_json::nlohmann_json PRIVATE glint_warnings)
 endif()
 
+# glint's batches (glint/batch.hpp): manifests, shards, items on a pool of
+# threads. Used by the CLI, the Python module and their tests; not installed.
+if(GLINT_CLI OR GLINT_PYTHON OR GLINT_TESTS OR GLINT_FUZZ)
+  add_library(glint_batch STATIC src/batch/batch.cpp)
+  set_target_properties(glint_batch PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
+  target_include_directories(glint_batch PRIVATE src)
+  target_link_libraries(glint_batch PUBLIC glint_core PRIVATE nlohmann_json::nlohmann_json glint_warnings)
+endif()
+
 set(glint_targets glint_core)
 if(GLINT_TEACH)
   # glint::teach: the teaching pictures (BRDF plots, sheets, sweeps).
@@ -130,17 +143,26 @@ if(GLINT_CLI)
   endif()
   add_executable(glint_cli apps/glint/main.cpp apps/glint/common.cpp apps/glint/render.cpp apps/glint/bench.cpp
     apps/glint/materials.cpp apps/glint/terms.cpp apps/glint/brdf.cpp apps/glint/sweep.cpp apps/glint/compare.cpp
-    apps/glint/spectrum.cpp apps/glint/thumbnail.cpp)
+    apps/glint/spectrum.cpp apps/glint/thumbnail.cpp apps/glint/batch.cpp)
   pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
   set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_include_directories(glint_cli PRIVATE src)
-  target_link_libraries(glint_cli PRIVATE glint_core glint_teach glint_warnings PkgConfig::CLI11)
+  target_link_libraries(glint_cli PRIVATE glint_core glint_teach glint_batch glint_warnings PkgConfig::CLI11)
   install(TARGETS glint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # The desktop thumbnailer entry (freedesktop thumbnail specification).
   install(FILES apps/glint/glint.thumbnailer DESTINATION ${CMAKE_INSTALL_DATADIR}/thumbnailers)
 endif()
 
 include(cmake/install.cmake)
+
+if(GLINT_PYTHON)
+  # Debian's own interpreter, where another python3 may come first on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  add_subdirectory(python)
+endif()
 
 if(GLINT_FUZZ)
   add_subdirectory(tests/fuzz)

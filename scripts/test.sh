@@ -16,7 +16,10 @@ if [ "$variant" = clang ]; then bash scripts/setup.sh clang; else bash scripts/s
 bash scripts/fetch-bunny.sh
 args=(-G Ninja -DGLINT_WERROR=ON)
 case "$variant" in
-  "") build=build ;;
+  "")
+    build=build
+    args+=(-DGLINT_PYTHON=ON)  # the Python module, its tests and the notebook
+    ;;
   asan)
     build=build-asan
     args+=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGLINT_SANITIZE=ON)

@@ -30,6 +30,8 @@ struct Flags {
   int amplify = 0;                   // compare --amplify
   int object = 0;                    // spectrum --object
   int size = 256;                    // thumbnail --size
+  std::optional<std::string> shard;  // batch --shard K/N
+  bool force = false;                // batch --force
   // brdf
   std::string lobe_models = "blinn-phong", kd = "0.5", ks = "0.5", ns = "1,10,100", theta_in = "45";
   bool three_d = false;
@@ -69,5 +71,6 @@ int run_sweep(const Flags& f);
 int run_compare(const Flags& f);
 int run_spectrum(const Flags& f);
 int run_thumbnail(const Flags& f);
+int run_batch(const Flags& f);
 
 }  // namespace glint::cli

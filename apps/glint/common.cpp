@@ -1,6 +1,7 @@
 // What the commands share: flags to options, inputs, outputs, errors.
 #include "cli.hpp"
 
+#include "glint/batch.hpp"
 #include "glint/mesh.hpp"
 #include "glint/threads.hpp"
 
@@ -18,34 +19,6 @@ namespace glint::cli {
   std::cerr << "glint: error: " << message << '\n';
   std::exit(2);
 }
-
-namespace {
-
-std::size_t parse_bytes(const std::string& text) {
-  std::size_t pos = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &pos);
-  } catch (...) {
-    input_error("--max-memory: '" + text + "' is not a size (e.g. 512MiB, 4GiB)");
-  }
-  std::string unit = text.substr(pos);
-  double scale = 1;
-  if (unit.empty() || unit == "B")
-    scale = 1;
-  else if (unit == "K" || unit == "KiB" || unit == "k")
-    scale = 1024.0;
-  else if (unit == "M" || unit == "MiB")
-    scale = 1024.0 * 1024;
-  else if (unit == "G" || unit == "GiB")
-    scale = 1024.0 * 1024 * 1024;
-  else
-    input_error("--max-memory: unknown unit '" + unit + "' (use B, KiB, MiB or GiB)");
-  if (!(value > 0) || value * scale > 1e18) input_error("--max-memory: must be a positive size");
-  return static_cast<std::size_t>(value * scale);
-}
-
-}  // namespace
 
 bool is_obj(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -134,7 +107,10 @@ glint::RenderOptions render_options(const Flags& f) {
         input_error("--color spectral needs the CIE tables: " + e.describe());
       }
   }
-  o.max_memory = parse_bytes(f.max_memory);
+  const auto bytes = glint::batch::parse_size(f.max_memory);
+  if (!bytes)
+    input_error("--max-memory: '" + f.max_memory + "' is not a size (such as 512MiB or 4GiB; B, KiB, MiB, GiB)");
+  o.max_memory = *bytes;
   o.threads = f.threads.value_or(0);
   o.cancel = &interrupted;
   return o;

@@ -125,6 +125,14 @@ int main(int argc, char** argv) {
   thumbnail->add_option("--threads", f.threads, "worker threads (default: one per core)")->check(CLI::Range(1, 1024));
   thumbnail->add_option("--max-memory", f.max_memory, "memory allowed for the model and the image (default 512MiB)");
 
+  CLI::App* batch =
+      app.add_subcommand("batch", "render a manifest's items in one process: JSON lines or lines of files and globs");
+  batch->add_option("manifest", f.input, "the manifest: one item per line")->required();
+  batch->add_option("-o,--output", f.output, "the folder the images (and batch-report.json) go to")->required();
+  batch->add_option("--shard", f.shard, "K/N: render only shard K of N (0 <= K < N), for N machines");
+  batch->add_flag("--force", f.force, "render items whose output is newer than their inputs too");
+  add_render_flags(batch, f);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -149,6 +157,7 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) return run_sweep(f);
     if (compare->parsed()) return run_compare(f);
     if (spectrum->parsed()) return run_spectrum(f);
+    if (batch->parsed()) return run_batch(f);
     if (thumbnail->parsed()) {
       if (thumbnail->count("--max-memory") == 0) f.max_memory = "512MiB";  // a lower cap for what was downloaded
       return run_thumbnail(f);

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -116,6 +117,11 @@ SceneOverride parse_override(const std::string& assignment);
 // making its meshes again.
 struct MeshCache {
   std::map<std::pair<std::filesystem::path, std::string>, std::shared_ptr<const Mesh>> meshes;
+  // Where set, mesh files not in `meshes` are loaded by this instead of
+  // load_obj (with the same arguments): a cache shared between threads.
+  std::function<std::shared_ptr<const Mesh>(const std::filesystem::path&, Warnings*, std::size_t max_bytes,
+                                            const NormalOptions&)>
+      load;
 };
 
 // load_scene and parse_scene with overrides applied, in order, to the file's

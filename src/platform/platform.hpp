@@ -1,6 +1,6 @@
 // Everything glint asks of the operating system beyond standard C++, in one
 // place: memory advice for large buffers, sequential file reads, temporary
-// files for atomic writes and terminal detection. (The teaching pictures'
+// files for atomic writes, file name patterns and terminal detection. (The teaching pictures'
 // font is a build setting, GLINT_DEFAULT_FONT, and GLINT_FONT at run time.) Two
 // implementations: posix.cpp (Linux, macOS, the BSDs) and portable.cpp (plain
 // C++ for anything else, WebAssembly included); CMake's GLINT_PLATFORM picks
@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace glint::platform {
 
@@ -55,6 +56,11 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
 
 // Whether files can be created in the folder `dir`.
 bool writable_directory(const std::filesystem::path& dir);
+
+// The paths matching a shell pattern (`*`, `?`, `[...]`), sorted; empty
+// where none does. Throws InputError where the platform cannot expand
+// patterns (the portable layer takes a path without wildcards only).
+std::vector<std::string> glob(const std::string& pattern);
 
 // Whether f writes to a terminal.
 bool is_terminal(std::FILE* f) noexcept;

@@ -2,6 +2,8 @@
 // through std::FILE, temporary files named at random and opened exclusively.
 #include "platform/platform.hpp"
 
+#include "glint/error.hpp"
+
 #include <random>
 #include <system_error>
 
@@ -73,5 +75,13 @@ bool writable_directory(const std::filesystem::path& dir) {
 }
 
 bool is_terminal(std::FILE*) noexcept { return false; }
+
+std::vector<std::string> glob(const std::string& pattern) {
+  if (pattern.find_first_of("*?[") != std::string::npos)
+    throw InputError(pattern, "file name patterns need the posix platform layer; name each file");
+  std::error_code ec;
+  if (!std::filesystem::exists(pattern, ec)) return {};
+  return {pattern};
+}
 
 }  // namespace glint::platform

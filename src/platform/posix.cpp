@@ -2,10 +2,15 @@
 #include "platform/platform.hpp"
 
 #include <fcntl.h>
+#include <glob.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cerrno>
+
+#include "glint/error.hpp"
+
+#include <algorithm>
 
 namespace glint::platform {
 namespace {
@@ -77,5 +82,17 @@ std::FILE* create_temporary(const std::filesystem::path& path, std::string& name
 bool writable_directory(const std::filesystem::path& dir) { return ::access(dir.c_str(), W_OK | X_OK) == 0; }
 
 bool is_terminal(std::FILE* f) noexcept { return ::isatty(::fileno(f)) == 1; }
+
+std::vector<std::string> glob(const std::string& pattern) {
+  glob_t found{};
+  const int rc = ::glob(pattern.c_str(), 0, nullptr, &found);
+  std::vector<std::string> out;
+  if (rc == 0)
+    for (std::size_t i = 0; i < found.gl_pathc; ++i) out.emplace_back(found.gl_pathv[i]);
+  ::globfree(&found);
+  if (rc != 0 && rc != GLOB_NOMATCH) throw InputError(pattern, "cannot expand the pattern (a folder cannot be read)");
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 }  // namespace glint::platform

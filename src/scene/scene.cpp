@@ -378,7 +378,9 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
       std::error_code ec;
       if (!std::filesystem::is_regular_file(mesh_path, ec))
         r.fail(p + ".mesh", "cannot open mesh file '" + mesh_path.string() + "'");
-      mesh = std::make_shared<const Mesh>(load_obj(mesh_path, warnings, max_mesh_bytes, normal_options));
+      mesh = cache && cache->load
+                 ? cache->load(mesh_path, warnings, max_mesh_bytes, normal_options)
+                 : std::make_shared<const Mesh>(load_obj(mesh_path, warnings, max_mesh_bytes, normal_options));
     }
     obj.mesh = mesh;
     if (!o.contains("material") && mesh->material) obj.material = *mesh->material;

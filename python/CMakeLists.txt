@@ -1,0 +1,35 @@
+# The Python module: the package glint (glint/*.py) around the compiled
+# glint._glint, laid out in ${CMAKE_BINARY_DIR}/python so that
+# PYTHONPATH=build/python imports it, and installed into the site-packages of
+# the interpreter it was built for (Debian's python3 where it is found).
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+set(glint_python_dir ${CMAKE_BINARY_DIR}/python/glint)
+pybind11_add_module(glint_python NO_EXTRAS module.cpp)
+set_target_properties(glint_python PROPERTIES OUTPUT_NAME _glint LIBRARY_OUTPUT_DIRECTORY ${glint_python_dir})
+target_include_directories(glint_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(glint_python PRIVATE glint_core glint_batch glint_warnings)
+# pybind11's headers are not ours to warn about.
+target_compile_options(glint_python PRIVATE -Wno-shadow -Wno-conversion)
+
+set(glint_python_files __init__.py _batch.py _glint.pyi py.typed)
+foreach(file ${glint_python_files})
+  configure_file(glint/${file} ${glint_python_dir}/${file} COPYONLY)
+endforeach()
+
+# Where the interpreter looks for packages, relative to the install prefix:
+# lib/python3.X/dist-packages for Debian's (its /usr/local scheme), else
+# site-packages.
+if(NOT DEFINED GLINT_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+    "import os, sys, sysconfig
+base = '/usr/local' if sysconfig.get_default_scheme() == 'posix_local' else sys.prefix
+print(os.path.relpath(sysconfig.get_path('platlib'), base))"
+    OUTPUT_VARIABLE glint_python_site OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  set(GLINT_PYTHON_INSTALL_DIR ${glint_python_site} CACHE STRING
+    "Where cmake --install puts the Python package, relative to the prefix")
+endif()
+install(TARGETS glint_python LIBRARY DESTINATION ${GLINT_PYTHON_INSTALL_DIR}/glint)
+foreach(file ${glint_python_files})
+  install(FILES glint/${file} DESTINATION ${GLINT_PYTHON_INSTALL_DIR}/glint)
+endforeach()

@@ -1,0 +1,58 @@
+"""glint.batch: a manifest's items rendered here, or on a Dask cluster."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from typing import Any, Mapping
+
+from . import _glint
+
+
+def _run_item(item: str, defaults: str, force: bool) -> dict:
+    """One item on a Dask worker (the worker's meshes are kept between its tasks)."""
+    return _glint.run_item(item, defaults, force)
+
+
+def batch(manifest: str | os.PathLike, outdir: str | os.PathLike, client: Any = None, *,
+          shard: str | None = None, force: bool = False, threads: int | None = None,
+          options: Mapping[str, Any] | None = None) -> dict:
+    """Renders a manifest's items into `outdir`, as `glint batch` does; returns the report.
+
+    The manifest is JSON lines ({"input": ..., "output": ..., "options":
+    {...}, "overrides": {...}}) or lines of files and globs (docs/scale.md).
+    `options` (width, height, model, shading, color, up, view, crease,
+    samples, maxMemory) apply where an item's own leave a value unset;
+    `shard` "K/N" takes shard K of N; `force` renders up-to-date outputs too.
+
+    Without `client`, the items run in this process on `threads` threads
+    (None: one per core). With a distributed.Client, each item is a task on
+    the cluster (a worker runs as many at once as it has threads); a worker
+    lost in the middle loses no item, since Dask runs its tasks again.
+
+    One bad item never stops the batch: the report (a dict, also written to
+    OUTDIR/batch-report.json, or batch-report-K-of-N.json for a shard) gives
+    each item's status ("ok", "skipped", "failed", "not run"), time and
+    error. A manifest that cannot be read raises glint.InputError.
+    """
+    defaults = json.dumps(dict(options or {}))
+    _glint.options_check(defaults)
+    plan = _glint.plan(os.fspath(manifest), os.fspath(outdir), shard)
+    if client is None:
+        return json.loads(_glint.run_plan(plan, defaults, force, threads or 0))
+    start = time.monotonic()
+    items = plan.items
+    # Up-to-date outputs are found here, once: a task Dask runs again (its
+    # worker lost) renders its item again rather than finding it done.
+    results: list = [None] * len(items)
+    todo = []
+    for i, item in enumerate(items):
+        if not force and _glint.up_to_date(item):
+            results[i] = {"status": "skipped", "ms": 0.0, "error": "", "warnings": []}
+        else:
+            todo.append(i)
+    futures = client.map(_run_item, [items[i] for i in todo], defaults=defaults, force=True, pure=False)
+    for i, r in zip(todo, client.gather(futures)):
+        results[i] = r
+    return json.loads(plan.finish(results, time.monotonic() - start))
