@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs a glint build into a fresh prefix, builds examples/consumer against
 # it with CMake (find_package) and with pkg-config, and checks that both
-# render a scene exactly as the glint CLI does.
+# render a scene exactly as the glint CLI does (and so does the installed
+# Python module, where the build has one).
 # Usage: scripts/test-consumer.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -34,4 +35,19 @@ for consumer in "$work/cmake/render_scene" "$work/pkgconfig"; do
     status=1
   fi
 done
+# The Python module, where the build has it: installed into the prefix's
+# site-packages, it imports from there and renders as the CLI does.
+if grep -q '^GLINT_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then
+  site=$(sed -n 's/^GLINT_PYTHON_INSTALL_DIR:STRING=//p' "$build/CMakeCache.txt")
+  [ -f "$prefix/$site/glint/__init__.py" ] || { echo "test-consumer: no Python package at $prefix/$site/glint"; exit 1; }
+  (cd "$work" && PYTHONPATH="$prefix/$site" /usr/bin/python3 -c \
+    "import glint, sys; assert glint.__file__.startswith(sys.argv[1]); glint.render(sys.argv[2], width=160, height=120).save('py.png')" \
+    "$prefix" "$root/$scene")
+  if cmp -s "$work/cli.png" "$work/py.png"; then
+    echo "consumer: the Python module installed in $site renders $scene as the CLI does"
+  else
+    echo "consumer: the installed Python module renders $scene differently from the CLI"
+    status=1
+  fi
+fi
 exit $status

@@ -47,5 +47,6 @@ TEST(FuzzRegressions, ObjInputs) { EXPECT_GT(replay("obj", glint::fuzz::obj_one)
 TEST(FuzzRegressions, RenderInputs) { EXPECT_GT(replay("render", glint::fuzz::render_one), 0u); }
 TEST(FuzzRegressions, ExplorerInputs) { EXPECT_GT(replay("explorer", glint::fuzz::explorer_one), 0u); }
 TEST(FuzzRegressions, SpectralInputs) { EXPECT_GT(replay("spectral", glint::fuzz::spectral_one), 0u); }
+TEST(FuzzRegressions, ManifestInputs) { EXPECT_GT(replay("manifest", glint::fuzz::manifest_one), 0u); }
 
 }  // namespace

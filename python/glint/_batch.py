@@ -8,16 +8,17 @@ import time
 from typing import Any, Mapping
 
 from . import _glint
+from . import InputError
 
 
-def _run_item(item: str, defaults: str, force: bool) -> dict:
-    """One item on a Dask worker (the worker's meshes are kept between its tasks)."""
-    return _glint.run_item(item, defaults, force)
+def _run_items(items: list[str], defaults: str, force: bool) -> list[dict]:
+    """A group of items on a Dask worker (the worker's meshes are kept between its tasks)."""
+    return [_glint.run_item(item, defaults, force) for item in items]
 
 
 def batch(manifest: str | os.PathLike, outdir: str | os.PathLike, client: Any = None, *,
           shard: str | None = None, force: bool = False, threads: int | None = None,
-          options: Mapping[str, Any] | None = None) -> dict:
+          options: Mapping[str, Any] | None = None, group: int | None = None) -> dict:
     """Renders a manifest's items into `outdir`, as `glint batch` does; returns the report.
 
     The manifest is JSON lines ({"input": ..., "output": ..., "options":
@@ -27,9 +28,11 @@ def batch(manifest: str | os.PathLike, outdir: str | os.PathLike, client: Any = 
     `shard` "K/N" takes shard K of N; `force` renders up-to-date outputs too.
 
     Without `client`, the items run in this process on `threads` threads
-    (None: one per core). With a distributed.Client, each item is a task on
-    the cluster (a worker runs as many at once as it has threads); a worker
-    lost in the middle loses no item, since Dask runs its tasks again.
+    (None: one per core). With a distributed.Client, the items are tasks on
+    the cluster, `group` items each (None: enough groups for four per worker
+    thread, at most 16 items a group, since a task costs milliseconds of its
+    own); a worker runs as many at once as it has threads. A worker lost in
+    the middle loses no item: Dask runs its tasks again.
 
     One bad item never stops the batch: the report (a dict, also written to
     OUTDIR/batch-report.json, or batch-report-K-of-N.json for a shard) gives
@@ -52,7 +55,15 @@ def batch(manifest: str | os.PathLike, outdir: str | os.PathLike, client: Any = 
             results[i] = {"status": "skipped", "ms": 0.0, "error": "", "warnings": []}
         else:
             todo.append(i)
-    futures = client.map(_run_item, [items[i] for i in todo], defaults=defaults, force=True, pure=False)
-    for i, r in zip(todo, client.gather(futures)):
-        results[i] = r
+    if group is None:
+        slots = max(1, sum(client.nthreads().values()))
+        group = min(16, max(1, len(todo) // (4 * slots)))
+    if group < 1:
+        raise InputError(f"group: expected 1 or more items a task, found {group}")
+    groups = [todo[k:k + group] for k in range(0, len(todo), group)]
+    futures = client.map(_run_items, [[items[i] for i in g] for g in groups], defaults=defaults, force=True,
+                         pure=False)
+    for g, rs in zip(groups, client.gather(futures)):
+        for i, r in zip(g, rs):
+            results[i] = r
     return json.loads(plan.finish(results, time.monotonic() - start))

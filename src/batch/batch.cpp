@@ -96,6 +96,35 @@ struct LineError {
 
 [[noreturn]] void fail(std::string message, std::size_t column = 0) { throw LineError{column, std::move(message)}; }
 
+// s with each byte that is not part of UTF-8 replaced by '?' (an error may
+// quote a file's bytes; reports and Dask's tasks are JSON).
+std::string utf8(std::string s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    std::uint32_t code = n == 1 ? c : n == 2 ? c & 0x1Fu : n == 3 ? c & 0x0Fu : c & 0x07u;
+    for (std::size_t k = 1; n > 0 && k < n; ++k) {
+      if (i + k >= s.size() || (static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) {
+        n = 0;
+        break;
+      }
+      code = (code << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3Fu);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF are not UTF-8 either.
+    static constexpr std::uint32_t least[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (n > 1 && (code < least[n] || (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF)) n = 0;
+    if (n == 0) {
+      s[i++] = '?';
+      continue;
+    }
+    i += n;
+  }
+  return s;
+}
+
+// JSON text; bytes that are not UTF-8 (in an error quoting a file) become U+FFFD.
+std::string dump(const Json& j, int indent = -1) { return j.dump(indent, ' ', false, Json::error_handler_t::replace); }
+
 std::string type_of(const Json& j) {
   if (j.is_string()) return "a string";
   if (j.is_boolean()) return "a boolean";
@@ -115,7 +144,7 @@ int integer_at(const Json& j, const std::string& path, int lo, int hi) {
     fail("expected an integer, found " + type_of(j) + " at " + path);
   const double v = j.get<double>();
   if (v < lo || v > hi)
-    fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], found " + j.dump() + " at " + path);
+    fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], found " + dump(j) + " at " + path);
   return static_cast<int>(v);
 }
 
@@ -144,13 +173,13 @@ ItemOptions read_options(const Json& j) {
       o.view = string_at(v, path);
     else if (key == "crease") {
       if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 180))
-        fail("expected degrees in [0, 180], found " + v.dump() + " at " + path);
+        fail("expected degrees in [0, 180], found " + dump(v) + " at " + path);
       o.crease = v.get<float>();
     } else if (key == "maxMemory") {
       std::optional<std::size_t> bytes;
       if (v.is_string()) bytes = parse_size(v.get<std::string>());
       if (v.is_number() && v.get<double>() >= 1 && v.get<double>() <= 1e18) bytes = v.get<std::size_t>();
-      if (!bytes) fail("expected a size such as \"512MiB\" or a number of bytes, found " + v.dump() + " at " + path);
+      if (!bytes) fail("expected a size such as \"512MiB\" or a number of bytes, found " + dump(v) + " at " + path);
       o.max_memory = bytes;
     } else {
       fail("unknown key '" + key +
@@ -165,7 +194,7 @@ std::vector<SceneOverride> read_overrides(const Json& j) {
   std::vector<SceneOverride> out;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key().empty()) fail("an empty JSON path at overrides");
-    out.push_back({it.key(), it.value().dump()});
+    out.push_back({it.key(), dump(it.value())});
   }
   return out;
 }
@@ -199,6 +228,9 @@ std::string derived_output(const fs::path& input, const fs::path& base) {
 
 bool has_wildcard(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
 
+// Whether s is UTF-8 (JSON, and so the report and Dask's tasks, carry nothing else).
+bool is_utf8(std::string_view s) { return utf8(std::string(s)) == s; }
+
 }  // namespace
 
 Manifest parse_manifest(std::string_view text, const fs::path& file, const fs::path& outdir,
@@ -231,6 +263,7 @@ Manifest parse_manifest(std::string_view text, const fs::path& file, const fs::p
     Item item;
     item.line = line_no;
     try {
+      if (!is_utf8(content)) fail("not UTF-8 text (file names too must be UTF-8 here)", first + 1);
       if (content[0] == '{') {
         Json j;
         try {
@@ -280,15 +313,15 @@ Manifest parse_manifest(std::string_view text, const fs::path& file, const fs::p
             fail("output '" + each.output + "' is also line " + std::to_string(it->second) + "'s");
           writers[key] = line_no;
         } catch (const LineError& e) {
-          each.error = where(file, line_no, first + 1) + e.message;
+          each.error = utf8(where(file, line_no, first + 1) + e.message);
         }
         m.items.push_back(std::move(each));
       }
     } catch (const LineError& e) {
-      item.error = where(file, line_no, e.column > 0 ? e.column : first + 1) + e.message;
+      item.error = utf8(where(file, line_no, e.column > 0 ? e.column : first + 1) + e.message);
       m.items.push_back(std::move(item));
     } catch (const InputError& e) {
-      item.error = where(file, line_no, first + 1) + e.what();
+      item.error = utf8(where(file, line_no, first + 1) + e.what());
       m.items.push_back(std::move(item));
     }
   }
@@ -371,7 +404,7 @@ std::string to_json(const Item& item) {
   Json overrides = Json::array();
   for (const SceneOverride& o : item.overrides) overrides.push_back({o.path, o.value});
   j["overrides"] = overrides;
-  return j.dump();
+  return dump(j);
 }
 
 Item item_from_json(std::string_view text) {
@@ -578,6 +611,8 @@ Result run_item(const Item& item, const ItemOptions& defaults, bool force, MeshS
   } catch (const std::exception& e) {
     result.error = item.input + ": " + e.what();
   }
+  result.error = utf8(std::move(result.error));
+  for (std::string& w : result.warnings) w = utf8(std::move(w));
   return finish(Status::failed);
 }
 
@@ -639,7 +674,7 @@ std::string report(const Manifest& manifest, const std::vector<Item>& items, con
                  {"failed", counts["failed"]},
                  {"not_run", counts["not run"]}};
   j["items"] = std::move(list);
-  return j.dump(1) + "\n";
+  return dump(j, 1) + "\n";
 }
 
 std::string report_name(std::optional<std::pair<std::size_t, std::size_t>> s) {

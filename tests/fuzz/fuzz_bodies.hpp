@@ -2,6 +2,7 @@
 // regression test that replays every input they ever crashed on.
 #pragma once
 
+#include "glint/batch.hpp"
 #include "glint/render.hpp"
 
 #include "session.hpp"
@@ -164,6 +165,35 @@ inline void spectral_one(const std::uint8_t* data, std::size_t size) {
       const Spectrum s = f.spectrum(i);
       for (float nm = 300.0f; nm <= 900.0f; nm += 50.0f) (void)s.at(nm);
     }
+  } catch (const InputError& e) {
+    (void)e.describe();
+  }
+}
+
+// A batch manifest through its reader (globs match themselves, so that the
+// file system stays out of it): every item either carries its error or has
+// an output inside the output folder, and survives the trip through JSON
+// that Dask's tasks make.
+inline void manifest_one(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const batch::Manifest m = batch::parse_manifest(text, "in/fuzz.jsonl", "out",
+                                                    [](const std::string& p) { return std::vector<std::string>{p}; });
+    if (m.items.empty()) std::abort();
+    for (const batch::Item& item : m.items) {
+      if (item.error.empty()) {
+        const std::string out = item.output_path.lexically_normal().generic_string();
+        if (out.rfind("out/", 0) != 0 || out.find("/../") != std::string::npos) std::abort();
+      }
+      const batch::Item back = batch::item_from_json(batch::to_json(item));
+      if (back.output != item.output || back.error != item.error || back.line != item.line ||
+          back.overrides.size() != item.overrides.size())
+        std::abort();
+    }
+    const auto [k, n] = batch::parse_shard("1/3");
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) total += batch::shard(m.items, i, n).size();
+    if (total != m.items.size() || k != 1) std::abort();
   } catch (const InputError& e) {
     (void)e.describe();
   }
