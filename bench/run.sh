@@ -2,7 +2,8 @@
 # glint's benchmark suite, one command: bash bench/run.sh
 # Builds, makes the meshes, then in one run measures glint against Mesa's
 # llvmpipe (same scenes, same run, LP_NUM_THREADS = cores), the per-stage
-# breakdown, the cold thumbnail against f3d, peak memory, and the kernels.
+# breakdown, the cold thumbnail against f3d, peak memory, the kernels, and
+# glint batch against a process per item (bench/batch.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -102,3 +103,7 @@ PY
 echo
 echo "== micro-benchmarks"
 build/bench/glint_kernels_bench --benchmark_min_time=0.2 2>/dev/null | grep -E "^BM_|Benchmark"
+
+echo
+echo "== batches: glint batch against a glint render process per item"
+bash bench/batch.sh build

@@ -45,6 +45,7 @@ struct Item {
   std::filesystem::path input_path;   // resolved against the manifest's folder
   std::string output;                 // relative to the output folder, '/'-separated
   std::filesystem::path output_path;  // under the output folder
+  std::filesystem::path outdir;       // the output folder
   ItemOptions options;
   std::vector<SceneOverride> overrides;
   std::string error;  // why the item cannot run (a malformed line, an output refused); empty: it can

@@ -57,6 +57,7 @@ class InputError(ValueError):
     def __init__(self, message: str, file: str = "", line: int = 0, column: int = 0, path: str = "",
                  reason: str | None = None):
         super().__init__(message)
+        self.message = message  # the whole line, as str(error)
         self.file = file  # the file named, or ""
         self.line = line  # 1-based, 0 when unknown
         self.column = column  # 1-based, 0 when unknown

@@ -307,6 +307,7 @@ Manifest parse_manifest(std::string_view text, const fs::path& file, const fs::p
       }
       for (Item& each : items) {
         try {
+          each.outdir = outdir;
           each.output_path = checked_output(each.output, outdir);
           const std::string key = each.output_path.lexically_normal().generic_string();
           if (const auto it = writers.find(key); it != writers.end())
@@ -399,6 +400,7 @@ std::string to_json(const Item& item) {
          {"inputPath", item.input_path.string()},
          {"output", item.output},
          {"outputPath", item.output_path.string()},
+         {"outdir", item.outdir.string()},
          {"options", options_json(item.options)},
          {"error", item.error}};
   Json overrides = Json::array();
@@ -416,6 +418,7 @@ Item item_from_json(std::string_view text) {
     item.input_path = j.at("inputPath").get<std::string>();
     item.output = j.at("output").get<std::string>();
     item.output_path = j.at("outputPath").get<std::string>();
+    item.outdir = j.at("outdir").get<std::string>();
     item.error = j.at("error").get<std::string>();
     try {
       item.options = read_options(j.at("options"));
@@ -602,6 +605,12 @@ Result run_item(const Item& item, const ItemOptions& defaults, bool force, MeshS
     const Image image = renderer ? renderer->render(scene, options) : render(scene, options);
     std::error_code ec;
     fs::create_directories(item.output_path.parent_path(), ec);
+    // The output's folder, symbolic links followed, must still be inside the output folder.
+    const fs::path folder = fs::weakly_canonical(item.output_path.parent_path(), ec);
+    const fs::path root = fs::weakly_canonical(item.outdir.empty() ? fs::path(".") : item.outdir, ec);
+    const auto [r, f] = std::mismatch(root.begin(), root.end(), folder.begin(), folder.end());
+    if (ec || r != root.end())
+      throw InputError("", "output '" + item.output + "' leaves the output folder through a symbolic link");
     write_image(image, item.output_path, 1);
     return finish(Status::ok);
   } catch (const InputError& e) {

@@ -84,6 +84,45 @@ def test_manifest_forms_and_a_bad_item(models, tmp_path):
     assert (out / "scenes" / "teapot-green.png").read_bytes() == cli.read_bytes()
 
 
+def test_a_symbolic_link_out_of_the_folder_is_refused(models, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (out / "link").symlink_to(elsewhere)
+    manifest = write(models / "m.jsonl", ['{"input": "models/a.obj", "output": "link/a.png"}',
+                                          '{"input": "models/b.obj", "output": "fine/b.png"}'])
+    r = run_cli("batch", manifest, "-o", out, "--width", 16, "--height", 16)
+    assert r.returncode == 1
+    items = report(out)["items"]
+    assert items[0]["status"] == "failed" and "symbolic link" in items[0]["error"]
+    assert items[1]["status"] == "ok"
+    assert list(elsewhere.iterdir()) == []
+
+
+def test_progress_bar_on_a_terminal(models, tmp_path):
+    import pty
+    manifest = write(models / "m.txt", ["models/*.obj"])
+    master, slave = pty.openpty()
+    p = subprocess.Popen([GLINT, "batch", manifest, "-o", tmp_path / "out", "--width", "16", "--height", "16"],
+                         stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=slave)
+    os.close(slave)
+    seen = b""
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        seen += chunk
+    p.wait(timeout=60)
+    os.close(master)
+    text = seen.decode(errors="replace")
+    assert "\r" in text and "4/4" in text and "items/s" in text and "left" in text, text
+    assert "glint: error:" in text and "broken.obj" in text, "a failure is printed above the bar"
+
+
 @pytest.mark.parametrize("content,words", [
     (b"", "has no items"),
     (b"# only a comment\n\n", "has no items"),

@@ -30,7 +30,7 @@ def test_scene_file_error_matches_the_cli(tmp_path):
     expected = cli_error("render", bad, "-o", tmp_path / "x.png")
     with pytest.raises(glint.InputError) as e:
         glint.render(bad)
-    assert str(e.value) == expected
+    assert str(e.value) == expected and e.value.message == expected
     assert e.value.file == str(bad) and e.value.path == "lights[0].spotCutoff"
     assert "[0, 90]" in e.value.reason
 
