@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -157,13 +156,6 @@ auto run_interruptible(std::atomic<bool>& cancel, Fn fn) -> decltype(fn()) {
   return std::move(*result);
 }
 
-// Whether a path names a model rather than a scene file (by its extension, as the CLI decides).
-bool is_model(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".obj";
-}
-
 std::vector<glint::SceneOverride> overrides_of(const std::vector<std::pair<std::string, std::string>>& pairs) {
   std::vector<glint::SceneOverride> out;
   for (const auto& [path, value] : pairs) out.push_back({path, value});
@@ -267,7 +259,7 @@ std::shared_ptr<PyScene> load(const std::string& kind, const std::string& source
   glint::run_on_threads(threads, [&] {
     if (kind == "path") {
       out->source = source;
-      if (is_model(source)) {
+      if (glint::batch::is_model(source)) {
         if (!o.empty())
           throw glint::InputError(source, "overrides need a scene file (.json); this is a model", 0, 0, o.front().path);
         glint::NormalOptions normals;

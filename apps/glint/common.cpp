@@ -7,7 +7,6 @@
 
 #include "platform/platform.hpp"
 
-#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -20,11 +19,7 @@ namespace glint::cli {
   std::exit(2);
 }
 
-bool is_obj(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".obj";
-}
+bool is_obj(const std::string& path) { return glint::batch::is_model(path); }
 
 std::atomic<bool> interrupted{false};
 extern "C" void on_signal(int) { interrupted.store(true); }

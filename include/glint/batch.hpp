@@ -32,6 +32,10 @@ struct ItemOptions {
   std::optional<std::size_t> max_memory;  // "maxMemory": bytes ("512MiB" or a number)
 };
 
+// Whether a path names a model (rendered framed, as a bare model) rather
+// than a scene file: by its extension, .obj in any case.
+bool is_model(const std::filesystem::path& path);
+
 // "512MiB", "4GiB", "1024" (bytes): a size in bytes, or nothing.
 std::optional<std::size_t> parse_size(std::string_view text);
 

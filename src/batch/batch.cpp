@@ -24,6 +24,12 @@ namespace glint::batch {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
+bool is_model(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".obj";
+}
+
 std::optional<std::size_t> parse_size(std::string_view text) {
   const std::string s(text);
   std::size_t pos = 0;
@@ -77,12 +83,6 @@ std::string_view to_string(Status status) noexcept {
 }
 
 namespace {
-
-bool is_model(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".obj";
-}
 
 std::string where(const fs::path& file, std::size_t line, std::size_t column) {
   return file.string() + ":" + std::to_string(line) + ":" + std::to_string(std::max<std::size_t>(column, 1)) + ": ";
