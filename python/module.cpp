@@ -479,6 +479,16 @@ PYBIND11_MODULE(_glint, m) {
         glint::RenderOptions r = render_options(o);
         r.cancel = &cancel;
         glint::TermRenders t = run_interruptible(cancel, [&] { return glint::render_terms(s.scene, r); });
+        // The background joins the emission term where nothing is drawn (the
+        // picture with no light at all), so that the five add up to the
+        // unclamped render everywhere: t.sum is the terms added in this order
+        // where something is drawn, the background elsewhere.
+        auto& e = t.terms[0].rgb;
+        for (std::size_t i = 0; i < e.size(); ++i) {
+          float added = e[i];
+          for (std::size_t k = 1; k < glint::all_terms.size(); ++k) added += t.terms[k].rgb[i];
+          if (added != t.sum.rgb[i]) e[i] += t.sum.rgb[i] - added;
+        }
         py::dict out;
         for (std::size_t i = 0; i < glint::all_terms.size(); ++i) {
           std::string name(glint::to_string(glint::all_terms[i]));

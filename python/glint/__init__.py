@@ -165,9 +165,10 @@ def render_terms(scene: Any, *, width: int | None = None, height: int | None = N
     """The render split by the terms of the equation, each unclamped.
 
     A dict of H x W x 3 float32 arrays, keys glint.TERMS: emission,
-    ambient_global, ambient_lights, diffuse, specular. They are zero where
-    nothing is drawn, and where something is they add up to
-    render_unclamped(scene) (up to float rounding).
+    ambient_global, ambient_lights, diffuse, specular; they add up to
+    render_unclamped(scene) (up to float rounding). Where nothing is drawn,
+    emission holds the background (the picture with no light at all) and
+    the other terms are zero.
     """
     s = load(scene, overrides=overrides, max_memory=max_memory, threads=threads)
     return _glint.render_terms(s, _options(width, height, None, threads, model, shading, color, max_memory))

@@ -119,6 +119,17 @@ def test_bad_mesh_arrays(mesh, path, words):
     assert e.value.path == path and words in str(e.value), str(e.value)
 
 
+def test_terms_add_up_with_a_background():
+    scene = ROOT / "examples" / "teapot.json"  # a background that is not black
+    terms = glint.render_terms(scene, width=96, height=72)
+    unclamped = glint.render_unclamped(scene, width=96, height=72)
+    assert np.abs(sum(terms.values()) - unclamped).max() < 1e-5
+    background = np.array(json.loads(scene.read_text())["background"][:3], np.float32)
+    empty = (unclamped == background).all(-1)
+    assert empty.any() and (terms["emission"][empty] == background).all()
+    assert all((terms[n][empty] == 0).all() for n in glint.TERMS[1:])
+
+
 def test_terms_add_up_to_the_unclamped_render():
     scene = ROOT / "examples" / "iteration-4-lights.json"
     over = {"background": [0, 0, 0, 1]}
