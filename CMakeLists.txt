@@ -112,10 +112,16 @@ endif()
 # glint's batches (glint/batch.hpp): manifests, shards, items on a pool of
 # threads. Used by the CLI, the Python module and their tests; not installed.
 if(GLINT_CLI OR GLINT_PYTHON OR GLINT_TESTS OR GLINT_FUZZ)
+  # glint/models.hpp: model formats through Debian's assimp (OBJ stays on glint's parser).
+  pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+  add_library(glint_models STATIC src/models/models.cpp)
+  set_target_properties(glint_models PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
+  target_include_directories(glint_models PRIVATE src)
+  target_link_libraries(glint_models PUBLIC glint_core PRIVATE PkgConfig::ASSIMP glint_warnings)
   add_library(glint_batch STATIC src/batch/batch.cpp)
   set_target_properties(glint_batch PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
   target_include_directories(glint_batch PRIVATE src)
-  target_link_libraries(glint_batch PUBLIC glint_core PRIVATE nlohmann_json::nlohmann_json glint_warnings)
+  target_link_libraries(glint_batch PUBLIC glint_core glint_models PRIVATE nlohmann_json::nlohmann_json glint_warnings)
 endif()
 
 set(glint_targets glint_core)
@@ -147,7 +153,7 @@ if(GLINT_CLI)
   pkg_check_modules(CLI11 REQUIRED IMPORTED_TARGET CLI11)
   set_target_properties(glint_cli PROPERTIES OUTPUT_NAME glint RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_include_directories(glint_cli PRIVATE src)
-  target_link_libraries(glint_cli PRIVATE glint_core glint_teach glint_batch glint_warnings PkgConfig::CLI11)
+  target_link_libraries(glint_cli PRIVATE glint_core glint_teach glint_batch glint_models glint_warnings PkgConfig::CLI11)
   install(TARGETS glint_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # The desktop thumbnailer entry (freedesktop thumbnail specification).
   install(FILES apps/glint/glint.thumbnailer DESTINATION ${CMAKE_INSTALL_DATADIR}/thumbnailers)

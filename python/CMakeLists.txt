@@ -8,7 +8,7 @@ set(glint_python_dir ${CMAKE_BINARY_DIR}/python/glint)
 pybind11_add_module(glint_python NO_EXTRAS module.cpp)
 set_target_properties(glint_python PROPERTIES OUTPUT_NAME _glint LIBRARY_OUTPUT_DIRECTORY ${glint_python_dir})
 target_include_directories(glint_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(glint_python PRIVATE glint_core glint_batch glint_warnings)
+target_link_libraries(glint_python PRIVATE glint_core glint_batch glint_models glint_warnings)
 # pybind11's headers are not ours to warn about.
 target_compile_options(glint_python PRIVATE -Wno-shadow -Wno-conversion)
 

@@ -4,6 +4,7 @@
 // is the module's face; this file stays close to the C++ API.
 #include "glint/batch.hpp"
 #include "glint/image.hpp"
+#include "glint/models.hpp"
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
 #include "glint/shading.hpp"
@@ -256,6 +257,11 @@ std::shared_ptr<PyScene> load(const std::string& kind, const std::string& source
   for (const auto& [index, dict] : meshes)
     arrays[index] = mesh_of(dict, "objects[" + std::to_string(index) + "].mesh", max_memory);
   py::gil_scoped_release release;
+  glint::MeshCache cache;  // a scene's meshes in any format glint reads
+  cache.load = [](const std::filesystem::path& path, glint::Warnings* w, std::size_t bytes,
+                  const glint::NormalOptions& normals) {
+    return std::make_shared<const glint::Mesh>(glint::load_model(path, w, bytes, normals));
+  };
   glint::run_on_threads(threads, [&] {
     if (kind == "path") {
       out->source = source;
@@ -265,12 +271,12 @@ std::shared_ptr<PyScene> load(const std::string& kind, const std::string& source
         glint::NormalOptions normals;
         normals.crease_angle = glint::model_crease_angle;
         out->scene = glint::scene_for_model(
-            std::make_shared<const glint::Mesh>(glint::load_obj(source, nullptr, max_memory, normals)));
+            std::make_shared<const glint::Mesh>(glint::load_model(source, nullptr, max_memory, normals)));
       } else {
-        out->scene = glint::load_scene(source, o, nullptr, max_memory);
+        out->scene = glint::load_scene(source, o, nullptr, max_memory, &cache);
       }
     } else {
-      out->scene = glint::parse_scene(source, name, o, nullptr, max_memory);
+      out->scene = glint::parse_scene(source, name, o, nullptr, max_memory, &cache);
     }
   });
   for (const auto& [index, mesh] : arrays) {

@@ -345,8 +345,11 @@ TEST_F(Cli, BareModelsAreFramedByUpAxisAndView) {
   expect_bad("render '" + sphere_obj + "' --view side", "--view: unknown view 'side'");
   expect_bad("render '" + sphere_obj + "' --crease 200", "--crease");
   const auto scene = write("s.json", small_scene);
-  expect_bad("render '" + scene.string() + "' --view top", "--view frames a bare model (.obj)");
-  expect_bad("render --up +Z", "--up frames a bare model (.obj); the default scene is a scene with its own camera");
+  expect_bad("render '" + scene.string() + "' --view top",
+             "--view frames a bare model (a model file: .obj, .stl, .ply, .gltf, ...)");
+  expect_bad("render --up +Z",
+             "--up frames a bare model (a model file: .obj, .stl, .ply, .gltf, ...); the default scene is a scene with "
+             "its own camera");
 }
 
 TEST_F(Cli, RenderWritesPngToStandardOutputAndNothingElse) {

@@ -1,6 +1,7 @@
 // Replays every input the fuzzers ever crashed or hung on (and their seeds)
 // through the same code the fuzz targets run: none may crash.
 #include "fuzz/fuzz_bodies.hpp"
+#include "platform/platform.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,6 +31,10 @@ std::size_t replay(const char* target, void (*one)(const std::uint8_t*, std::siz
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir)) {
       if (!e.is_regular_file() || e.path().filename() == ".gitkeep") continue;
+      // Inputs that hang a reader only an isolating platform layer can stop.
+      if (std::string(target) == "model" && !glint::platform::isolates() &&
+          e.path().filename().string().rfind("timeout-", 0) == 0)
+        continue;
       if (std::string(target) == "scene" && e.path().extension() != ".json" && dir.filename() == "conformance")
         continue;
       std::ifstream in(e.path(), std::ios::binary);
@@ -48,5 +53,6 @@ TEST(FuzzRegressions, RenderInputs) { EXPECT_GT(replay("render", glint::fuzz::re
 TEST(FuzzRegressions, ExplorerInputs) { EXPECT_GT(replay("explorer", glint::fuzz::explorer_one), 0u); }
 TEST(FuzzRegressions, SpectralInputs) { EXPECT_GT(replay("spectral", glint::fuzz::spectral_one), 0u); }
 TEST(FuzzRegressions, ManifestInputs) { EXPECT_GT(replay("manifest", glint::fuzz::manifest_one), 0u); }
+TEST(FuzzRegressions, ModelInputs) { EXPECT_GT(replay("model", glint::fuzz::model_one), 0u); }
 
 }  // namespace

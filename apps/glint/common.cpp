@@ -3,6 +3,7 @@
 
 #include "glint/batch.hpp"
 #include "glint/mesh.hpp"
+#include "glint/models.hpp"
 #include "glint/threads.hpp"
 
 #include "platform/platform.hpp"
@@ -47,7 +48,7 @@ glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t m
   for (const auto& [flag, given] : {std::pair{"--up", f.up.has_value()}, std::pair{"--view", f.view.has_value()},
                                     std::pair{"--crease", f.crease.has_value()}})
     if (given && !model)
-      input_error(std::string(flag) + " frames a bare model (.obj); " +
+      input_error(std::string(flag) + " frames a bare model (a model file: .obj, .stl, .ply, .gltf, ...); " +
                   (f.input.empty() ? std::string("the default scene") : f.input) + " is a scene with its own camera");
   if (f.input.empty()) return glint::default_scene();
   if (model) {
@@ -66,10 +67,15 @@ glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t m
     glint::NormalOptions normals;
     normals.crease_angle = f.crease.value_or(glint::model_crease_angle);
     return glint::scene_for_model(
-        std::make_shared<const glint::Mesh>(glint::load_obj(f.input, &warnings, max_bytes, normals)), framing);
+        std::make_shared<const glint::Mesh>(glint::load_model(f.input, &warnings, max_bytes, normals)), framing);
   }
   const auto o = overrides(f);
-  return glint::load_scene(f.input, o, &warnings, max_bytes);
+  glint::MeshCache cache;  // a scene's meshes in any format glint reads
+  cache.load = [](const std::filesystem::path& path, glint::Warnings* w, std::size_t bytes,
+                  const glint::NormalOptions& normals) {
+    return std::make_shared<const glint::Mesh>(glint::load_model(path, w, bytes, normals));
+  };
+  return glint::load_scene(f.input, o, &warnings, max_bytes, &cache);
 }
 
 }  // namespace

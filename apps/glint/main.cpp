@@ -48,20 +48,26 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("glint ") + glint::version());
   Flags f;
   CLI::App* render = app.add_subcommand("render", "render a scene file or a bare OBJ model to PNG or PPM");
-  render->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
+  render->add_option(
+      "input", f.input,
+      "scene file (.json) or model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx); none: the default scene");
   render->add_option("-o,--output", f.output,
                      "output image, .png or .ppm, or - for PNG on standard output (default: default.png)");
   add_render_flags(render, f);
   add_define_flag(render, f);
   CLI::App* materials = app.add_subcommand("materials", "list the material presets (\"material\": \"preset:NAME\")");
   CLI::App* bench = app.add_subcommand("bench", "time N frames after one warm-up; last line ms_per_frame: X");
-  bench->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
+  bench->add_option(
+      "input", f.input,
+      "scene file (.json) or model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx); none: the default scene");
   bench->add_option("--frames", f.frames, "frames to time (default 10)")->check(CLI::Range(1, 100000));
   add_render_flags(bench, f);
   add_define_flag(bench, f);
 
   CLI::App* terms = app.add_subcommand("terms", "write the render split by term: emission, ambient, diffuse, specular");
-  terms->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
+  terms->add_option(
+      "input", f.input,
+      "scene file (.json) or model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx); none: the default scene");
   terms->add_option("-o,--output", f.output, "prefix of the files: PREFIX-diffuse.png, ..., PREFIX-sheet.png")
       ->required();
   terms->add_flag("--float", f.floats, "also write each term and the sum unclamped, as PFM");
@@ -96,7 +102,9 @@ int main(int argc, char** argv) {
   add_define_flag(sweep, f);
 
   CLI::App* compare = app.add_subcommand("compare", "renders side by side with their amplified differences");
-  compare->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
+  compare->add_option(
+      "input", f.input,
+      "scene file (.json) or model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx); none: the default scene");
   compare->add_option("--by", f.by,
                       "model (blinn-phong vs phong), shading (flat vs gouraud vs phong, the default) or color (rgb vs "
                       "spectral)");
@@ -109,7 +117,9 @@ int main(int argc, char** argv) {
   CLI::App* spectrum = app.add_subcommand("spectrum",
                                           "plot an object's reflectance, the lights' spectra, their product "
                                           "and the CIE 1931 functions");
-  spectrum->add_option("input", f.input, "scene file (.json) or model (.obj); none: the default scene");
+  spectrum->add_option(
+      "input", f.input,
+      "scene file (.json) or model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx); none: the default scene");
   spectrum->add_option("--object", f.object, "the object, by its index in objects (default 0)");
   spectrum->add_option("-o,--output", f.output, "plot file: .svg or .png")->required();
   spectrum->add_option("--width", f.width, "plot width (default 900)")->check(CLI::Range(64, 16384));
@@ -118,7 +128,7 @@ int main(int argc, char** argv) {
 
   CLI::App* thumbnail = app.add_subcommand(
       "thumbnail", "a desktop thumbnail (freedesktop spec): a square PNG of a model, transparent around it");
-  thumbnail->add_option("input", f.input, "the model (.obj)")->required();
+  thumbnail->add_option("input", f.input, "the model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx)")->required();
   thumbnail->add_option("output", f.output, "the thumbnail (.png)")->required();
   thumbnail->add_option("-s,--size", f.size, "the thumbnail's side in pixels (default 256)")
       ->check(CLI::Range(1, 4096));

@@ -33,7 +33,7 @@ struct ItemOptions {
 };
 
 // Whether a path names a model (rendered framed, as a bare model) rather
-// than a scene file: by its extension, .obj in any case.
+// than a scene file: by its extension, one of glint::model_formats().
 bool is_model(const std::filesystem::path& path);
 
 // "512MiB", "4GiB", "1024" (bytes): a size in bytes, or nothing.

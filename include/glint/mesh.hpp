@@ -45,6 +45,12 @@ struct NormalOptions {
   bool faceted = false;         // every face its own normal (flat look under any shading)
 };
 
+// Sets the mesh's runs (each with its first_triangle, name and material, in
+// order) and gives each run vertices of its own, as a draw call per run has:
+// first_vertex is set, and a vertex shared by two runs is copied. Fewer than
+// two runs leave the mesh as it is (one material for all of it).
+void set_runs(Mesh& mesh, std::vector<MeshRun> runs);
+
 // Loads an OBJ file. `vn` normals are used where every face corner has one;
 // otherwise smooth normals are computed. The first MTL material used by a face
 // becomes `material` (Ke, Ka, Kd, Ks, Ns); where `usemtl` changes the

@@ -3,6 +3,7 @@
 #include "glint/batch.hpp"
 
 #include "glint/image.hpp"
+#include "glint/models.hpp"
 #include "glint/render.hpp"
 #include "platform/platform.hpp"
 
@@ -24,11 +25,7 @@ namespace glint::batch {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-bool is_model(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".obj";
-}
+bool is_model(const fs::path& path) { return is_model_file(path); }
 
 std::optional<std::size_t> parse_size(std::string_view text) {
   const std::string s(text);
@@ -471,7 +468,7 @@ std::shared_ptr<const Mesh> MeshStore::get(const fs::path& path, Warnings* warni
   }
   if (mine) {
     try {
-      promise.set_value(std::make_shared<const Mesh>(load_obj(path, warnings, max_bytes, normals)));
+      promise.set_value(std::make_shared<const Mesh>(load_model(path, warnings, max_bytes, normals)));
     } catch (...) {
       promise.set_exception(std::current_exception());
       std::lock_guard lock(state_->mutex);
@@ -573,7 +570,8 @@ Scene item_scene(const Item& item, const ItemOptions& o, MeshStore& meshes, Warn
   for (const auto& [key, given] : {std::pair{"up", o.up.has_value()}, std::pair{"view", o.view.has_value()},
                                    std::pair{"crease", o.crease.has_value()}})
     if (given)
-      throw InputError("", std::string("options.") + key + " frames a bare model (.obj); " + item.input +
+      throw InputError("", std::string("options.") + key +
+                               " frames a bare model (a model file: .obj, .stl, .ply, .gltf, ...); " + item.input +
                                " is a scene with its own camera");
   MeshCache cache;
   cache.load = [&meshes](const fs::path& path, Warnings* w, std::size_t bytes, const NormalOptions& normals) {

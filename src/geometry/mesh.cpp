@@ -246,4 +246,29 @@ void save_obj(const Mesh& mesh, const std::filesystem::path& path) {
   if (!out) throw InputError(path.string(), "cannot write file");
 }
 
+void set_runs(Mesh& mesh, std::vector<MeshRun> runs) {
+  if (runs.size() < 2) return;
+  const std::size_t triangles = mesh.triangle_count();
+  std::vector<Vec3> positions, normals;
+  positions.reserve(mesh.positions.size()), normals.reserve(mesh.normals.size());
+  std::vector<std::uint32_t> run_of(mesh.positions.size(), UINT32_MAX), local(mesh.positions.size());
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    runs[r].first_vertex = positions.size();
+    const std::size_t end = r + 1 < runs.size() ? runs[r + 1].first_triangle : triangles;
+    for (std::size_t c = 3 * runs[r].first_triangle; c < 3 * end; ++c) {
+      const std::uint32_t v = mesh.indices[c];
+      if (run_of[v] != r) {
+        run_of[v] = static_cast<std::uint32_t>(r);
+        local[v] = static_cast<std::uint32_t>(positions.size());
+        positions.push_back(mesh.positions[v]);
+        normals.push_back(mesh.normals[v]);
+      }
+      mesh.indices[c] = local[v];
+    }
+  }
+  mesh.positions = std::move(positions);
+  mesh.normals = std::move(normals);
+  mesh.runs = std::move(runs);
+}
+
 }  // namespace glint

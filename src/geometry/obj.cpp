@@ -496,32 +496,17 @@ void split_runs(Mesh& mesh, const ObjParser& parser, const std::filesystem::path
   if (starts.size() < 2) return;
   std::map<std::string, std::optional<Material>> found;
   found[parser.first_material] = mesh.material;
-  std::vector<Vec3> positions, normals;
-  positions.reserve(mesh.positions.size()), normals.reserve(mesh.normals.size());
-  std::vector<std::uint32_t> run_of(mesh.positions.size(), UINT32_MAX), local(mesh.positions.size());
-  for (std::size_t r = 0; r < starts.size(); ++r) {
+  std::vector<MeshRun> runs;
+  for (const auto& [first, name] : starts) {
     MeshRun run;
-    run.first_triangle = starts[r].first;
-    run.first_vertex = positions.size();
-    run.name = starts[r].second;
+    run.first_triangle = first;
+    run.name = name;
     auto [it, inserted] = found.try_emplace(run.name);
     if (inserted) it->second = find_material(parser.mtllibs, run.name, dir, file, warnings);
     run.material = it->second;
-    const std::size_t end = r + 1 < starts.size() ? starts[r + 1].first : triangles;
-    for (std::size_t c = 3 * run.first_triangle; c < 3 * end; ++c) {
-      const std::uint32_t v = mesh.indices[c];
-      if (run_of[v] != r) {
-        run_of[v] = static_cast<std::uint32_t>(r);
-        local[v] = static_cast<std::uint32_t>(positions.size());
-        positions.push_back(mesh.positions[v]);
-        normals.push_back(mesh.normals[v]);
-      }
-      mesh.indices[c] = local[v];
-    }
-    mesh.runs.push_back(std::move(run));
+    runs.push_back(std::move(run));
   }
-  mesh.positions = std::move(positions);
-  mesh.normals = std::move(normals);
+  set_runs(mesh, std::move(runs));
 }
 
 // Text that is no OBJ: UTF-16 or UTF-32 (by their byte order marks).

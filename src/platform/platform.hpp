@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,17 @@ bool writable_directory(const std::filesystem::path& dir);
 // where none does. Throws InputError where the platform cannot expand
 // patterns (the portable layer takes a path without wildcards only).
 std::vector<std::string> glob(const std::string& pattern);
+
+// Runs `work` apart from this process where the platform can (posix: a
+// forked child, with at most `memory` bytes more address space, killed after
+// `seconds`), for code that hostile input may crash or hang (a library of
+// someone else's). Returns what work returned; throws InputError naming
+// `name` when work threw one (its message), crashed, ran out of memory or
+// out of time. The portable layer runs work here, unguarded.
+std::string run_isolated(const std::function<std::string()>& work, double seconds, std::size_t memory,
+                         const std::string& name);
+// Whether run_isolated guards its work (false: it runs it here).
+bool isolates() noexcept;
 
 // Whether f writes to a terminal.
 bool is_terminal(std::FILE* f) noexcept;

@@ -84,4 +84,10 @@ std::vector<std::string> glob(const std::string& pattern) {
   return {pattern};
 }
 
+std::string run_isolated(const std::function<std::string()>& work, double, std::size_t, const std::string&) {
+  return work();
+}
+
+bool isolates() noexcept { return false; }
+
 }  // namespace glint::platform

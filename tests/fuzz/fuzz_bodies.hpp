@@ -3,6 +3,7 @@
 #pragma once
 
 #include "glint/batch.hpp"
+#include "glint/models.hpp"
 #include "glint/render.hpp"
 
 #include "session.hpp"
@@ -194,6 +195,27 @@ inline void manifest_one(const std::uint8_t* data, std::size_t size) {
     std::size_t total = 0;
     for (std::size_t i = 0; i < n; ++i) total += batch::shard(m.items, i, n).size();
     if (total != m.items.size() || k != 1) std::abort();
+  } catch (const InputError& e) {
+    (void)e.describe();
+  }
+}
+
+// Model files through assimp: the first byte picks the format (STL, PLY,
+// glTF, GLB, 3DS, COLLADA, FBX), the rest is the file. A mesh read must be
+// one glint can draw: indices inside it, a normal per position, runs in order.
+inline void model_one(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return;
+  static constexpr const char* formats[] = {".stl", ".ply", ".gltf", ".glb", ".3ds", ".dae", ".fbx"};
+  const char* ext = formats[data[0] % 7];
+  const std::string_view bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
+  try {
+    const Mesh mesh = load_model_from_memory(bytes, ext, std::string("fuzz") + ext, std::size_t{256} << 20,
+                                             NormalOptions{.crease_angle = 60.0f}, 1.0);
+    if (mesh.normals.size() != mesh.positions.size() || mesh.indices.size() % 3 != 0) std::abort();
+    for (const std::uint32_t i : mesh.indices)
+      if (i >= mesh.positions.size()) std::abort();
+    for (std::size_t r = 1; r < mesh.runs.size(); ++r)
+      if (mesh.runs[r].first_triangle <= mesh.runs[r - 1].first_triangle) std::abort();
   } catch (const InputError& e) {
     (void)e.describe();
   }

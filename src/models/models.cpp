@@ -1,0 +1,335 @@
+// Model files through assimp (Debian's libassimp): STL, PLY, glTF 2.0, 3DS,
+// COLLADA, FBX to a glint::Mesh with a run per material. OBJ stays on
+// glint's own parser.
+#include "glint/models.hpp"
+
+#include "platform/platform.hpp"
+
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <system_error>
+
+namespace glint {
+
+namespace {
+
+constexpr std::array<ModelFormat, 8> formats{{
+    {".obj", "Wavefront OBJ (glint's own parser)", "model/obj"},
+    {".stl", "STL (ASCII or binary)", "model/stl"},
+    {".ply", "PLY (ASCII or binary)", ""},
+    {".gltf", "glTF 2.0 (JSON)", "model/gltf+json"},
+    {".glb", "glTF 2.0 (binary)", "model/gltf-binary"},
+    {".3ds", "3D Studio", "image/x-3ds"},
+    {".dae", "COLLADA", "model/vnd.collada+xml"},
+    {".fbx", "FBX", ""},
+}};
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+Color color_of(const aiMaterial& m, const char* key, unsigned type, unsigned index, Color fallback) {
+  aiColor4D c;
+  if (m.Get(key, type, index, c) != AI_SUCCESS) return fallback;
+  return {c.r, c.g, c.b, 1.0f};
+}
+
+float float_of(const aiMaterial& m, const char* key, unsigned type, unsigned index, float fallback) {
+  float v = 0;
+  return m.Get(key, type, index, v) == AI_SUCCESS && std::isfinite(v) ? v : fallback;
+}
+
+Color finite(Color c) {
+  for (int k = 0; k < 4; ++k)
+    if (!std::isfinite(c[k])) c[k] = 0.0f;
+  return c;
+}
+
+// The Blinn-Phong material of one of the file's: glTF's metallic-roughness
+// (base color to k_d and k_a, metallic between a dielectric's 4% and the base
+// color for k_s, roughness to n_s = 2 / alpha^2 - 2 with alpha = roughness^2,
+// emissive to k_e), or the classic colors the other formats carry. Assimp's
+// default material (a file without materials: always for STL and PLY, whose
+// formats have none; glTF's default material, white, metallic 1, roughness
+// 1, no emission) is none: the model is framed with glint's plastic, as an
+// OBJ without MTL is.
+std::optional<Material> material_of(const aiMaterial& m, const std::string& extension) {
+  if (extension == ".stl" || extension == ".ply") return std::nullopt;
+  aiString name;
+  if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME)
+    return std::nullopt;
+  Material mat;
+  aiColor4D base;
+  const bool pbr = m.Get(AI_MATKEY_BASE_COLOR, base) == AI_SUCCESS;
+  const float opacity = std::clamp(float_of(m, AI_MATKEY_OPACITY, 1.0f), 0.0f, 1.0f);
+  if (pbr) {
+    const float metallic = std::clamp(float_of(m, AI_MATKEY_METALLIC_FACTOR, 1.0f), 0.0f, 1.0f);
+    const float roughness = std::clamp(float_of(m, AI_MATKEY_ROUGHNESS_FACTOR, 1.0f), 0.0f, 1.0f);
+    const Color glow = color_of(m, AI_MATKEY_COLOR_EMISSIVE, Color(0.0f));
+    if (base.r == 1 && base.g == 1 && base.b == 1 && base.a == 1 && metallic == 1 && roughness == 1 && glow.r == 0 &&
+        glow.g == 0 && glow.b == 0)
+      return std::nullopt;
+    const Color b = finite({base.r, base.g, base.b, 1.0f});
+    mat.diffuse = b * (1.0f - metallic);
+    mat.ambient = mat.diffuse;
+    mat.specular = Color(0.04f * (1.0f - metallic)) + b * metallic;
+    const float alpha = std::max(roughness * roughness, 0.03f);
+    mat.shininess = std::min(2.0f / (alpha * alpha) - 2.0f, 1000.0f);
+    mat.diffuse.a = std::isfinite(base.a) ? std::clamp(base.a, 0.0f, 1.0f) : 1.0f;
+  } else {
+    mat.diffuse = finite(color_of(m, AI_MATKEY_COLOR_DIFFUSE, mat.diffuse));
+    mat.ambient = finite(color_of(m, AI_MATKEY_COLOR_AMBIENT, mat.diffuse * 0.2f / 0.8f));
+    const float strength = float_of(m, AI_MATKEY_SHININESS_STRENGTH, 1.0f);
+    mat.specular = finite(color_of(m, AI_MATKEY_COLOR_SPECULAR, mat.specular) * strength);
+    mat.shininess = std::clamp(float_of(m, AI_MATKEY_SHININESS, 0.0f), 0.0f, 1000.0f);
+    mat.diffuse.a = opacity;
+  }
+  mat.emission = finite(color_of(m, AI_MATKEY_COLOR_EMISSIVE, mat.emission));
+  for (Color* c : {&mat.emission, &mat.ambient, &mat.specular}) c->a = 1.0f;
+  return mat;
+}
+
+Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& extension, std::size_t max_bytes,
+             const NormalOptions& normal_options) {
+  const bool use_normals = extension != ".stl";
+  Mesh mesh;
+  std::vector<MeshRun> runs;
+  bool all_normals = use_normals;
+  std::size_t vertices = 0, triangles = 0;
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    const aiMesh& m = *scene.mMeshes[i];
+    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    vertices += m.mNumVertices, triangles += m.mNumFaces;
+    all_normals = all_normals && m.HasNormals();
+  }
+  if (triangles == 0) throw InputError(file, "nothing to draw: the file has no triangles");
+  if (vertices * 24 + triangles * 12 > max_bytes)
+    throw InputError(file, "the mesh needs more than the memory limit of " + std::to_string(max_bytes >> 20) +
+                               " MiB (--max-memory)");
+  mesh.positions.reserve(vertices);
+  mesh.indices.reserve(3 * triangles);
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    const aiMesh& m = *scene.mMeshes[i];
+    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || m.mNumFaces == 0) continue;
+    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    MeshRun run;
+    run.first_triangle = mesh.indices.size() / 3;
+    if (m.mMaterialIndex < scene.mNumMaterials) {
+      const aiMaterial& material = *scene.mMaterials[m.mMaterialIndex];
+      aiString name;
+      if (material.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) run.name = name.C_Str();
+      run.material = material_of(material, extension);
+    }
+    if (runs.empty() || runs.back().name != run.name || runs.back().material.has_value() != run.material.has_value())
+      runs.push_back(std::move(run));
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      const aiVector3D& p = m.mVertices[v];
+      mesh.positions.emplace_back(p.x, p.y, p.z);
+      if (all_normals) mesh.normals.emplace_back(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
+    }
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      bool inside = true;
+      for (unsigned k = 0; k < 3; ++k) inside = inside && face.mIndices[k] < m.mNumVertices;
+      if (!inside) throw InputError(file, "a face refers to a vertex the mesh does not have");
+      for (unsigned k = 0; k < 3; ++k) mesh.indices.push_back(base + face.mIndices[k]);
+    }
+  }
+  if (all_normals) {
+    for (Vec3& n : mesh.normals) {
+      const float len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+      n = len > 0.0f && std::isfinite(len) ? n / len : Vec3(0.0f, 0.0f, 1.0f);
+    }
+  } else {
+    const NormalOptions defaults;
+    if (!normal_options.faceted && normal_options.weighting == defaults.weighting &&
+        normal_options.crease_angle >= 180.0f)
+      compute_smooth_normals(mesh);
+    else
+      compute_normals(mesh, normal_options);
+    for (Vec3& n : mesh.normals) {
+      const float len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+      n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
+    }
+  }
+  if (!runs.empty()) mesh.material = runs.front().material;
+  set_runs(mesh, std::move(runs));
+  return mesh;
+}
+
+// Assimp's reading: triangles only, node transforms applied, identical
+// vertices shared; STL's per-face normals dropped before vertices are joined
+// (so that a face's corners meet its neighbours', as in an OBJ of the same
+// geometry).
+Mesh import(Assimp::Importer& importer, const std::string& file, const std::string& extension,
+            const std::function<const aiScene*(unsigned)>& read, std::size_t max_bytes, const NormalOptions& normals) {
+  const bool stl = extension == ".stl";
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
+                                                          aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
+                                                          aiComponent_ANIMATIONS | aiComponent_LIGHTS |
+                                                          aiComponent_CAMERAS | (stl ? int{aiComponent_NORMALS} : 0));
+  const unsigned flags = aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_SortByPType |
+                         aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
+  const aiScene* scene = read(flags);
+  if (!scene) {
+    std::string why = importer.GetErrorString();
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    throw InputError(file, why.empty() ? "cannot read the model" : "cannot read the model: " + why);
+  }
+  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw InputError(file, "the model is incomplete (no meshes)");
+  return mesh_of(*scene, file, extension, max_bytes, normals);
+}
+
+// A mesh as bytes and back: how a mesh read in an isolated process comes home.
+class Bytes {
+ public:
+  template <class T>
+  void put(const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  template <class T>
+  void put_all(const std::vector<T>& v) {
+    put(v.size());
+    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void put_material(const std::optional<Material>& m) {
+    put(m.has_value());
+    if (m)
+      for (const Color& c : {m->emission, m->ambient, m->diffuse, m->specular}) put(c), put(m->shininess);
+  }
+  std::string out;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view in) : in_(in) {}
+  template <class T>
+  T get() {
+    T v;
+    take(&v, sizeof v);
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_all() {
+    const auto n = get<std::size_t>();
+    if (n > in_.size() / sizeof(T)) throw InputError("", "a damaged mesh from the reader");
+    std::vector<T> v(n);
+    take(v.data(), n * sizeof(T));
+    return v;
+  }
+  std::optional<Material> get_material() {
+    if (!get<bool>()) return std::nullopt;
+    Material m;
+    for (Color* c : {&m.emission, &m.ambient, &m.diffuse, &m.specular}) *c = get<Color>(), m.shininess = get<float>();
+    return m;
+  }
+
+ private:
+  void take(void* to, std::size_t n) {
+    if (n > in_.size()) throw InputError("", "a damaged mesh from the reader");
+    std::memcpy(to, in_.data(), n);
+    in_.remove_prefix(n);
+  }
+  std::string_view in_;
+};
+
+std::string to_bytes(const Mesh& mesh) {
+  Bytes b;
+  b.put_all(mesh.positions), b.put_all(mesh.normals), b.put_all(mesh.indices);
+  b.put_material(mesh.material);
+  b.put(mesh.runs.size());
+  for (const MeshRun& run : mesh.runs) {
+    b.put(run.first_triangle), b.put(run.first_vertex);
+    b.put_all(std::vector<char>(run.name.begin(), run.name.end()));
+    b.put_material(run.material);
+  }
+  return std::move(b.out);
+}
+
+Mesh from_bytes(std::string_view bytes) {
+  Reader r(bytes);
+  Mesh mesh;
+  mesh.positions = r.get_all<Vec3>(), mesh.normals = r.get_all<Vec3>(), mesh.indices = r.get_all<std::uint32_t>();
+  mesh.material = r.get_material();
+  const auto runs = r.get<std::size_t>();
+  for (std::size_t i = 0; i < runs && i < bytes.size(); ++i) {
+    MeshRun run;
+    run.first_triangle = r.get<std::size_t>(), run.first_vertex = r.get<std::size_t>();
+    const std::vector<char> name = r.get_all<char>();
+    run.name.assign(name.begin(), name.end());
+    run.material = r.get_material();
+    mesh.runs.push_back(std::move(run));
+  }
+  return mesh;
+}
+
+// Assimp is someone else's parser of many formats and hangs on some damaged
+// files (fuzz_model found a PLY header that does): each file is read in a
+// process of its own (platform::run_isolated), with the memory cap and a time
+// limit.
+}  // namespace
+
+std::span<const ModelFormat> model_formats() noexcept { return formats; }
+
+bool is_model_file(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  for (const ModelFormat& f : model_formats())
+    if (f.extension == ext) return true;
+  return false;
+}
+
+Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size_t max_bytes,
+                const NormalOptions& normals, double seconds) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") return load_obj(path, warnings, max_bytes, normals);
+  const std::string file = path.string();
+  if (!is_model_file(path)) throw InputError(file, "not a model glint reads (by its extension)");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(file, "cannot open the model");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(file, "cannot read the model");
+  if (size > max_bytes / 4)
+    throw InputError(file, "the model file is over a quarter of the memory limit of " +
+                               std::to_string(max_bytes >> 20) + " MiB (--max-memory)");
+  return from_bytes(platform::run_isolated(
+      [&] {
+        Assimp::Importer importer;
+        return to_bytes(import(
+            importer, file, ext, [&](unsigned flags) { return importer.ReadFile(file, flags); }, max_bytes, normals));
+      },
+      seconds, max_bytes, file));
+}
+
+Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, const std::string& name,
+                            std::size_t max_bytes, const NormalOptions& normals, double seconds) {
+  const std::string ext(extension);
+  if (bytes.size() > max_bytes / 4) throw InputError(name, "the model is over a quarter of the memory limit");
+  return from_bytes(platform::run_isolated(
+      [&] {
+        Assimp::Importer importer;
+        return to_bytes(import(
+            importer, name, ext,
+            [&](unsigned flags) {
+              return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, ext.c_str() + 1);
+            },
+            max_bytes, normals));
+      },
+      seconds, max_bytes, name));
+}
+
+}  // namespace glint

@@ -1,0 +1,138 @@
+// Model formats through assimp: the same cube in STL (ASCII, binary), PLY,
+// glTF, GLB and COLLADA renders as the same OBJ does (where the format has no
+// materials), materials map by the documented rule, and damaged or hostile
+// files are one-line errors, a hang included.
+#include "glint/models.hpp"
+
+#include "glint/render.hpp"
+#include "glint/scene.hpp"
+#include "platform/platform.hpp"
+#include "scratch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <iterator>
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path seeds = fs::path(GLINT_SOURCE_DIR) / "tests/fuzz/seeds/model";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A seed without its first byte (the fuzz target's format choice), as a file.
+fs::path seed_file(const fs::path& dir, const std::string& name) {
+  const std::string bytes = slurp(seeds / name).substr(1);
+  const fs::path out = dir / name;
+  std::ofstream(out, std::ios::binary) << bytes;
+  return out;
+}
+
+constexpr const char* cube_obj =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+
+glint::Image thumbnail(const glint::Mesh& mesh) {
+  glint::Framing framing;
+  framing.aspect = 1.0f;
+  glint::RenderOptions options;
+  options.width = options.height = 96;
+  return glint::render(glint::scene_for_model(std::make_shared<const glint::Mesh>(mesh), framing), options);
+}
+
+TEST(Models, FormatsWithoutMaterialsRenderAsTheSameObj) {
+  const fs::path dir = glint::testing::scratch_dir("glint-models");
+  std::ofstream(dir / "cube.obj") << cube_obj;
+  const glint::NormalOptions normals{.crease_angle = glint::model_crease_angle};
+  const glint::Image want = thumbnail(glint::load_model(dir / "cube.obj", nullptr, SIZE_MAX, normals));
+  for (const char* name : {"cube-ascii.stl", "cube-binary.stl", "cube.ply"}) {
+    const glint::Mesh mesh = glint::load_model(seed_file(dir, name), nullptr, SIZE_MAX, normals);
+    EXPECT_EQ(mesh.triangle_count(), 12u) << name;
+    EXPECT_FALSE(mesh.material) << name << ": STL and PLY have no materials";
+    EXPECT_EQ(thumbnail(mesh).rgb, want.rgb) << name << " renders unlike the same cube as OBJ";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Models, MaterialsMapByTheRule) {
+  const fs::path dir = glint::testing::scratch_dir("glint-models");
+  for (const char* name : {"cube.gltf", "cube.glb"}) {
+    // baseColorFactor (0.8, 0.1, 0.1), metallic 0.2, roughness 0.5, a node translated by (0, 1, 0)
+    const glint::Mesh mesh = glint::load_model(seed_file(dir, name));
+    ASSERT_TRUE(mesh.material) << name;
+    const glint::Material& m = *mesh.material;
+    EXPECT_NEAR(m.diffuse.r, 0.8f * 0.8f, 1e-6f) << name;
+    EXPECT_NEAR(m.diffuse.g, 0.1f * 0.8f, 1e-6f);
+    EXPECT_NEAR(m.ambient.r, m.diffuse.r, 1e-6f);
+    EXPECT_NEAR(m.specular.r, 0.04f * 0.8f + 0.8f * 0.2f, 1e-6f);
+    EXPECT_NEAR(m.specular.g, 0.04f * 0.8f + 0.1f * 0.2f, 1e-6f);
+    const float alpha = 0.5f * 0.5f;
+    EXPECT_NEAR(m.shininess, 2.0f / (alpha * alpha) - 2.0f, 1e-3f);
+    float min_y = 1e9f;
+    for (const glint::Vec3& p : mesh.positions) min_y = std::min(min_y, p.y);
+    EXPECT_EQ(min_y, 1.0f) << name << ": the node's translation is applied";
+  }
+  const glint::Mesh dae = glint::load_model(seed_file(dir, "cube.dae"));
+  ASSERT_TRUE(dae.material);
+  EXPECT_NEAR(dae.material->diffuse.g, 0.6f, 1e-6f);
+  EXPECT_NEAR(dae.material->specular.r, 0.5f, 1e-6f);
+  EXPECT_NEAR(dae.material->shininess, 30.0f, 1e-4f);
+  fs::remove_all(dir);
+}
+
+TEST(Models, DamagedFilesAreErrors) {
+  const fs::path dir = glint::testing::scratch_dir("glint-models");
+  const auto error_of = [](const auto& fn) {
+    try {
+      fn();
+    } catch (const glint::InputError& e) {
+      return e.describe();
+    }
+    return std::string("no error");
+  };
+  std::ofstream(dir / "empty.stl");
+  std::ofstream(dir / "junk.glb") << "glTF but not really";
+  std::ofstream(dir / "lines.ply") << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                      "property float z\nend_header\n0 0 0\n1 1 1\n";
+  for (const char* name : {"empty.stl", "junk.glb", "lines.ply", "missing.dae"}) {
+    const std::string e = error_of([&] { glint::load_model(dir / name); });
+    EXPECT_EQ(e.rfind((dir / name).string() + ": ", 0), 0u) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of([&] { glint::load_model(dir / "x.xyz"); }).find("not a model"), std::string::npos);
+  // A PLY header assimp never finishes reading (found by fuzz_model): stopped,
+  // an error (where the platform layer isolates readers; the portable one runs
+  // them in the process, unguarded).
+  const fs::path hang = fs::path(GLINT_SOURCE_DIR) / "tests/fuzz/regressions/model";
+  for (const auto& e : fs::directory_iterator(hang)) {
+    if (!glint::platform::isolates()) break;
+    if (e.path().filename().string().rfind("timeout-", 0) != 0) continue;
+    const std::string bytes = slurp(e.path()).substr(1);
+    const auto start = std::chrono::steady_clock::now();
+    const std::string message =
+        error_of([&] { glint::load_model_from_memory(bytes, ".ply", "hang.ply", SIZE_MAX, {}, 1.0); });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(message.find("hang.ply: "), std::string::npos) << message;
+    EXPECT_LT(seconds, 5.0);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Models, TheThumbnailerNamesEveryFormatsMimeType) {
+  const std::string entry = slurp(fs::path(GLINT_SOURCE_DIR) / "apps/glint/glint.thumbnailer");
+  for (const glint::ModelFormat& f : glint::model_formats()) {
+    EXPECT_TRUE(glint::is_model_file("a" + std::string(f.extension)));
+    if (!f.mime.empty()) {
+      EXPECT_NE(entry.find(std::string(f.mime) + ";"), std::string::npos) << f.mime;
+    }
+  }
+  EXPECT_TRUE(glint::is_model_file("A.STL"));
+  EXPECT_FALSE(glint::is_model_file("a.json"));
+}
+
+}  // namespace
