@@ -27,6 +27,7 @@ option(GLINT_TESTS "Build the test suite (GoogleTest)" ON)
 option(GLINT_REFERENCE "Build the Mesa reference: conformance tests and benchmarks (OSMesa)" ON)
 option(GLINT_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
 option(GLINT_PYTHON "Build the Python module glint (pybind11, numpy)" OFF)
+option(GLINT_MODELS "Read STL, PLY, glTF, 3DS, COLLADA and FBX models through assimp" ON)
 set(GLINT_DEFAULT_FONT /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf CACHE FILEPATH
   "The TrueType font of the teaching pictures where GLINT_FONT is not set")
 set(GLINT_PLATFORM ${glint_default_platform} CACHE STRING "The platform layer: posix or portable (standard C++ alone)")
@@ -112,12 +113,18 @@ endif()
 # glint's batches (glint/batch.hpp): manifests, shards, items on a pool of
 # threads. Used by the CLI, the Python module and their tests; not installed.
 if(GLINT_CLI OR GLINT_PYTHON OR GLINT_TESTS OR GLINT_FUZZ)
-  # glint/models.hpp: model formats through Debian's assimp (OBJ stays on glint's parser).
-  pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+  # glint/models.hpp: model formats through Debian's assimp (OBJ stays on
+  # glint's parser). GLINT_MODELS=OFF (the aarch64 cross build, whose assimp
+  # package cannot sit beside the native one) reads OBJ alone.
   add_library(glint_models STATIC src/models/models.cpp)
   set_target_properties(glint_models PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
   target_include_directories(glint_models PRIVATE src)
-  target_link_libraries(glint_models PUBLIC glint_core PRIVATE PkgConfig::ASSIMP glint_warnings)
+  target_link_libraries(glint_models PUBLIC glint_core PRIVATE glint_warnings)
+  if(GLINT_MODELS)
+    pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+    target_link_libraries(glint_models PRIVATE PkgConfig::ASSIMP)
+  endif()
+  target_compile_definitions(glint_models PUBLIC GLINT_ASSIMP=$<BOOL:${GLINT_MODELS}>)
   add_library(glint_batch STATIC src/batch/batch.cpp)
   set_target_properties(glint_batch PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
   target_include_directories(glint_batch PRIVATE src)

@@ -3,7 +3,9 @@
 # the scalar one), runs its unit and example tests under qemu-user, and checks
 # that its renders of every conformance scene and gallery example equal the
 # native x86-64 build's bit for bit, on qemu's default CPU and on a Cortex-A72.
-# Needs the native build (build/, scripts/test.sh makes it).
+# Needs the native build (build/, scripts/test.sh makes it). Without assimp
+# (-DGLINT_MODELS=OFF): Debian's libassimp-dev cannot be installed for arm64
+# beside the native one.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -13,7 +15,7 @@ bash scripts/setup.sh crossbuild-essential-arm64 qemu-user "${arm_packages[@]/%/
 
 build=build-arm64
 cmake -S . -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake \
-  -DGLINT_REFERENCE=OFF -DGLINT_WERROR=ON >/dev/null
+  -DGLINT_REFERENCE=OFF -DGLINT_MODELS=OFF -DGLINT_WERROR=ON >/dev/null
 cmake --build "$build"
 (cd "$build" && ctest -L 'unit|examples' --output-on-failure -j2)
 

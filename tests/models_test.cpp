@@ -46,6 +46,7 @@ glint::Image thumbnail(const glint::Mesh& mesh) {
 }
 
 TEST(Models, FormatsWithoutMaterialsRenderAsTheSameObj) {
+  if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
   const fs::path dir = glint::testing::scratch_dir("glint-models");
   std::ofstream(dir / "cube.obj") << cube_obj;
   const glint::NormalOptions normals{.crease_angle = glint::model_crease_angle};
@@ -60,6 +61,7 @@ TEST(Models, FormatsWithoutMaterialsRenderAsTheSameObj) {
 }
 
 TEST(Models, MaterialsMapByTheRule) {
+  if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
   const fs::path dir = glint::testing::scratch_dir("glint-models");
   for (const char* name : {"cube.gltf", "cube.glb"}) {
     // baseColorFactor (0.8, 0.1, 0.1), metallic 0.2, roughness 0.5, a node translated by (0, 1, 0)
@@ -86,6 +88,7 @@ TEST(Models, MaterialsMapByTheRule) {
 }
 
 TEST(Models, DamagedFilesAreErrors) {
+  if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
   const fs::path dir = glint::testing::scratch_dir("glint-models");
   const auto error_of = [](const auto& fn) {
     try {

@@ -40,6 +40,7 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
+#if GLINT_ASSIMP
 Color color_of(const aiMaterial& m, const char* key, unsigned type, unsigned index, Color fallback) {
   aiColor4D c;
   if (m.Get(key, type, index, c) != AI_SUCCESS) return fallback;
@@ -195,6 +196,8 @@ Mesh import(Assimp::Importer& importer, const std::string& file, const std::stri
   return mesh_of(*scene, file, extension, max_bytes, normals);
 }
 
+#endif
+
 // A mesh as bytes and back: how a mesh read in an isolated process comes home.
 class Bytes {
  public:
@@ -248,7 +251,7 @@ class Reader {
   std::string_view in_;
 };
 
-std::string to_bytes(const Mesh& mesh) {
+[[maybe_unused]] std::string to_bytes(const Mesh& mesh) {
   Bytes b;
   b.put_all(mesh.positions), b.put_all(mesh.normals), b.put_all(mesh.indices);
   b.put_material(mesh.material);
@@ -261,7 +264,7 @@ std::string to_bytes(const Mesh& mesh) {
   return std::move(b.out);
 }
 
-Mesh from_bytes(std::string_view bytes) {
+[[maybe_unused]] Mesh from_bytes(std::string_view bytes) {
   Reader r(bytes);
   Mesh mesh;
   mesh.positions = r.get_all<Vec3>(), mesh.normals = r.get_all<Vec3>(), mesh.indices = r.get_all<std::uint32_t>();
@@ -299,6 +302,10 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size
   if (ext == ".obj") return load_obj(path, warnings, max_bytes, normals);
   const std::string file = path.string();
   if (!is_model_file(path)) throw InputError(file, "not a model glint reads (by its extension)");
+#if !GLINT_ASSIMP
+  (void)seconds;
+  throw InputError(file, "this glint was built without assimp (-DGLINT_MODELS=OFF): it reads OBJ models only");
+#else
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(file, "cannot open the model");
   const auto size = std::filesystem::file_size(path, ec);
@@ -313,12 +320,17 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size
             importer, file, ext, [&](unsigned flags) { return importer.ReadFile(file, flags); }, max_bytes, normals));
       },
       seconds, max_bytes, file));
+#endif
 }
 
 Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, const std::string& name,
                             std::size_t max_bytes, const NormalOptions& normals, double seconds) {
   const std::string ext(extension);
   if (bytes.size() > max_bytes / 4) throw InputError(name, "the model is over a quarter of the memory limit");
+#if !GLINT_ASSIMP
+  (void)normals, (void)seconds, (void)ext;
+  throw InputError(name, "this glint was built without assimp (-DGLINT_MODELS=OFF): it reads OBJ models only");
+#else
   return from_bytes(platform::run_isolated(
       [&] {
         Assimp::Importer importer;
@@ -330,6 +342,7 @@ Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, 
             max_bytes, normals));
       },
       seconds, max_bytes, name));
+#endif
 }
 
 }  // namespace glint
