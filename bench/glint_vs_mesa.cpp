@@ -1,5 +1,6 @@
 // glint and Mesa's llvmpipe on the same scenes in the same run:
 //   glint_vs_mesa [--frames N] [--rounds R] SCENE.json...
+//   glint_vs_mesa --multisample [--frames N] SCENE.json...  (1 and 4 samples)
 // llvmpipe draws each mesh from buffer objects uploaded once (as an OpenGL
 // application keeps its meshes: reference::render_gl_timed), glint through
 // one Renderer that keeps its buffers. It prints each one's mean frame time
@@ -279,13 +280,58 @@ double ppm_over(const glint::Image& a, const glint::Image& b, int tolerance) {
   return 1e6 * double(over) / double(n);
 }
 
+// Multisampling: each scene at 1 and at 4 samples, glint and llvmpipe (a 4x
+// multisample framebuffer object resolved by glBlitFramebuffer), the means of
+// `frames` frames; glint's two interleaved over 5 rounds (its best round each).
+int multisample(const std::vector<std::string>& scenes, int frames) {
+  std::printf(
+      "multisampling: ms per frame at 1 and 4 samples; 4x/1x is the 4-sample frame over the 1-sample one;\n"
+      "glint's are the best of 5 interleaved rounds of %d frames, llvmpipe's the mean of %d frames (buffer "
+      "objects)\n",
+      frames, frames);
+  std::printf("%-24s %9s %9s %7s %9s %9s %7s %10s %9s\n", "scene", "glint_1x", "glint_4x", "4x/1x", "mesa_1x",
+              "mesa_4x", "4x/1x", "mesa/glint", "ppm>2");
+  for (const std::string& path : scenes) {
+    try {
+      const glint::Scene scene = glint::load_scene(path);
+      double mesa[2] = {0, 0}, ours[2] = {1e300, 1e300};
+      glint::Image mesa4 = glint::reference::render_gl_timed(scene, {.samples = 4}, frames, &mesa[1]);
+      glint::reference::render_gl_timed(scene, {.samples = 1}, frames, &mesa[0]);
+      glint::Renderer renderer;
+      glint::Image image;
+      for (int round = 0; round < 5; ++round)
+        for (int k = 0; k < 2; ++k) {
+          const glint::RenderOptions o{.samples = k ? 4 : 1};
+          renderer.render(scene, o, image);  // warm-up
+          const auto start = std::chrono::steady_clock::now();
+          for (int f = 0; f < frames; ++f) renderer.render(scene, o, image);
+          ours[k] = std::min(
+              ours[k],
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / frames);
+        }
+      std::string name = path.substr(path.find_last_of('/') + 1);
+      name = name.substr(0, name.rfind(".json"));
+      std::printf("%-24s %9.2f %9.2f %6.2fx %9.2f %9.2f %6.2fx %9.1fx %9.1f\n", name.c_str(), ours[0], ours[1],
+                  ours[1] / ours[0], mesa[0], mesa[1], mesa[1] / mesa[0], mesa[1] / ours[1], ppm_over(image, mesa4, 2));
+      std::fflush(stdout);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "glint_vs_mesa: %s: %s\n", path.c_str(), e.what());
+      return 1;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int frames = 10, rounds = 20;
+  bool multisampled = false;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+    if (!std::strcmp(argv[i], "--multisample"))
+      multisampled = true;
+    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
       frames = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
       rounds = std::max(1, std::atoi(argv[++i]));
@@ -293,9 +339,10 @@ int main(int argc, char** argv) {
       scenes.emplace_back(argv[i]);
   }
   if (scenes.empty()) {
-    std::fprintf(stderr, "usage: glint_vs_mesa [--frames N] [--rounds R] SCENE.json...\n");
+    std::fprintf(stderr, "usage: glint_vs_mesa [--multisample] [--frames N] [--rounds R] SCENE.json...\n");
     return 2;
   }
+  if (multisampled) return multisample(scenes, frames);
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("machine: %u hardware threads; llvmpipe LP_NUM_THREADS=%s; %d frames after a warm-up\n",
               std::thread::hardware_concurrency(), lp ? lp : "(default)", frames);

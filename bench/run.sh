@@ -33,6 +33,10 @@ echo "== glint against llvmpipe (ms per frame, $frames frames after a warm-up)"
 LP_NUM_THREADS=$cores build/bench/glint_vs_mesa --frames "$frames" bench/scenes/*.json
 
 echo
+echo "== multisampling: 1 and 4 samples, glint and llvmpipe (4x framebuffer object, resolved by glBlitFramebuffer)"
+LP_NUM_THREADS=$cores build/bench/glint_vs_mesa --multisample --frames "$frames" bench/scenes/*.json
+
+echo
 echo "== glint bench: stages of one frame (ms)"
 for s in bench/scenes/*.json; do
   printf '%-28s ' "$(basename "$s" .json)"
@@ -56,7 +60,7 @@ for round in 1 2 3; do
 done
 
 echo
-echo "== cold thumbnail: a bare 235k-triangle OBJ (18 MB) to a 1920x1080 PNG, whole process"
+echo "== cold thumbnail: a bare 235k-triangle OBJ (18 MB) to a 1920x1080 PNG, 4x anti-aliased (glint: 4 samples; f3d: --fxaa, what Debian 12's f3d 1.3 calls --anti-aliasing), whole process"
 Xvfb :97 -screen 0 1920x1080x24 >/dev/null 2>&1 &
 xvfb=$!
 trap 'kill $xvfb 2>/dev/null || true' EXIT
@@ -64,7 +68,7 @@ sleep 1
 out=$(mktemp -d)
 hyperfine --warmup 1 --runs 5 --export-json "$out/cold.json" \
   "build/glint render build/bench/bunny-235k.obj -o $out/glint.png" \
-  "DISPLAY=:97 f3d --output=$out/f3d.png --resolution=1920,1080 build/bench/bunny-235k.obj" 2>&1 | grep -E "Time|±|faster|Benchmark" || true
+  "DISPLAY=:97 f3d --output=$out/f3d.png --resolution=1920,1080 --fxaa build/bench/bunny-235k.obj" 2>&1 | grep -E "Time|±|faster|Benchmark" || true
 python3 - "$out/cold.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))["results"]

@@ -93,9 +93,10 @@ glint::RenderOptions render_options(const PyOptions& o) {
     if (value && (*value < 1 || *value > (1 << 20)))
       throw glint::InputError("", std::string(name) + " must be in [1, 1048576], found " + std::to_string(*value));
   if (o.threads && *o.threads < 0) throw glint::InputError("", "threads must be 0 (one per core) or more");
-  if (o.samples && *o.samples != 1)
-    throw glint::InputError("", "samples " + std::to_string(*o.samples) +
-                                    ": glint renders 1 sample per pixel (multisampling is not built yet)");
+  if (o.samples && *o.samples != 1 && *o.samples != 4)
+    throw glint::InputError("",
+                            "samples must be 1 or 4 (4: OpenGL multisampling), found " + std::to_string(*o.samples));
+  r.samples = o.samples;
   if (o.model) {
     r.model = glint::illumination_model_from_string(*o.model);
     if (!r.model)

@@ -165,7 +165,9 @@ TEST(Batch, ItemsRenderAsTheLibraryDoes) {
   fs::copy_file(source_dir / "tests/conformance/meshes/materials.obj", dir / "a.obj");
   fs::copy_file(source_dir / "tests/conformance/meshes/materials.mtl", dir / "materials.mtl");
   write_text(dir / "scene.json", R"({"width": 40, "height": 30, "lights": [{}], "objects": [{"mesh": "a.obj"}]})");
-  write_text(dir / "list.txt", "a.obj\nscene.json\n{\"input\": \"scene.json\", \"output\": \"s2.png\"}\nmissing.obj\n");
+  write_text(dir / "list.txt",
+             "a.obj\nscene.json\n{\"input\": \"scene.json\", \"output\": \"s2.png\", \"options\": {\"samples\": 4}}\n"
+             "missing.obj\n");
   const Manifest m = read_manifest(dir / "list.txt", dir / "out");
   ASSERT_EQ(m.items.size(), 4u);
   RunOptions options;
@@ -186,6 +188,8 @@ TEST(Batch, ItemsRenderAsTheLibraryDoes) {
   const glint::Image want = glint::render(glint::load_scene(dir / "scene.json"), size);
   const glint::Image got = glint::read_png(dir / "out/scene.png");
   EXPECT_EQ(got.rgb, want.rgb);
+  size.samples = 4;  // an item's options
+  EXPECT_EQ(glint::read_png(dir / "out/s2.png").rgb, glint::render(glint::load_scene(dir / "scene.json"), size).rgb);
   // Up to date now: skipped, unless forced.
   EXPECT_EQ(run(m.items, options)[1].status, Status::skipped);
   options.force = true;

@@ -150,6 +150,10 @@ TEST_F(Cli, BadInputsExitTwoWithOneLine) {
   expect_bad("render --width abc", "--width");
   expect_bad("render --model shiny", "--model: unknown model 'shiny'");
   expect_bad("render --shading smooth", "--shading: unknown shading");
+  expect_bad("render --samples 2", "--samples: 2 is not 1 or 4");
+  const auto samples = write("samples.json", R"({"samples": 8, "objects": []})");
+  expect_bad("render '" + samples.string() + "'",
+             "samples.json: must be 1 or 4 (4: OpenGL multisampling), found 8 at samples");
   expect_bad("render --frobnicate", "frobnicate");
   expect_bad("render --max-memory 12parsecs", "--max-memory");
   expect_bad("render --width 100000 --height 100000", "over the limit of 4096 MiB (--max-memory)");
@@ -399,6 +403,9 @@ TEST_F(Cli, ThumbnailerRunsAsAFileManagerRunsIt) {
   const auto opaque = std::count(thumb.alpha.begin(), thumb.alpha.end(), std::uint8_t{255});
   EXPECT_GT(opaque, 128 * 128 / 5);  // the torus fills the square (its bounding box fitted)
   EXPECT_LT(opaque, 128 * 128 * 9 / 10);
+  // 4x multisampled: the silhouette's pixels are partly covered.
+  const auto partial = std::count_if(thumb.alpha.begin(), thumb.alpha.end(), [](auto a) { return a > 0 && a < 255; });
+  EXPECT_GT(partial, 128);
   // Broken, empty or foreign files: a non-zero exit and no file, nothing half written.
   for (const std::string& bad : {std::string("v 1 2\n"), std::string(), std::string("\xFF\xFEv\0", 4),
                                  std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")}) {

@@ -220,6 +220,124 @@ TEST(Raster, SamplesOnABottomEdgeBelongToTheUpperTriangle) {
   }
 }
 
+// Multisampling: a pixel is the mean of its 4 samples at the standard
+// positions (GL window coordinates within the pixel: (0.375, 0.125),
+// (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)), rounded to nearest.
+TEST(Multisample, APixelIsTheMeanOfItsCoveredSamples) {
+  Scene s = pixel_scene();
+  s.samples = 4;
+  const auto column = [](const Image& img, int x) { return img.pixel(x, 1); };
+  // Red up to window x = 1.5: samples 0 and 2 of column 1.
+  s.objects = {emissive(rect(-2, -2, -0.5f, 2), red)};
+  Image img = render(s);
+  for (int y = 0; y < 4; ++y) {
+    EXPECT_EQ(img.pixel(0, y)[0], 255) << y;
+    EXPECT_EQ(img.pixel(1, y)[0], 128) << y;  // (2 x 255 + 2) / 4
+    EXPECT_EQ(img.pixel(2, y)[0], 0) << y;
+  }
+  // Up to x = 1.875, exactly on sample 1: a right edge does not own it; the
+  // green rectangle's left edge does.
+  s.objects = {emissive(rect(-2, -2, -0.125f, 2), red), emissive(rect(-0.125f, -2, 2, 2), green)};
+  img = render(s);
+  EXPECT_EQ(column(img, 1)[0], 191);  // 3 of 4 red
+  EXPECT_EQ(column(img, 1)[1], 64);   // 1 of 4 green
+  EXPECT_EQ(column(img, 2)[1], 255);
+  // Rows: red below window y = 1.625, on sample 2, which the upper (green)
+  // rectangle's bottom edge owns. Window row 1 is the image's row 2.
+  s.objects = {emissive(rect(-2, -2, 2, -0.375f), red), emissive(rect(-2, -0.375f, 2, 2), green)};
+  img = render(s);
+  for (int x = 0; x < 4; ++x) {
+    EXPECT_EQ(img.pixel(x, 3)[0], 255) << x;
+    EXPECT_EQ(img.pixel(x, 2)[0], 128) << x;
+    EXPECT_EQ(img.pixel(x, 2)[1], 128) << x;
+    EXPECT_EQ(img.pixel(x, 1)[1], 255) << x;
+  }
+  // A transparent background: alpha from the coverage.
+  s.background = {0, 0, 0, 0};
+  s.objects = {emissive(rect(-2, -2, -0.25f, 2), red)};  // to x = 1.75: samples 0, 2, 3
+  img = render(s);
+  ASSERT_EQ(img.alpha.size(), 16u);
+  for (int y = 0; y < 4; ++y) {
+    EXPECT_EQ(img.alpha[std::size_t(y) * 4 + 0], 255);
+    EXPECT_EQ(img.alpha[std::size_t(y) * 4 + 1], 191);
+    EXPECT_EQ(img.alpha[std::size_t(y) * 4 + 2], 0);
+  }
+  EXPECT_THROW(render(s, {.samples = 2}), InputError);
+}
+
+// Depth is tested per sample: two rectangles crossing in depth split a pixel
+// where they cross, sample by sample.
+TEST(Multisample, DepthIsTestedAtEachSample) {
+  Scene s = pixel_scene();
+  s.samples = 4;
+  // Red tilted in depth so that it is nearer than green (z = 0) left of
+  // window x = 1.5 and farther right of it; drawn in either order.
+  auto tilted = std::make_shared<Mesh>();
+  tilted->positions = {{-2, -2, 1.5f}, {2, -2, -2.5f}, {2, 2, -2.5f}, {-2, 2, 1.5f}};
+  tilted->normals.assign(4, Vec3(0, 0, 1));
+  tilted->indices = {0, 1, 2, 0, 2, 3};
+  for (const bool red_first : {true, false}) {
+    s.objects = {emissive(tilted, red), emissive(rect(-2, -2, 2, 2), green)};
+    if (!red_first) std::swap(s.objects[0], s.objects[1]);
+    const Image img = render(s);
+    EXPECT_EQ(img.pixel(0, 1)[0], 255);
+    EXPECT_EQ(img.pixel(1, 1)[0], 128);  // samples 0 and 2 nearer on red
+    EXPECT_EQ(img.pixel(1, 1)[1], 128);
+    EXPECT_EQ(img.pixel(2, 1)[1], 255);
+  }
+}
+
+// Inside a triangle every sample sees it: the pixel is shaded once, at its
+// center, so it equals the one-sample render bit for bit. A lit square of
+// two triangles filling the view (32 pixels: the rasterizer kernel's
+// triangles; 160: too large for it): only pixels along the diagonal the
+// triangles share may differ.
+TEST(Multisample, InteriorPixelsAreShadedAtTheirCenters) {
+  Scene s = pixel_scene();
+  s.model = IlluminationModel::phong;
+  SceneLight light;
+  light.light.position = {0.5f, -0.7f, 1.0f, 1.0f};  // near: the lighting varies across every pixel
+  light.light.specular = {1, 1, 1, 1};
+  s.lights = {light};
+  Object o = emissive(rect(-2, -2, 2, 2), {0, 0, 0, 1});
+  o.material.diffuse = {0.6f, 0.5f, 0.4f, 1}, o.material.specular = {0.8f, 0.8f, 0.8f, 1}, o.material.shininess = 20;
+  s.objects = {o};
+  for (const int size : {32, 160})
+    for (Shading shading : {Shading::gouraud, Shading::phong}) {
+      SCOPED_TRACE(std::to_string(size) + " " + std::string(to_string(shading)));
+      s.width = s.height = size;
+      s.shading = shading;
+      const Image one = render(s);
+      const Image four = render(s, {.samples = 4});
+      int varied = 0;
+      for (int j = 0; j < size; ++j)
+        for (int i = 0; i < size; ++i) {
+          if (std::abs(i - (size - 1 - j)) <= 1) continue;  // the diagonal (image rows are top-down)
+          for (int c = 0; c < 3; ++c) ASSERT_EQ(one.pixel(i, j)[c], four.pixel(i, j)[c]) << i << "," << j;
+          varied += one.pixel(i, j)[0] != one.pixel(0, 0)[0];
+        }
+      EXPECT_GT(varied, size * size / 2);  // the lighting does vary
+    }
+}
+
+// Silhouettes are smoothed; a Renderer that drew with 4 samples draws 1 as a
+// fresh one does.
+TEST(Multisample, SmoothsEdgesAndLeavesTheRendererAsItWas) {
+  Scene scene = default_scene();
+  scene.width = 160, scene.height = 120;
+  for (Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    SCOPED_TRACE(to_string(shading));
+    scene.shading = shading;
+    const Image one = render(scene);
+    Renderer r;
+    const Image four = r.render(scene, {.samples = 4});
+    EXPECT_EQ(r.render(scene, {.samples = 1}).rgb, one.rgb);
+    std::size_t edge = 0;
+    for (std::size_t p = 0; p < one.rgb.size(); ++p) edge += std::abs(int(one.rgb[p]) - int(four.rgb[p])) > 2;
+    EXPECT_GT(edge, 100u);
+  }
+}
+
 TEST(Raster, SharedEdgesLeaveNoGaps) {
   Scene s;
   s.width = 97;

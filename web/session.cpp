@@ -75,6 +75,7 @@ Json scene_values(const glint::Scene& s) {
   const glint::LightModel& lm = s.light_model;
   return {{"width", s.width},
           {"height", s.height},
+          {"samples", s.samples},
           {"background", color(s.background)},
           {"camera", camera},
           {"model", std::string(glint::to_string(s.model))},

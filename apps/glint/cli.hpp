@@ -16,7 +16,7 @@ namespace glint::cli {
 struct Flags {
   std::string input;
   std::string output;
-  std::optional<int> width, height, threads;
+  std::optional<int> width, height, threads, samples;
   std::optional<std::string> model, shading, color;
   std::optional<std::string> up, view;  // framing of a bare model
   std::optional<float> crease;          // a bare model's crease angle

@@ -90,6 +90,11 @@ glint::RenderOptions render_options(const Flags& f) {
   glint::RenderOptions o;
   o.width = f.width;
   o.height = f.height;
+  if (f.samples) {
+    if (*f.samples != 1 && *f.samples != 4)
+      input_error("--samples: " + std::to_string(*f.samples) + " is not 1 or 4 (4: OpenGL multisampling)");
+    o.samples = f.samples;
+  }
   if (f.model) {
     o.model = glint::illumination_model_from_string(*f.model);
     if (!o.model)

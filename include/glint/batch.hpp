@@ -23,7 +23,7 @@ namespace glint::batch {
 // What an item may set, as the CLI's render flags do (its manifest key).
 struct ItemOptions {
   std::optional<int> width, height;       // "width", "height"
-  std::optional<int> samples;             // "samples": 1 (glint renders one sample per pixel)
+  std::optional<int> samples;             // "samples": 1, or 4 (multisampling)
   std::optional<std::string> model;       // "model": emissive, ambient, lambert, blinn-phong, phong
   std::optional<std::string> shading;     // "shading": flat, gouraud, phong, normals
   std::optional<std::string> color;       // "color": rgb, spectral

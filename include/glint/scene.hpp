@@ -86,6 +86,9 @@ struct Scene {
   IlluminationModel model = IlluminationModel::blinn_phong;
   Shading shading = Shading::phong;
   ColorMode color = ColorMode::rgb;  // per RGB channel, or per wavelength
+  // Samples a pixel: 1, or 4 for OpenGL's multisampling (coverage and depth
+  // at the 4 standard positions, shading once per pixel at its center).
+  int samples = 1;
   LightModel light_model;
   std::vector<SceneLight> lights;  // any number
   std::vector<Object> objects;
@@ -165,7 +168,7 @@ constexpr float model_crease_angle = 60.0f;
 
 // A scene that frames a bare model: its bounding box fitted into the view
 // (perspective, 40 degrees vertically), a headlight and a key light, its MTL
-// materials (or a plastic one).
+// materials (or a plastic one), 4x multisampled.
 Scene scene_for_model(std::shared_ptr<const Mesh> mesh, const Framing& framing = {});
 
 }  // namespace glint

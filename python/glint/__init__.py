@@ -142,8 +142,8 @@ def render(scene: Any, *, width: int | None = None, height: int | None = None, s
 
     width, height, model ("blinn-phong", ...), shading ("flat", "gouraud",
     "phong", "normals") and color ("rgb", "spectral") override the scene's;
-    threads: worker threads (None: one per core); samples: 1 (glint renders
-    one sample per pixel). The image's alpha is 255 unless the scene's
+    threads: worker threads (None: one per core); samples: 1, or 4 for
+    OpenGL's 4x multisampling (None: the scene's; bare models 4). The image's alpha is 255 unless the scene's
     background has alpha below 1.
     """
     s = load(scene, overrides=overrides, max_memory=max_memory, threads=threads)

@@ -518,9 +518,9 @@ namespace {
 RenderOptions render_options_of(const ItemOptions& o, int threads) {
   RenderOptions r;
   r.width = o.width, r.height = o.height;
-  if (o.samples && *o.samples != 1)
-    throw InputError("", "samples " + std::to_string(*o.samples) +
-                             ": glint renders 1 sample per pixel (multisampling is not built yet)");
+  if (o.samples && *o.samples != 1 && *o.samples != 4)
+    throw InputError("", "options.samples: " + std::to_string(*o.samples) + " is not 1 or 4 (4: OpenGL multisampling)");
+  r.samples = o.samples;
   if (o.model) {
     r.model = illumination_model_from_string(*o.model);
     if (!r.model)

@@ -90,6 +90,10 @@ struct RasterColors {
   const float* varyings = nullptr;
   int stride = 0, back = 0;
   bool secondary = false;
+  // A multisample pass moves the window by (shift_x, shift_y) pixels so that
+  // a sample lands on the pixel grid; the colors are still interpolated at
+  // the pixel centers: vertex 0 is taken at its place less the shift.
+  float shift_x = 0, shift_y = 0;
   // Flat: rgb a source triangle, then the back face's rgb when two-sided.
   const float* faces = nullptr;
   bool two_sided = false;

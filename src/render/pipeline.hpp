@@ -93,6 +93,11 @@ class Pipeline {
 
   void run(Image& image, RenderTimings* timings, FloatImage* floats = nullptr);
 
+  // The standard 4x sample positions within a pixel (GL window coordinates,
+  // from the pixel's lower left corner), as llvmpipe and most GPUs use them.
+  static constexpr float sample_positions[4][2] = {
+      {0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
+
  private:
   void check_cancel() const {
     if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw Cancelled();
@@ -111,6 +116,17 @@ class Pipeline {
   // index past the mesh's vertices, or no_face.
   static std::size_t first_bad_face(const Mesh& mesh, const std::uint32_t* indices, std::size_t first, std::size_t n);
   void check_indices() const;
+
+  // Multisampling: each sample is a pass of setup and tiles with the window
+  // moved so that the sample lands on the pixel centers (coverage and depth
+  // at the sample), while the deferred pass interpolates at the true center
+  // (shading once per pixel for each triangle, as GL does without sample
+  // shading); the passes' images are averaged.
+  // 4 samples (the only multisample count, the resolve divides by 4).
+  void run_samples(Image& image, RenderTimings* timings, FloatImage* floats);
+  // Moves the vertex stage's window coordinates by (dx, dy) in 1/256 pixel.
+  void shift_screen(std::int32_t dx, std::int32_t dy);
+  void stages_after_vertices(Image& image, RenderTimings* timings);
 
   // --- vertex stage (vertex.cpp) ------------------------------------------
 
@@ -298,6 +314,10 @@ class Pipeline {
   float* floats_ = nullptr;              // the float image, laid out as the byte image
   const std::uint8_t* bytes_ = nullptr;  // the byte image's first byte
   int threads_;
+  int samples_;
+  // The window's move for the current sample, in 1/256 pixel: added to every
+  // snapped vertex, taken off the planes the deferred pass interpolates.
+  std::int32_t shift_x_ = 0, shift_y_ = 0;
   std::vector<Light> lights_;
   const std::atomic<bool>* cancel_;
   KernelLights kernel_lights_;

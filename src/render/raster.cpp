@@ -54,6 +54,16 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
       k = stop + 1;
     }
   }
+  if ((shift_x_ | shift_y_) != 0) {
+    // A sample's pass: the planes' vertex 0 back where it is, so that the
+    // deferred pass interpolates at the pixel centers.
+    const float dx = float(shift_x_) / subpixel_one, dy = float(shift_y_) / subpixel_one;
+    for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+      float* planes = s.planes.data() + t * plane_stride_;
+      planes[plane_x0] -= dx;
+      planes[plane_y0] -= dy;
+    }
+  }
   return s.drew;
 }
 
@@ -113,6 +123,12 @@ void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0
   add_planes(chunk, t, d, s);
   const auto local = static_cast<std::uint32_t>(s.triangles.size() - 1);
   const TileTriangle& tt = s.triangles.back();
+  if (colors_in_raster_ &&
+      (shift_x_ | shift_y_) != 0) {  // colors at the pixel centers (the ids' planes are moved later)
+    float* planes = s.planes.data() + local * plane_stride_;
+    planes[plane_x0] -= float(shift_x_) / subpixel_one;
+    planes[plane_y0] -= float(shift_y_) / subpixel_one;
+  }
   large.value = local;
   if (shading_ == Shading::flat && colors_in_raster_) {
     large.value = packed_color(tt, planes_of(s, local), 0, 0);

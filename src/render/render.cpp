@@ -22,6 +22,7 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
       threads_(!GLINT_THREADS        ? 1
                : options.threads > 0 ? options.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      samples_(options.samples.value_or(scene.samples)),
       lights_(eye_space_lights(scene)),
       cancel_(options.cancel),
       tiles_x_((width_ + tile_size - 1) / tile_size),
@@ -75,7 +76,6 @@ Pipeline::Lighting Pipeline::lighting(std::size_t slot, bool back) const {
 }
 
 void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {
-  using clock = std::chrono::steady_clock;
   if (floats) {
     floats->width = width_, floats->height = height_;
     floats->rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
@@ -85,27 +85,106 @@ void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {
     floats_ = floats->rgb.data();
   }
   if (!w_.arena || w_.arena->threads() != threads_) w_.arena = std::make_unique<Arena>(threads_);
+  if (timings) *timings = {};
   w_.arena->execute([&] {
+    if (samples_ > 1) return run_samples(image, timings, floats);
+    using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     vertex_stage();
     check_indices();
-    const auto tv = clock::now();
-    setup_stage();
-    check_indices();
-    gather_clip_vertices();
-    const auto t1 = clock::now();
-    tile_stage(image, timings);
-    const auto t2 = clock::now();
-    if (timings) {
-      timings->geometry = std::chrono::duration<double, std::milli>(tv - t0).count();
-      timings->binning = std::chrono::duration<double, std::milli>(t1 - tv).count();
-      const double tiles = std::chrono::duration<double, std::milli>(t2 - t1).count();
-      // The tile stage interleaves raster and shading; split its wall time by their CPU time.
-      const double busy = double(raster_ns_.load() + shade_ns_.load());
-      timings->raster = busy > 0 ? tiles * double(raster_ns_.load()) / busy : tiles;
-      timings->shading = tiles - timings->raster;
+    if (timings) timings->geometry = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    stages_after_vertices(image, timings);
+  });
+}
+
+void Pipeline::stages_after_vertices(Image& image, RenderTimings* timings) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  setup_stage();
+  check_indices();
+  gather_clip_vertices();
+  const auto t1 = clock::now();
+  raster_ns_ = 0, shade_ns_ = 0;
+  tile_stage(image, timings);
+  const auto t2 = clock::now();
+  if (timings) {
+    timings->binning += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    const double tiles = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    // The tile stage interleaves raster and shading; split its wall time by their CPU time.
+    const double busy = double(raster_ns_.load() + shade_ns_.load());
+    const double raster = busy > 0 ? tiles * double(raster_ns_.load()) / busy : tiles;
+    timings->raster += raster;
+    timings->shading += tiles - raster;
+  }
+}
+
+void Pipeline::shift_screen(std::int32_t dx, std::int32_t dy) {
+  parallel_ranges(0, vertex_count_, 1 << 14, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      Screen& p = w_.screen[v];
+      if (p.x == INT32_MIN) continue;  // outside the clip volume: setup clips it
+      p.x += dx, p.y += dy;
     }
   });
+}
+
+void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* floats) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  vertex_stage();
+  check_indices();
+  if (timings) timings->geometry = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+  const bool alpha = to_byte(scene_.background.a) < 255;
+  const std::size_t channels = alpha ? 4 * pixels : 3 * pixels;  // rgb, then alpha
+  std::vector<std::uint16_t> sum(channels);                      // the samples' bytes added up
+  std::vector<float> float_sum(floats ? 3 * pixels : 0);
+  Image pass;
+  for (int k = 0; k < samples_; ++k) {
+    // Sample k at (sx, sy) from the pixel's corner is at (sx - 0.5, sy - 0.5)
+    // from its center: the window moves the other way.
+    const auto dx = static_cast<std::int32_t>((0.5f - sample_positions[k][0]) * subpixel_one);
+    const auto dy = static_cast<std::int32_t>((0.5f - sample_positions[k][1]) * subpixel_one);
+    shift_screen(dx - shift_x_, dy - shift_y_);
+    shift_x_ = dx, shift_y_ = dy;
+    stages_after_vertices(pass, timings);
+    const auto tr = clock::now();
+    parallel_ranges(0, channels, 1 << 16, [&](std::size_t begin, std::size_t end) {
+      std::uint16_t* to = sum.data();
+      const std::uint8_t* rgb = pass.rgb.data();
+      for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) to[i] += rgb[i];
+      const std::uint8_t* a = pass.alpha.data() - 3 * pixels;
+      for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] += a[i];
+      if (!floats) return;
+      float* f = float_sum.data();
+      const float* from = floats->rgb.data();
+      for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) f[i] += from[i];
+    });
+    if (floats && k + 1 < samples_)  // the next pass starts from the background
+      for (std::size_t i = 0; i < floats->rgb.size(); i += 3)
+        floats->rgb[i] = scene_.background.r, floats->rgb[i + 1] = scene_.background.g,
+        floats->rgb[i + 2] = scene_.background.b;
+    if (timings) timings->shading += std::chrono::duration<double, std::milli>(clock::now() - tr).count();
+  }
+  shift_screen(-shift_x_, -shift_y_);
+  shift_x_ = shift_y_ = 0;
+  // The resolve: each pixel the mean of its samples, rounded to nearest.
+  const auto tr = clock::now();
+  image.width = width_, image.height = height_;
+  image.rgb.resize(3 * pixels);
+  image.alpha.resize(alpha ? pixels : 0);
+  parallel_ranges(0, channels, 1 << 16, [&](std::size_t begin, std::size_t end) {
+    const std::uint16_t* from = sum.data();
+    std::uint8_t* rgb = image.rgb.data();
+    for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i)
+      rgb[i] = static_cast<std::uint8_t>((from[i] + 2) >> 2);
+    std::uint8_t* a = image.alpha.data() - 3 * pixels;
+    for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i)
+      a[i] = static_cast<std::uint8_t>((from[i] + 2) >> 2);
+    if (!floats) return;
+    for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) floats->rgb[i] = float_sum[i] * 0.25f;
+  });
+  if (timings) timings->shading += std::chrono::duration<double, std::milli>(clock::now() - tr).count();
 }
 
 // The first of n triangles (indices from face `first` of `mesh` on) with an
@@ -213,6 +292,11 @@ void check_render(const Scene& scene, const RenderOptions& options, std::size_t 
   const int width = options.width.value_or(scene.width);
   const int height = options.height.value_or(scene.height);
   if (width < 1 || height < 1) throw InputError("", "image size must be at least 1x1");
+  const int samples = options.samples.value_or(scene.samples);
+  if (samples != 1 && samples != 4)
+    throw InputError("", "samples must be 1 or 4 (4: OpenGL multisampling), not " + std::to_string(samples));
+  // Multisampling keeps a sample's image and the sums of the samples (16 bits a channel) besides the result.
+  if (samples > 1) bytes_per_pixel = 3 * bytes_per_pixel + 1;
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     const Mesh* mesh = scene.objects[o].mesh.get();
     const std::string where = "objects[" + std::to_string(o) + "]";

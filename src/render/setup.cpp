@@ -25,7 +25,8 @@ std::int32_t snap(float window) {
 Screen Pipeline::to_screen(const Vec4& clip) const {
   const float oow = 1.0f / clip.w;
   const float w2 = static_cast<float>(width_) * 0.5f, h2 = static_cast<float>(height_) * 0.5f;
-  return {snap(clip.x * oow * w2 + w2), snap(clip.y * oow * h2 + h2), clip.z * oow * 0.5f + 0.5f, oow};
+  return {snap(clip.x * oow * w2 + w2) + shift_x_, snap(clip.y * oow * h2 + h2) + shift_y_, clip.z * oow * 0.5f + 0.5f,
+          oow};
 }
 
 void Pipeline::setup_stage() {
@@ -76,6 +77,8 @@ void Pipeline::gather_clip_vertices() {
     raster_colors_.stride = layout_.count;
     raster_colors_.back = layout_.back >= 0 ? layout_.back : 0;
     raster_colors_.secondary = layout_.secondary;
+    raster_colors_.shift_x = float(shift_x_) / subpixel_one;
+    raster_colors_.shift_y = float(shift_y_) / subpixel_one;
   } else if (shading_ == Shading::flat) {
     raster_colors_.faces = w_.face_colors.data();
     raster_colors_.two_sided = scene_.light_model.two_sided;

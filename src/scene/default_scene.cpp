@@ -95,6 +95,7 @@ Scene scene_for_model(std::shared_ptr<const Mesh> mesh, const Framing& framing) 
   Scene scene;
   scene.width = 1920;
   scene.height = 1080;
+  scene.samples = 4;  // a picture to keep: edges anti-aliased
   scene.background = {0.12f, 0.12f, 0.14f, 1.0f};
   Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (const Vec3& p : mesh->positions)

@@ -283,11 +283,16 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
   const std::string name = file.string();
   const Reader r(name, file.parent_path());
   r.expect_object(root, "",
-                  {"width", "height", "background", "camera", "model", "shading", "color", "lightModel", "lights",
-                   "materials", "objects"});
+                  {"width", "height", "samples", "background", "camera", "model", "shading", "color", "lightModel",
+                   "lights", "materials", "objects"});
   Scene scene;
   if (root.contains("width")) scene.width = r.integer(root["width"], "width", 1, 1 << 20);
   if (root.contains("height")) scene.height = r.integer(root["height"], "height", 1, 1 << 20);
+  if (root.contains("samples")) {
+    scene.samples = r.integer(root["samples"], "samples", 0, 1 << 20);
+    if (scene.samples != 1 && scene.samples != 4)
+      r.fail("samples", "must be 1 or 4 (4: OpenGL multisampling), found " + std::to_string(scene.samples));
+  }
   if (root.contains("background")) scene.background = r.color(root["background"], "background");
   if (root.contains("camera")) scene.camera = read_camera(r, root["camera"], "camera");
   if (root.contains("model")) {

@@ -211,6 +211,19 @@ def test_model_files_render_framed(tmp_path):
     assert (tmp_path / "py.png").read_bytes() == cli.read_bytes()
 
 
+def test_multisampling_as_the_cli(tmp_path):
+    scene = ROOT / "examples" / "teapot.json"
+    cli = tmp_path / "cli.png"
+    out = run_cli("render", scene, "-o", cli, "--width", 160, "--height", 120, "--samples", 4)
+    assert out.returncode == 0, out.stderr
+    four = glint.render(scene, width=160, height=120, samples=4)
+    four.save(tmp_path / "py.png")
+    assert (tmp_path / "py.png").read_bytes() == cli.read_bytes()
+    one = np.asarray(glint.render(scene, width=160, height=120, samples=1)).astype(int)
+    smoothed = np.abs(np.asarray(four).astype(int) - one).max(axis=2) > 2
+    assert 50 < smoothed.sum() < one.shape[0] * one.shape[1] // 5  # the silhouettes, not the whole picture
+
+
 def test_public_names_have_docstrings_and_stubs():
     import ast
     import glint._glint as core

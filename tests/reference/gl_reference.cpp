@@ -52,6 +52,17 @@ struct Gl20 {
   PFNGLBINDBUFFERPROC BindBuffer;
   PFNGLBUFFERDATAPROC BufferData;
   PFNGLDELETEBUFFERSPROC DeleteBuffers;
+  // Framebuffer objects (multisampling).
+  PFNGLGENFRAMEBUFFERSPROC GenFramebuffers;
+  PFNGLBINDFRAMEBUFFERPROC BindFramebuffer;
+  PFNGLDELETEFRAMEBUFFERSPROC DeleteFramebuffers;
+  PFNGLGENRENDERBUFFERSPROC GenRenderbuffers;
+  PFNGLBINDRENDERBUFFERPROC BindRenderbuffer;
+  PFNGLDELETERENDERBUFFERSPROC DeleteRenderbuffers;
+  PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC RenderbufferStorageMultisample;
+  PFNGLFRAMEBUFFERRENDERBUFFERPROC FramebufferRenderbuffer;
+  PFNGLCHECKFRAMEBUFFERSTATUSPROC CheckFramebufferStatus;
+  PFNGLBLITFRAMEBUFFERPROC BlitFramebuffer;
 
   Gl20() {
     auto get = [](const char* name) {
@@ -81,6 +92,16 @@ struct Gl20 {
     GLINT_LOAD(BindBuffer);
     GLINT_LOAD(BufferData);
     GLINT_LOAD(DeleteBuffers);
+    GLINT_LOAD(GenFramebuffers);
+    GLINT_LOAD(BindFramebuffer);
+    GLINT_LOAD(DeleteFramebuffers);
+    GLINT_LOAD(GenRenderbuffers);
+    GLINT_LOAD(BindRenderbuffer);
+    GLINT_LOAD(DeleteRenderbuffers);
+    GLINT_LOAD(RenderbufferStorageMultisample);
+    GLINT_LOAD(FramebufferRenderbuffer);
+    GLINT_LOAD(CheckFramebufferStatus);
+    GLINT_LOAD(BlitFramebuffer);
 #undef GLINT_LOAD
   }
 };
@@ -332,6 +353,29 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
     throw std::runtime_error("OSMesaMakeCurrent failed");
   const Gl20 gl;
 
+  // Multisampling: draw into a framebuffer object of `samples` color and
+  // depth samples a pixel, then resolve it into OSMesa's buffer with
+  // glBlitFramebuffer, as an application does.
+  const int samples = options.samples.value_or(scene.samples);
+  GLuint fbo = 0, renderbuffers[2] = {0, 0};
+  if (samples > 1) {
+    gl.GenFramebuffers(1, &fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.GenRenderbuffers(2, renderbuffers);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[0]);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, renderbuffers[0]);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[1]);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, renderbuffers[1]);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("the multisample framebuffer is incomplete");
+    GLint got = 0;
+    glGetIntegerv(GL_SAMPLES, &got);
+    if (got != samples) throw std::runtime_error("Mesa gave " + std::to_string(got) + " samples");
+    glEnable(GL_MULTISAMPLE);
+  }
+
   glViewport(0, 0, width, height);
   glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
   glClearDepth(1.0);
@@ -551,6 +595,12 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       }
       glPopMatrix();
     }
+    if (fbo) {
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    }
     glFinish();
   };
   draw_frame();
@@ -564,6 +614,12 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   for (const Buffers& b : buffers) {
     const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices};
     gl.DeleteBuffers(4, names);  // names of 0 (none made) are ignored
+  }
+
+  if (fbo) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.DeleteFramebuffers(1, &fbo);
+    gl.DeleteRenderbuffers(2, renderbuffers);
   }
 
   Image image;

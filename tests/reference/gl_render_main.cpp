@@ -1,12 +1,13 @@
-// glint_gl_render SCENE.json OUT.png [--model M] [--shading S]: the scene drawn by Mesa.
+// glint_gl_render SCENE.json OUT.png [--model M] [--shading S] [--samples N]: the scene drawn by Mesa.
 #include "reference/gl_reference.hpp"
 
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: glint_gl_render SCENE.json OUT.png [--model M] [--shading S]\n";
+    std::cerr << "usage: glint_gl_render SCENE.json OUT.png [--model M] [--shading S] [--samples N]\n";
     return 2;
   }
   try {
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
     for (int i = 3; i + 1 < argc; i += 2) {
       if (!std::strcmp(argv[i], "--model")) options.model = glint::illumination_model_from_string(argv[i + 1]);
       if (!std::strcmp(argv[i], "--shading")) options.shading = glint::shading_from_string(argv[i + 1]);
+      if (!std::strcmp(argv[i], "--samples")) options.samples = std::atoi(argv[i + 1]);
     }
     const glint::Scene scene = glint::load_scene(argv[1]);
     glint::reference::GlPath path;

@@ -267,6 +267,7 @@
     const v = state.values;
     bound.scene.width = v.width;
     bound.scene.height = v.height;
+    bound.scene.samples = v.samples;
     bound.scene.model = v.model;
     bound.scene.shading = v.shading;
     bound.scene.color = v.color;
@@ -344,6 +345,8 @@
     sceneFolder.add({ open: () => el('file-input').click() }, 'open').name('open scene or model…');
     sceneFolder.add(bound.scene, 'width', 1, 4096, 1).onFinishChange((x) => change('width', x));
     sceneFolder.add(bound.scene, 'height', 1, 4096, 1).onFinishChange((x) => change('height', x));
+    sceneFolder.add(bound.scene, 'samples', [1, 4]).name('samples (4: anti-aliased)')
+      .onChange((x) => change('samples', Number(x)));
     sceneFolder.add(bound.scene, 'model', ['emissive', 'ambient', 'lambert', 'blinn-phong', 'phong'])
       .onChange((x) => change('model', x));
     sceneFolder.add(bound.scene, 'shading', ['flat', 'gouraud', 'phong', 'normals']).onChange((x) => change('shading', x));

@@ -150,8 +150,10 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
     hn::Store(hn::ConvertTo(di, depth), di, g.sample_depth[s]);
     if (!gouraud) continue;
-    const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), fx0);
-    const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), fy0);
+    const V pi =
+        hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), hn::Sub(fx0, hn::Set(df, colors->shift_x)));
+    const V pj =
+        hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), hn::Sub(fy0, hn::Set(df, colors->shift_y)));
     const auto at = [&](int c) {
       return hn::Add(hn::Add(hn::Load(df, g.plane[c][0]), hn::Mul(hn::Load(df, g.plane[c][1]), pi)),
                      hn::Mul(hn::Load(df, g.plane[c][2]), pj));
@@ -273,8 +275,10 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
       VI written = value;
       if (gouraud) {
         // Interpolated as the deferred pass would: di, dj from vertex 0, in pixels.
-        const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0 + x), lx)), hn::Set(df, g.fx0[l]));
-        const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + y), ly)), hn::Set(df, g.fy0[l]));
+        const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0 + x), lx)),
+                              hn::Set(df, g.fx0[l] - in.colors->shift_x));
+        const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + y), ly)),
+                              hn::Set(df, g.fy0[l] - in.colors->shift_y));
         const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
         const VF inv = hn::Div(one, at(plane[0]));
         VI rgb = hn::Zero(di);
