@@ -189,13 +189,14 @@ py::array_t<T, py::array::c_style | py::array::forcecast> array_of(const py::han
 }
 
 // A mesh from numpy arrays: positions N x 3, normals N x 3 (optional: smooth
-// normals are computed), indices M x 3 of counter-clockwise triangles.
+// normals are computed), colors N x 3 (optional: vertex colors, rgb),
+// indices M x 3 of counter-clockwise triangles.
 std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::string& path, std::size_t max_bytes) {
   for (const auto& [key, value] : arrays) {
     const std::string k = py::str(key);
-    if (k != "positions" && k != "normals" && k != "indices")
-      throw glint::InputError("", "unknown key '" + k + "' (a mesh of arrays has positions, normals, indices)", 0, 0,
-                              path + "." + k);
+    if (k != "positions" && k != "normals" && k != "colors" && k != "indices")
+      throw glint::InputError("", "unknown key '" + k + "' (a mesh of arrays has positions, normals, colors, indices)",
+                              0, 0, path + "." + k);
   }
   for (const char* key : {"positions", "indices"})
     if (!arrays.contains(key))
@@ -242,6 +243,20 @@ std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::st
   } else {
     glint::compute_smooth_normals(*mesh);
   }
+  if (arrays.contains("colors") && !arrays["colors"].is_none()) {
+    const auto colors = array_of<float>(arrays["colors"], path + ".colors", "colors", false);
+    if (static_cast<std::size_t>(colors.shape(0)) != n)
+      throw glint::InputError(
+          "", "expected one color per position (" + std::to_string(n) + "), found " + std::to_string(colors.shape(0)),
+          0, 0, path + ".colors");
+    const float* c = colors.data();
+    mesh->colors.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      mesh->colors[i] = {c[3 * i], c[3 * i + 1], c[3 * i + 2]};
+      if (!std::isfinite(c[3 * i]) || !std::isfinite(c[3 * i + 1]) || !std::isfinite(c[3 * i + 2]))
+        throw glint::InputError("", "color " + std::to_string(i) + " is not finite", 0, 0, path + ".colors");
+    }
+  }
   return mesh;
 }
 
@@ -254,9 +269,16 @@ std::shared_ptr<PyScene> load(const std::string& kind, const std::string& source
                               const std::map<std::size_t, py::dict>& meshes, std::size_t max_memory, int threads) {
   auto out = std::make_shared<PyScene>();
   const auto o = overrides_of(overrides);
-  std::map<std::size_t, std::shared_ptr<const glint::Mesh>> arrays;
-  for (const auto& [index, dict] : meshes)
-    arrays[index] = mesh_of(dict, "objects[" + std::to_string(index) + "].mesh", max_memory);
+  // Each: the arrays, and whether the object names a material and a back material.
+  struct Arrays {
+    std::shared_ptr<const glint::Mesh> mesh;
+    bool material, back_material;
+  };
+  std::map<std::size_t, Arrays> arrays;
+  for (const auto& [index, entry] : meshes)
+    arrays[index] = {
+        mesh_of(entry["arrays"].cast<py::dict>(), "objects[" + std::to_string(index) + "].mesh", max_memory),
+        entry["material"].cast<bool>(), entry["backMaterial"].cast<bool>()};
   py::gil_scoped_release release;
   glint::MeshCache cache;  // a scene's meshes in any format glint reads
   cache.load = [](const std::filesystem::path& path, glint::Warnings* w, std::size_t bytes,
@@ -280,12 +302,16 @@ std::shared_ptr<PyScene> load(const std::string& kind, const std::string& source
       out->scene = glint::parse_scene(source, name, o, nullptr, max_memory, &cache);
     }
   });
-  for (const auto& [index, mesh] : arrays) {
+  for (const auto& [index, a] : arrays) {
     if (index >= out->scene.objects.size())
       throw glint::InputError(name, "no such object", 0, 0, "objects[" + std::to_string(index) + "]");
     glint::Object& obj = out->scene.objects[index];
-    obj.mesh = mesh;
+    obj.mesh = a.mesh;
     obj.run_materials.clear(), obj.run_back_materials.clear();
+    // As for a mesh file: the vertex colors stand for the colors of a material the object does not name.
+    const bool colored = !a.mesh->colors.empty();
+    obj.color_material = {colored && !a.material, colored && !a.material};
+    obj.back_color_material = {colored && !a.material && !a.back_material, colored && !a.material && !a.back_material};
   }
   return out;
 }

@@ -287,6 +287,43 @@ TEST_F(Obj, LenientWhereRealFilesNeedItStrictWhereBroken) {
       << error_of(std::string("v 0 0 0\nv 1 \0 0\n", 17));
 }
 
+// `v x y z r g b` gives a vertex color, as tinyobjloader and assimp read it;
+// `v x y z w` none; vertices without one are white once any has one. The
+// colors follow their vertices wherever vertices are copied (normals split
+// at creases, usemtl runs, v//vn pairs).
+TEST_F(Obj, VertexColorsFollowTheirVertices) {
+  Mesh m = load_obj(write("c.obj", "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0.5 1\nv 1 1 0 1\nf 1 2 3\nf 2 4 3\n"));
+  ASSERT_EQ(m.colors.size(), m.positions.size());
+  EXPECT_EQ(m.colors[0], Vec3(1, 0, 0));
+  EXPECT_EQ(m.colors[1], Vec3(1, 1, 1));
+  EXPECT_EQ(m.colors[2], Vec3(0, 0.5f, 1));
+  EXPECT_EQ(m.colors[3], Vec3(1, 1, 1));  // w, not a color
+  EXPECT_TRUE(load_obj(write("w.obj", "v 0 0 0 1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).colors.empty());
+  // A cube's corners, colored by position, faceted: every copy keeps its color.
+  std::string cube;
+  for (int k = 0; k < 8; ++k)
+    cube += "v " + std::to_string(k & 1) + " " + std::to_string(k >> 1 & 1) + " " + std::to_string(k >> 2) + " " +
+            std::to_string(k & 1) + " " + std::to_string(k >> 1 & 1) + " " + std::to_string(k >> 2) + "\n";
+  cube += "mtllib m.mtl\nusemtl a\nf 1 3 4 2\nf 5 6 8 7\nusemtl b\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  write("m.mtl", "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 1 0\n");
+  NormalOptions faceted;
+  faceted.faceted = true;
+  m = load_obj(write("cube.obj", cube), nullptr, SIZE_MAX, faceted);
+  EXPECT_EQ(m.runs.size(), 2u);
+  EXPECT_EQ(m.positions.size(), 24u);
+  ASSERT_EQ(m.colors.size(), m.positions.size());
+  for (std::size_t v = 0; v < m.positions.size(); ++v) EXPECT_EQ(m.colors[v], m.positions[v]) << v;
+  std::string paired;
+  for (int k = 0; k < 3; ++k) paired += "v " + std::to_string(k) + " 0 " + std::to_string(k % 2) + " 0.25 0.5 0.75\n";
+  paired += "vn 0 0 1\nvn 0 1 0\nf 1//1 2//1 3//1\nf 1//2 3//2 2//2\n";
+  m = load_obj(write("p.obj", paired));
+  ASSERT_EQ(m.colors.size(), 6u);
+  for (const Vec3& c : m.colors) EXPECT_EQ(c, Vec3(0.25f, 0.5f, 0.75f));
+  // Written and read back.
+  save_obj(m, dir / "saved.obj");
+  EXPECT_EQ(load_obj(dir / "saved.obj").colors, m.colors);
+}
+
 TEST_F(Obj, NonFiniteNumbersAreCountedInAWarning) {
   Warnings warnings;
   const Mesh m = load_obj(write("n.obj", "v 0 0 0\nv 1 0 0\nv nan 1 inf\nv 0 -inf 0\nf 1 2 3\nf 1 2 4\n"), &warnings);
@@ -364,6 +401,7 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
            plain,
            {{0.1, "mtllib m.mtl"}, {0.2, "usemtl red"}, {0.5, "usemtl blue"}, {0.55, "usemtl red"}, {0.9, "usemtl"}})},
       {"negative late", grid_obj(plain, {{0.85, "f -1 -2 -3"}})},
+      {"vertex colors late", grid_obj(plain, {{0.5, "v 0.5 0.5 0 1 0 0"}, {0.9, "v 0.2 0.2 0 0 1 0.5\nf -1 -2 -3"}})},
       {"comments and names", grid_obj(plain, {{0.3, "g part # named"}, {0.6, "   # indented"}, {0.9, "l 1 2"}})},
       {"non-finite late", grid_obj(plain, {{0.8, "v nan 0 inf"}})},
       {"index past the end late", grid_obj(plain, {{0.9, "f 1 2 999999"}})},
@@ -424,6 +462,7 @@ TEST_F(Obj, PartsParsedAheadGiveWhatOneThreadGives) {
       ASSERT_EQ(a.normals.size(), b.normals.size());
       EXPECT_EQ(0, std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)));
       EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)));
+      EXPECT_EQ(a.colors, b.colors);
       EXPECT_EQ(a.material.has_value(), b.material.has_value());
       ASSERT_EQ(a.runs.size(), b.runs.size());
       for (std::size_t r = 0; r < a.runs.size(); ++r) {

@@ -60,6 +60,27 @@ TEST(Models, FormatsWithoutMaterialsRenderAsTheSameObj) {
   fs::remove_all(dir);
 }
 
+// A PLY's vertex colors (uchar red, green, blue) arrive as the mesh's colors,
+// and a colored model renders as the same OBJ with `v x y z r g b`.
+TEST(Models, VertexColorsAreKept) {
+  if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
+  const fs::path dir = glint::testing::scratch_dir("glint-models");
+  std::ofstream(dir / "t.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                  "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+                                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n3 0 1 2\n";
+  const glint::Mesh mesh = glint::load_model(dir / "t.ply");
+  ASSERT_EQ(mesh.colors.size(), mesh.positions.size());
+  for (std::size_t v = 0; v < 3; ++v) {
+    // Each vertex's color is the unit vector of its own channel.
+    const int channel = mesh.positions[v].x > 0.5f ? 1 : mesh.positions[v].y > 0.5f ? 2 : 0;
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(mesh.colors[v][c], c == channel ? 1.0f : 0.0f) << v;
+  }
+  std::ofstream(dir / "t.obj") << "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n";
+  EXPECT_EQ(thumbnail(mesh).rgb, thumbnail(glint::load_model(dir / "t.obj")).rgb);
+  fs::remove_all(dir);
+}
+
 TEST(Models, MaterialsMapByTheRule) {
   if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
   const fs::path dir = glint::testing::scratch_dir("glint-models");

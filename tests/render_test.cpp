@@ -1,6 +1,7 @@
 // The renderer: GL's matrices, the fill rule, clipping, depth, threads; and PNG output.
 #include "glint/render.hpp"
 #include "glint/image.hpp"
+#include "glint/terms.hpp"
 #include "glint/threads.hpp"
 #include "util/threads.hpp"
 
@@ -336,6 +337,78 @@ TEST(Multisample, SmoothsEdgesAndLeavesTheRendererAsItWas) {
     for (std::size_t p = 0; p < one.rgb.size(); ++p) edge += std::abs(int(one.rgb[p]) - int(four.rgb[p])) > 2;
     EXPECT_GT(edge, 100u);
   }
+}
+
+// Vertex colors stand for the ambient and diffuse colors (GL_COLOR_MATERIAL,
+// GL_AMBIENT_AND_DIFFUSE): a mesh whose vertices all carry one color renders
+// as the same mesh with that color as its material's ambient and diffuse,
+// the material's emission and specular kept; a material the object names
+// turns them off.
+TEST(VertexColors, StandForTheAmbientAndDiffuseColors) {
+  Scene scene = default_scene();
+  scene.width = 96, scene.height = 72;
+  scene.light_model.two_sided = true;
+  const Color c{0.9f, 0.4f, 0.1f, 1.0f};
+  for (Object& o : scene.objects) {
+    auto mesh = std::make_shared<Mesh>(*o.mesh);
+    mesh->colors.assign(mesh->positions.size(), Vec3(c.r, c.g, c.b));
+    o.mesh = mesh;
+  }
+  Scene by_material = scene;
+  for (Object& o : by_material.objects) {
+    o.material.ambient = o.material.diffuse = c;
+    o.back_material.ambient = o.back_material.diffuse = c;
+  }
+  Scene colored = scene;
+  for (Object& o : colored.objects) o.color_material = o.back_color_material = {true, true};
+  for (Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    SCOPED_TRACE(to_string(shading));
+    const RenderOptions o{.shading = shading};
+    const Image want = render(by_material, o);
+    EXPECT_EQ(render(colored, o).rgb, want.rgb);
+    EXPECT_NE(render(scene, o).rgb, want.rgb);  // not standing for anything: the material's colors
+    // Gouraud bit for bit; flat (the mean of three equal colors) and phong
+    // (the color interpolated perspective-correctly) within a rounding of it.
+    const FloatImage a = render_unclamped(colored, o), b = render_unclamped(by_material, o);
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) ASSERT_NEAR(a.rgb[i], b.rgb[i], 1e-6f) << i;
+    if (shading == Shading::gouraud) {
+      EXPECT_EQ(a.rgb, b.rgb);
+    }
+  }
+  EXPECT_THROW(render(colored, {.color = ColorMode::spectral}), InputError);
+  Scene wrong = colored;  // not one color per position: refused, never read past the end
+  auto short_colors = std::make_shared<Mesh>(*wrong.objects[0].mesh);
+  short_colors->colors.pop_back();
+  wrong.objects[0].mesh = short_colors;
+  EXPECT_THROW(render(wrong), InputError);
+  // A scene file: an object without a material uses them, one with a material does not.
+  const auto dir = testing::scratch_dir("glint-colors");
+  std::ofstream(dir / "c.obj") << "v -1 -1 0 1 0 0\nv 1 -1 0 1 0 0\nv 1 1 0 1 0 0\nv -1 1 0 1 0 0\nf 1 2 3 4\n";
+  std::ofstream(dir / "s.json") << R"({"objects": [{"mesh": "c.obj"}, {"mesh": "c.obj", "material": {}},
+      {"mesh": "c.obj", "backMaterial": {}}]})";
+  const Scene file = load_scene(dir / "s.json");
+  EXPECT_TRUE(file.objects[0].color_material.ambient && file.objects[0].back_color_material.diffuse);
+  EXPECT_FALSE(file.objects[1].color_material.any() || file.objects[1].back_color_material.any());
+  EXPECT_TRUE(file.objects[2].color_material.any());
+  EXPECT_FALSE(file.objects[2].back_color_material.any());
+  std::filesystem::remove_all(dir);
+}
+
+// In the terms, vertex colors appear in the ambient and diffuse terms only,
+// and the terms still add up to the unclamped render.
+TEST(VertexColors, AppearInTheirTermsOnly) {
+  Scene scene = default_scene();
+  scene.width = 64, scene.height = 48;
+  for (Object& o : scene.objects) {
+    auto mesh = std::make_shared<Mesh>(*o.mesh);
+    mesh->colors.resize(mesh->positions.size());
+    for (std::size_t v = 0; v < mesh->colors.size(); ++v) mesh->colors[v] = 0.5f + 0.5f * glm::sin(mesh->positions[v]);
+    o.mesh = mesh;
+    o.color_material = o.back_color_material = {true, true};
+  }
+  const TermRenders t = render_terms(scene, {.shading = Shading::gouraud});
+  const FloatImage all = render_unclamped(scene, {.shading = Shading::gouraud});
+  for (std::size_t i = 0; i < all.rgb.size(); ++i) EXPECT_NEAR(t.sum.rgb[i], all.rgb[i], 1e-5f) << i;
 }
 
 TEST(Raster, SharedEdgesLeaveNoGaps) {

@@ -26,6 +26,8 @@ struct MeshRun {
 struct Mesh {
   std::vector<Vec3> positions;         // object-space vertex positions
   std::vector<Vec3> normals;           // one per position
+  // Vertex colors, rgb (OBJ `v x y z r g b`): one per position, or empty.
+  std::vector<Vec3> colors;
   std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise front faces
   std::optional<Material> material;    // the OBJ's first MTL material used by a face, when it has one
   // Two or more runs of faces with their own materials, in file order, from
@@ -94,7 +96,7 @@ Mesh make_teapot(int subdivisions);
 // A UV sphere centred at the origin, poles on the z axis.
 Mesh make_sphere(float radius, int slices, int stacks);
 
-// Writes `mesh` as OBJ text with `v` and `vn` lines (for tests and tools).
+// Writes `mesh` as OBJ text with `v` (and its colors) and `vn` lines (for tests and tools).
 void save_obj(const Mesh& mesh, const std::filesystem::path& path);
 
 }  // namespace glint

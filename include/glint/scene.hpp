@@ -69,6 +69,15 @@ struct Object {
   // each run's front and back material, one per mesh->runs. Empty: `material`
   // and `back_material` for every triangle.
   std::vector<Material> run_materials, run_back_materials;
+  // Which colors of the material the mesh's vertex colors stand for, on each
+  // side, as GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE tracks the current
+  // color: set where the mesh has colors and the object names no material
+  // (backMaterial: no back material) of its own.
+  struct ColorMaterial {
+    bool ambient = false, diffuse = false;
+    bool any() const noexcept { return ambient || diffuse; }
+  };
+  ColorMaterial color_material, back_color_material;
 
   // The front or back material of run `run` (0 where the mesh has no runs).
   const Material& material_of(std::size_t run, bool back) const noexcept {

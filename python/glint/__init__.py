@@ -108,7 +108,10 @@ def load(scene: Any, *, overrides: Mapping[str, Any] | None = None, max_memory: 
             objects = [dict(o) if isinstance(o, Mapping) else o for o in objects]
             for i, o in enumerate(objects):
                 if isinstance(o, dict) and isinstance(o.get("mesh"), Mapping):
-                    meshes[i] = dict(o.pop("mesh"))
+                    # The arrays, and whether the object names its own materials
+                    # (then vertex colors stand for none of their colors).
+                    meshes[i] = {"arrays": dict(o.pop("mesh")), "material": "material" in o,
+                                 "backMaterial": "backMaterial" in o}
                     o["cube"] = {}  # a placeholder; the arrays replace its mesh
             doc["objects"] = objects
         try:

@@ -92,6 +92,7 @@ void compute_normals(Mesh& mesh, const NormalOptions& options, const std::vector
       index = static_cast<std::uint32_t>(out.positions.size());
       out.positions.push_back(mesh.positions[v]);
       out.normals.push_back(normal);
+      if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
       made[v].emplace_back(normal, index);
     }
     out.indices[c] = index;
@@ -236,7 +237,12 @@ Mesh make_sphere(float radius, int slices, int stacks) {
 void save_obj(const Mesh& mesh, const std::filesystem::path& path) {
   std::ofstream out(path);
   out.precision(9);
-  for (const Vec3& p : mesh.positions) out << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Vec3& p = mesh.positions[v];
+    out << "v " << p.x << ' ' << p.y << ' ' << p.z;
+    if (!mesh.colors.empty()) out << ' ' << mesh.colors[v].r << ' ' << mesh.colors[v].g << ' ' << mesh.colors[v].b;
+    out << '\n';
+  }
   for (const Vec3& n : mesh.normals) out << "vn " << n.x << ' ' << n.y << ' ' << n.z << '\n';
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     out << 'f';
@@ -249,8 +255,8 @@ void save_obj(const Mesh& mesh, const std::filesystem::path& path) {
 void set_runs(Mesh& mesh, std::vector<MeshRun> runs) {
   if (runs.size() < 2) return;
   const std::size_t triangles = mesh.triangle_count();
-  std::vector<Vec3> positions, normals;
-  positions.reserve(mesh.positions.size()), normals.reserve(mesh.normals.size());
+  std::vector<Vec3> positions, normals, colors;
+  positions.reserve(mesh.positions.size()), normals.reserve(mesh.normals.size()), colors.reserve(mesh.colors.size());
   std::vector<std::uint32_t> run_of(mesh.positions.size(), UINT32_MAX), local(mesh.positions.size());
   for (std::size_t r = 0; r < runs.size(); ++r) {
     runs[r].first_vertex = positions.size();
@@ -262,12 +268,14 @@ void set_runs(Mesh& mesh, std::vector<MeshRun> runs) {
         local[v] = static_cast<std::uint32_t>(positions.size());
         positions.push_back(mesh.positions[v]);
         normals.push_back(mesh.normals[v]);
+        if (!mesh.colors.empty()) colors.push_back(mesh.colors[v]);
       }
       mesh.indices[c] = local[v];
     }
   }
   mesh.positions = std::move(positions);
   mesh.normals = std::move(normals);
+  mesh.colors = std::move(colors);
   mesh.runs = std::move(runs);
 }
 

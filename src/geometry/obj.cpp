@@ -54,6 +54,11 @@ class ObjParser {
     const std::size_t base = corner_position.size() / 3;
     for (const Polygon& q : part.polygons) polygons.push_back({q.first_triangle + base, q.corners});
     not_drawn += part.not_drawn;
+    if (!part.colors.empty() || !colors.empty()) {  // white where a part had none
+      colors.resize(positions.size(), white);
+      colors.insert(colors.end(), part.colors.begin(), part.colors.end());
+      colors.resize(positions.size() + part.positions.size(), white);
+    }
     positions.insert(positions.end(), part.positions.begin(), part.positions.end());
     normals.insert(normals.end(), part.normals.begin(), part.normals.end());
     texcoords += part.texcoords;
@@ -99,13 +104,16 @@ class ObjParser {
     }
   }
 
+  static inline const Vec3 white{1.0f, 1.0f, 1.0f};
   std::vector<Vec3> positions, normals;
+  std::vector<Vec3> colors;  // empty, or one per position up to the last colored one
   std::size_t texcoords = 0;
   mutable std::size_t non_finite = 0;  // NaN or infinite numbers seen
 
   // Bytes the mesh read so far takes.
   std::size_t bytes() const noexcept {
-    return (positions.size() + normals.size()) * sizeof(Vec3) + corner_position.size() * 4 + corner_normal.size() * 4;
+    return (positions.size() + normals.size() + colors.size()) * sizeof(Vec3) + corner_position.size() * 4 +
+           corner_normal.size() * 4;
   }
   // Face corners: position, normal (or -1), both 0-based; three per triangle.
   // While every corner names the normal of its position's number (the usual
@@ -185,6 +193,26 @@ class ObjParser {
     out.emplace_back(v[0], v[1], v[2]);
   }
 
+  // `v x y z [w]` or, as tinyobjloader and assimp read it, `v x y z r g b`:
+  // a vertex color. Vertices without one are white once any has one.
+  void vertex(std::size_t pos, std::size_t end, std::size_t kind_at) {
+    float v[6] = {0, 0, 0, 1, 1, 1};
+    std::size_t n = 0;
+    std::string_view tok;
+    while (token(pos, end, tok)) {
+      const float value = number(tok);
+      if (n < 6) v[n] = value;
+      ++n;
+    }
+    if (n < 3) fail(kind_at, "'v' needs 3 numbers, found " + std::to_string(n));
+    if (n >= 6 && colors.size() < positions.size()) colors.resize(positions.size(), white);
+    positions.emplace_back(v[0], v[1], v[2]);
+    if (n >= 6)
+      colors.emplace_back(v[3], v[4], v[5]);
+    else if (!colors.empty())
+      colors.push_back(white);
+  }
+
   // An index of a face corner, resolved to 0-based (negative: relative to the
   // end); `need` is raised to what a speculative part needs defined before it.
   std::int32_t index(std::string_view part, std::string_view ref, std::size_t count, const char* what,
@@ -258,7 +286,7 @@ class ObjParser {
     if (!token(pos, end, kind)) return;
     const std::size_t kind_at = static_cast<std::size_t>(kind.data() - text_.data());
     if (kind == "v") {
-      vector3(pos, end, kind_at, kind, positions, 3);
+      vertex(pos, end, kind_at);
     } else if (kind == "vn") {
       vector3(pos, end, kind_at, kind, normals, 3);
     } else if (kind == "vt") {
@@ -586,11 +614,13 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     for (const std::string& note : parser.notes) warnings->push_back(file + ": " + note);
   Mesh mesh;
   const std::size_t corners = parser.corner_position.size();
+  if (!parser.colors.empty()) parser.colors.resize(parser.positions.size(), ObjParser::white);
   if (parser.all_normals && parser.paired && corners > 0) {
     // Position i goes with normal i: the parsed arrays are the mesh.
     mesh.positions = std::move(parser.positions);
     mesh.normals = std::move(parser.normals);
     mesh.normals.resize(mesh.positions.size(), Vec3(0.0f, 0.0f, 1.0f));
+    mesh.colors = std::move(parser.colors);
     mesh.indices = std::move(parser.corner_position);
   } else if (parser.all_normals && corners > 0) {
     // One glint vertex per distinct (position, normal) pair.
@@ -611,11 +641,13 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
         v = vertex_of[p] = static_cast<std::uint32_t>(mesh.positions.size());
         mesh.positions.push_back(parser.positions[p]);
         mesh.normals.push_back(parser.normals[static_cast<std::size_t>(n)]);
+        if (!parser.colors.empty()) mesh.colors.push_back(parser.colors[p]);
       } else {
         auto [it, inserted] = extra.try_emplace({p, n}, static_cast<std::uint32_t>(mesh.positions.size()));
         if (inserted) {
           mesh.positions.push_back(parser.positions[p]);
           mesh.normals.push_back(parser.normals[static_cast<std::size_t>(n)]);
+          if (!parser.colors.empty()) mesh.colors.push_back(parser.colors[p]);
         }
         v = it->second;
       }
@@ -623,6 +655,7 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     }
   } else {
     mesh.positions = std::move(parser.positions);
+    mesh.colors = std::move(parser.colors);
     mesh.indices = std::move(parser.corner_position);
     const NormalOptions defaults;
     const bool plain = !parser.has_groups && !normal_options.faceted &&

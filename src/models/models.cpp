@@ -108,15 +108,17 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
   Mesh mesh;
   std::vector<MeshRun> runs;
   bool all_normals = use_normals;
+  bool any_colors = false;  // vertex colors (set 0); white in meshes without
   std::size_t vertices = 0, triangles = 0;
   for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
     const aiMesh& m = *scene.mMeshes[i];
     if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
     vertices += m.mNumVertices, triangles += m.mNumFaces;
     all_normals = all_normals && m.HasNormals();
+    any_colors = any_colors || m.HasVertexColors(0);
   }
   if (triangles == 0) throw InputError(file, "nothing to draw: the file has no triangles");
-  if (vertices * 24 + triangles * 12 > max_bytes)
+  if (vertices * (any_colors ? 36 : 24) + triangles * 12 > max_bytes)
     throw InputError(file, "the mesh needs more than the memory limit of " + std::to_string(max_bytes >> 20) +
                                " MiB (--max-memory)");
   mesh.positions.reserve(vertices);
@@ -139,6 +141,9 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
       const aiVector3D& p = m.mVertices[v];
       mesh.positions.emplace_back(p.x, p.y, p.z);
       if (all_normals) mesh.normals.emplace_back(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
+      if (any_colors)
+        mesh.colors.push_back(m.HasVertexColors(0) ? Vec3(m.mColors[0][v].r, m.mColors[0][v].g, m.mColors[0][v].b)
+                                                   : Vec3(1.0f));
     }
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
@@ -179,10 +184,12 @@ Mesh import(Assimp::Importer& importer, const std::string& file, const std::stri
             const std::function<const aiScene*(unsigned)>& read, std::size_t max_bytes, const NormalOptions& normals) {
   const bool stl = extension == ".stl";
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
-                                                          aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
-                                                          aiComponent_ANIMATIONS | aiComponent_LIGHTS |
-                                                          aiComponent_CAMERAS | (stl ? int{aiComponent_NORMALS} : 0));
+  // Vertex colors are kept (PLY, glTF, COLLADA, FBX carry them), but not STL's
+  // per-face colors of one exporter's dialect.
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
+                              aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
+                                  aiComponent_ANIMATIONS | aiComponent_LIGHTS | aiComponent_CAMERAS |
+                                  (stl ? int{aiComponent_NORMALS} | int{aiComponent_COLORS} : 0));
   const unsigned flags = aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_SortByPType |
                          aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
   const aiScene* scene = read(flags);
@@ -253,7 +260,7 @@ class Reader {
 
 [[maybe_unused]] std::string to_bytes(const Mesh& mesh) {
   Bytes b;
-  b.put_all(mesh.positions), b.put_all(mesh.normals), b.put_all(mesh.indices);
+  b.put_all(mesh.positions), b.put_all(mesh.normals), b.put_all(mesh.colors), b.put_all(mesh.indices);
   b.put_material(mesh.material);
   b.put(mesh.runs.size());
   for (const MeshRun& run : mesh.runs) {
@@ -267,7 +274,8 @@ class Reader {
 [[maybe_unused]] Mesh from_bytes(std::string_view bytes) {
   Reader r(bytes);
   Mesh mesh;
-  mesh.positions = r.get_all<Vec3>(), mesh.normals = r.get_all<Vec3>(), mesh.indices = r.get_all<std::uint32_t>();
+  mesh.positions = r.get_all<Vec3>(), mesh.normals = r.get_all<Vec3>(), mesh.colors = r.get_all<Vec3>();
+  mesh.indices = r.get_all<std::uint32_t>();
   mesh.material = r.get_material();
   const auto runs = r.get<std::size_t>();
   for (std::size_t i = 0; i < runs && i < bytes.size(); ++i) {

@@ -48,6 +48,10 @@ struct KernelInput {
   // Clamped only: also each point's image bytes, round(primary + secondary
   // clamped to [0, 1]) x 255, as r | g << 8 | b << 16; or null.
   std::uint32_t* packed = nullptr;
+  // Each point's own color, r, g, b planes of n (vertex colors), standing for
+  // the material's ambient and/or diffuse color (GL_COLOR_MATERIAL); or null.
+  const float* colors[3] = {nullptr, nullptr, nullptr};
+  bool color_ambient = false, color_diffuse = false;
 };
 
 // Writes 6 planes of n floats to `out`: the clamped primary r, g, b, then the

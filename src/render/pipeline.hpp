@@ -152,9 +152,11 @@ class Pipeline {
   }
 
   // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
+  // `colors`: each point's vertex color, r, g, b planes, standing for the
+  // material colors `cm` names (or null).
   void light_batch(const Lighting& lit, std::size_t n, const float* px, const float* py, const float* pz,
-                   const float* nx, const float* ny, const float* nz, bool negate, float* out, int stride,
-                   int color) const;
+                   const float* nx, const float* ny, const float* nz, bool negate, float* out, int stride, int color,
+                   const float* const* colors = nullptr, Object::ColorMaterial cm = {}) const;
 
   void light_faces(std::size_t o, const Mat4& eye_from_object, const Mat3& normals, std::size_t face_base,
                    std::size_t begin, std::size_t end);
@@ -340,6 +342,7 @@ class Pipeline {
   std::size_t plane_stride_ = plane_p;  // floats of a tile triangle's planes
   bool batched_raster_ = true;          // the rasterizer kernel can address every vertex
   bool colors_in_raster_ = false;       // gouraud and flat: the rasterizer writes colors, not triangle ids
+  bool vertex_colors_ = false;          // an object's vertex colors stand for material colors
   RasterColors raster_colors_;
 
   Renderer::Workspace& w_;  // the buffers the stages share, kept by the Renderer

@@ -37,8 +37,10 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
   // fixed-point edge functions stay well inside 64 bits.
   guard_ = std::max(1.0f, guard_band_pixels / static_cast<float>(std::max(width_, height_)));
   const bool two_sided = scene.light_model.two_sided;
+  for (const Object& o : scene.objects)
+    vertex_colors_ = vertex_colors_ || o.color_material.any() || o.back_color_material.any();
   if (shading_ == Shading::phong) {
-    layout_.count = 6;  // eye position, eye normal
+    layout_.count = vertex_colors_ ? 9 : 6;  // eye position, eye normal (, vertex color)
   } else if (shading_ == Shading::gouraud) {
     layout_.secondary = scene.light_model.separate_specular || unclamped;
     const int color = layout_.secondary ? 6 : 3;
@@ -305,6 +307,18 @@ void check_render(const Scene& scene, const RenderOptions& options, std::size_t 
       throw InputError("",
                        "the mesh has " + std::to_string(mesh->positions.size()) + " positions but " +
                            std::to_string(mesh->normals.size()) + " normals",
+                       0, 0, where);
+    const Object& object = scene.objects[o];
+    if ((object.color_material.any() || object.back_color_material.any()) &&
+        options.color.value_or(scene.color) == ColorMode::spectral)
+      throw InputError("",
+                       "the mesh's vertex colors are RGB and cannot be drawn in spectral color; give the object a "
+                       "material to draw it spectrally",
+                       0, 0, where);
+    if (!mesh->colors.empty() && mesh->colors.size() != mesh->positions.size())
+      throw InputError("",
+                       "the mesh has " + std::to_string(mesh->positions.size()) + " positions but " +
+                           std::to_string(mesh->colors.size()) + " vertex colors",
                        0, 0, where);
     if (mesh->indices.size() % 3 != 0)
       throw InputError("", "the mesh's index count " + std::to_string(mesh->indices.size()) + " is not a multiple of 3",

@@ -100,14 +100,15 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     PhongBatch& batch = s.batches[used++];
     batch.key = key;
     batch.n = 0;
-    batch.soa.resize(12 * n_max);
+    batch.soa.resize((static_cast<std::size_t>(layout_.count) + 6) * n_max);
     batch.pixels.resize(n_max);
     batch.packed.resize(n_max);
     return batch;
   };
   // One material in the tile, bytes out: interpolated and written in SIMD.
   const std::uint32_t key = s.triangles.front().key;
-  if (!floats_ && !show_normals_ &&
+  const bool fast = !floats_ && !show_normals_ && layout_.count == 6;  // no vertex colors
+  if (fast &&
       std::all_of(s.triangles.begin(), s.triangles.end(), [&](const TileTriangle& t) { return t.key == key; })) {
     PhongBatch& batch = batch_of(key);
     float* soa = batch.soa.data();
@@ -125,7 +126,7 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     write_colors(s, w, h, out_pixel);
     return;
   }
-  if (!floats_ && !show_normals_) {
+  if (fast) {
     // Several materials, bytes out: interpolated in SIMD all at once, then
     // each material's pixels gathered, lit and written back.
     s.interpolated.resize(6 * n_max);
@@ -171,7 +172,7 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     const float inv = 1.0f / (qp[0] + qp[1] * di + qp[2] * dj);
     float* soa = batch.soa.data();
     const std::size_t q = batch.n++;
-    for (int a = 0; a < 6; ++a) {
+    for (int a = 0; a < layout_.count; ++a) {
       const float* pa = planes + plane_p + 3 * a;
       soa[a * n_max + q] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
     }
@@ -182,11 +183,17 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     PhongBatch& batch = s.batches[b];
     const std::size_t n = batch.n;
     const float* soa = batch.soa.data();
-    float* rgb = batch.soa.data() + 6 * n_max;
+    float* rgb = batch.soa.data() + static_cast<std::size_t>(layout_.count) * n_max;
     const bool back = batch.key & 1u;
     // The kernel renormalizes the interpolated normal and negates it for back faces.
     KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
                    back, true,        !unclamped_};
+    if (layout_.count == 9) {  // the interpolated vertex colors, for the objects whose material they stand for
+      const Object& object = scene_.objects[slots_[batch.key >> 1].object];
+      const Object::ColorMaterial cm = back ? object.back_color_material : object.color_material;
+      in.colors[0] = soa + 6 * n_max, in.colors[1] = soa + 7 * n_max, in.colors[2] = soa + 8 * n_max;
+      in.color_ambient = cm.ambient, in.color_diffuse = cm.diffuse;
+    }
     // Bytes from the kernel where only bytes are written.
     std::uint32_t* packed = floats_ || show_normals_ ? nullptr : batch.packed.data();
     in.packed = packed;

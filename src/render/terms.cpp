@@ -56,6 +56,11 @@ Scene scene_of_term(const Scene& scene, Term term) {
     o.back_material = keep(o.back_material, term);
     for (Material& m : o.run_materials) m = keep(m, term);
     for (Material& m : o.run_back_materials) m = keep(m, term);
+    // Vertex colors stand for the ambient and diffuse colors: only in their terms.
+    for (Object::ColorMaterial* cm : {&o.color_material, &o.back_color_material}) {
+      if (term != Term::global_ambient && term != Term::light_ambient) cm->ambient = false;
+      if (term != Term::diffuse) cm->diffuse = false;
+    }
   }
   if (term == Term::global_ambient)
     for (SceneLight& l : out.lights) drop_ambient(l.light);
@@ -80,21 +85,21 @@ TermRenders render_terms(const Scene& scene, const RenderOptions& options) {
     o.material.emission = o.back_material.emission = {1.0f, 1.0f, 1.0f, 1.0f};
     o.material.spectra = o.back_material.spectra = nullptr;
     o.run_materials.clear(), o.run_back_materials.clear();
+    o.color_material = o.back_color_material = {};
   }
   RenderOptions coverage_options = options;
   coverage_options.model.reset();
   coverage_options.shading = Shading::flat;
-  const Image drawn = renderer.render(coverage, coverage_options);
+  // The covered fraction of each pixel: 0 or 1, or k/4 of 4 samples.
+  const FloatImage drawn = renderer.render_unclamped(coverage, coverage_options);
 
+  // The terms, and the background where (as much as) nothing is drawn.
   out.sum = out.terms[0];
   for (std::size_t i = 0; i < out.sum.rgb.size(); i += 3) {
-    if (drawn.rgb[i] < 128) {
-      out.sum.rgb[i] = scene.background.r, out.sum.rgb[i + 1] = scene.background.g,
-      out.sum.rgb[i + 2] = scene.background.b;
-      continue;
-    }
     for (std::size_t t = 1; t < all_terms.size(); ++t)
       for (std::size_t c = 0; c < 3; ++c) out.sum.rgb[i + c] += out.terms[t].rgb[i + c];
+    const float uncovered = 1.0f - drawn.rgb[i];
+    for (std::size_t c = 0; c < 3; ++c) out.sum.rgb[i + c] += uncovered * scene.background[static_cast<int>(c)];
   }
   return out;
 }

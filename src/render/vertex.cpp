@@ -64,15 +64,35 @@ void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, co
   VertexOutput out{};
   out.screen = reinterpret_cast<std::int32_t*>(&w_.screen[base + begin]);
   out.outcodes = &w_.outcodes[base + begin];
-  if (shading_ == Shading::phong) out.eye_and_normal = &w_.varyings[(base + begin) * 6];
-  // Gouraud: eye-space positions and normals of the block, SoA for the lighting kernel.
+  const bool phong_colors = shading_ == Shading::phong && k == 9;  // 9 varyings: position, normal, vertex color
+  if (shading_ == Shading::phong && !phong_colors) out.eye_and_normal = &w_.varyings[(base + begin) * 6];
+  // Gouraud (and phong with vertex colors): eye-space positions and normals of the block, SoA.
   thread_local std::vector<float> soa;
-  if (shading_ == Shading::gouraud) {
+  if (shading_ == Shading::gouraud || phong_colors) {
     soa.resize(6 * n);
     out.px = soa.data(), out.py = out.px + n, out.pz = out.py + n;
     out.nx = out.pz + n, out.ny = out.nx + n, out.nz = out.ny + n;
   }
   glint::transform_vertices(in, out);
+  const Object& object = scene_.objects[o];
+  const bool colored = !mesh.colors.empty() && (object.color_material.any() || object.back_color_material.any());
+  if (phong_colors) {
+    float* v = w_.varyings.data() + (base + begin) * 9;
+    const float* planes[6] = {out.px, out.py, out.pz, out.nx, out.ny, out.nz};
+    for (std::size_t i = 0; i < n; ++i, v += 9) {
+      for (int a = 0; a < 6; ++a) v[a] = planes[a][i];
+      const Vec3 c = colored ? mesh.colors[begin + i] : Vec3(1.0f);
+      v[6] = c.r, v[7] = c.g, v[8] = c.b;
+    }
+    return;
+  }
+  // Gouraud with vertex colors: the block's colors, r, g, b planes.
+  thread_local std::vector<float> color_planes;
+  if (shading_ == Shading::gouraud && colored) {
+    color_planes.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) color_planes[c * n + i] = mesh.colors[begin + i][c];
+  }
   if (shading_ == Shading::gouraud) {
     float* colors = w_.varyings.data() + (base + begin) * static_cast<std::size_t>(k);
     // Lit at each vertex, colors clamped there.
@@ -91,11 +111,14 @@ void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, co
       }
       const std::size_t at = v - begin, m = stop - v;
       float* c = colors + at * static_cast<std::size_t>(k);
+      const float* block_colors[3] = {nullptr, nullptr, nullptr};
+      if (colored)
+        for (int ch = 0; ch < 3; ++ch) block_colors[ch] = color_planes.data() + ch * n + at;
       light_batch(lighting(slot_of(o, r), false), m, out.px + at, out.py + at, out.pz + at, out.nx + at, out.ny + at,
-                  out.nz + at, false, c, k, color);
+                  out.nz + at, false, c, k, color, block_colors, object.color_material);
       if (layout_.back >= 0)
         light_batch(lighting(slot_of(o, r), true), m, out.px + at, out.py + at, out.pz + at, out.nx + at, out.ny + at,
-                    out.nz + at, true, c + layout_.back, k, color);
+                    out.nz + at, true, c + layout_.back, k, color, block_colors, object.back_color_material);
       v = stop;
     }
   }
@@ -104,8 +127,12 @@ void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, co
 // Lights n points into out[i * stride ...]: rgb, then secondary rgb when `color` is 6.
 void Pipeline::light_batch(const Lighting& lit, std::size_t n, const float* px, const float* py, const float* pz,
                            const float* nx, const float* ny, const float* nz, bool negate, float* out, int stride,
-                           int color) const {
+                           int color, const float* const* colors, Object::ColorMaterial cm) const {
   KernelInput in{px, py, pz, nx, ny, nz, n, negate, false, !unclamped_};
+  if (colors && colors[0] && cm.any()) {
+    for (int c = 0; c < 3; ++c) in.colors[c] = colors[c];
+    in.color_ambient = cm.ambient, in.color_diffuse = cm.diffuse;
+  }
   thread_local std::vector<float> rgb;
   rgb.resize(6 * n);
   shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, rgb.data());
@@ -140,17 +167,27 @@ void Pipeline::light_faces(std::size_t o, const Mat4& eye_from_object, const Mat
     const Vec3 normal = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
     const Vec3 centroid = Vec3(eye_from_object * Vec4((p0 + p1 + p2) / 3.0f, 1.0f));
     float* out = &w_.face_colors[(face_base + f) * stride];
-    const auto color = [&](const Lighting& lit, Vec3 side_normal) {
-      const ShadeTerms terms = shade_terms(model_, lit.material, lit.lights, lit.light_model, centroid, side_normal);
+    // With vertex colors, the face's is their mean (its color at the centroid).
+    const auto color = [&](const Lighting& lit, Vec3 side_normal, Object::ColorMaterial cm) {
+      Material material = lit.material;
+      if (cm.any() && !mesh.colors.empty()) {
+        const Vec3 mean = (mesh.colors[mesh.indices[3 * f]] + mesh.colors[mesh.indices[3 * f + 1]] +
+                           mesh.colors[mesh.indices[3 * f + 2]]) /
+                          3.0f;
+        if (cm.ambient) material.ambient = {mean.r, mean.g, mean.b, material.ambient.a};
+        if (cm.diffuse) material.diffuse = {mean.r, mean.g, mean.b, material.diffuse.a};
+      }
+      const ShadeTerms terms = shade_terms(model_, material, lit.lights, lit.light_model, centroid, side_normal);
       return unclamped_ ? Vec3(terms.sum()) : Vec3(lit_color(terms, scene_.light_model).combined());
     };
     // The face's run (faces come in order: the run only moves forward).
     while (by_run && run + 1 < runs.size() && f >= runs[run + 1].first_triangle) ++run;
     const std::uint32_t slot = slot_of(o, by_run ? run : 0);
-    const Vec3 c = color(lighting(slot, false), normal);
+    const Object& object = scene_.objects[o];
+    const Vec3 c = color(lighting(slot, false), normal, object.color_material);
     out[0] = c.r, out[1] = c.g, out[2] = c.b;
     if (two_sided) {
-      const Vec3 b = color(lighting(slot, true), -normal);
+      const Vec3 b = color(lighting(slot, true), -normal, object.back_color_material);
       out[3] = b.r, out[4] = b.g, out[5] = b.b;
     }
   }

@@ -180,6 +180,7 @@ Scene scene_for_model(std::shared_ptr<const Mesh> mesh, const Framing& framing) 
   object.back_material = object.material;
   for (const MeshRun& run : mesh->runs) object.run_materials.push_back(run.material.value_or(plastic));
   object.run_back_materials = object.run_materials;
+  if (!mesh->colors.empty()) object.color_material = object.back_color_material = {true, true};
   object.mesh = std::move(mesh);
   scene.objects.push_back(std::move(object));
   return scene;

@@ -388,6 +388,10 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
                  : std::make_shared<const Mesh>(load_obj(mesh_path, warnings, max_mesh_bytes, normal_options));
     }
     obj.mesh = mesh;
+    if (!mesh->colors.empty() && !o.contains("material")) {
+      obj.color_material = {true, true};
+      if (!o.contains("backMaterial")) obj.back_color_material = {true, true};
+    }
     if (!o.contains("material") && mesh->material) obj.material = *mesh->material;
     obj.back_material =
         o.contains("backMaterial") ? material_ref(r, o["backMaterial"], p + ".backMaterial", named) : obj.material;

@@ -99,6 +99,21 @@ def test_mesh_of_arrays_equals_the_same_obj(tmp_path):
     b = np.asarray(glint.render(from_arrays))
     assert (a[..., :3] > 0).sum() > 500
     assert (a == b).all(), "a mesh of arrays should render as the same OBJ does (smooth normals)"
+    # Vertex colors, as the OBJ's `v x y z r g b`, standing for a material the object does not name.
+    colors = (0.5 + 0.5 * np.stack([np.sin(3 * u), np.cos(2 * v), u * v], -1)).reshape(-1, 3).astype(np.float32)
+    colored = tmp_path / "colored.obj"
+    colored.write_text("".join(f"v {x!r} {y!r} {w!r} {r!r} {g!r} {bl!r}\n"
+                               for (x, y, w), (r, g, bl) in zip(positions.tolist(), colors.tolist())) +
+                       "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in indices.tolist()))
+    for doc in (from_file, from_arrays):
+        del doc["objects"][0]["material"]
+    from_file["objects"][0]["mesh"] = str(colored)
+    from_arrays["objects"][0]["mesh"]["colors"] = colors
+    a = np.asarray(glint.render(from_file))
+    assert (a == np.asarray(glint.render(from_arrays))).all()
+    assert len(np.unique(a[..., 0])) > 50  # the colors do show
+    from_arrays["objects"][0]["material"] = "preset:gold"
+    assert (np.asarray(glint.render(from_arrays)) == b).all()  # a named material: the colors stand for nothing
 
 
 @pytest.mark.parametrize("mesh,path,words", [
@@ -109,6 +124,8 @@ def test_mesh_of_arrays_equals_the_same_obj(tmp_path):
      "not finite"),
     ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "normals": np.zeros((2, 3))},
      "objects[0].mesh.normals", "one normal per position"),
+    ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "colors": np.zeros((3, 2))},
+     "objects[0].mesh.colors", "shape (N, 3)"),
     ({"positions": np.zeros((3, 3), np.float32)}, "objects[0].mesh", "missing key 'indices'"),
     ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "uv": 1}, "objects[0].mesh.uv",
      "unknown key"),

@@ -124,6 +124,13 @@ uniform bool two_sided;
 struct Surface { vec3 emission; vec3 ambient; vec3 diffuse; vec3 specular; float shininess; };
 uniform Surface front_material;
 uniform Surface back_material;
+// Vertex colors standing for the ambient and diffuse colors (GL_COLOR_MATERIAL).
+uniform bool front_colors;
+uniform bool back_colors;
+Surface tracked(Surface m, bool on, vec3 color) {
+  if (on) { m.ambient = color; m.diffuse = color; }
+  return m;
+}
 
 float power(float x, float y) {
   if (y == 0.0) return 1.0;
@@ -195,8 +202,8 @@ varying vec3 back_primary; varying vec3 back_secondary;
 void main() {
   vec4 P = gl_ModelViewMatrix * (flat_faces ? vec4(face_centroid, 1.0) : gl_Vertex);
   vec3 N = normalize(gl_NormalMatrix * gl_Normal);
-  lit(P.xyz, N, front_material, front_primary, front_secondary);
-  if (two_sided) lit(P.xyz, -N, back_material, back_primary, back_secondary);
+  lit(P.xyz, N, tracked(front_material, front_colors, gl_Color.rgb), front_primary, front_secondary);
+  if (two_sided) lit(P.xyz, -N, tracked(back_material, back_colors, gl_Color.rgb), back_primary, back_secondary);
   else { back_primary = front_primary; back_secondary = front_secondary; }
   gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
 }
@@ -212,20 +219,21 @@ void main() {
 
 // Per fragment: phong shading.
 const char* per_fragment_vs = R"(
-varying vec3 eye_position; varying vec3 eye_normal;
+varying vec3 eye_position; varying vec3 eye_normal; varying vec3 vertex_color;
 void main() {
+  vertex_color = gl_Color.rgb;
   eye_position = (gl_ModelViewMatrix * gl_Vertex).xyz;
   eye_normal = normalize(gl_NormalMatrix * gl_Normal);
   gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
 }
 )";
 const char* per_fragment_fs = R"(
-varying vec3 eye_position; varying vec3 eye_normal;
+varying vec3 eye_position; varying vec3 eye_normal; varying vec3 vertex_color;
 void main() {
   vec3 N = normalize(eye_normal);
   vec3 p, s;
-  if (two_sided && !gl_FrontFacing) lit(eye_position, -N, back_material, p, s);
-  else lit(eye_position, N, front_material, p, s);
+  if (two_sided && !gl_FrontFacing) lit(eye_position, -N, tracked(back_material, back_colors, vertex_color), p, s);
+  else lit(eye_position, N, tracked(front_material, front_colors, vertex_color), p, s);
   gl_FragColor = vec4(clamp(p + s, 0.0, 1.0), 1.0);
 }
 )";
@@ -498,7 +506,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
 
   // Flat shading draws unshared corners, each with its face's normal and centroid.
   struct FlatArrays {
-    std::vector<Vec3> p, n, c;
+    std::vector<Vec3> p, n, c, color;  // color: the mean of the face's vertex colors
   };
   std::vector<FlatArrays> flat(scene.objects.size());
   if (path == GlPath::glsl_flat)
@@ -512,6 +520,12 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         flat[o].p.insert(flat[o].p.end(), {a, b, d});
         flat[o].n.insert(flat[o].n.end(), {normal, normal, normal});
         flat[o].c.insert(flat[o].c.end(), {centroid, centroid, centroid});
+        if (!mesh.colors.empty()) {
+          const Vec3 mean = (mesh.colors[mesh.indices[3 * f]] + mesh.colors[mesh.indices[3 * f + 1]] +
+                             mesh.colors[mesh.indices[3 * f + 2]]) /
+                            3.0f;
+          flat[o].color.insert(flat[o].color.end(), {mean, mean, mean});
+        }
       }
     }
   const GLint centroid_location = path == GlPath::glsl_flat ? GetAttribLocation(program, "face_centroid") : -1;
@@ -521,7 +535,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   // (and flat shading's centroids) in array buffers, indices in an element
   // array buffer.
   struct Buffers {
-    GLuint positions = 0, normals = 0, centroids = 0, indices = 0;
+    GLuint positions = 0, normals = 0, centroids = 0, indices = 0, colors = 0;
   };
   std::vector<Buffers> buffers(scene.objects.size());
   const auto upload = [&](GLenum target, GLuint& name, const void* data, std::size_t bytes) {
@@ -536,9 +550,13 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       upload(GL_ARRAY_BUFFER, b.positions, flat[o].p.data(), flat[o].p.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.normals, flat[o].n.data(), flat[o].n.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.centroids, flat[o].c.data(), flat[o].c.size() * sizeof(Vec3));
+      if (!flat[o].color.empty())
+        upload(GL_ARRAY_BUFFER, b.colors, flat[o].color.data(), flat[o].color.size() * sizeof(Vec3));
     } else {
       upload(GL_ARRAY_BUFFER, b.positions, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.normals, mesh.normals.data(), mesh.normals.size() * sizeof(Vec3));
+      if (!mesh.colors.empty())
+        upload(GL_ARRAY_BUFFER, b.colors, mesh.colors.data(), mesh.colors.size() * sizeof(Vec3));
       upload(GL_ELEMENT_ARRAY_BUFFER, b.indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
     }
   }
@@ -563,6 +581,19 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       glVertexPointer(3, GL_FLOAT, 0,
                       at(b.positions, GL_ARRAY_BUFFER, faces ? flat[o].p.data() : mesh.positions.data()));
       glNormalPointer(GL_FLOAT, 0, at(b.normals, GL_ARRAY_BUFFER, faces ? flat[o].n.data() : mesh.normals.data()));
+      // Vertex colors: the color array, tracked by the material (GL_COLOR_MATERIAL).
+      const bool colored = !mesh.colors.empty() && (object.color_material.any() || object.back_color_material.any());
+      if (colored) {
+        glEnableClientState(GL_COLOR_ARRAY);
+        glColorPointer(3, GL_FLOAT, 0,
+                       at(b.colors, GL_ARRAY_BUFFER, faces ? flat[o].color.data() : mesh.colors.data()));
+      } else {
+        glDisableClientState(GL_COLOR_ARRAY);
+      }
+      if (path != GlPath::fixed_function) {
+        gl.Uniform1i(gl.GetUniformLocation(program, "front_colors"), colored && object.color_material.any());
+        gl.Uniform1i(gl.GetUniformLocation(program, "back_colors"), colored && object.back_color_material.any());
+      }
       if (faces && centroid_location >= 0) {
         const void* centroids = at(b.centroids, GL_ARRAY_BUFFER, flat[o].c.data());
         EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
@@ -577,8 +608,14 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         const std::size_t last =
             r + 1 < runs && !object.run_materials.empty() ? mesh.runs[r + 1].first_triangle : mesh.triangle_count();
         if (path == GlPath::fixed_function) {
+          glDisable(GL_COLOR_MATERIAL);
           gl_material(GL_FRONT, object.material_of(r, false));
           gl_material(GL_BACK, object.material_of(r, true));
+          if (colored) {
+            const bool front = object.color_material.any(), back = object.back_color_material.any();
+            glColorMaterial(front && back ? GL_FRONT_AND_BACK : front ? GL_FRONT : GL_BACK, GL_AMBIENT_AND_DIFFUSE);
+            glEnable(GL_COLOR_MATERIAL);
+          }
         } else {
           set_material_uniforms(gl, program, "front_material", object.material_of(r, false));
           set_material_uniforms(gl, program, "back_material", object.material_of(r, true));
@@ -612,8 +649,8 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   }
 
   for (const Buffers& b : buffers) {
-    const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices};
-    gl.DeleteBuffers(4, names);  // names of 0 (none made) are ignored
+    const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices, b.colors};
+    gl.DeleteBuffers(5, names);  // names of 0 (none made) are ignored
   }
 
   if (fbo) {

@@ -39,25 +39,33 @@ function native(scene, name) {
 // a channel may then round the other way. Each difference is named here, at
 // most the conformance suite's tolerance, and the WebAssembly render is
 // checked against Mesa itself by glint_conformance_tests (WebAssembly.*).
+// Where surfaces cross, such a rounding can flip one sample's depth test; with
+// 4 samples a pixel that moves the pixel by a quarter of the difference of
+// the two surfaces: such pixels, over the tolerance, may be at most the
+// conformance suite's bar, 100 per million.
 const tolerance = 2;
+const bar_ppm = 100;
 const named = [];
 function compare(name, wasm, expected) {
   if (wasm.equals(expected)) return;
   assert.equal(wasm.length, expected.length, `${name}: the WebAssembly render has another size`);
   const header = wasm.indexOf('\n255\n') + 5;
-  let differ = 0, max = 0;
+  let differ = 0, max = 0, over = 0;
   const diff = Buffer.from(wasm);
   for (let i = header; i + 2 < wasm.length; i += 3) {
     let d = 0;
     for (let c = 0; c < 3; ++c) d = Math.max(d, Math.abs(wasm[i + c] - expected[i + c]));
     if (d > 0) ++differ;
+    if (d > tolerance) ++over;
     max = Math.max(max, d);
     diff[i] = diff[i + 1] = diff[i + 2] = d === 0 ? 0 : d <= tolerance ? 128 : 255;
   }
   const diffFile = path.join(out, `${name}-diff.ppm`);
   fs.writeFileSync(diffFile, diff);
   named.push(`${name}: ${differ} pixel${differ === 1 ? '' : 's'} differ from native glint, by at most ${max} level${max === 1 ? '' : 's'}`);
-  assert.ok(max <= tolerance, `${name}: the WebAssembly render differs from native glint by ${max} levels (diff: ${diffFile})`);
+  const pixels = (wasm.length - header) / 3;
+  assert.ok(max <= tolerance || (name.startsWith('msaa-') && over * 1e6 <= bar_ppm * pixels),
+            `${name}: the WebAssembly render differs from native glint by ${max} levels in ${over} pixels (diff: ${diffFile})`);
 }
 
 const scenes = [];

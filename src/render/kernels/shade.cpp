@@ -16,9 +16,21 @@ namespace HWY_NAMESPACE {
 // One vector of points.
 HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMaterial& m, IlluminationModel model,
                             const LightModel& lm, const float* px, const float* py, const float* pz, const float* nx,
-                            const float* ny, const float* nz, bool negate, bool normalize, bool clamp, float* r,
-                            float* g, float* b, float* sr, float* sg, float* sb) {
+                            const float* ny, const float* nz, const float* const colors[3], bool color_ambient,
+                            bool color_diffuse, bool negate, bool normalize, bool clamp, float* r, float* g, float* b,
+                            float* sr, float* sg, float* sb) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  // The material's ambient or diffuse color c times a light's color x: the
+  // product per point where the points carry their colors.
+  V C[3] = {zero, zero, zero};
+  if (color_ambient || color_diffuse)
+    for (int k = 0; k < 3; ++k) C[k] = hn::LoadU(d, colors[k]);
+  const auto ambient = [&](int k, float x) {
+    return color_ambient ? hn::Mul(C[k], hn::Set(d, x)) : hn::Set(d, m.ambient[k] * x);
+  };
+  const auto diffuse_of = [&](int k, float x) {
+    return color_diffuse ? hn::Mul(C[k], hn::Set(d, x)) : hn::Set(d, m.diffuse[k] * x);
+  };
   const V Px = hn::LoadU(d, px), Py = hn::LoadU(d, py), Pz = hn::LoadU(d, pz);
   V Nx = hn::LoadU(d, nx), Ny = hn::LoadU(d, ny), Nz = hn::LoadU(d, nz);
   if (normalize) {
@@ -33,9 +45,9 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
   V R = hn::Set(d, m.emission[0]), G = hn::Set(d, m.emission[1]), B = hn::Set(d, m.emission[2]);
   V SR = zero, SG = zero, SB = zero;
   if (model != IlluminationModel::emissive) {
-    R = hn::Add(R, hn::Set(d, m.ambient[0] * lm.ambient.r));
-    G = hn::Add(G, hn::Set(d, m.ambient[1] * lm.ambient.g));
-    B = hn::Add(B, hn::Set(d, m.ambient[2] * lm.ambient.b));
+    R = hn::Add(R, ambient(0, lm.ambient.r));
+    G = hn::Add(G, ambient(1, lm.ambient.g));
+    B = hn::Add(B, ambient(2, lm.ambient.b));
     // V: (0,0,1), or from the point towards the eye.
     V Vx = zero, Vy = zero, Vz = one;
     if (lm.local_viewer) {
@@ -70,16 +82,16 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
           scale = hn::IfThenElseZero(inside, hn::Mul(scale, f));
         }
       }
-      R = hn::MulAdd(scale, hn::Set(d, m.ambient[0] * l.ambient[0]), R);
-      G = hn::MulAdd(scale, hn::Set(d, m.ambient[1] * l.ambient[1]), G);
-      B = hn::MulAdd(scale, hn::Set(d, m.ambient[2] * l.ambient[2]), B);
+      R = hn::MulAdd(scale, ambient(0, l.ambient[0]), R);
+      G = hn::MulAdd(scale, ambient(1, l.ambient[1]), G);
+      B = hn::MulAdd(scale, ambient(2, l.ambient[2]), B);
       if (model == IlluminationModel::ambient) continue;
       const V ndl = hn::MulAdd(Nx, Lx, hn::MulAdd(Ny, Ly, hn::Mul(Nz, Lz)));
       const auto lit = hn::Gt(ndl, zero);  // B
       const V diffuse = hn::Mul(scale, hn::IfThenElseZero(lit, ndl));
-      R = hn::MulAdd(diffuse, hn::Set(d, m.diffuse[0] * l.diffuse[0]), R);
-      G = hn::MulAdd(diffuse, hn::Set(d, m.diffuse[1] * l.diffuse[1]), G);
-      B = hn::MulAdd(diffuse, hn::Set(d, m.diffuse[2] * l.diffuse[2]), B);
+      R = hn::MulAdd(diffuse, diffuse_of(0, l.diffuse[0]), R);
+      G = hn::MulAdd(diffuse, diffuse_of(1, l.diffuse[1]), G);
+      B = hn::MulAdd(diffuse, diffuse_of(2, l.diffuse[2]), B);
       if (!specular) continue;
       V cosine;
       if (model == IlluminationModel::phong) {
@@ -149,21 +161,28 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   const D d;
   const std::size_t lanes = hn::Lanes(d), n = in.n;
   float *r = out, *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
+  const bool ca = in.colors[0] && in.color_ambient, cd = in.colors[0] && in.color_diffuse;
   std::size_t i = 0;
-  for (; i + lanes <= n; i += lanes)
-    ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i, in.negate,
-                in.normalize, in.clamp, r + i, g + i, b + i, sr + i, sg + i, sb + i);
+  for (; i + lanes <= n; i += lanes) {
+    const float* const colors[3] = {ca || cd ? in.colors[0] + i : nullptr, ca || cd ? in.colors[1] + i : nullptr,
+                                    ca || cd ? in.colors[2] + i : nullptr};
+    ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i, colors, ca,
+                cd, in.negate, in.normalize, in.clamp, r + i, g + i, b + i, sr + i, sg + i, sb + i);
+  }
   if (i == n) {
     Pack(in, out);
     return;
   }
   // The tail, through padded buffers.
   constexpr std::size_t tail_room = 64;  // lanes of the widest vector, at most
-  HWY_ALIGN float buf[12][tail_room] = {};
+  HWY_ALIGN float buf[15][tail_room] = {};
   const float* src[6] = {in.px, in.py, in.pz, in.nx, in.ny, in.nz};
   for (int k = 0; k < 6; ++k) std::copy(src[k] + i, src[k] + n, buf[k]);
-  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], in.negate, in.normalize,
-              in.clamp, buf[6], buf[7], buf[8], buf[9], buf[10], buf[11]);
+  if (ca || cd)
+    for (int k = 0; k < 3; ++k) std::copy(in.colors[k] + i, in.colors[k] + n, buf[12 + k]);
+  const float* const colors[3] = {buf[12], buf[13], buf[14]};
+  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], colors, ca, cd, in.negate,
+              in.normalize, in.clamp, buf[6], buf[7], buf[8], buf[9], buf[10], buf[11]);
   float* dst[6] = {r, g, b, sr, sg, sb};
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);
   Pack(in, out);
