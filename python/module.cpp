@@ -82,6 +82,7 @@ struct PyScene {
 // Options as the Python functions take them.
 struct PyOptions {
   std::optional<int> width, height, threads, samples;
+  bool srgb = false;
   std::optional<std::string> model, shading, color;
   std::size_t max_memory = std::size_t{4} << 30;
 };
@@ -97,6 +98,7 @@ glint::RenderOptions render_options(const PyOptions& o) {
     throw glint::InputError("",
                             "samples must be 1 or 4 (4: OpenGL multisampling), found " + std::to_string(*o.samples));
   r.samples = o.samples;
+  r.srgb = o.srgb;
   if (o.model) {
     r.model = glint::illumination_model_from_string(*o.model);
     if (!r.model)
@@ -483,6 +485,7 @@ PYBIND11_MODULE(_glint, m) {
       .def_readwrite("height", &PyOptions::height)
       .def_readwrite("threads", &PyOptions::threads)
       .def_readwrite("samples", &PyOptions::samples)
+      .def_readwrite("srgb", &PyOptions::srgb)
       .def_readwrite("model", &PyOptions::model)
       .def_readwrite("shading", &PyOptions::shading)
       .def_readwrite("color", &PyOptions::color)

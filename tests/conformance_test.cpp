@@ -40,7 +40,9 @@ TEST_P(Conformance, MatchesMesa) {
   const std::string name = GetParam();
   const Scene scene = load_scene(conformance_dir() / (name + ".json"));
   reference::GlPath path;
-  const Image mesa = reference::render_gl(scene, {}, &path);
+  // srgb-* scenes are drawn into sRGB framebuffers (GL_FRAMEBUFFER_SRGB; glint: RenderOptions::srgb).
+  const bool srgb = name.rfind("srgb-", 0) == 0;
+  const Image mesa = reference::render_gl(scene, {.srgb = srgb}, &path);
   const int all = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
   ImageDiff worst;
   std::string worst_config;
@@ -49,7 +51,7 @@ TEST_P(Conformance, MatchesMesa) {
   for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
     hwy::SetSupportedTargetsForTest(target);
     for (const int threads : {1, all}) {
-      const Image ours = render(scene, {.threads = threads});
+      const Image ours = render(scene, {.srgb = srgb, .threads = threads});
       ASSERT_EQ(ours.width, mesa.width);
       ASSERT_EQ(ours.height, mesa.height);
       const ImageDiff d = compare(ours, mesa, tolerance);

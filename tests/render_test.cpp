@@ -411,6 +411,38 @@ TEST(VertexColors, AppearInTheirTermsOnly) {
   for (std::size_t i = 0; i < all.rgb.size(); ++i) EXPECT_NEAR(t.sum.rgb[i], all.rgb[i], 1e-5f) << i;
 }
 
+// sRGB output: bytes by the IEC 61966-2-1 transfer function, from the linear
+// color before it is quantized (an emissive color, and the clear color, as
+// GL_FRAMEBUFFER_SRGB encodes glClear's too).
+TEST(Srgb, BytesAreTheTransferFunctionOfTheLinearColor) {
+  const auto formula = [](double c) {
+    c = std::clamp(c, 0.0, 1.0);
+    const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
+    return int(std::floor(s * 255 + 0.5));
+  };
+  for (int k = 0; k <= 200000; ++k) {
+    const float c = float(k) / 200000.0f;
+    ASSERT_EQ(srgb_byte(c), formula(c)) << c;
+  }
+  EXPECT_EQ(srgb_byte(0.5f), 188);
+  EXPECT_EQ(srgb_byte(0.0031308f), 10);
+  EXPECT_EQ(srgb_byte(-1.0f), 0);
+  EXPECT_EQ(srgb_byte(2.0f), 255);
+  EXPECT_EQ(srgb_byte(std::nanf("")), 0);
+  Scene s = pixel_scene();
+  s.background = {0.2f, 0.3f, 0.4f, 1.0f};
+  const Color dark{0.002f, 0.25f, 0.7f, 1.0f};
+  s.objects = {emissive(rect(-2, -2, 0, 2), dark)};
+  for (const int samples : {1, 4}) {
+    const Image img = render(s, {.samples = samples, .srgb = true});
+    EXPECT_EQ(img.pixel(0, 0)[0], srgb_byte(0.002f));  // 1, where linear bytes give 1 too
+    EXPECT_EQ(img.pixel(0, 0)[1], srgb_byte(0.25f));
+    EXPECT_EQ(img.pixel(0, 0)[2], srgb_byte(0.7f));
+    EXPECT_EQ(img.pixel(3, 0)[0], srgb_byte(0.2f));  // the clear color
+    EXPECT_EQ(img.pixel(3, 0)[2], srgb_byte(0.4f));
+  }
+}
+
 TEST(Raster, SharedEdgesLeaveNoGaps) {
   Scene s;
   s.width = 97;

@@ -23,6 +23,7 @@ struct Flags {
   std::string max_memory = "4GiB";
   int frames = 10;
   std::vector<std::string> defines;  // -D PATH=VALUE
+  bool srgb = false;                 // --srgb
   bool floats = false;               // terms --float
   bool boost = false;                // terms --boost
   std::vector<std::string> varies;   // sweep --vary

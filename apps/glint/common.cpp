@@ -95,6 +95,7 @@ glint::RenderOptions render_options(const Flags& f) {
       input_error("--samples: " + std::to_string(*f.samples) + " is not 1 or 4 (4: OpenGL multisampling)");
     o.samples = f.samples;
   }
+  o.srgb = f.srgb;
   if (f.model) {
     o.model = glint::illumination_model_from_string(*f.model);
     if (!o.model)

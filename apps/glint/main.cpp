@@ -24,6 +24,7 @@ void add_define_flag(CLI::App* app, Flags& f) {
 void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--width", f.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--height", f.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
+  app->add_flag("--srgb", f.srgb, "encode the image as an sRGB framebuffer does (GL_FRAMEBUFFER_SRGB)");
   app->add_option("--samples", f.samples,
                   "samples a pixel: 1, or 4 for OpenGL's multisampling (overrides the scene; bare models: 4)");
   app->add_option("--model", f.model, "illumination model: emissive, ambient, lambert, blinn-phong, phong");

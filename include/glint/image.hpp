@@ -49,6 +49,11 @@ Difference difference(const Image& a, const Image& b, int amplify = 0);
 // Bytes as OpenGL writes a color to an 8-bit framebuffer: round(clamp(c, 0, 1) * 255).
 Image to_bytes(const FloatImage& image);
 
+// A linear color's byte as OpenGL writes it to an 8-bit sRGB framebuffer with
+// GL_FRAMEBUFFER_SRGB: round(srgb(clamp(c, 0, 1)) * 255), srgb the transfer
+// function of IEC 61966-2-1 (12.92 c up to 0.0031308, else 1.055 c^(1/2.4) - 0.055).
+std::uint8_t srgb_byte(float linear) noexcept;
+
 // Writes PNG or PPM, chosen by the extension (.png, .ppm); PNG with an alpha
 // channel where the image has one (PPM has none). The image is written
 // to a temporary file beside `path` and renamed into place, so a failure never

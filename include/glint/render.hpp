@@ -28,6 +28,7 @@ struct RenderOptions {
   std::optional<Shading> shading;                 // overrides Scene::shading
   std::optional<ColorMode> color;                 // overrides Scene::color
   std::optional<int> samples;                     // overrides Scene::samples: 1 or 4
+  bool srgb = false;                              // bytes encoded as GL_FRAMEBUFFER_SRGB does (srgb_byte)
   SpectralSampling spectral_sampling;             // the wavelengths of spectral color
   std::size_t max_memory = std::size_t{4} << 30;  // bytes the framebuffers may take
   int threads = 0;                                // 0: one per hardware thread

@@ -130,9 +130,9 @@ def load(scene: Any, *, overrides: Mapping[str, Any] | None = None, max_memory: 
 
 
 def _options(width=None, height=None, samples=None, threads=None, model=None, shading=None, color=None,
-             max_memory=4 << 30) -> _glint.Options:
+             max_memory=4 << 30, srgb=False) -> _glint.Options:
     o = _glint.Options()
-    o.width, o.height, o.samples, o.threads = width, height, samples, threads
+    o.width, o.height, o.samples, o.threads, o.srgb = width, height, samples, threads, bool(srgb)
     o.model, o.shading, o.color = model, shading, color
     o.max_memory = max_memory
     return o
@@ -140,17 +140,19 @@ def _options(width=None, height=None, samples=None, threads=None, model=None, sh
 
 def render(scene: Any, *, width: int | None = None, height: int | None = None, samples: int | None = None,
            threads: int | None = None, overrides: Mapping[str, Any] | None = None, model: str | None = None,
-           shading: str | None = None, color: str | None = None, max_memory: int = 4 << 30) -> Image:
+           shading: str | None = None, color: str | None = None, max_memory: int = 4 << 30,
+           srgb: bool = False) -> Image:
     """Renders a scene to an 8-bit RGBA glint.Image, exactly as `glint render` does.
 
     width, height, model ("blinn-phong", ...), shading ("flat", "gouraud",
     "phong", "normals") and color ("rgb", "spectral") override the scene's;
     threads: worker threads (None: one per core); samples: 1, or 4 for
-    OpenGL's 4x multisampling (None: the scene's; bare models 4). The image's alpha is 255 unless the scene's
-    background has alpha below 1.
+    OpenGL's 4x multisampling (None: the scene's; bare models 4); srgb: the
+    bytes encoded as an sRGB framebuffer does (`--srgb`). The image's alpha is
+    255 unless the scene's background has alpha below 1.
     """
     s = load(scene, overrides=overrides, max_memory=max_memory, threads=threads)
-    return _glint.render(s, _options(width, height, samples, threads, model, shading, color, max_memory))
+    return _glint.render(s, _options(width, height, samples, threads, model, shading, color, max_memory, srgb))
 
 
 def render_unclamped(scene: Any, *, width: int | None = None, height: int | None = None,
@@ -190,11 +192,12 @@ class Renderer:
     def render(self, scene: Any, *, width: int | None = None, height: int | None = None,
                samples: int | None = None, threads: int | None = None,
                overrides: Mapping[str, Any] | None = None, model: str | None = None,
-               shading: str | None = None, color: str | None = None, max_memory: int = 4 << 30) -> Image:
+               shading: str | None = None, color: str | None = None, max_memory: int = 4 << 30,
+               srgb: bool = False) -> Image:
         """As glint.render, reusing this renderer's buffers."""
         s = load(scene, overrides=overrides, max_memory=max_memory, threads=threads)
         return self._renderer.render(s, _options(width, height, samples, threads, model, shading, color,
-                                                 max_memory))
+                                                 max_memory, srgb))
 
 
 def image(array: Any) -> Image:

@@ -39,6 +39,7 @@ class Options:
     height: Optional[int]
     threads: Optional[int]
     samples: Optional[int]
+    srgb: bool
     model: Optional[str]
     shading: Optional[str]
     color: Optional[str]

@@ -11,6 +11,7 @@
 #endif
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -194,6 +195,45 @@ Image to_bytes(const FloatImage& image) {
     out.rgb[i] = static_cast<std::uint8_t>(static_cast<int>(clamped * 255.0f + 0.5f));
   }
   return out;
+}
+
+namespace {
+
+// The definition of srgb_byte, in double.
+int srgb_formula(float linear) {
+  const double c = linear > 0.0f ? (linear < 1.0f ? linear : 1.0) : 0.0;  // NaN gives 0
+  const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+  return static_cast<int>(s * 255.0 + 0.5);
+}
+
+// For each byte k in 1..255, the least float the formula gives k or more for
+// (it is monotone): a byte is then the number of these at or below the color.
+struct SrgbThresholds {
+  float at[256];
+  SrgbThresholds() {
+    at[0] = -1.0f;
+    for (int k = 1; k < 256; ++k) {
+      float lo = 0.0f, hi = 1.0f;  // formula(lo) < k <= formula(hi)
+      for (;;) {
+        const float mid = lo + (hi - lo) / 2;
+        if (mid <= lo || mid >= hi) break;  // adjacent floats
+        if (srgb_formula(mid) >= k)
+          hi = mid;
+        else
+          lo = mid;
+      }
+      at[k] = hi;
+    }
+  }
+};
+
+}  // namespace
+
+std::uint8_t srgb_byte(float linear) noexcept {
+  static const SrgbThresholds thresholds;
+  if (!(linear > 0.0f)) return 0;  // NaN too
+  const float* t = thresholds.at;
+  return static_cast<std::uint8_t>(std::upper_bound(t + 1, t + 256, linear) - (t + 1));
 }
 
 Difference difference(const Image& a, const Image& b, int amplify) {

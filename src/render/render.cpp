@@ -64,7 +64,8 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
         spectral_.push_back(std::move(side));
       }
   }
-  // Unclamped renders keep the deferred pass, which writes floats too.
+  // Unclamped renders keep the deferred pass, which writes floats too (as
+  // does any render with a float image: run() decides).
   colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_;
 }
 
@@ -85,6 +86,7 @@ void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {
       floats->rgb[i] = scene_.background.r, floats->rgb[i + 1] = scene_.background.g,
       floats->rgb[i + 2] = scene_.background.b;
     floats_ = floats->rgb.data();
+    colors_in_raster_ = false;
   }
   if (!w_.arena || w_.arena->threads() != threads_) w_.arena = std::make_unique<Arena>(threads_);
   if (timings) *timings = {};
@@ -334,8 +336,17 @@ void check_render(const Scene& scene, const RenderOptions& options, std::size_t 
 }  // namespace
 
 void Renderer::render(const Scene& scene, const RenderOptions& options, Image& image, RenderTimings* timings) {
-  check_render(scene, options, 3);
-  Pipeline(scene, options, *workspace_).run(image, timings);
+  check_render(scene, options, options.srgb ? 3 + 3 * sizeof(float) : 3);
+  if (!options.srgb) {
+    Pipeline(scene, options, *workspace_).run(image, timings);
+    return;
+  }
+  // sRGB: each pixel's clamped linear color (the samples' mean), encoded.
+  FloatImage linear;
+  Pipeline(scene, options, *workspace_).run(image, timings, &linear);
+  parallel_ranges(0, linear.rgb.size(), 1 << 16, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) image.rgb[i] = srgb_byte(linear.rgb[i]);
+  });
 }
 
 FloatImage Renderer::render_unclamped(const Scene& scene, const RenderOptions& options) {

@@ -241,6 +241,19 @@ def test_multisampling_as_the_cli(tmp_path):
     assert 50 < smoothed.sum() < one.shape[0] * one.shape[1] // 5  # the silhouettes, not the whole picture
 
 
+def test_srgb_as_the_cli(tmp_path):
+    scene = ROOT / "examples" / "teapot.json"
+    cli = tmp_path / "cli.png"
+    out = run_cli("render", scene, "-o", cli, "--width", 120, "--height", 90, "--srgb")
+    assert out.returncode == 0, out.stderr
+    img = glint.render(scene, width=120, height=90, srgb=True)
+    img.save(tmp_path / "py.png")
+    assert (tmp_path / "py.png").read_bytes() == cli.read_bytes()
+    linear = np.asarray(glint.render(scene, width=120, height=90))
+    assert (np.asarray(img)[..., :3] >= linear[..., :3]).all()  # sRGB brightens every channel
+    assert (np.asarray(img)[..., :3] > linear[..., :3]).mean() > 0.5
+
+
 def test_public_names_have_docstrings_and_stubs():
     import ast
     import glint._glint as core

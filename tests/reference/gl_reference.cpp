@@ -362,27 +362,40 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   const Gl20 gl;
 
   // Multisampling: draw into a framebuffer object of `samples` color and
-  // depth samples a pixel, then resolve it into OSMesa's buffer with
-  // glBlitFramebuffer, as an application does.
+  // depth samples a pixel, then resolve it with glBlitFramebuffer, as an
+  // application does: into OSMesa's buffer, or (sRGB) into a one-sample sRGB
+  // framebuffer object the pixels are read from. sRGB: the color buffers are
+  // GL_SRGB8_ALPHA8 and GL_FRAMEBUFFER_SRGB is enabled, so GL encodes each
+  // color (the clear color too) as it is written, and resolves in linear.
   const int samples = options.samples.value_or(scene.samples);
-  GLuint fbo = 0, renderbuffers[2] = {0, 0};
-  if (samples > 1) {
-    gl.GenFramebuffers(1, &fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    gl.GenRenderbuffers(2, renderbuffers);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[0]);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, renderbuffers[0]);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[1]);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, renderbuffers[1]);
+  const bool srgb = options.srgb;
+  GLuint fbo = 0, resolved = 0, renderbuffers[3] = {0, 0, 0};
+  const auto framebuffer = [&](GLuint& name, int n, GLuint color, GLuint depth) {
+    gl.GenFramebuffers(1, &name);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, name);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, width, height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    if (depth) {
+      gl.BindRenderbuffer(GL_RENDERBUFFER, depth);
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT24, width, height);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    }
     if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("the multisample framebuffer is incomplete");
+      throw std::runtime_error("a framebuffer object is incomplete");
+  };
+  if (samples > 1 || srgb) {
+    gl.GenRenderbuffers(3, renderbuffers);
+    if (srgb && samples > 1) framebuffer(resolved, 0, renderbuffers[2], 0);
+    framebuffer(fbo, samples > 1 ? samples : 0, renderbuffers[0], renderbuffers[1]);
     GLint got = 0;
     glGetIntegerv(GL_SAMPLES, &got);
-    if (got != samples) throw std::runtime_error("Mesa gave " + std::to_string(got) + " samples");
-    glEnable(GL_MULTISAMPLE);
+    if (samples > 1 && got != samples) throw std::runtime_error("Mesa gave " + std::to_string(got) + " samples");
+    if (samples > 1) glEnable(GL_MULTISAMPLE);
+    if (srgb) glEnable(GL_FRAMEBUFFER_SRGB);
   }
+  // Where the pixels are read from.
+  const GLuint read_from = !srgb ? 0 : resolved ? resolved : fbo;
 
   glViewport(0, 0, width, height);
   glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
@@ -632,9 +645,9 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       }
       glPopMatrix();
     }
-    if (fbo) {
+    if (samples > 1) {
       gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
-      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, srgb ? resolved : 0);
       gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
     }
@@ -653,19 +666,18 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
     gl.DeleteBuffers(5, names);  // names of 0 (none made) are ignored
   }
 
-  if (fbo) {
-    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
-    gl.DeleteFramebuffers(1, &fbo);
-    gl.DeleteRenderbuffers(2, renderbuffers);
-  }
-
   Image image;
   image.width = width;
   image.height = height;
   image.rgb.resize(static_cast<std::size_t>(width) * height * 3);
   std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, read_from);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  const GLuint framebuffers[2] = {fbo, resolved};
+  gl.DeleteFramebuffers(2, framebuffers);  // names of 0 are ignored
+  gl.DeleteRenderbuffers(3, renderbuffers);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const std::uint8_t* src = &rgba[(static_cast<std::size_t>(height - 1 - y) * width + x) * 4];

@@ -1,4 +1,4 @@
-// glint_gl_render SCENE.json OUT.png [--model M] [--shading S] [--samples N]: the scene drawn by Mesa.
+// glint_gl_render SCENE.json OUT.png [--model M] [--shading S] [--samples N] [--srgb 1]: the scene drawn by Mesa.
 #include "reference/gl_reference.hpp"
 
 #include <cstdlib>
@@ -7,7 +7,7 @@
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: glint_gl_render SCENE.json OUT.png [--model M] [--shading S] [--samples N]\n";
+    std::cerr << "usage: glint_gl_render SCENE.json OUT.png [--model M] [--shading S] [--samples N] [--srgb 1]\n";
     return 2;
   }
   try {
@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       if (!std::strcmp(argv[i], "--model")) options.model = glint::illumination_model_from_string(argv[i + 1]);
       if (!std::strcmp(argv[i], "--shading")) options.shading = glint::shading_from_string(argv[i + 1]);
       if (!std::strcmp(argv[i], "--samples")) options.samples = std::atoi(argv[i + 1]);
+      if (!std::strcmp(argv[i], "--srgb")) options.srgb = std::atoi(argv[i + 1]) != 0;
     }
     const glint::Scene scene = glint::load_scene(argv[1]);
     glint::reference::GlPath path;
