@@ -94,24 +94,10 @@ glint::RenderOptions render_options(const PyOptions& o) {
     if (value && (*value < 1 || *value > (1 << 20)))
       throw glint::InputError("", std::string(name) + " must be in [1, 1048576], found " + std::to_string(*value));
   if (o.threads && *o.threads < 0) throw glint::InputError("", "threads must be 0 (one per core) or more");
-  if (o.samples && *o.samples != 1 && *o.samples != 4)
-    throw glint::InputError("",
-                            "samples must be 1 or 4 (4: OpenGL multisampling), found " + std::to_string(*o.samples));
-  r.samples = o.samples;
+  glint::batch::ItemOptions names;
+  names.samples = o.samples, names.model = o.model, names.shading = o.shading, names.color = o.color;
+  glint::batch::set_render_options(names, "", r);
   r.srgb = o.srgb;
-  if (o.model) {
-    r.model = glint::illumination_model_from_string(*o.model);
-    if (!r.model)
-      throw glint::InputError("", "unknown model '" + *o.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
-  }
-  if (o.shading) {
-    r.shading = glint::shading_from_string(*o.shading);
-    if (!r.shading) throw glint::InputError("", "unknown shading '" + *o.shading + "' (flat, gouraud, phong, normals)");
-  }
-  if (o.color) {
-    r.color = glint::color_mode_from_string(*o.color);
-    if (!r.color) throw glint::InputError("", "unknown color '" + *o.color + "' (rgb, spectral)");
-  }
   r.threads = o.threads.value_or(0);
   r.max_memory = o.max_memory;
   return r;
@@ -282,11 +268,7 @@ std::shared_ptr<PyScene> load(const std::string& kind, const std::string& source
         mesh_of(entry["arrays"].cast<py::dict>(), "objects[" + std::to_string(index) + "].mesh", max_memory),
         entry["material"].cast<bool>(), entry["backMaterial"].cast<bool>()};
   py::gil_scoped_release release;
-  glint::MeshCache cache;  // a scene's meshes in any format glint reads
-  cache.load = [](const std::filesystem::path& path, glint::Warnings* w, std::size_t bytes,
-                  const glint::NormalOptions& normals) {
-    return std::make_shared<const glint::Mesh>(glint::load_model(path, w, bytes, normals));
-  };
+  glint::MeshCache cache = glint::model_mesh_cache();  // a scene's meshes in any format glint reads
   glint::run_on_threads(threads, [&] {
     if (kind == "path") {
       out->source = source;

@@ -70,11 +70,7 @@ glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t m
         std::make_shared<const glint::Mesh>(glint::load_model(f.input, &warnings, max_bytes, normals)), framing);
   }
   const auto o = overrides(f);
-  glint::MeshCache cache;  // a scene's meshes in any format glint reads
-  cache.load = [](const std::filesystem::path& path, glint::Warnings* w, std::size_t bytes,
-                  const glint::NormalOptions& normals) {
-    return std::make_shared<const glint::Mesh>(glint::load_model(path, w, bytes, normals));
-  };
+  glint::MeshCache cache = glint::model_mesh_cache();  // a scene's meshes in any format glint reads
   return glint::load_scene(f.input, o, &warnings, max_bytes, &cache);
 }
 
@@ -90,30 +86,14 @@ glint::RenderOptions render_options(const Flags& f) {
   glint::RenderOptions o;
   o.width = f.width;
   o.height = f.height;
-  if (f.samples) {
-    if (*f.samples != 1 && *f.samples != 4)
-      input_error("--samples: " + std::to_string(*f.samples) + " is not 1 or 4 (4: OpenGL multisampling)");
-    o.samples = f.samples;
+  glint::batch::ItemOptions names;
+  names.samples = f.samples, names.model = f.model, names.shading = f.shading, names.color = f.color;
+  try {
+    glint::batch::set_render_options(names, "--", o);
+  } catch (const glint::InputError& e) {
+    input_error(e.describe());
   }
   o.srgb = f.srgb;
-  if (f.model) {
-    o.model = glint::illumination_model_from_string(*f.model);
-    if (!o.model)
-      input_error("--model: unknown model '" + *f.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
-  }
-  if (f.shading) {
-    o.shading = glint::shading_from_string(*f.shading);
-    if (!o.shading) input_error("--shading: unknown shading '" + *f.shading + "' (flat, gouraud, phong, normals)");
-  }
-  if (f.color) {
-    o.color = glint::color_mode_from_string(*f.color);
-    if (!o.color) input_error("--color: unknown color '" + *f.color + "' (rgb, spectral)");
-    if (*o.color == glint::ColorMode::spectral) try {
-        (void)glint::spectrum_xyz(glint::Spectrum{{560.0f}, {1.0f}});
-      } catch (const glint::InputError& e) {
-        input_error("--color spectral needs the CIE tables: " + e.describe());
-      }
-  }
   const auto bytes = glint::batch::parse_size(f.max_memory);
   if (!bytes)
     input_error("--max-memory: '" + f.max_memory + "' is not a size (such as 512MiB or 4GiB; B, KiB, MiB, GiB)");

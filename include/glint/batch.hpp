@@ -42,6 +42,12 @@ std::optional<std::size_t> parse_size(std::string_view text);
 // `below` filled in where `above` leaves a value unset.
 ItemOptions merged(const ItemOptions& above, const ItemOptions& below);
 
+// Sets `r`'s samples, model, shading and color from their names, as the CLI's
+// flags, a manifest's options and the Python keywords give them; throws
+// InputError for a value that is none of them, naming the option with
+// `prefix` before it ("--" for a flag, "options." in a manifest, "" in Python).
+void set_render_options(const ItemOptions& o, const std::string& prefix, RenderOptions& r);
+
 // One render: an input (a scene file or a model) to an image.
 struct Item {
   std::size_t line = 0;               // the manifest's line, 1-based

@@ -5,6 +5,7 @@
 
 #include "glint/error.hpp"
 #include "glint/mesh.hpp"
+#include "glint/scene.hpp"
 
 #include <filesystem>
 #include <span>
@@ -38,6 +39,9 @@ bool is_model_file(const std::filesystem::path& path);
 // more memory and `seconds`: a file that crashes or hangs it is an InputError.
 Mesh load_model(const std::filesystem::path& path, Warnings* warnings = nullptr, std::size_t max_bytes = SIZE_MAX,
                 const NormalOptions& normals = {}, double seconds = 30.0);
+
+// A MeshCache whose scenes' meshes may be in any format load_model reads.
+MeshCache model_mesh_cache();
 
 // The same from bytes in memory (the fuzz target), `extension` naming the
 // format, read within `seconds`.

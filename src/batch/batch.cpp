@@ -5,6 +5,7 @@
 #include "glint/image.hpp"
 #include "glint/models.hpp"
 #include "glint/render.hpp"
+#include "glint/spectral.hpp"
 #include "platform/platform.hpp"
 
 #include <nlohmann/json.hpp>
@@ -512,30 +513,40 @@ bool up_to_date(const Item& item) {
   }
 }
 
+void set_render_options(const ItemOptions& o, const std::string& prefix, RenderOptions& r) {
+  if (o.samples && *o.samples != 1 && *o.samples != 4)
+    throw InputError("",
+                     prefix + "samples: " + std::to_string(*o.samples) + " is not 1 or 4 (4: OpenGL multisampling)");
+  r.samples = o.samples;
+  if (o.model) {
+    r.model = illumination_model_from_string(*o.model);
+    if (!r.model)
+      throw InputError(
+          "", prefix + "model: unknown model '" + *o.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
+  }
+  if (o.shading) {
+    r.shading = shading_from_string(*o.shading);
+    if (!r.shading)
+      throw InputError("", prefix + "shading: unknown shading '" + *o.shading + "' (flat, gouraud, phong, normals)");
+  }
+  if (o.color) {
+    r.color = color_mode_from_string(*o.color);
+    if (!r.color) throw InputError("", prefix + "color: unknown color '" + *o.color + "' (rgb, spectral)");
+    if (*r.color == ColorMode::spectral) try {
+        (void)spectrum_xyz(Spectrum{{560.0f}, {1.0f}});
+      } catch (const InputError& e) {
+        throw InputError("", prefix + "color spectral needs the CIE tables: " + e.describe());
+      }
+  }
+}
+
 namespace {
 
 // The item's render options, or an InputError naming the option.
 RenderOptions render_options_of(const ItemOptions& o, int threads) {
   RenderOptions r;
   r.width = o.width, r.height = o.height;
-  if (o.samples && *o.samples != 1 && *o.samples != 4)
-    throw InputError("", "options.samples: " + std::to_string(*o.samples) + " is not 1 or 4 (4: OpenGL multisampling)");
-  r.samples = o.samples;
-  if (o.model) {
-    r.model = illumination_model_from_string(*o.model);
-    if (!r.model)
-      throw InputError(
-          "", "options.model: unknown model '" + *o.model + "' (emissive, ambient, lambert, blinn-phong, phong)");
-  }
-  if (o.shading) {
-    r.shading = shading_from_string(*o.shading);
-    if (!r.shading)
-      throw InputError("", "options.shading: unknown shading '" + *o.shading + "' (flat, gouraud, phong, normals)");
-  }
-  if (o.color) {
-    r.color = color_mode_from_string(*o.color);
-    if (!r.color) throw InputError("", "options.color: unknown color '" + *o.color + "' (rgb, spectral)");
-  }
+  set_render_options(o, "options.", r);
   r.max_memory = o.max_memory.value_or(std::size_t{4} << 30);
   r.threads = threads;
   return r;

@@ -297,6 +297,14 @@ class Reader {
 
 std::span<const ModelFormat> model_formats() noexcept { return formats; }
 
+MeshCache model_mesh_cache() {
+  MeshCache cache;
+  cache.load = [](const std::filesystem::path& path, Warnings* w, std::size_t bytes, const NormalOptions& normals) {
+    return std::make_shared<const Mesh>(load_model(path, w, bytes, normals));
+  };
+  return cache;
+}
+
 bool is_model_file(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
   for (const ModelFormat& f : model_formats())

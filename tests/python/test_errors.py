@@ -69,7 +69,7 @@ def test_dict_errors_name_the_path():
 def test_bad_arguments():
     scene = ROOT / "examples" / "teapot.json"
     for kwargs, words in [({"width": 0}, "width"), ({"model": "toon"}, "unknown model"),
-                          ({"shading": "smooth"}, "unknown shading"), ({"samples": 3}, "samples must be 1 or 4"),
+                          ({"shading": "smooth"}, "unknown shading"), ({"samples": 3}, "samples: 3 is not 1 or 4"),
                           ({"overrides": {"lights[9].diffuse": 1}}, "lights[9]")]:
         with pytest.raises(glint.InputError) as e:
             glint.render(scene, **kwargs)
