@@ -2,8 +2,9 @@
 # glint's benchmark suite, one command: bash bench/run.sh
 # Builds, makes the meshes, then in one run measures glint against Mesa's
 # llvmpipe (same scenes, same run, LP_NUM_THREADS = cores), the per-stage
-# breakdown, the cold thumbnail against f3d, peak memory, the kernels, and
-# glint batch against a process per item (bench/batch.sh).
+# breakdown, multisampling, how the cost grows with triangles and pixels
+# (with the limit line), the cold thumbnail against f3d, peak memory, the
+# kernels, and glint batch against a process per item (bench/batch.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -35,6 +36,10 @@ LP_NUM_THREADS=$cores build/bench/glint_vs_mesa --frames "$frames" bench/scenes/
 echo
 echo "== multisampling: 1 and 4 samples, glint and llvmpipe (4x framebuffer object, resolved by glBlitFramebuffer)"
 LP_NUM_THREADS=$cores build/bench/glint_vs_mesa --multisample --frames "$frames" bench/scenes/*.json
+
+echo
+echo "== how the cost grows: triangle count and resolution, glint and llvmpipe, with the limit line"
+LP_NUM_THREADS=$cores build/bench/glint_growth --frames "$frames" bench/scenes/bunny-235k-phong.json
 
 echo
 echo "== glint bench: stages of one frame (ms)"
