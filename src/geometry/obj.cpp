@@ -177,19 +177,27 @@ class ObjParser {
     return value;
   }
 
-  void vector3(std::size_t pos, std::size_t end, std::size_t kind_at, std::string_view kind, std::vector<Vec3>& out,
-               std::size_t min) {
-    float v[3] = {0, 0, 0};
+  // Reads the numbers of the rest of a statement: the first `room` into v,
+  // and how many there are; fewer than `min` is an error at the statement.
+  std::size_t numbers(std::size_t pos, std::size_t end, std::size_t kind_at, std::string_view kind, float* v,
+                      std::size_t room, std::size_t min) const {
     std::size_t n = 0;
     std::string_view tok;
     while (token(pos, end, tok)) {
       const float value = number(tok);
-      if (n < 3) v[n] = value;
+      if (n < room) v[n] = value;
       ++n;
     }
     if (n < min)
       fail(kind_at,
            "'" + std::string(kind) + "' needs " + std::to_string(min) + " numbers, found " + std::to_string(n));
+    return n;
+  }
+
+  void vector3(std::size_t pos, std::size_t end, std::size_t kind_at, std::string_view kind, std::vector<Vec3>& out,
+               std::size_t min) {
+    float v[3] = {0, 0, 0};
+    numbers(pos, end, kind_at, kind, v, 3, min);
     out.emplace_back(v[0], v[1], v[2]);
   }
 
@@ -197,14 +205,7 @@ class ObjParser {
   // a vertex color. Vertices without one are white once any has one.
   void vertex(std::size_t pos, std::size_t end, std::size_t kind_at) {
     float v[6] = {0, 0, 0, 1, 1, 1};
-    std::size_t n = 0;
-    std::string_view tok;
-    while (token(pos, end, tok)) {
-      const float value = number(tok);
-      if (n < 6) v[n] = value;
-      ++n;
-    }
-    if (n < 3) fail(kind_at, "'v' needs 3 numbers, found " + std::to_string(n));
+    const std::size_t n = numbers(pos, end, kind_at, "v", v, 6, 3);
     if (n >= 6 && colors.size() < positions.size()) colors.resize(positions.size(), white);
     positions.emplace_back(v[0], v[1], v[2]);
     if (n >= 6)
