@@ -78,6 +78,9 @@ struct Renderer::Workspace {
   std::vector<float> face_colors;
   std::vector<pipeline::Chunk> chunks;
   std::unique_ptr<Arena> arena;  // kept while the thread count stays
+  // Multisampling: one sample's image, and the samples' sums.
+  Image sample_image;
+  uninitialized_vector<std::uint16_t> sample_sums;
 };
 
 }  // namespace glint

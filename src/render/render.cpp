@@ -141,9 +141,13 @@ void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* flo
   const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
   const bool alpha = to_byte(scene_.background.a) < 255;
   const std::size_t channels = alpha ? 4 * pixels : 3 * pixels;  // rgb, then alpha
-  std::vector<std::uint16_t> sum(channels);                      // the samples' bytes added up
+  // The samples' bytes added up (the first pass's copied in: no zeroing pass,
+  // and the pages advised huge before their first write).
+  uninitialized_vector<std::uint16_t>& sum = w_.sample_sums;
+  if (sum.capacity() < channels) reserve_huge(sum, channels);
+  sum.resize(channels);
   std::vector<float> float_sum(floats ? 3 * pixels : 0);
-  Image pass;
+  Image& pass = w_.sample_image;
   for (int k = 0; k < samples_; ++k) {
     // Sample k at (sx, sy) from the pixel's corner is at (sx - 0.5, sy - 0.5)
     // from its center: the window moves the other way.
@@ -156,9 +160,14 @@ void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* flo
     parallel_ranges(0, channels, 1 << 16, [&](std::size_t begin, std::size_t end) {
       std::uint16_t* to = sum.data();
       const std::uint8_t* rgb = pass.rgb.data();
-      for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) to[i] += rgb[i];
       const std::uint8_t* a = pass.alpha.data() - 3 * pixels;
-      for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] += a[i];
+      if (k == 0) {
+        for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) to[i] = rgb[i];
+        for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] = a[i];
+      } else {
+        for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) to[i] += rgb[i];
+        for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] += a[i];
+      }
       if (!floats) return;
       float* f = float_sum.data();
       const float* from = floats->rgb.data();
@@ -175,6 +184,7 @@ void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* flo
   // The resolve: each pixel the mean of its samples, rounded to nearest.
   const auto tr = clock::now();
   image.width = width_, image.height = height_;
+  reserve_huge(image.rgb, 3 * pixels);
   image.rgb.resize(3 * pixels);
   image.alpha.resize(alpha ? pixels : 0);
   parallel_ranges(0, channels, 1 << 16, [&](std::size_t begin, std::size_t end) {
