@@ -83,6 +83,7 @@ inline void render_one(const std::uint8_t* data, std::size_t size) {
     options.width = 1 + scene.width % 24;
     options.height = 1 + scene.height % 24;
     options.threads = 1;
+    options.srgb = scene.height % 2 == 1;  // the sRGB encoding too, by the scene's height
     for (auto shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
       options.shading = shading;
       const Image image = render(scene, options);
