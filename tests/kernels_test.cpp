@@ -14,6 +14,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 namespace glint {
@@ -147,6 +148,53 @@ TEST(Kernels, RasterizerFollowsTheFillRuleOnEveryTarget) {
     EXPECT_EQ(rasterize_triangles(in, tile.target(), 2, 3, 8, drawn, count), 3u);
     EXPECT_EQ(count, 0u);
   });
+}
+
+// Depths do not depend on the target's width: each pixel's is taken from its
+// 4 x 4 block's origin whatever the stamp's shape (4 x 4 lanes, 4 x 2, 4 x 1
+// or one), so the targets with fused multiply-adds give the same depth
+// buffer bit for bit, as do those without (they differ from the fused ones
+// only in the rounding of the final scaling). Many small triangles, some in
+// boxes the kernel draws sample by sample, most by stamps, at depths close
+// enough that a rounding would decide GL_LESS between them.
+TEST(Kernels, RasterizerDepthsAreTheSameOnEveryTargetOfAKind) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> pos(0.0f, 64.0f), size(0.5f, 20.0f), depth(0.4f, 0.41f);
+  std::vector<std::array<float, 4>> vertices;
+  std::vector<BinnedTriangle> triangles;
+  for (std::uint32_t t = 0; t < 400; ++t) {
+    const float x = pos(rng), y = pos(rng), s = t % 3 == 0 ? 2.0f : size(rng);
+    // Snapped to 1/256 pixel, off the pixel grid by sample-like offsets too.
+    const auto snap = [](float v) { return std::round(v * 256.0f) / 256.0f; };
+    vertices.push_back({snap(64 + x), snap(128 + y), depth(rng), 1});
+    vertices.push_back({snap(64 + x + s), snap(128 + y + 0.37f * s), depth(rng), 1});
+    vertices.push_back({snap(64 + x + 0.21f * s), snap(128 + y + s), depth(rng), 1});
+    triangles.push_back({{3 * t, 3 * t + 1, 3 * t + 2}, 1});
+  }
+  const auto screen = screen_of(vertices);
+  const auto n = static_cast<std::uint32_t>(vertices.size());
+  std::map<bool, std::vector<std::uint32_t>> depths;  // by whether the target fuses multiply-adds
+  std::vector<RasterDrawn> drawn(triangles.size());
+  for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    const std::string name = hwy::TargetName(target);
+    const bool fused = name.rfind("AVX2", 0) == 0 || name.rfind("AVX3", 0) == 0 || name.rfind("NEON", 0) == 0 ||
+                       name.rfind("SVE", 0) == 0;
+    TestTile tile;
+    const RasterInput in{triangles.data(), screen.data(), n, n, 64, 128, 64, 64, nullptr};
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < triangles.size();) {
+      const std::size_t stop = rasterize_triangles(in, tile.target(), k, triangles.size(), 0, drawn.data(), count);
+      k = stop + 1;  // none spans 64 pixels: nothing is left to the caller
+    }
+    const std::vector<std::uint32_t> d(std::begin(tile.depth), std::end(tile.depth));
+    EXPECT_GT(std::count_if(d.begin(), d.end(), [](std::uint32_t z) { return z < 0xFFFFFFu; }), 2000) << name;
+    auto [it, first] = depths.try_emplace(fused, d);
+    if (!first) {
+      EXPECT_EQ(it->second, d) << name << " draws other depths than the first target of its kind";
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST(Kernels, RasterizerColorsArePerspectiveCorrect) {

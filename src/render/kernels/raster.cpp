@@ -129,7 +129,6 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   // The samples some lane needs: columns and rows up to the widest and tallest box.
   const int columns = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, wide)));
   const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
-  const StampShape stamp = Stamp();
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   VI cover = hn::Zero(di);
   for (int s = 0; s < sample_side * sample_side; ++s) {
@@ -142,8 +141,9 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
                                 hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
     cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
-    // The stamp's origin and the sample's place in it.
-    const VI sx = hn::And(x, hn::Set(di, ~(stamp.width - 1))), sy = hn::And(y, hn::Set(di, ~(stamp.rows - 1)));
+    // The 4 x 4 block's origin and the sample's place in it (as the stamps
+    // take depth, on every target alike).
+    const VI sx = hn::And(x, hn::Set(di, ~3)), sy = hn::And(y, hn::Set(di, ~3));
     const V lx = hn::ConvertTo(df, hn::Sub(x, sx)), ly = hn::ConvertTo(df, hn::Sub(y, sy));
     const V z_origin = hn::Add(hn::Add(zc, hn::Mul(za, hn::ConvertTo(df, sx))), hn::Mul(zb, hn::ConvertTo(df, sy)));
     const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
@@ -261,7 +261,14 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
       if (out.block_max[block] <= zmin) continue;
       const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
       if (hn::AllFalse(di, inside)) continue;
-      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(x) + g.zb[l] * float(y)), zoff);
+      // Depth from the 4 x 4 block's origin, whatever the stamp's shape (the
+      // lanes of the target), so that every target computes the same depths.
+      const int bx = x & ~3, by = y & ~3;
+      const VF block_offset = x == bx && y == by
+                                  ? zoff
+                                  : hn::Add(hn::Mul(hn::ConvertTo(df, hn::Add(lx, hn::Set(di, x - bx))), za),
+                                            hn::Mul(hn::ConvertTo(df, hn::Add(ly, hn::Set(di, y - by))), zb));
+      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(bx) + g.zb[l] * float(by)), block_offset);
       z = hn::Min(hn::Max(z, zero), one);
       // Depths are below 2^24 and compare alike as signed integers.
       const VI d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
