@@ -215,7 +215,7 @@ class Bytes {
   template <class T>
   void put_all(const std::vector<T>& v) {
     put(v.size());
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put_material(const std::optional<Material>& m) {
     put(m.has_value());
@@ -252,6 +252,7 @@ class Reader {
  private:
   void take(void* to, std::size_t n) {
     if (n > in_.size()) throw InputError("", "a damaged mesh from the reader");
+    if (n == 0) return;  // `to` may be null (an empty array)
     std::memcpy(to, in_.data(), n);
     in_.remove_prefix(n);
   }

@@ -160,13 +160,13 @@ void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* flo
     parallel_ranges(0, channels, 1 << 16, [&](std::size_t begin, std::size_t end) {
       std::uint16_t* to = sum.data();
       const std::uint8_t* rgb = pass.rgb.data();
-      const std::uint8_t* a = pass.alpha.data() - 3 * pixels;
+      const std::uint8_t* a = pass.alpha.data();  // channels past 3 pixels: only where there is alpha
       if (k == 0) {
         for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) to[i] = rgb[i];
-        for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] = a[i];
+        for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] = a[i - 3 * pixels];
       } else {
         for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) to[i] += rgb[i];
-        for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] += a[i];
+        for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i) to[i] += a[i - 3 * pixels];
       }
       if (!floats) return;
       float* f = float_sum.data();
@@ -192,9 +192,9 @@ void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* flo
     std::uint8_t* rgb = image.rgb.data();
     for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i)
       rgb[i] = static_cast<std::uint8_t>((from[i] + 2) >> 2);
-    std::uint8_t* a = image.alpha.data() - 3 * pixels;
+    std::uint8_t* a = image.alpha.data();
     for (std::size_t i = std::max(begin, 3 * pixels); i < end; ++i)
-      a[i] = static_cast<std::uint8_t>((from[i] + 2) >> 2);
+      a[i - 3 * pixels] = static_cast<std::uint8_t>((from[i] + 2) >> 2);
     if (!floats) return;
     for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) floats->rgb[i] = float_sum[i] * 0.25f;
   });
