@@ -213,13 +213,19 @@ std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::st
                               0, 0, path + ".indices");
     mesh->indices[k] = static_cast<std::uint32_t>(t[k]);
   }
-  if (arrays.contains("normals") && !arrays["normals"].is_none()) {
-    const auto normals = array_of<float>(arrays["normals"], path + ".normals", "normals", false);
-    if (static_cast<std::size_t>(normals.shape(0)) != n)
+  // An optional N x 3 array of `key`, one row (a `what`) per position; or none.
+  using Rows = py::array_t<float, py::array::c_style | py::array::forcecast>;
+  const auto per_vertex = [&](const char* key, const std::string& what) -> std::optional<Rows> {
+    if (!arrays.contains(key) || arrays[key].is_none()) return std::nullopt;
+    auto a = array_of<float>(arrays[key], path + "." + key, key, false);
+    if (static_cast<std::size_t>(a.shape(0)) != n)
       throw glint::InputError(
-          "", "expected one normal per position (" + std::to_string(n) + "), found " + std::to_string(normals.shape(0)),
-          0, 0, path + ".normals");
-    const float* q = normals.data();
+          "", "expected one " + what + " per position (" + std::to_string(n) + "), found " + std::to_string(a.shape(0)),
+          0, 0, path + "." + key);
+    return a;
+  };
+  if (const auto normals = per_vertex("normals", "normal")) {
+    const float* q = normals->data();
     mesh->normals.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const glint::Vec3 v{q[3 * i], q[3 * i + 1], q[3 * i + 2]};
@@ -231,13 +237,8 @@ std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::st
   } else {
     glint::compute_smooth_normals(*mesh);
   }
-  if (arrays.contains("colors") && !arrays["colors"].is_none()) {
-    const auto colors = array_of<float>(arrays["colors"], path + ".colors", "colors", false);
-    if (static_cast<std::size_t>(colors.shape(0)) != n)
-      throw glint::InputError(
-          "", "expected one color per position (" + std::to_string(n) + "), found " + std::to_string(colors.shape(0)),
-          0, 0, path + ".colors");
-    const float* c = colors.data();
+  if (const auto colors = per_vertex("colors", "color")) {
+    const float* c = colors->data();
     mesh->colors.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       mesh->colors[i] = {c[3 * i], c[3 * i + 1], c[3 * i + 2]};

@@ -443,6 +443,22 @@ TEST(Srgb, BytesAreTheTransferFunctionOfTheLinearColor) {
   }
 }
 
+// With 4 samples the terms still add up: the background joins where a
+// pixel is partly covered, by its uncovered fraction.
+TEST(Multisample, TermsAddUpOnPartlyCoveredPixels) {
+  Scene scene = default_scene();
+  scene.width = 64, scene.height = 48;
+  scene.background = {0.3f, 0.5f, 0.7f, 1.0f};
+  const TermRenders t = render_terms(scene, {.samples = 4});
+  const FloatImage all = render_unclamped(scene, {.samples = 4});
+  int partly = 0;
+  for (std::size_t i = 0; i < all.rgb.size(); ++i) {
+    EXPECT_NEAR(t.sum.rgb[i], all.rgb[i], 1e-5f) << i;
+    partly += t.terms[0].rgb[i] == 0.0f && std::abs(all.rgb[i] - scene.background[int(i % 3)]) > 0.01f;
+  }
+  EXPECT_GT(partly, 0);
+}
+
 TEST(Raster, SharedEdgesLeaveNoGaps) {
   Scene s;
   s.width = 97;

@@ -130,6 +130,8 @@ class Pipeline {
   // Moves the vertex stage's window coordinates by (dx, dy) in 1/256 pixel.
   void shift_screen(std::int32_t dx, std::int32_t dy);
   void stages_after_vertices(Image& image, RenderTimings* timings);
+  // The float image cleared to the background color.
+  void fill_background(FloatImage& floats) const;
 
   // --- vertex stage (vertex.cpp) ------------------------------------------
 

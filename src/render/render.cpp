@@ -78,13 +78,17 @@ Pipeline::Lighting Pipeline::lighting(std::size_t slot, bool back) const {
   return {scene_.objects[at.object].material_of(at.run, back), scene_.light_model, lights_, kernel_lights_};
 }
 
+void Pipeline::fill_background(FloatImage& floats) const {
+  for (std::size_t i = 0; i < floats.rgb.size(); i += 3)
+    floats.rgb[i] = scene_.background.r, floats.rgb[i + 1] = scene_.background.g,
+    floats.rgb[i + 2] = scene_.background.b;
+}
+
 void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {
   if (floats) {
     floats->width = width_, floats->height = height_;
     floats->rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
-    for (std::size_t i = 0; i < floats->rgb.size(); i += 3)
-      floats->rgb[i] = scene_.background.r, floats->rgb[i + 1] = scene_.background.g,
-      floats->rgb[i + 2] = scene_.background.b;
+    fill_background(*floats);
     floats_ = floats->rgb.data();
     colors_in_raster_ = false;
   }
@@ -173,10 +177,7 @@ void Pipeline::run_samples(Image& image, RenderTimings* timings, FloatImage* flo
       const float* from = floats->rgb.data();
       for (std::size_t i = begin; i < std::min(end, 3 * pixels); ++i) f[i] += from[i];
     });
-    if (floats && k + 1 < samples_)  // the next pass starts from the background
-      for (std::size_t i = 0; i < floats->rgb.size(); i += 3)
-        floats->rgb[i] = scene_.background.r, floats->rgb[i + 1] = scene_.background.g,
-        floats->rgb[i + 2] = scene_.background.b;
+    if (floats && k + 1 < samples_) fill_background(*floats);  // the next pass starts from the background
     if (timings) timings->shading += std::chrono::duration<double, std::milli>(clock::now() - tr).count();
   }
   shift_screen(-shift_x_, -shift_y_);
