@@ -41,6 +41,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
 pkg_check_modules(GLM REQUIRED IMPORTED_TARGET glm)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
 if(GLINT_THREADS)
   find_package(TBB REQUIRED)
@@ -90,14 +91,14 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
     "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 endif()
 # Internal headers (src/, the tests) read GLINT_THREADS; the public ones do not.
-target_compile_definitions(glint_core PRIVATE GLINT_PNG=1)
+target_compile_definitions(glint_core PRIVATE GLINT_PNG=1 GLINT_JPEG=1)
 target_compile_definitions(glint_core PUBLIC $<BUILD_INTERFACE:GLINT_THREADS=$<BOOL:${GLINT_THREADS}>>)
 target_include_directories(glint_core
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(glint_core
   PUBLIC PkgConfig::GLM $<BUILD_INTERFACE:glint_warnings>
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG PkgConfig::HWY
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ PNG::PNG PkgConfig::TURBOJPEG PkgConfig::HWY
   $<$<BOOL:${GLINT_THREADS}>:TBB::tbb>)
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/glint/version.hpp @ONLY)
 target_include_directories(glint_core PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)

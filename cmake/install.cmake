@@ -24,7 +24,7 @@ install(FILES ${CMAKE_BINARY_DIR}/glintConfig.cmake ${CMAKE_BINARY_DIR}/glintCon
 
 # pkg-config: a static glint needs its dependencies' libraries too (Requires.private).
 set(GLINT_PC_REQUIRES "glm")
-set(GLINT_PC_REQUIRES_PRIVATE "libpng tinyobjloader libhwy libhwy-contrib")
+set(GLINT_PC_REQUIRES_PRIVATE "libpng libturbojpeg tinyobjloader libhwy libhwy-contrib")
 set(GLINT_PC_LIBS "-lglint")
 if(GLINT_THREADS)
   string(APPEND GLINT_PC_REQUIRES_PRIVATE " tbb")

@@ -3,7 +3,7 @@
 # and any further Debian packages named as arguments.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config nlohmann-json3-dev libtinyobjloader-dev libpng-dev
-          libcli11-dev libglm-dev libgtest-dev libosmesa6-dev libglu1-mesa-dev libhwy-dev libtbb-dev
+          libturbojpeg0-dev libcli11-dev libglm-dev libgtest-dev libosmesa6-dev libglu1-mesa-dev libhwy-dev libtbb-dev
           libfast-float-dev libbenchmark-dev libcairo2-dev libfreetype-dev fonts-dejavu-core
           libjs-three emscripten node-acorn chromium colord-data libassimp-dev
           python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-dask

@@ -9,7 +9,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-arm_packages=(libhwy-dev libtbb-dev libpng-dev libtinyobjloader-dev libgtest-dev libcairo2-dev libfreetype-dev)
+arm_packages=(libhwy-dev libtbb-dev libpng-dev libturbojpeg0-dev libtinyobjloader-dev libgtest-dev libcairo2-dev libfreetype-dev)
 dpkg --print-foreign-architectures | grep -qx arm64 || dpkg --add-architecture arm64
 bash scripts/setup.sh crossbuild-essential-arm64 qemu-user "${arm_packages[@]/%/:arm64}"
 

@@ -39,7 +39,7 @@ configure_file(${root}/cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/glint/
 add_compile_options(-msimd128 -ffp-contract=off -fexceptions)
 add_link_options(-fexceptions)
 add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${root}/src/platform/portable.cpp tinyobj.cpp)
-target_compile_definitions(glint_core PUBLIC GLINT_THREADS=0 GLINT_PNG=0)
+target_compile_definitions(glint_core PUBLIC GLINT_THREADS=0 GLINT_PNG=0 GLINT_JPEG=0)
 # Debian's Highway (1.0.3) has no double-precision comparisons, Abs or
 # conversions on WASM: the setup kernel, which computes in doubles, takes
 # Highway's portable EMU128 target (the same arithmetic, lane by lane).

@@ -28,6 +28,8 @@ struct Mesh {
   std::vector<Vec3> normals;           // one per position
   // Vertex colors, rgb (OBJ `v x y z r g b`): one per position, or empty.
   std::vector<Vec3> colors;
+  // Texture coordinates (s, t) (OBJ `vt`): one per position, or empty.
+  std::vector<Vec2> texcoords;
   std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise front faces
   std::optional<Material> material;    // the OBJ's first MTL material used by a face, when it has one
   // Two or more runs of faces with their own materials, in file order, from

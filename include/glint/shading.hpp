@@ -19,6 +19,7 @@
 
 namespace glint {
 
+using Vec2 = glm::vec2;
 using Vec3 = glm::vec3;
 using Vec4 = glm::vec4;
 using Color = glm::vec4;  // linear RGBA, any real value (GL allows <0 and >1)
@@ -27,6 +28,7 @@ using Color = glm::vec4;  // linear RGBA, any real value (GL allows <0 and >1)
 struct Spectrum;
 struct MaterialSpectra;
 struct LightSpectra;
+struct Texture;  // glint/texture.hpp
 
 // The illumination model: the lecture's iterations, each including the ones before.
 enum class IlluminationModel {
@@ -49,6 +51,9 @@ struct Material {
   Color specular{0.0f, 0.0f, 0.0f, 1.0f};  // k_s, GL_SPECULAR
   float shininess = 0.0f;                  // n_s >= 0, GL_SHININESS (no upper limit of 128 here)
   std::shared_ptr<const MaterialSpectra> spectra;  // colors given as spectra, or null: only RGB
+  // A texture applied with GL_MODULATE (the lit primary color times the
+  // texel; a separate specular added after), or null.
+  std::shared_ptr<const Texture> texture;
 };
 
 // glLight: one light, with GL_LIGHT0's defaults. Position and spot direction are

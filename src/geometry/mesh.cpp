@@ -93,6 +93,7 @@ void compute_normals(Mesh& mesh, const NormalOptions& options, const std::vector
       out.positions.push_back(mesh.positions[v]);
       out.normals.push_back(normal);
       if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
+      if (!mesh.texcoords.empty()) out.texcoords.push_back(mesh.texcoords[v]);
       made[v].emplace_back(normal, index);
     }
     out.indices[c] = index;
@@ -118,10 +119,12 @@ void add_disc(Mesh& mesh, float radius, float z, int slices, bool up) {
   const auto center = static_cast<std::uint32_t>(mesh.positions.size());
   mesh.positions.emplace_back(0.0f, 0.0f, z);
   mesh.normals.push_back(n);
+  mesh.texcoords.emplace_back(0.5f, 0.5f);
   for (int i = 0; i <= slices; ++i) {
     const float u = two_pi * static_cast<float>(i) / static_cast<float>(slices);
     mesh.positions.emplace_back(radius * std::cos(u), radius * std::sin(u), z);
     mesh.normals.push_back(n);
+    mesh.texcoords.emplace_back(0.5f + 0.5f * std::cos(u), 0.5f + 0.5f * std::sin(u));
   }
   for (int i = 0; i < slices; ++i) {
     const auto a = center + 1 + static_cast<std::uint32_t>(i), b = a + 1;
@@ -146,6 +149,7 @@ void add_side(Mesh& mesh, float r0, float z0, float r1, float z1, int slices) {
       const float r = j ? r1 : r0;
       mesh.positions.emplace_back(r * std::cos(u), r * std::sin(u), j ? z1 : z0);
       mesh.normals.emplace_back(nr * std::cos(u), nr * std::sin(u), nz);
+      mesh.texcoords.emplace_back(static_cast<float>(i) / static_cast<float>(slices), static_cast<float>(j));
     }
   add_grid(mesh, slices, 1, base);
 }
@@ -164,6 +168,7 @@ Mesh make_cube(float size) {
     for (const Vec2i corner : {Vec2i{-1, -1}, Vec2i{1, -1}, Vec2i{1, 1}, Vec2i{-1, 1}}) {
       mesh.positions.push_back(h * (f[0] + float(corner.x) * f[1] + float(corner.y) * f[2]));
       mesh.normals.push_back(f[0]);
+      mesh.texcoords.emplace_back(0.5f * float(corner.x + 1), 0.5f * float(corner.y + 1));
     }
     mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
   }
@@ -178,6 +183,8 @@ Mesh make_plane(float size, int subdivisions) {
       const float y = size * (static_cast<float>(j) / static_cast<float>(subdivisions) - 0.5f);
       mesh.positions.emplace_back(x, y, 0.0f);
       mesh.normals.emplace_back(0.0f, 0.0f, 1.0f);
+      mesh.texcoords.emplace_back(static_cast<float>(i) / static_cast<float>(subdivisions),
+                                  static_cast<float>(j) / static_cast<float>(subdivisions));
     }
   add_grid(mesh, subdivisions, subdivisions);
   return mesh;
@@ -212,6 +219,8 @@ Mesh make_torus(float major, float minor, int slices, int rings) {
       const Vec3 n{std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v)};
       mesh.positions.push_back(Vec3(major * std::cos(u), major * std::sin(u), 0.0f) + minor * n);
       mesh.normals.push_back(n);
+      mesh.texcoords.emplace_back(static_cast<float>(i) / static_cast<float>(slices),
+                                  static_cast<float>(j) / static_cast<float>(rings));
     }
   }
   add_grid(mesh, slices, rings);
@@ -228,6 +237,8 @@ Mesh make_sphere(float radius, int slices, int stacks) {
       const Vec3 n{std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi), std::sin(theta)};
       mesh.positions.push_back(radius * n);
       mesh.normals.push_back(n);
+      mesh.texcoords.emplace_back(static_cast<float>(i) / static_cast<float>(slices),
+                                  static_cast<float>(j) / static_cast<float>(stacks));
     }
   }
   add_grid(mesh, slices, stacks);
@@ -243,10 +254,17 @@ void save_obj(const Mesh& mesh, const std::filesystem::path& path) {
     if (!mesh.colors.empty()) out << ' ' << mesh.colors[v].r << ' ' << mesh.colors[v].g << ' ' << mesh.colors[v].b;
     out << '\n';
   }
+  for (const Vec2& t : mesh.texcoords) out << "vt " << t.x << ' ' << t.y << '\n';
   for (const Vec3& n : mesh.normals) out << "vn " << n.x << ' ' << n.y << ' ' << n.z << '\n';
+  const char* between = mesh.texcoords.empty() ? "//" : "/";
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     out << 'f';
-    for (int k = 0; k < 3; ++k) out << ' ' << mesh.indices[t + k] + 1 << "//" << mesh.indices[t + k] + 1;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = mesh.indices[t + k] + 1;
+      out << ' ' << v << between;
+      if (!mesh.texcoords.empty()) out << v << '/';
+      out << v;
+    }
     out << '\n';
   }
   if (!out) throw InputError(path.string(), "cannot write file");
@@ -256,7 +274,9 @@ void set_runs(Mesh& mesh, std::vector<MeshRun> runs) {
   if (runs.size() < 2) return;
   const std::size_t triangles = mesh.triangle_count();
   std::vector<Vec3> positions, normals, colors;
+  std::vector<Vec2> texcoords;
   positions.reserve(mesh.positions.size()), normals.reserve(mesh.normals.size()), colors.reserve(mesh.colors.size());
+  texcoords.reserve(mesh.texcoords.size());
   std::vector<std::uint32_t> run_of(mesh.positions.size(), UINT32_MAX), local(mesh.positions.size());
   for (std::size_t r = 0; r < runs.size(); ++r) {
     runs[r].first_vertex = positions.size();
@@ -269,6 +289,7 @@ void set_runs(Mesh& mesh, std::vector<MeshRun> runs) {
         positions.push_back(mesh.positions[v]);
         normals.push_back(mesh.normals[v]);
         if (!mesh.colors.empty()) colors.push_back(mesh.colors[v]);
+        if (!mesh.texcoords.empty()) texcoords.push_back(mesh.texcoords[v]);
       }
       mesh.indices[c] = local[v];
     }
@@ -276,6 +297,7 @@ void set_runs(Mesh& mesh, std::vector<MeshRun> runs) {
   mesh.positions = std::move(positions);
   mesh.normals = std::move(normals);
   mesh.colors = std::move(colors);
+  mesh.texcoords = std::move(texcoords);
   mesh.runs = std::move(runs);
 }
 

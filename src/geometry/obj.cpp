@@ -3,6 +3,7 @@
 // files through tinyobjloader's LoadMtl. Every malformed statement is an
 // error naming the file, line and column.
 #include "glint/mesh.hpp"
+#include "glint/texture.hpp"
 
 #include "platform/platform.hpp"
 #include "util/huge_pages.hpp"
@@ -48,7 +49,8 @@ class ObjParser {
   // Appends a part parsed ahead, whose lines come right after this one's;
   // false where its indices reach past what this one defined (nothing joined).
   bool join(const ObjParser& part) {
-    if (part.need_positions > positions.size() || part.need_normals > normals.size() || part.need_texcoords > texcoords)
+    if (part.need_positions > positions.size() || part.need_normals > normals.size() ||
+        part.need_texcoords > texcoords.size())
       return false;
     const std::size_t faces = part.corner_position.size() / 3;
     const std::size_t base = corner_position.size() / 3;
@@ -61,7 +63,15 @@ class ObjParser {
     }
     positions.insert(positions.end(), part.positions.begin(), part.positions.end());
     normals.insert(normals.end(), part.normals.begin(), part.normals.end());
-    texcoords += part.texcoords;
+    texcoords.insert(texcoords.end(), part.texcoords.begin(), part.texcoords.end());
+    if (part.any_texcoord || any_texcoord) {  // -1 (none) for the corners of a part without
+      if (!any_texcoord) corner_texcoord.assign(corner_position.size(), -1);
+      any_texcoord = true;
+      if (part.any_texcoord)
+        corner_texcoord.insert(corner_texcoord.end(), part.corner_texcoord.begin(), part.corner_texcoord.end());
+      else
+        corner_texcoord.resize(corner_position.size() + part.corner_position.size(), -1);
+    }
     non_finite += part.non_finite;
     all_normals = all_normals && part.all_normals;
     if (paired && !part.paired) {
@@ -107,19 +117,22 @@ class ObjParser {
   static inline const Vec3 white{1.0f, 1.0f, 1.0f};
   std::vector<Vec3> positions, normals;
   std::vector<Vec3> colors;  // empty, or one per position up to the last colored one
-  std::size_t texcoords = 0;
+  std::vector<Vec2> texcoords;
   mutable std::size_t non_finite = 0;  // NaN or infinite numbers seen
 
   // Bytes the mesh read so far takes.
   std::size_t bytes() const noexcept {
-    return (positions.size() + normals.size() + colors.size()) * sizeof(Vec3) + corner_position.size() * 4 +
-           corner_normal.size() * 4;
+    return (positions.size() + normals.size() + colors.size()) * sizeof(Vec3) + texcoords.size() * sizeof(Vec2) +
+           (corner_position.size() + corner_normal.size() + corner_texcoord.size()) * 4;
   }
   // Face corners: position, normal (or -1), both 0-based; three per triangle.
   // While every corner names the normal of its position's number (the usual
   // v//vn pairing), corner_normal stays empty and `paired` true.
   std::vector<std::uint32_t> corner_position;
   std::vector<std::int32_t> corner_normal;
+  // Each corner's texture coordinate (or -1), once any corner has one; empty before.
+  std::vector<std::int32_t> corner_texcoord;
+  bool any_texcoord = false;
   bool all_normals = true;
   bool paired = true;
   bool has_groups = false;                 // the file has `s` statements
@@ -238,7 +251,7 @@ class ObjParser {
 
   void face(std::size_t pos, std::size_t end, std::size_t kind_at) {
     std::string_view tok;
-    std::int32_t first_p = 0, first_n = 0, prev_p = 0, prev_n = 0;
+    std::int32_t first_p = 0, first_n = 0, first_t = -1, prev_p = 0, prev_n = 0, prev_t = -1;
     int corners = 0;
     while (token(pos, end, tok)) {
       const std::size_t s1 = tok.find('/');
@@ -247,12 +260,12 @@ class ObjParser {
         fail(static_cast<std::size_t>(tok.data() - text_.data()),
              "face vertex '" + std::string(tok) + "' has no position index");
       const std::int32_t p = index(vpart, tok, positions.size(), "vertex", need_positions);
-      std::int32_t n = -1;
+      std::int32_t n = -1, t = -1;
       if (s1 != std::string_view::npos) {
         const std::size_t s2 = tok.find('/', s1 + 1);
         const std::string_view tpart =
             tok.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
-        if (!tpart.empty()) index(tpart, tok, texcoords, "texture coordinate", need_texcoords);
+        if (!tpart.empty()) t = index(tpart, tok, texcoords.size(), "texture coordinate", need_texcoords);
         if (s2 != std::string_view::npos) {
           const std::string_view npart = tok.substr(s2 + 1);
           if (npart.empty() || npart.find('/') != std::string_view::npos)
@@ -263,8 +276,13 @@ class ObjParser {
       }
       if (n < 0) all_normals = false;
       // A polygon becomes a fan of triangles around its first corner.
-      if (corners == 0) first_p = p, first_n = n;
+      if (corners == 0) first_p = p, first_n = n, first_t = t;
       if (corners >= 2) {
+        if (!any_texcoord && (first_t >= 0 || prev_t >= 0 || t >= 0)) {
+          any_texcoord = true;
+          corner_texcoord.assign(corner_position.size(), -1);
+        }
+        if (any_texcoord) corner_texcoord.insert(corner_texcoord.end(), {first_t, prev_t, t});
         if (paired && (first_n != first_p || prev_n != prev_p || n != p)) {
           paired = false;
           corner_normal.assign(corner_position.begin(), corner_position.end());
@@ -274,7 +292,7 @@ class ObjParser {
         if (!paired) corner_normal.insert(corner_normal.end(), {first_n, prev_n, n});
         if (has_groups) face_groups.push_back(group);
       }
-      prev_p = p, prev_n = n;
+      prev_p = p, prev_n = n, prev_t = t;
       ++corners;
     }
     if (corners < 3) fail(kind_at, "a face needs at least 3 vertices, found " + std::to_string(corners));
@@ -290,10 +308,10 @@ class ObjParser {
       vertex(pos, end, kind_at);
     } else if (kind == "vn") {
       vector3(pos, end, kind_at, kind, normals, 3);
-    } else if (kind == "vt") {
-      std::vector<Vec3> ignored;
-      vector3(pos, end, kind_at, kind, ignored, 1);
-      ++texcoords;
+    } else if (kind == "vt") {  // u [v [w]]: (s, t); v defaults to 0, w is not used
+      float v[2] = {0, 0};
+      numbers(pos, end, kind_at, kind, v, 2, 1);
+      texcoords.emplace_back(v[0], v[1]);
     } else if (kind == "f") {
       face(pos, end, kind_at);
     } else if (speculative_ && (kind == "s" || kind == "mtllib" || kind == "usemtl")) {
@@ -401,14 +419,17 @@ void triangulate(ObjParser& parser, const ObjParser::Polygon& q) {
   }
   std::uint32_t* tri = &parser.corner_position[3 * q.first_triangle];
   std::int32_t* tri_n = parser.paired ? nullptr : &parser.corner_normal[3 * q.first_triangle];
+  std::int32_t* tri_t = parser.any_texcoord ? &parser.corner_texcoord[3 * q.first_triangle] : nullptr;
   std::vector<std::uint32_t> p(n);
-  std::vector<std::int32_t> nrm(tri_n ? n : 0);
+  std::vector<std::int32_t> nrm(tri_n ? n : 0), tex(tri_t ? n : 0);
   p[0] = tri[0], p[1] = tri[1];
   for (std::size_t k = 0; k + 2 < n; ++k) p[k + 2] = tri[3 * k + 2];
-  if (tri_n) {
-    nrm[0] = tri_n[0], nrm[1] = tri_n[1];
-    for (std::size_t k = 0; k + 2 < n; ++k) nrm[k + 2] = tri_n[3 * k + 2];
-  }
+  const auto corners_of = [&](const std::int32_t* fan, std::vector<std::int32_t>& out) {
+    out[0] = fan[0], out[1] = fan[1];
+    for (std::size_t k = 0; k + 2 < n; ++k) out[k + 2] = fan[3 * k + 2];
+  };
+  if (tri_n) corners_of(tri_n, nrm);
+  if (tri_t) corners_of(tri_t, tex);
   // Newell's normal, then the corners in a 2D basis of its plane, where the
   // polygon winds counter-clockwise.
   glm::dvec3 normal(0.0);
@@ -478,8 +499,42 @@ void triangulate(ObjParser& parser, const ObjParser::Polygon& q) {
     for (int k = 0; k < 3; ++k) {
       tri[3 * t + k] = p[out[t][k]];
       if (tri_n) tri_n[3 * t + k] = nrm[out[t][k]];
+      if (tri_t) tri_t[3 * t + k] = tex[out[t][k]];
     }
 }
+
+// The textures MTL files name (map_Kd), each file read once. A file that is
+// missing is drawn without, with a warning (model folders often lack their
+// textures); one that is there but is no readable image is an error.
+struct MtlTextures {
+  std::size_t max_pixels = SIZE_MAX;
+  std::map<std::filesystem::path, std::shared_ptr<const Texture>> loaded;
+
+  std::shared_ptr<const Texture> get(const tinyobj::material_t& m, const std::filesystem::path& mtl,
+                                     Warnings* warnings) {
+    if (m.diffuse_texname.empty()) return nullptr;
+    const std::string where = mtl.string() + ": material '" + m.name + "'";
+    std::filesystem::path path = mtl.parent_path() / m.diffuse_texname;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {  // written on Windows: backslashes
+      std::string slashes = m.diffuse_texname;
+      std::replace(slashes.begin(), slashes.end(), '\\', '/');
+      if (std::filesystem::is_regular_file(mtl.parent_path() / slashes, ec)) path = mtl.parent_path() / slashes;
+    }
+    const auto [it, inserted] = loaded.try_emplace(path);
+    if (!inserted) return it->second;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      if (warnings) warnings->push_back(where + ": texture '" + m.diffuse_texname + "' not found; drawn without it");
+      return nullptr;
+    }
+    const tinyobj::texture_option_t& o = m.diffuse_texopt;
+    if (warnings &&
+        (o.scale[0] != 1 || o.scale[1] != 1 || o.origin_offset[0] != 0 || o.origin_offset[1] != 0 || o.clamp))
+      warnings->push_back(where + ": map_Kd's -s, -o and -clamp options are not applied");
+    it->second = load_texture(path, max_pixels);
+    return it->second;
+  }
+};
 
 Material material_from_mtl(const tinyobj::material_t& m) {
   Material mat;
@@ -493,7 +548,8 @@ Material material_from_mtl(const tinyobj::material_t& m) {
 
 // The named material from the OBJ's MTL libraries, if one defines it.
 std::optional<Material> find_material(const std::vector<std::string>& libraries, const std::string& name,
-                                      const std::filesystem::path& dir, const std::string& file, Warnings* warnings) {
+                                      const std::filesystem::path& dir, const std::string& file, Warnings* warnings,
+                                      MtlTextures& textures) {
   if (name.empty()) return std::nullopt;  // the default material
   for (const std::string& lib : libraries) {
     std::ifstream in(dir / lib);
@@ -507,8 +563,12 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
     tinyobj::LoadMtl(&ids, &materials, &in, &warn, &err);
     if (warnings && !warn.empty()) warnings->push_back((dir / lib).string() + ": " + warn.substr(0, warn.find('\n')));
     const auto it = ids.find(name);
-    if (it != ids.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < materials.size())
-      return material_from_mtl(materials[static_cast<std::size_t>(it->second)]);
+    if (it != ids.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < materials.size()) {
+      const tinyobj::material_t& m = materials[static_cast<std::size_t>(it->second)];
+      Material material = material_from_mtl(m);
+      material.texture = textures.get(m, dir / lib, warnings);
+      return material;
+    }
   }
   if (warnings) warnings->push_back(file + ": material '" + name + "' is not in its material libraries");
   return std::nullopt;
@@ -518,7 +578,7 @@ std::optional<Material> find_material(const std::vector<std::string>& libraries,
 // (copies of those it shares with another run): OpenGL lights a vertex once
 // per draw call that uses it, with that call's material.
 void split_runs(Mesh& mesh, const ObjParser& parser, const std::filesystem::path& dir, const std::string& file,
-                Warnings* warnings) {
+                Warnings* warnings, MtlTextures& textures) {
   std::vector<std::pair<std::size_t, std::string>> starts = parser.run_starts;
   const std::size_t triangles = mesh.triangle_count();
   while (!starts.empty() && starts.back().first >= triangles) starts.pop_back();  // a usemtl after the last face
@@ -531,11 +591,40 @@ void split_runs(Mesh& mesh, const ObjParser& parser, const std::filesystem::path
     run.first_triangle = first;
     run.name = name;
     auto [it, inserted] = found.try_emplace(run.name);
-    if (inserted) it->second = find_material(parser.mtllibs, run.name, dir, file, warnings);
+    if (inserted) it->second = find_material(parser.mtllibs, run.name, dir, file, warnings, textures);
     run.material = it->second;
     runs.push_back(std::move(run));
   }
   set_runs(mesh, std::move(runs));
+}
+
+// Gives the mesh the corners' texture coordinates (-1: none, (0, 0)): one
+// vertex per distinct pair of vertex and texture coordinate, as a vertex
+// array holds them (the normals are made before, so that a seam of the
+// texture is none of the shading's).
+void add_texcoords(Mesh& mesh, const std::vector<std::int32_t>& corner_texcoord, const std::vector<Vec2>& values) {
+  const std::size_t vertices = mesh.positions.size();
+  std::vector<std::int32_t> texcoord_of(vertices, INT32_MIN);
+  std::map<std::pair<std::uint32_t, std::int32_t>, std::uint32_t> extra;
+  mesh.texcoords.assign(vertices, Vec2(0.0f));
+  for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
+    const std::uint32_t v = mesh.indices[c];
+    const std::int32_t t = corner_texcoord[c];
+    const Vec2 value = t >= 0 ? values[static_cast<std::size_t>(t)] : Vec2(0.0f);
+    if (texcoord_of[v] == INT32_MIN) {
+      texcoord_of[v] = t;
+      mesh.texcoords[v] = value;
+    } else if (texcoord_of[v] != t) {
+      const auto [it, inserted] = extra.try_emplace({v, t}, static_cast<std::uint32_t>(mesh.positions.size()));
+      if (inserted) {
+        mesh.positions.push_back(mesh.positions[v]);
+        mesh.normals.push_back(mesh.normals[v]);
+        if (!mesh.colors.empty()) mesh.colors.push_back(mesh.colors[v]);
+        mesh.texcoords.push_back(value);
+      }
+      mesh.indices[c] = it->second;
+    }
+  }
 }
 
 // Text that is no OBJ: UTF-16 or UTF-32 (by their byte order marks).
@@ -670,13 +759,16 @@ Mesh load_obj(const std::filesystem::path& path, Warnings* warnings, std::size_t
     const float len = glm::length(n);
     n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
   }
+  if (parser.any_texcoord) add_texcoords(mesh, parser.corner_texcoord, parser.texcoords);
   // The room reserved from the file's size and not filled.
   release_unused(mesh.positions);
   release_unused(mesh.normals);
   release_unused(mesh.indices);
+  // Textures take at most the mesh's memory limit, 4 bytes a texel with the mipmaps.
+  MtlTextures textures{max_bytes / 4, {}};
   if (!parser.first_material.empty())
-    mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings);
-  split_runs(mesh, parser, path.parent_path(), file, warnings);
+    mesh.material = find_material(parser.mtllibs, parser.first_material, path.parent_path(), file, warnings, textures);
+  split_runs(mesh, parser, path.parent_path(), file, warnings, textures);
   if (parser.non_finite && warnings)
     warnings->push_back(file + ": " + std::to_string(parser.non_finite) +
                         " NaN or infinite numbers; triangles with such vertices are not drawn");

@@ -39,6 +39,7 @@ struct VaryingLayout {
   int count = 0;           // floats per vertex
   int back = -1;           // gouraud two-sided: offset of the back color
   bool secondary = false;  // gouraud separate specular: each color is primary rgb + secondary rgb
+  int tex = -1;            // textures: offset of the texture coordinates (s, t)
 };
 
 // A triangle after setup. Vertex indices below the vertex-stage count refer to
@@ -76,6 +77,7 @@ struct Renderer::Workspace {
   uninitialized_vector<std::uint8_t> outcodes;
   uninitialized_vector<float> varyings;
   std::vector<float> face_colors;
+  std::vector<std::uint32_t> face_slots;  // flat shading with textures: each face's material slot
   std::vector<pipeline::Chunk> chunks;
   std::unique_ptr<Arena> arena;  // kept while the thread count stays
   // Multisampling: one sample's image, and the samples' sums.
@@ -289,6 +291,23 @@ class Pipeline {
   // The gouraud or flat color of triangle t (its planes) at pixel (i, j), unclamped.
   void triangle_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const;
 
+  // --- textures (shade.cpp) ------------------------------------------------
+
+  // The texture of material slot `slot`'s side, or null.
+  const Texture* texture_of(std::uint32_t slot, bool back) const;
+  // The texel of a triangle (its planes) at pixel (i, j), 0..1: the level of
+  // detail from the texture coordinates across the pixel's 2 x 2 quad, as
+  // llvmpipe computes it for each quad of its framebuffer (rows from the
+  // image's top), then GL_LINEAR_MIPMAP_LINEAR with GL_REPEAT.
+  void texel(const Texture& texture, const float* planes, int i, int j, float out[3]) const;
+  // GL_MODULATE: the primary color times the texel, then the secondary added
+  // (separate specular) or, unclamped and without separate specular, the
+  // sum of both times the texel.
+  void modulate(const float primary[3], const float secondary[3], const float tex[3], float c[3]) const;
+  // A gouraud or flat triangle's color at pixel (i, j) as triangle_color's,
+  // textured where its material has a texture.
+  void textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const;
+
   void shade_tile(int tile, TileScratch& s, Image& image) const;
 
   // Writes the tile to the image from the packed colors in s.ids, the
@@ -348,6 +367,8 @@ class Pipeline {
   bool batched_raster_ = true;          // the rasterizer kernel can address every vertex
   bool colors_in_raster_ = false;       // gouraud and flat: the rasterizer writes colors, not triangle ids
   bool vertex_colors_ = false;          // an object's vertex colors stand for material colors
+  bool textured_ = false;               // a material has a texture: texture coordinates are varyings
+  std::size_t face_stride_ = 3;  // flat: floats of w_.face_colors a face (3, or 6 with textures; twice two-sided)
   RasterColors raster_colors_;
 
   Renderer::Workspace& w_;  // the buffers the stages share, kept by the Renderer

@@ -154,8 +154,9 @@ std::uint32_t Pipeline::packed_color(const TileTriangle& t, const float* planes,
 void Pipeline::triangle_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const {
   const bool back = scene_.light_model.two_sided && !t.tri->front();
   if (shading_ == Shading::flat) {
-    const float* f = &w_.face_colors[t.face * (scene_.light_model.two_sided ? 6u : 3u) + (back ? 3 : 0)];
+    const float* f = &w_.face_colors[t.face * face_stride_ + (back ? face_stride_ / 2 : 0)];
     c[0] = f[0], c[1] = f[1], c[2] = f[2];
+    if (textured_) c[0] += f[3], c[1] += f[4], c[2] += f[5];  // primary and secondary apart
     return;
   }
   plane_color(planes, back ? layout_.back : 0, layout_.secondary, i, j, c);

@@ -2,6 +2,8 @@
 // on the Renderer's arena, each stage in parallel.
 #include "render/pipeline.hpp"
 
+#include "glint/texture.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <string>
@@ -37,8 +39,11 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
   // fixed-point edge functions stay well inside 64 bits.
   guard_ = std::max(1.0f, guard_band_pixels / static_cast<float>(std::max(width_, height_)));
   const bool two_sided = scene.light_model.two_sided;
-  for (const Object& o : scene.objects)
+  for (const Object& o : scene.objects) {
     vertex_colors_ = vertex_colors_ || o.color_material.any() || o.back_color_material.any();
+    for (std::size_t r = 0; r < std::max<std::size_t>(1, o.run_materials.size()); ++r)
+      textured_ = textured_ || o.material_of(r, false).texture || o.material_of(r, true).texture;
+  }
   if (shading_ == Shading::phong) {
     layout_.count = vertex_colors_ ? 9 : 6;  // eye position, eye normal (, vertex color)
   } else if (shading_ == Shading::gouraud) {
@@ -47,6 +52,11 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
     layout_.count = two_sided ? 2 * color : color;
     layout_.back = two_sided ? color : -1;
   }
+  if (textured_) {  // (s, t) after the rest
+    layout_.tex = layout_.count;
+    layout_.count += 2;
+  }
+  face_stride_ = (textured_ ? 6 : 3) * (two_sided ? 2 : 1);
   plane_stride_ = plane_p + 3 * static_cast<std::size_t>(layout_.count);
   kernel_lights_ = make_kernel_lights(lights_);
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
@@ -66,7 +76,7 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
   }
   // Unclamped renders keep the deferred pass, which writes floats too (as
   // does any render with a float image: run() decides).
-  colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_;
+  colors_in_raster_ = (shading_ == Shading::gouraud || shading_ == Shading::flat) && !unclamped_ && !textured_;
 }
 
 Pipeline::Lighting Pipeline::lighting(std::size_t slot, bool back) const {
@@ -327,6 +337,20 @@ void check_render(const Scene& scene, const RenderOptions& options, std::size_t 
       throw InputError("",
                        "the mesh's vertex colors are RGB and cannot be drawn in spectral color; give the object a "
                        "material to draw it spectrally",
+                       0, 0, where);
+    for (std::size_t run = 0; run < std::max<std::size_t>(1, object.run_materials.size()); ++run)
+      for (const bool back : {false, true}) {
+        const Texture* texture = object.material_of(run, back).texture.get();
+        if (!texture) continue;
+        if (options.color.value_or(scene.color) == ColorMode::spectral)
+          throw InputError("", "textures are RGB and cannot be drawn in spectral color", 0, 0, where);
+        if (!valid_texture(*texture))
+          throw InputError(texture->name, "the texture's levels are not the mipmaps of an image", 0, 0, where);
+      }
+    if (!mesh->texcoords.empty() && mesh->texcoords.size() != mesh->positions.size())
+      throw InputError("",
+                       "the mesh has " + std::to_string(mesh->positions.size()) + " positions but " +
+                           std::to_string(mesh->texcoords.size()) + " texture coordinates",
                        0, 0, where);
     if (!mesh->colors.empty() && mesh->colors.size() != mesh->positions.size())
       throw InputError("",

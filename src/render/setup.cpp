@@ -198,7 +198,7 @@ void Pipeline::clip_polygon(Chunk& chunk, const std::uint32_t idx[3], unsigned p
                             std::uint32_t object, std::uint32_t slot) {
   struct ClipVertex {
     Vec4 clip;
-    float varyings[12];
+    float varyings[16];   // layout_.count: at most 12 colors and 2 texture coordinates
     std::uint32_t index;  // original vertex, or no_triangle when new
   };
   const int k = layout_.count;

@@ -3,6 +3,8 @@
 // to the image.
 #include "render/pipeline.hpp"
 
+#include "glint/texture.hpp"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -37,9 +39,68 @@ void Pipeline::shade_tile(int tile, TileScratch& s, Image& image) const {
   }
   for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
     float c[3];
-    triangle_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
+    if (textured_)
+      textured_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
+    else
+      triangle_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
     put(out_pixel(i, j), c[0], c[1], c[2]);
   });
+}
+
+const Texture* Pipeline::texture_of(std::uint32_t slot, bool back) const {
+  const Slot& at = slots_[slot];
+  return scene_.objects[at.object].material_of(at.run, back).texture.get();
+}
+
+void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, float out[3]) const {
+  const float* q = planes + plane_q;
+  const float* ps = planes + plane_p + 3 * layout_.tex;
+  const float* pt = ps + 3;
+  const auto at = [&](int x, int y, float& s, float& t) {
+    const float di = float(x) - planes[plane_x0], dj = float(y) - planes[plane_y0];
+    const float inv = 1.0f / (q[0] + q[1] * di + q[2] * dj);
+    s = (ps[0] + ps[1] * di + ps[2] * dj) * inv;
+    t = (pt[0] + pt[1] * di + pt[2] * dj) * inv;
+  };
+  // The quad's upper left, upper right and lower left pixels (j counts up from the bottom row).
+  const int row = height_ - 1 - j;
+  const int top = height_ - 1 - (row & ~1), left = i & ~1;
+  float s0, t0, s1, t1, s2, t2, s, t;
+  at(left, top, s0, t0);
+  at(left + 1, top, s1, t1);
+  at(left, top - 1, s2, t2);
+  at(i, j, s, t);
+  const float lod = texture_lod(texture, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
+  std::uint8_t rgb[3];
+  sample_texture(texture, s, t, lod, rgb);
+  for (int c = 0; c < 3; ++c) out[c] = float(rgb[c]) * (1.0f / 255.0f);
+}
+
+void Pipeline::modulate(const float primary[3], const float secondary[3], const float tex[3], float c[3]) const {
+  for (int k = 0; k < 3; ++k)
+    c[k] = scene_.light_model.separate_specular ? primary[k] * tex[k] + secondary[k]
+                                                : (primary[k] + secondary[k]) * tex[k];
+}
+
+void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const {
+  const bool back = scene_.light_model.two_sided && !t.tri->front();
+  const std::uint32_t slot = shading_ == Shading::flat ? w_.face_slots[t.face] : t.tri->source();
+  const Texture* texture = texture_of(slot, back);
+  if (!texture) {
+    triangle_color(t, planes, i, j, c);
+    return;
+  }
+  float primary[3], secondary[3] = {0.0f, 0.0f, 0.0f}, tex[3];
+  if (shading_ == Shading::flat) {
+    const float* f = &w_.face_colors[t.face * face_stride_ + (back ? face_stride_ / 2 : 0)];
+    for (int k = 0; k < 3; ++k) primary[k] = f[k], secondary[k] = f[3 + k];
+  } else {
+    const int offset = back ? layout_.back : 0;
+    plane_color(planes, offset, false, i, j, primary);
+    if (layout_.secondary) plane_color(planes, offset + 3, false, i, j, secondary);
+  }
+  texel(*texture, planes, i, j, tex);
+  modulate(primary, secondary, tex, c);
 }
 
 // Writes the tile to the image from the packed colors in s.ids, the
@@ -100,7 +161,8 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     PhongBatch& batch = s.batches[used++];
     batch.key = key;
     batch.n = 0;
-    batch.soa.resize((static_cast<std::size_t>(layout_.count) + 6) * n_max);
+    // The varyings, 6 planes of lit color, and with textures 3 of the texel.
+    batch.soa.resize((static_cast<std::size_t>(layout_.count) + (textured_ ? 9 : 6)) * n_max);
     batch.pixels.resize(n_max);
     batch.packed.resize(n_max);
     return batch;
@@ -176,6 +238,12 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
       const float* pa = planes + plane_p + 3 * a;
       soa[a * n_max + q] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
     }
+    if (textured_)
+      if (const Texture* texture = texture_of(t.key >> 1, t.key & 1u)) {
+        float tex[3];
+        texel(*texture, planes, tx0 + i, ty0 + j, tex);
+        for (int c = 0; c < 3; ++c) soa[(static_cast<std::size_t>(layout_.count) + 6 + c) * n_max + q] = tex[c];
+      }
     batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
   });
   const bool sep = scene_.light_model.separate_specular || unclamped_;
@@ -188,14 +256,15 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     // The kernel renormalizes the interpolated normal and negates it for back faces.
     KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, n,
                    back, true,        !unclamped_};
-    if (layout_.count == 9) {  // the interpolated vertex colors, for the objects whose material they stand for
+    if (vertex_colors_) {  // the interpolated vertex colors, for the objects whose material they stand for
       const Object& object = scene_.objects[slots_[batch.key >> 1].object];
       const Object::ColorMaterial cm = back ? object.back_color_material : object.color_material;
       in.colors[0] = soa + 6 * n_max, in.colors[1] = soa + 7 * n_max, in.colors[2] = soa + 8 * n_max;
       in.color_ambient = cm.ambient, in.color_diffuse = cm.diffuse;
     }
+    const Texture* texture = textured_ && !show_normals_ ? texture_of(batch.key >> 1, back) : nullptr;
     // Bytes from the kernel where only bytes are written.
-    std::uint32_t* packed = floats_ || show_normals_ ? nullptr : batch.packed.data();
+    std::uint32_t* packed = floats_ || show_normals_ || texture ? nullptr : batch.packed.data();
     in.packed = packed;
     if (show_normals_) {
       // RGB = (N + 1) / 2 for the unit normal lighting would use.
@@ -219,6 +288,18 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
       continue;
     }
     const float *r = rgb, *g = r + n, *bl = g + n, *sr = bl + n, *sg = sr + n, *sb = sg + n;
+    if (texture) {
+      const float* tex = batch.soa.data() + (static_cast<std::size_t>(layout_.count) + 6) * n_max;
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::uint16_t p = batch.pixels[q];
+        const float primary[3] = {r[q], g[q], bl[q]}, secondary[3] = {sr[q], sg[q], sb[q]};
+        const float texel_rgb[3] = {tex[q], tex[n_max + q], tex[2 * n_max + q]};
+        float c[3];
+        modulate(primary, secondary, texel_rgb, c);
+        put(out_pixel(p % tile_size, p / tile_size), c[0], c[1], c[2]);
+      }
+      continue;
+    }
     for (std::size_t q = 0; q < n; ++q) {
       const std::uint16_t p = batch.pixels[q];
       std::uint8_t* out = out_pixel(p % tile_size, p / tile_size);

@@ -28,7 +28,8 @@ void Pipeline::vertex_stage() {
   w_.outcodes.resize(total);
   // Per vertex: gouraud's lit colors, phong's eye position and normal.
   w_.varyings.resize(total * static_cast<std::size_t>(layout_.count));
-  if (shading_ == Shading::flat) w_.face_colors.resize(faces * (scene_.light_model.two_sided ? 6 : 3));
+  if (shading_ == Shading::flat) w_.face_colors.resize(faces * face_stride_);
+  if (shading_ == Shading::flat && textured_) w_.face_slots.resize(faces);
 
   for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
     const Object& object = scene_.objects[o];
@@ -64,7 +65,8 @@ void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, co
   VertexOutput out{};
   out.screen = reinterpret_cast<std::int32_t*>(&w_.screen[base + begin]);
   out.outcodes = &w_.outcodes[base + begin];
-  const bool phong_colors = shading_ == Shading::phong && k == 9;  // 9 varyings: position, normal, vertex color
+  // Phong with more than position and normal (vertex colors, texture coordinates): written here.
+  const bool phong_colors = shading_ == Shading::phong && k != 6;
   if (shading_ == Shading::phong && !phong_colors) out.eye_and_normal = &w_.varyings[(base + begin) * 6];
   // Gouraud (and phong with vertex colors): eye-space positions and normals of the block, SoA.
   thread_local std::vector<float> soa;
@@ -76,11 +78,19 @@ void Pipeline::transform_vertices(std::size_t o, const Mat4& eye_from_object, co
   glint::transform_vertices(in, out);
   const Object& object = scene_.objects[o];
   const bool colored = !mesh.colors.empty() && (object.color_material.any() || object.back_color_material.any());
+  if (layout_.tex >= 0) {  // each vertex's (s, t), (0, 0) where the mesh has none
+    float* v = w_.varyings.data() + (base + begin) * static_cast<std::size_t>(k) + layout_.tex;
+    for (std::size_t i = 0; i < n; ++i, v += k) {
+      const Vec2 st = mesh.texcoords.empty() ? Vec2(0.0f) : mesh.texcoords[begin + i];
+      v[0] = st.x, v[1] = st.y;
+    }
+  }
   if (phong_colors) {
-    float* v = w_.varyings.data() + (base + begin) * 9;
+    float* v = w_.varyings.data() + (base + begin) * static_cast<std::size_t>(k);
     const float* planes[6] = {out.px, out.py, out.pz, out.nx, out.ny, out.nz};
-    for (std::size_t i = 0; i < n; ++i, v += 9) {
+    for (std::size_t i = 0; i < n; ++i, v += k) {
       for (int a = 0; a < 6; ++a) v[a] = planes[a][i];
+      if (!vertex_colors_) continue;
       const Vec3 c = colored ? mesh.colors[begin + i] : Vec3(1.0f);
       v[6] = c.r, v[7] = c.g, v[8] = c.b;
     }
@@ -148,7 +158,7 @@ void Pipeline::light_faces(std::size_t o, const Mat4& eye_from_object, const Mat
                            std::size_t begin, std::size_t end) {
   const Mesh& mesh = *scene_.objects[o].mesh;
   const bool two_sided = scene_.light_model.two_sided;
-  const std::size_t stride = two_sided ? 6 : 3;
+  const std::size_t stride = face_stride_, side = face_stride_ / 2;
   const std::vector<MeshRun>& runs = mesh.runs;
   const bool by_run = !scene_.objects[o].run_materials.empty();
   std::size_t run = 0;
@@ -178,18 +188,25 @@ void Pipeline::light_faces(std::size_t o, const Mat4& eye_from_object, const Mat
         if (cm.diffuse) material.diffuse = {mean.r, mean.g, mean.b, material.diffuse.a};
       }
       const ShadeTerms terms = shade_terms(model_, material, lit.lights, lit.light_model, centroid, side_normal);
-      return unclamped_ ? Vec3(terms.sum()) : Vec3(lit_color(terms, scene_.light_model).combined());
+      if (unclamped_) return LitColor{Color(terms.emission + terms.ambient + terms.diffuse, 1.0f), terms.specular};
+      if (!textured_) return LitColor{lit_color(terms, scene_.light_model).combined(), Vec3(0.0f)};
+      return lit_color(terms, scene_.light_model);  // primary and secondary apart, for GL_MODULATE
+    };
+    // With textures, primary and secondary apart; otherwise their sum.
+    const auto put = [&](const LitColor& c, float* to) {
+      to[0] = c.primary.r, to[1] = c.primary.g, to[2] = c.primary.b;
+      if (textured_)
+        to[3] = c.secondary.r, to[4] = c.secondary.g, to[5] = c.secondary.b;
+      else
+        to[0] += c.secondary.r, to[1] += c.secondary.g, to[2] += c.secondary.b;
     };
     // The face's run (faces come in order: the run only moves forward).
     while (by_run && run + 1 < runs.size() && f >= runs[run + 1].first_triangle) ++run;
     const std::uint32_t slot = slot_of(o, by_run ? run : 0);
     const Object& object = scene_.objects[o];
-    const Vec3 c = color(lighting(slot, false), normal, object.color_material);
-    out[0] = c.r, out[1] = c.g, out[2] = c.b;
-    if (two_sided) {
-      const Vec3 b = color(lighting(slot, true), -normal, object.back_color_material);
-      out[3] = b.r, out[4] = b.g, out[5] = b.b;
-    }
+    put(color(lighting(slot, false), normal, object.color_material), out);
+    if (two_sided) put(color(lighting(slot, true), -normal, object.back_color_material), out + side);
+    if (textured_) w_.face_slots[face_base + f] = slot;
   }
 }
 

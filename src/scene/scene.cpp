@@ -188,7 +188,7 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
 }
 
 Material read_material(const Reader& r, const Json& j, const std::string& path) {
-  r.expect_object(j, path, {"emission", "ambient", "diffuse", "specular", "shininess"});
+  r.expect_object(j, path, {"emission", "ambient", "diffuse", "specular", "shininess", "texture"});
   Material m;
   // k_e is light given off; k_a, k_d and k_s are reflectances.
   MaterialSpectra spectra;
@@ -202,6 +202,7 @@ Material read_material(const Reader& r, const Json& j, const std::string& path) 
   if (spectra.emission || spectra.ambient || spectra.diffuse || spectra.specular)
     m.spectra = std::make_shared<const MaterialSpectra>(std::move(spectra));
   if (j.contains("shininess")) m.shininess = r.number_at_least(j["shininess"], path + ".shininess", 0.0f);
+  if (j.contains("texture")) m.texture = r.texture(j["texture"], path + ".texture");
   return m;
 }
 
@@ -281,7 +282,8 @@ NormalOptions read_normal_options(const Reader& r, const Json& j, const std::str
 Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* warnings, std::size_t max_mesh_bytes,
                  MeshCache* cache) {
   const std::string name = file.string();
-  const Reader r(name, file.parent_path());
+  // Textures take at most the meshes' memory limit, 4 bytes a texel with the mipmaps.
+  const Reader r(name, file.parent_path(), max_mesh_bytes / 4);
   r.expect_object(root, "",
                   {"width", "height", "samples", "background", "camera", "model", "shading", "color", "lightModel",
                    "lights", "materials", "objects"});

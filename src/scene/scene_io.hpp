@@ -10,6 +10,7 @@
 #include "glint/error.hpp"
 #include "glint/mesh.hpp"
 #include "glint/scene.hpp"
+#include "glint/texture.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,8 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -51,7 +54,8 @@ const char* type_name(const Json& j);
 // Reads one JSON value, knowing where it is; every failure names the file and path.
 class Reader {
  public:
-  Reader(std::string file, const std::filesystem::path& base) : file_(std::move(file)), base_(base) {}
+  Reader(std::string file, const std::filesystem::path& base, std::size_t max_texture_pixels = SIZE_MAX)
+      : file_(std::move(file)), base_(base), max_texture_pixels_(max_texture_pixels) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& message) const {
     throw InputError(file_, message, 0, 0, path);
@@ -145,6 +149,23 @@ class Reader {
     return p.is_absolute() ? p : base_ / p;
   }
 
+  // The texture file at `path` (relative to the scene file), each file read once.
+  std::shared_ptr<const Texture> texture(const Json& j, const std::string& path) const {
+    const std::string& name = string(j, path);
+    if (name.empty()) fail(path, "must name an image file (PNG or JPEG)");
+    const std::filesystem::path file = resolve(name);
+    auto& loaded = textures_[file];
+    if (loaded) return loaded;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) fail(path, "cannot open texture file '" + file.string() + "'");
+    try {
+      loaded = load_texture(file, max_texture_pixels_);
+    } catch (const InputError& e) {
+      fail(path, "texture " + e.describe());
+    }
+    return loaded;
+  }
+
   static std::string format(float v) {
     std::ostringstream s;
     s << v;
@@ -154,6 +175,8 @@ class Reader {
  private:
   std::string file_;
   std::filesystem::path base_;
+  std::size_t max_texture_pixels_;
+  mutable std::map<std::filesystem::path, std::shared_ptr<const Texture>> textures_;
 };
 
 // The JSON document of a scene file, or InputError with line:col.

@@ -11,6 +11,8 @@
 
 #include "../scratch.hpp"
 
+#include <hwy/targets.h>
+
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -84,6 +86,9 @@ inline void render_one(const std::uint8_t* data, std::size_t size) {
     options.height = 1 + scene.height % 24;
     options.threads = 1;
     options.srgb = scene.height % 2 == 1;  // the sRGB encoding too, by the scene's height
+    // Each of the CPU's SIMD targets, by the input's size.
+    const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+    hwy::SetSupportedTargetsForTest(targets[size % targets.size()]);
     for (auto shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
       options.shading = shading;
       const Image image = render(scene, options);
@@ -92,6 +97,7 @@ inline void render_one(const std::uint8_t* data, std::size_t size) {
   } catch (const InputError& e) {
     (void)e.describe();
   }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 // The shading explorer's engine as the page drives it: a scene file (or, after

@@ -1,5 +1,7 @@
 #include "reference/gl_reference.hpp"
 
+#include "glint/texture.hpp"
+
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <GL/glu.h>
@@ -7,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -63,6 +66,7 @@ struct Gl20 {
   PFNGLFRAMEBUFFERRENDERBUFFERPROC FramebufferRenderbuffer;
   PFNGLCHECKFRAMEBUFFERSTATUSPROC CheckFramebufferStatus;
   PFNGLBLITFRAMEBUFFERPROC BlitFramebuffer;
+  PFNGLGENERATEMIPMAPPROC GenerateMipmap;
 
   Gl20() {
     auto get = [](const char* name) {
@@ -102,6 +106,7 @@ struct Gl20 {
     GLINT_LOAD(FramebufferRenderbuffer);
     GLINT_LOAD(CheckFramebufferStatus);
     GLINT_LOAD(BlitFramebuffer);
+    GLINT_LOAD(GenerateMipmap);
 #undef GLINT_LOAD
   }
 };
@@ -124,6 +129,9 @@ uniform bool two_sided;
 struct Surface { vec3 emission; vec3 ambient; vec3 diffuse; vec3 specular; float shininess; };
 uniform Surface front_material;
 uniform Surface back_material;
+// GL_MODULATE: the primary color times the texel, the secondary added after.
+uniform bool textured;
+uniform sampler2D texture_map;
 // Vertex colors standing for the ambient and diffuse colors (GL_COLOR_MATERIAL).
 uniform bool front_colors;
 uniform bool back_colors;
@@ -199,7 +207,9 @@ attribute vec3 face_centroid;
 uniform bool flat_faces;
 varying vec3 front_primary; varying vec3 front_secondary;
 varying vec3 back_primary; varying vec3 back_secondary;
+varying vec2 texcoord;
 void main() {
+  texcoord = gl_MultiTexCoord0.xy;
   vec4 P = gl_ModelViewMatrix * (flat_faces ? vec4(face_centroid, 1.0) : gl_Vertex);
   vec3 N = normalize(gl_NormalMatrix * gl_Normal);
   lit(P.xyz, N, tracked(front_material, front_colors, gl_Color.rgb), front_primary, front_secondary);
@@ -211,8 +221,10 @@ void main() {
 const char* per_vertex_fs = R"(
 varying vec3 front_primary; varying vec3 front_secondary;
 varying vec3 back_primary; varying vec3 back_secondary;
+varying vec2 texcoord;
 void main() {
-  vec3 c = gl_FrontFacing ? front_primary + front_secondary : back_primary + back_secondary;
+  vec3 t = textured ? texture2D(texture_map, texcoord).rgb : vec3(1.0);
+  vec3 c = gl_FrontFacing ? front_primary * t + front_secondary : back_primary * t + back_secondary;
   gl_FragColor = vec4(clamp(c, 0.0, 1.0), 1.0);
 }
 )";
@@ -220,7 +232,9 @@ void main() {
 // Per fragment: phong shading.
 const char* per_fragment_vs = R"(
 varying vec3 eye_position; varying vec3 eye_normal; varying vec3 vertex_color;
+varying vec2 texcoord;
 void main() {
+  texcoord = gl_MultiTexCoord0.xy;
   vertex_color = gl_Color.rgb;
   eye_position = (gl_ModelViewMatrix * gl_Vertex).xyz;
   eye_normal = normalize(gl_NormalMatrix * gl_Normal);
@@ -229,12 +243,14 @@ void main() {
 )";
 const char* per_fragment_fs = R"(
 varying vec3 eye_position; varying vec3 eye_normal; varying vec3 vertex_color;
+varying vec2 texcoord;
 void main() {
+  vec3 t = textured ? texture2D(texture_map, texcoord).rgb : vec3(1.0);
   vec3 N = normalize(eye_normal);
   vec3 p, s;
   if (two_sided && !gl_FrontFacing) lit(eye_position, -N, tracked(back_material, back_colors, vertex_color), p, s);
   else lit(eye_position, N, tracked(front_material, front_colors, vertex_color), p, s);
-  gl_FragColor = vec4(clamp(p + s, 0.0, 1.0), 1.0);
+  gl_FragColor = vec4(clamp(p * t + s, 0.0, 1.0), 1.0);
 }
 )";
 
@@ -520,6 +536,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   // Flat shading draws unshared corners, each with its face's normal and centroid.
   struct FlatArrays {
     std::vector<Vec3> p, n, c, color;  // color: the mean of the face's vertex colors
+    std::vector<Vec2> t;
   };
   std::vector<FlatArrays> flat(scene.objects.size());
   if (path == GlPath::glsl_flat)
@@ -533,6 +550,8 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         flat[o].p.insert(flat[o].p.end(), {a, b, d});
         flat[o].n.insert(flat[o].n.end(), {normal, normal, normal});
         flat[o].c.insert(flat[o].c.end(), {centroid, centroid, centroid});
+        if (!mesh.texcoords.empty())
+          for (int k = 0; k < 3; ++k) flat[o].t.push_back(mesh.texcoords[mesh.indices[3 * f + k]]);
         if (!mesh.colors.empty()) {
           const Vec3 mean = (mesh.colors[mesh.indices[3 * f]] + mesh.colors[mesh.indices[3 * f + 1]] +
                              mesh.colors[mesh.indices[3 * f + 2]]) /
@@ -548,7 +567,7 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   // (and flat shading's centroids) in array buffers, indices in an element
   // array buffer.
   struct Buffers {
-    GLuint positions = 0, normals = 0, centroids = 0, indices = 0, colors = 0;
+    GLuint positions = 0, normals = 0, centroids = 0, indices = 0, colors = 0, texcoords = 0;
   };
   std::vector<Buffers> buffers(scene.objects.size());
   const auto upload = [&](GLenum target, GLuint& name, const void* data, std::size_t bytes) {
@@ -565,14 +584,40 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
       upload(GL_ARRAY_BUFFER, b.centroids, flat[o].c.data(), flat[o].c.size() * sizeof(Vec3));
       if (!flat[o].color.empty())
         upload(GL_ARRAY_BUFFER, b.colors, flat[o].color.data(), flat[o].color.size() * sizeof(Vec3));
+      if (!flat[o].t.empty()) upload(GL_ARRAY_BUFFER, b.texcoords, flat[o].t.data(), flat[o].t.size() * sizeof(Vec2));
     } else {
       upload(GL_ARRAY_BUFFER, b.positions, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3));
       upload(GL_ARRAY_BUFFER, b.normals, mesh.normals.data(), mesh.normals.size() * sizeof(Vec3));
       if (!mesh.colors.empty())
         upload(GL_ARRAY_BUFFER, b.colors, mesh.colors.data(), mesh.colors.size() * sizeof(Vec3));
+      if (!mesh.texcoords.empty())
+        upload(GL_ARRAY_BUFFER, b.texcoords, mesh.texcoords.data(), mesh.texcoords.size() * sizeof(Vec2));
       upload(GL_ELEMENT_ARRAY_BUFFER, b.indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
     }
   }
+
+  // Each texture once: level 0 as glTexImage2D takes it (GL_RGB8), the
+  // mipmaps by glGenerateMipmap, GL_LINEAR_MIPMAP_LINEAR, GL_REPEAT.
+  std::map<const Texture*, GLuint> textures;
+  for (const Object& o : scene.objects)
+    for (std::size_t r = 0; r < std::max<std::size_t>(1, o.run_materials.size()); ++r) {
+      const Texture* t = o.material_of(r, false).texture.get();
+      if (!t || textures.count(t)) continue;
+      GLuint name = 0;
+      glGenTextures(1, &name);
+      glBindTexture(GL_TEXTURE_2D, name);
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      const Texture::Level& base = t->levels.front();
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, base.width, base.height, 0, GL_RGB, GL_UNSIGNED_BYTE, base.rgb.data());
+      gl.GenerateMipmap(GL_TEXTURE_2D);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+      textures[t] = name;
+    }
+  if (path == GlPath::fixed_function) glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  if (program) gl.Uniform1i(gl.GetUniformLocation(program, "texture_map"), 0);
 
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
@@ -607,6 +652,16 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         gl.Uniform1i(gl.GetUniformLocation(program, "front_colors"), colored && object.color_material.any());
         gl.Uniform1i(gl.GetUniformLocation(program, "back_colors"), colored && object.back_color_material.any());
       }
+      // Texture coordinates: the array, or none (GL's current (0, 0)).
+      const bool has_texcoords = !mesh.texcoords.empty();
+      if (has_texcoords) {
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0,
+                          at(b.texcoords, GL_ARRAY_BUFFER, faces ? flat[o].t.data() : mesh.texcoords.data()));
+      } else {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoord2f(0.0f, 0.0f);
+      }
       if (faces && centroid_location >= 0) {
         const void* centroids = at(b.centroids, GL_ARRAY_BUFFER, flat[o].c.data());
         EnableVertexAttribArray(static_cast<GLuint>(centroid_location));
@@ -620,6 +675,17 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
         const std::size_t first = object.run_materials.empty() ? 0 : mesh.runs[r].first_triangle;
         const std::size_t last =
             r + 1 < runs && !object.run_materials.empty() ? mesh.runs[r + 1].first_triangle : mesh.triangle_count();
+        // The front material's texture, for both sides (GL binds one a draw call).
+        const Texture* texture = object.material_of(r, false).texture.get();
+        if (texture) glBindTexture(GL_TEXTURE_2D, textures.at(texture));
+        if (path == GlPath::fixed_function) {
+          if (texture)
+            glEnable(GL_TEXTURE_2D);
+          else
+            glDisable(GL_TEXTURE_2D);
+        } else {
+          gl.Uniform1i(gl.GetUniformLocation(program, "textured"), texture != nullptr);
+        }
         if (path == GlPath::fixed_function) {
           glDisable(GL_COLOR_MATERIAL);
           gl_material(GL_FRONT, object.material_of(r, false));
@@ -662,9 +728,10 @@ Image render_gl_timed(const Scene& scene, const RenderOptions& options, int fram
   }
 
   for (const Buffers& b : buffers) {
-    const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices, b.colors};
-    gl.DeleteBuffers(5, names);  // names of 0 (none made) are ignored
+    const GLuint names[] = {b.positions, b.normals, b.centroids, b.indices, b.colors, b.texcoords};
+    gl.DeleteBuffers(6, names);  // names of 0 (none made) are ignored
   }
+  for (const auto& [texture, name] : textures) glDeleteTextures(1, &name);
 
   Image image;
   image.width = width;
