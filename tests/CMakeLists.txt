@@ -25,7 +25,8 @@ function(glint_test name label)
 endfunction()
 
 set(unit_sources shading_test.cpp scene_test.cpp mesh_test.cpp render_test.cpp kernels_test.cpp hostile_test.cpp
-  presets_test.cpp fuzz_regressions_test.cpp explorer_test.cpp spectral_test.cpp batch_test.cpp models_test.cpp)
+  presets_test.cpp fuzz_regressions_test.cpp explorer_test.cpp spectral_test.cpp batch_test.cpp models_test.cpp
+  texture_test.cpp)
 if(GLINT_TEACH)
   list(APPEND unit_sources teach_test.cpp)
 endif()

@@ -19,6 +19,7 @@ std::vector<fs::path> input_dirs(const std::string& target) {
   const fs::path tests = fs::path(GLINT_SOURCE_DIR) / "tests";
   std::vector<fs::path> dirs = {tests / "fuzz" / "regressions" / target, tests / "fuzz" / "seeds" / target};
   if (target == "scene") dirs.push_back(tests / "conformance");
+  if (target == "image") dirs.push_back(tests / "conformance" / "textures");
   if (target == "spectral")  // seeded with colord-data's own files
     for (const char* d : {"/usr/share/colord/cmf", "/usr/share/colord/illuminant", "/usr/share/colord/ref"})
       dirs.push_back(d);
@@ -53,6 +54,7 @@ TEST(FuzzRegressions, RenderInputs) { EXPECT_GT(replay("render", glint::fuzz::re
 TEST(FuzzRegressions, ExplorerInputs) { EXPECT_GT(replay("explorer", glint::fuzz::explorer_one), 0u); }
 TEST(FuzzRegressions, SpectralInputs) { EXPECT_GT(replay("spectral", glint::fuzz::spectral_one), 0u); }
 TEST(FuzzRegressions, ManifestInputs) { EXPECT_GT(replay("manifest", glint::fuzz::manifest_one), 0u); }
+TEST(FuzzRegressions, ImageInputs) { EXPECT_GT(replay("image", glint::fuzz::image_one), 0u); }
 TEST(FuzzRegressions, ModelInputs) { EXPECT_GT(replay("model", glint::fuzz::model_one), 0u); }
 
 }  // namespace

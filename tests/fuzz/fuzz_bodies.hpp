@@ -5,6 +5,7 @@
 #include "glint/batch.hpp"
 #include "glint/models.hpp"
 #include "glint/render.hpp"
+#include "glint/texture.hpp"
 
 #include "session.hpp"
 #include "spectral/cie_files.hpp"
@@ -61,6 +62,22 @@ inline void obj_one(const std::uint8_t* data, std::size_t size) {
     for (std::uint32_t i : mesh.indices)
       if (i >= mesh.positions.size()) std::abort();
     if (mesh.normals.size() != mesh.positions.size() || mesh.indices.size() % 3) std::abort();
+  } catch (const InputError& e) {
+    (void)e.describe();
+  }
+}
+
+// Image files through the texture decoders (PNG, JPEG; 4 Mpixels at most),
+// then mipmaps and a few samples of whatever decodes.
+inline void image_one(const std::uint8_t* data, std::size_t size) {
+  try {
+    const Image image = decode_image({data, size}, "fuzz.img", std::size_t{1} << 22);
+    if (image.width < 1 || image.height < 1 || image.rgb.size() != std::size_t(image.width) * image.height * 3)
+      std::abort();
+    const Texture texture = make_texture(image, "fuzz.img");
+    if (!valid_texture(texture)) std::abort();
+    std::uint8_t rgb[3];
+    for (const float lod : {-1.0f, 0.5f, 3.7f, 40.0f}) sample_texture(texture, 0.3f, -7.9f, lod, rgb);
   } catch (const InputError& e) {
     (void)e.describe();
   }
