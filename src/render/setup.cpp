@@ -25,8 +25,11 @@ std::int32_t snap(float window) {
 Screen Pipeline::to_screen(const Vec4& clip) const {
   const float oow = 1.0f / clip.w;
   const float w2 = static_cast<float>(width_) * 0.5f, h2 = static_cast<float>(height_) * 0.5f;
-  return {snap(clip.x * oow * w2 + w2) + shift_x_, snap(clip.y * oow * h2 + h2) + shift_y_, clip.z * oow * 0.5f + 0.5f,
-          oow};
+  // A multisample pass's move, but for what has no value (INT32_MIN stays the
+  // marker setup drops, as the vertex stage's are left by shift_screen).
+  const auto moved = [](std::int32_t v, std::int32_t by) { return v == INT32_MIN ? v : v + by; };
+  return {moved(snap(clip.x * oow * w2 + w2), shift_x_), moved(snap(clip.y * oow * h2 + h2), shift_y_),
+          clip.z * oow * 0.5f + 0.5f, oow};
 }
 
 void Pipeline::setup_stage() {
