@@ -5,7 +5,6 @@
 #include "glint/error.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <climits>
 #include <cmath>
 #include <csetjmp>
@@ -265,9 +264,12 @@ float texture_lod(const Texture& texture, float ds_dx, float dt_dx, float ds_dy,
   const float sx = ds_dx * w, tx = dt_dx * h, sy = ds_dy * w, ty = dt_dy * h;
   const float rho2 = std::max(sx * sx + tx * tx, sy * sy + ty * ty);
   // log2(x) ~ floor(log2(x)) - 1 + x / 2^floor(log2(x)), exact at powers of two.
-  const auto bits = std::bit_cast<std::uint32_t>(rho2);
+  std::uint32_t bits;  // (std::bit_cast is not in every standard library glint is built with)
+  std::memcpy(&bits, &rho2, sizeof bits);
   const int exponent = static_cast<int>((bits >> 23) & 0xFFu) - 127;
-  const float mantissa = std::bit_cast<float>((bits & 0x7FFFFFu) | 0x3F800000u);
+  const std::uint32_t mantissa_bits = (bits & 0x7FFFFFu) | 0x3F800000u;
+  float mantissa;
+  std::memcpy(&mantissa, &mantissa_bits, sizeof mantissa);
   return 0.5f * (float(exponent - 1) + mantissa);
 }
 
