@@ -6,6 +6,7 @@
 
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
+#include "glint/texture.hpp"
 #include "platform/platform.hpp"
 #include "scratch.hpp"
 
@@ -105,6 +106,44 @@ TEST(Models, MaterialsMapByTheRule) {
   EXPECT_NEAR(dae.material->diffuse.g, 0.6f, 1e-6f);
   EXPECT_NEAR(dae.material->specular.r, 0.5f, 1e-6f);
   EXPECT_NEAR(dae.material->shininess, 30.0f, 1e-4f);
+  fs::remove_all(dir);
+}
+
+TEST(Models, TexturesComeWithTheirMaterials) {
+  if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
+  const fs::path dir = glint::testing::scratch_dir("glint-models-textures");
+  // A quad with TEXCOORD_0 (glTF's v from the top: (0, 1) at its first corner) and
+  // a base color texture, the 64 x 64 checker, as a data URI.
+  const glint::Mesh embedded = glint::load_model(seed_file(dir, "textured-embedded.gltf"));
+  ASSERT_TRUE(embedded.material && embedded.material->texture);
+  const glint::Texture& t = *embedded.material->texture;
+  EXPECT_EQ(t.levels.front().width, 64);
+  EXPECT_EQ(t.levels.size(), 7u);
+  const glint::Texture checker =
+      glint::make_texture(glint::read_image(fs::path(GLINT_SOURCE_DIR) / "tests/conformance/textures/checker.png"), "");
+  EXPECT_EQ(t.levels.front().rgb, checker.levels.front().rgb);
+  ASSERT_EQ(embedded.texcoords.size(), embedded.positions.size());
+  EXPECT_EQ(embedded.texcoords[0], glint::Vec2(0, 0));  // OpenGL's t, from the bottom
+  EXPECT_EQ(embedded.texcoords[2], glint::Vec2(1, 1));
+  // The same image as a file beside the model, then missing: a warning, drawn untextured.
+  std::string gltf = slurp(seeds / "textured-embedded.gltf").substr(1);
+  const std::size_t uri = gltf.find("data:image/png");
+  gltf.replace(uri, gltf.find('"', uri) - uri, "c.png");
+  std::ofstream(dir / "external.gltf") << gltf;
+  fs::copy_file(fs::path(GLINT_SOURCE_DIR) / "tests/conformance/textures/checker.png", dir / "c.png");
+  const glint::Mesh external = glint::load_model(dir / "external.gltf");
+  ASSERT_TRUE(external.material && external.material->texture);
+  EXPECT_EQ(external.material->texture->levels.front().rgb, checker.levels.front().rgb);
+  fs::remove(dir / "c.png");
+  glint::Warnings warnings;
+  const glint::Mesh missing = glint::load_model(dir / "external.gltf", &warnings);
+  ASSERT_TRUE(missing.material);
+  EXPECT_FALSE(missing.material->texture);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], (dir / "external.gltf").string() + ": texture 'c.png' not found; drawn without it");
+  // There, but no image: an error naming it.
+  std::ofstream(dir / "c.png") << "no picture";
+  EXPECT_THROW((void)glint::load_model(dir / "external.gltf"), glint::InputError);
   fs::remove_all(dir);
 }
 

@@ -2,12 +2,14 @@
 // COLLADA, FBX to a glint::Mesh with a run per material. OBJ stays on
 // glint's own parser.
 #include "glint/models.hpp"
+#include "glint/texture.hpp"
 
 #include "platform/platform.hpp"
 
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/texture.h>
 #include <assimp/Importer.hpp>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <string>
 #include <system_error>
 
@@ -102,13 +105,75 @@ std::optional<Material> material_of(const aiMaterial& m, const std::string& exte
   return mat;
 }
 
+// A material's diffuse (glTF: base color) texture: embedded in the file (a
+// PNG or JPEG, or assimp's own texels) or a file beside it; each read once.
+// One that is not there is a warning (drawn untextured), one that is no
+// readable image an error naming it.
+class ModelTextures {
+ public:
+  ModelTextures(const aiScene& scene, const std::string& file, std::size_t max_pixels, Warnings& warnings)
+      : scene_(scene), file_(file), max_pixels_(max_pixels), warnings_(warnings) {}
+
+  std::shared_ptr<const Texture> of(const aiMaterial& m) {
+    aiString path;
+    if (m.GetTexture(aiTextureType_BASE_COLOR, 0, &path) != AI_SUCCESS &&
+        m.GetTexture(aiTextureType_DIFFUSE, 0, &path) != AI_SUCCESS)
+      return nullptr;
+    const std::string name = path.C_Str();
+    const auto [it, inserted] = loaded_.try_emplace(name);
+    if (inserted) it->second = load(name);
+    return it->second;
+  }
+
+ private:
+  std::shared_ptr<const Texture> load(const std::string& name) {
+    if (const aiTexture* t = scene_.GetEmbeddedTexture(name.c_str())) {
+      const std::string what = file_ + " (texture " + name + ")";
+      if (t->mHeight == 0)  // a compressed image of mWidth bytes
+        return std::make_shared<const Texture>(make_texture(
+            decode_image({reinterpret_cast<const std::uint8_t*>(t->pcData), t->mWidth}, what, max_pixels_), what));
+      if (t->mWidth > unsigned(max_texture_size) || t->mHeight > unsigned(max_texture_size) ||
+          std::size_t{t->mWidth} * t->mHeight > max_pixels_)
+        throw InputError(file_, "texture " + name + " is over the limits");
+      Image image;
+      image.width = static_cast<int>(t->mWidth), image.height = static_cast<int>(t->mHeight);
+      image.rgb.resize(std::size_t{t->mWidth} * t->mHeight * 3);
+      for (std::size_t i = 0; i < std::size_t{t->mWidth} * t->mHeight; ++i)
+        image.rgb[3 * i] = t->pcData[i].r, image.rgb[3 * i + 1] = t->pcData[i].g, image.rgb[3 * i + 2] = t->pcData[i].b;
+      return std::make_shared<const Texture>(make_texture(image, what));
+    }
+    const std::filesystem::path dir = std::filesystem::path(file_).parent_path();
+    std::filesystem::path path = dir / name;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {  // written on Windows: backslashes
+      std::string slashes = name;
+      std::replace(slashes.begin(), slashes.end(), '\\', '/');
+      path = dir / slashes;
+    }
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      warnings_.push_back(file_ + ": texture '" + name + "' not found; drawn without it");
+      return nullptr;
+    }
+    return load_texture(path, max_pixels_);
+  }
+
+  const aiScene& scene_;
+  const std::string& file_;
+  std::size_t max_pixels_;
+  Warnings& warnings_;
+  std::map<std::string, std::shared_ptr<const Texture>> loaded_;
+};
+
 Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& extension, std::size_t max_bytes,
-             const NormalOptions& normal_options) {
+             const NormalOptions& normal_options, Warnings& warnings) {
+  // Textures take at most the memory limit, 4 bytes a texel with the mipmaps.
+  ModelTextures textures(scene, file, max_bytes / 4, warnings);
   const bool use_normals = extension != ".stl";
   Mesh mesh;
   std::vector<MeshRun> runs;
   bool all_normals = use_normals;
   bool any_colors = false;  // vertex colors (set 0); white in meshes without
+  bool any_texcoords = false;  // texture coordinates (set 0); (0, 0) in meshes without
   std::size_t vertices = 0, triangles = 0;
   for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
     const aiMesh& m = *scene.mMeshes[i];
@@ -116,9 +181,10 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
     vertices += m.mNumVertices, triangles += m.mNumFaces;
     all_normals = all_normals && m.HasNormals();
     any_colors = any_colors || m.HasVertexColors(0);
+    any_texcoords = any_texcoords || m.HasTextureCoords(0);
   }
   if (triangles == 0) throw InputError(file, "nothing to draw: the file has no triangles");
-  if (vertices * (any_colors ? 36 : 24) + triangles * 12 > max_bytes)
+  if (vertices * (24 + (any_colors ? 12 : 0) + (any_texcoords ? 8 : 0)) + triangles * 12 > max_bytes)
     throw InputError(file, "the mesh needs more than the memory limit of " + std::to_string(max_bytes >> 20) +
                                " MiB (--max-memory)");
   mesh.positions.reserve(vertices);
@@ -134,8 +200,13 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
       aiString name;
       if (material.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) run.name = name.C_Str();
       run.material = material_of(material, extension);
+      if (std::shared_ptr<const Texture> texture = textures.of(material)) {
+        if (!run.material) run.material = Material{};
+        run.material->texture = std::move(texture);
+      }
     }
-    if (runs.empty() || runs.back().name != run.name || runs.back().material.has_value() != run.material.has_value())
+    if (runs.empty() || runs.back().name != run.name || runs.back().material.has_value() != run.material.has_value() ||
+        (run.material && runs.back().material->texture != run.material->texture))
       runs.push_back(std::move(run));
     for (unsigned v = 0; v < m.mNumVertices; ++v) {
       const aiVector3D& p = m.mVertices[v];
@@ -144,6 +215,9 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
       if (any_colors)
         mesh.colors.push_back(m.HasVertexColors(0) ? Vec3(m.mColors[0][v].r, m.mColors[0][v].g, m.mColors[0][v].b)
                                                    : Vec3(1.0f));
+      if (any_texcoords)
+        mesh.texcoords.push_back(m.HasTextureCoords(0) ? Vec2(m.mTextureCoords[0][v].x, m.mTextureCoords[0][v].y)
+                                                       : Vec2(0.0f));
     }
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
@@ -181,14 +255,15 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
 // (so that a face's corners meet its neighbours', as in an OBJ of the same
 // geometry).
 Mesh import(Assimp::Importer& importer, const std::string& file, const std::string& extension,
-            const std::function<const aiScene*(unsigned)>& read, std::size_t max_bytes, const NormalOptions& normals) {
+            const std::function<const aiScene*(unsigned)>& read, std::size_t max_bytes, const NormalOptions& normals,
+            Warnings& warnings) {
   const bool stl = extension == ".stl";
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Vertex colors are kept (PLY, glTF, COLLADA, FBX carry them), but not STL's
-  // per-face colors of one exporter's dialect.
+  // per-face colors of one exporter's dialect; texture coordinates (set 0) too.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
-                              aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
-                                  aiComponent_ANIMATIONS | aiComponent_LIGHTS | aiComponent_CAMERAS |
+                              aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+                                  aiComponent_LIGHTS | aiComponent_CAMERAS |
                                   (stl ? int{aiComponent_NORMALS} | int{aiComponent_COLORS} : 0));
   const unsigned flags = aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_SortByPType |
                          aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
@@ -200,7 +275,7 @@ Mesh import(Assimp::Importer& importer, const std::string& file, const std::stri
     throw InputError(file, why.empty() ? "cannot read the model" : "cannot read the model: " + why);
   }
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw InputError(file, "the model is incomplete (no meshes)");
-  return mesh_of(*scene, file, extension, max_bytes, normals);
+  return mesh_of(*scene, file, extension, max_bytes, normals, warnings);
 }
 
 #endif
@@ -217,12 +292,32 @@ class Bytes {
     put(v.size());
     if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
+  void put_string(const std::string& s) { put_all(std::vector<char>(s.begin(), s.end())); }
+  // The textures of the materials to come, each once, all their levels.
+  void put_textures(const Mesh& mesh) {
+    std::vector<const Texture*> all;
+    const auto note = [&](const std::optional<Material>& m) {
+      if (m && m->texture && std::find(all.begin(), all.end(), m->texture.get()) == all.end())
+        all.push_back(m->texture.get());
+    };
+    note(mesh.material);
+    for (const MeshRun& run : mesh.runs) note(run.material);
+    put(all.size());
+    for (const Texture* t : all) {
+      texture_index[t] = static_cast<std::int64_t>(texture_index.size());
+      put_string(t->name);
+      put(t->levels.size());
+      for (const Texture::Level& l : t->levels) put(l.width), put(l.height), put_all(l.rgb);
+    }
+  }
   void put_material(const std::optional<Material>& m) {
     put(m.has_value());
-    if (m)
-      for (const Color& c : {m->emission, m->ambient, m->diffuse, m->specular}) put(c), put(m->shininess);
+    if (!m) return;
+    for (const Color& c : {m->emission, m->ambient, m->diffuse, m->specular}) put(c), put(m->shininess);
+    put(m->texture ? texture_index.at(m->texture.get()) : std::int64_t{-1});
   }
   std::string out;
+  std::map<const Texture*, std::int64_t> texture_index;
 };
 
 class Reader {
@@ -242,10 +337,35 @@ class Reader {
     take(v.data(), n * sizeof(T));
     return v;
   }
+  std::string get_string() {
+    const std::vector<char> s = get_all<char>();
+    return {s.begin(), s.end()};
+  }
+  void get_textures() {
+    const auto n = get<std::size_t>();
+    for (std::size_t i = 0; i < n && i <= in_.size(); ++i) {
+      Texture t;
+      t.name = get_string();
+      const auto levels = get<std::size_t>();
+      for (std::size_t l = 0; l < levels && l <= in_.size(); ++l) {
+        Texture::Level level;
+        level.width = get<int>(), level.height = get<int>();
+        level.rgb = get_all<std::uint8_t>();
+        t.levels.push_back(std::move(level));
+      }
+      if (!valid_texture(t)) throw InputError("", "a damaged texture from the reader");
+      textures_.push_back(std::make_shared<const Texture>(std::move(t)));
+    }
+  }
   std::optional<Material> get_material() {
     if (!get<bool>()) return std::nullopt;
     Material m;
     for (Color* c : {&m.emission, &m.ambient, &m.diffuse, &m.specular}) *c = get<Color>(), m.shininess = get<float>();
+    const auto texture = get<std::int64_t>();
+    if (texture >= 0 && static_cast<std::size_t>(texture) < textures_.size())
+      m.texture = textures_[static_cast<std::size_t>(texture)];
+    else if (texture != -1)
+      throw InputError("", "a damaged mesh from the reader");
     return m;
   }
 
@@ -257,33 +377,44 @@ class Reader {
     in_.remove_prefix(n);
   }
   std::string_view in_;
+  std::vector<std::shared_ptr<const Texture>> textures_;
 };
 
-[[maybe_unused]] std::string to_bytes(const Mesh& mesh) {
+// The mesh, with the warnings its reading gave.
+[[maybe_unused]] std::string to_bytes(const Mesh& mesh, const Warnings& warnings) {
   Bytes b;
-  b.put_all(mesh.positions), b.put_all(mesh.normals), b.put_all(mesh.colors), b.put_all(mesh.indices);
+  b.put(warnings.size());
+  for (const std::string& w : warnings) b.put_string(w);
+  b.put_all(mesh.positions), b.put_all(mesh.normals), b.put_all(mesh.colors), b.put_all(mesh.texcoords);
+  b.put_all(mesh.indices);
+  b.put_textures(mesh);
   b.put_material(mesh.material);
   b.put(mesh.runs.size());
   for (const MeshRun& run : mesh.runs) {
     b.put(run.first_triangle), b.put(run.first_vertex);
-    b.put_all(std::vector<char>(run.name.begin(), run.name.end()));
+    b.put_string(run.name);
     b.put_material(run.material);
   }
   return std::move(b.out);
 }
 
-[[maybe_unused]] Mesh from_bytes(std::string_view bytes) {
+[[maybe_unused]] Mesh from_bytes(std::string_view bytes, Warnings* warnings) {
   Reader r(bytes);
+  const auto notes = r.get<std::size_t>();
+  for (std::size_t i = 0; i < notes && i < bytes.size(); ++i) {
+    std::string w = r.get_string();
+    if (warnings) warnings->push_back(std::move(w));
+  }
   Mesh mesh;
   mesh.positions = r.get_all<Vec3>(), mesh.normals = r.get_all<Vec3>(), mesh.colors = r.get_all<Vec3>();
-  mesh.indices = r.get_all<std::uint32_t>();
+  mesh.texcoords = r.get_all<Vec2>(), mesh.indices = r.get_all<std::uint32_t>();
+  r.get_textures();
   mesh.material = r.get_material();
   const auto runs = r.get<std::size_t>();
   for (std::size_t i = 0; i < runs && i < bytes.size(); ++i) {
     MeshRun run;
     run.first_triangle = r.get<std::size_t>(), run.first_vertex = r.get<std::size_t>();
-    const std::vector<char> name = r.get_all<char>();
-    run.name.assign(name.begin(), name.end());
+    run.name = r.get_string();
     run.material = r.get_material();
     mesh.runs.push_back(std::move(run));
   }
@@ -331,12 +462,16 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size
     throw InputError(file, "the model file is over a quarter of the memory limit of " +
                                std::to_string(max_bytes >> 20) + " MiB (--max-memory)");
   return from_bytes(platform::run_isolated(
-      [&] {
-        Assimp::Importer importer;
-        return to_bytes(import(
-            importer, file, ext, [&](unsigned flags) { return importer.ReadFile(file, flags); }, max_bytes, normals));
-      },
-      seconds, max_bytes, file));
+                        [&] {
+                          Assimp::Importer importer;
+                          Warnings notes;
+                          const Mesh mesh = import(
+                              importer, file, ext, [&](unsigned flags) { return importer.ReadFile(file, flags); },
+                              max_bytes, normals, notes);
+                          return to_bytes(mesh, notes);
+                        },
+                        seconds, max_bytes, file),
+                    warnings);
 #endif
 }
 
@@ -349,16 +484,19 @@ Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, 
   throw InputError(name, "this glint was built without assimp (-DGLINT_MODELS=OFF): it reads OBJ models only");
 #else
   return from_bytes(platform::run_isolated(
-      [&] {
-        Assimp::Importer importer;
-        return to_bytes(import(
-            importer, name, ext,
-            [&](unsigned flags) {
-              return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, ext.c_str() + 1);
-            },
-            max_bytes, normals));
-      },
-      seconds, max_bytes, name));
+                        [&] {
+                          Assimp::Importer importer;
+                          Warnings notes;
+                          const Mesh mesh = import(
+                              importer, name, ext,
+                              [&](unsigned flags) {
+                                return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, ext.c_str() + 1);
+                              },
+                              max_bytes, normals, notes);
+                          return to_bytes(mesh, notes);
+                        },
+                        seconds, max_bytes, name),
+                    nullptr);
 #endif
 }
 

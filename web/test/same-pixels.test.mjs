@@ -80,6 +80,12 @@ for (const scene of scenes) {
   const name = path.basename(scene, '.json');
   test(`same pixels: ${path.relative(root, scene)}`, () => {
     const explorer = new module.Explorer();
+    if (name.includes('textures')) {
+      // The page's build decodes no images (no libpng or libjpeg in WebAssembly here): a clear error.
+      assert.match(explorer.load(fs.readFileSync(scene, 'utf8'), scene), /reads no (PNG|JPEG)/);
+      explorer.delete();
+      return;
+    }
     assert.equal(explorer.load(fs.readFileSync(scene, 'utf8'), scene), '');
     assert.equal(explorer.render('render', 0), '');
     const wasm = ppm(explorer.width(0), explorer.height(0), explorer.rgb(0));
