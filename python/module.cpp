@@ -155,7 +155,8 @@ std::vector<glint::SceneOverride> overrides_of(const std::vector<std::pair<std::
 // An array argument as a C-contiguous array of T, or an InputError at `path`.
 template <class T>
 py::array_t<T, py::array::c_style | py::array::forcecast> array_of(const py::handle& value, const std::string& path,
-                                                                   const char* what, bool integers) {
+                                                                   const char* what, bool integers,
+                                                                   py::ssize_t columns = 3) {
   py::array a = py::array::ensure(value);
   if (!a) throw glint::InputError("", std::string("expected ") + what + " as an array", 0, 0, path);
   const char kind = a.dtype().kind();
@@ -163,9 +164,9 @@ py::array_t<T, py::array::c_style | py::array::forcecast> array_of(const py::han
     throw glint::InputError(
         "", std::string("expected ") + what + ", found an array of dtype " + py::str(a.dtype()).cast<std::string>(), 0,
         0, path);
-  if (a.ndim() != 2 || a.shape(1) != 3) {
+  if (a.ndim() != 2 || a.shape(1) != columns) {
     std::ostringstream shape;
-    shape << "expected " << what << " of shape (N, 3), found shape (";
+    shape << "expected " << what << " of shape (N, " << columns << "), found shape (";
     for (py::ssize_t d = 0; d < a.ndim(); ++d) shape << (d ? ", " : "") << a.shape(d);
     shape << ")";
     throw glint::InputError("", shape.str(), 0, 0, path);
@@ -178,13 +179,15 @@ py::array_t<T, py::array::c_style | py::array::forcecast> array_of(const py::han
 
 // A mesh from numpy arrays: positions N x 3, normals N x 3 (optional: smooth
 // normals are computed), colors N x 3 (optional: vertex colors, rgb),
-// indices M x 3 of counter-clockwise triangles.
+// texcoords N x 2 (optional: texture coordinates s, t), indices M x 3 of
+// counter-clockwise triangles.
 std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::string& path, std::size_t max_bytes) {
   for (const auto& [key, value] : arrays) {
     const std::string k = py::str(key);
-    if (k != "positions" && k != "normals" && k != "colors" && k != "indices")
-      throw glint::InputError("", "unknown key '" + k + "' (a mesh of arrays has positions, normals, colors, indices)",
-                              0, 0, path + "." + k);
+    if (k != "positions" && k != "normals" && k != "colors" && k != "texcoords" && k != "indices")
+      throw glint::InputError(
+          "", "unknown key '" + k + "' (a mesh of arrays has positions, normals, colors, texcoords, indices)", 0, 0,
+          path + "." + k);
   }
   for (const char* key : {"positions", "indices"})
     if (!arrays.contains(key))
@@ -215,9 +218,10 @@ std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::st
   }
   // An optional N x 3 array of `key`, one row (a `what`) per position; or none.
   using Rows = py::array_t<float, py::array::c_style | py::array::forcecast>;
-  const auto per_vertex = [&](const char* key, const std::string& what) -> std::optional<Rows> {
+  const auto per_vertex = [&](const char* key, const std::string& what,
+                              py::ssize_t columns = 3) -> std::optional<Rows> {
     if (!arrays.contains(key) || arrays[key].is_none()) return std::nullopt;
-    auto a = array_of<float>(arrays[key], path + "." + key, key, false);
+    auto a = array_of<float>(arrays[key], path + "." + key, key, false, columns);
     if (static_cast<std::size_t>(a.shape(0)) != n)
       throw glint::InputError(
           "", "expected one " + what + " per position (" + std::to_string(n) + "), found " + std::to_string(a.shape(0)),
@@ -244,6 +248,16 @@ std::shared_ptr<const glint::Mesh> mesh_of(const py::dict& arrays, const std::st
       mesh->colors[i] = {c[3 * i], c[3 * i + 1], c[3 * i + 2]};
       if (!std::isfinite(c[3 * i]) || !std::isfinite(c[3 * i + 1]) || !std::isfinite(c[3 * i + 2]))
         throw glint::InputError("", "color " + std::to_string(i) + " is not finite", 0, 0, path + ".colors");
+    }
+  }
+  if (const auto texcoords = per_vertex("texcoords", "texture coordinate", 2)) {
+    const float* c = texcoords->data();
+    mesh->texcoords.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      mesh->texcoords[i] = {c[2 * i], c[2 * i + 1]};
+      if (!std::isfinite(c[2 * i]) || !std::isfinite(c[2 * i + 1]))
+        throw glint::InputError("", "texture coordinate " + std::to_string(i) + " is not finite", 0, 0,
+                                path + ".texcoords");
     }
   }
   return mesh;

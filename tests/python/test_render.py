@@ -114,6 +114,20 @@ def test_mesh_of_arrays_equals_the_same_obj(tmp_path):
     assert len(np.unique(a[..., 0])) > 50  # the colors do show
     from_arrays["objects"][0]["material"] = "preset:gold"
     assert (np.asarray(glint.render(from_arrays)) == b).all()  # a named material: the colors stand for nothing
+    # Texture coordinates, as the OBJ's `vt`, with a material's texture (relative to the working directory).
+    texcoords = np.stack([u, v], -1).reshape(-1, 2).astype(np.float32)
+    textured = tmp_path / "textured.obj"
+    textured.write_text("".join(f"v {x!r} {y!r} {w!r}\n" for x, y, w in positions.tolist()) +
+                        "".join(f"vt {s!r} {t!r}\n" for s, t in texcoords.tolist()) +
+                        "".join(f"f {a + 1}/{a + 1} {b + 1}/{b + 1} {c + 1}/{c + 1}\n" for a, b, c in indices.tolist()))
+    checker = str(ROOT / "tests/conformance/textures/checker.png")
+    material = {"diffuse": [1, 1, 1], "texture": checker}
+    from_file["objects"][0].update(mesh=str(textured), material=material)
+    from_arrays["objects"][0].update(mesh={"positions": positions, "indices": indices, "texcoords": texcoords},
+                                     material=material)
+    a = np.asarray(glint.render(from_file))
+    assert (a == np.asarray(glint.render(from_arrays))).all()
+    assert len(np.unique(a[..., 2])) > 20  # the checker does show
 
 
 @pytest.mark.parametrize("mesh,path,words", [
@@ -122,6 +136,10 @@ def test_mesh_of_arrays_equals_the_same_obj(tmp_path):
     ({"positions": np.zeros((3, 3), np.float32), "indices": [[0.5, 1, 2]]}, "objects[0].mesh.indices", "dtype"),
     ({"positions": np.full((3, 3), np.nan, np.float32), "indices": [[0, 1, 2]]}, "objects[0].mesh.positions",
      "not finite"),
+    ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "texcoords": np.zeros((3, 3))},
+     "objects[0].mesh.texcoords", "shape (N, 2)"),
+    ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "texcoords": np.full((3, 2), np.inf)},
+     "objects[0].mesh.texcoords", "not finite"),
     ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "normals": np.zeros((2, 3))},
      "objects[0].mesh.normals", "one normal per position"),
     ({"positions": np.zeros((3, 3), np.float32), "indices": [[0, 1, 2]], "colors": np.zeros((3, 2))},
