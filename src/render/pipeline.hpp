@@ -295,18 +295,27 @@ class Pipeline {
 
   // The texture of material slot `slot`'s side, or null.
   const Texture* texture_of(std::uint32_t slot, bool back) const;
+  // The levels of detail of the last quads met, by quad and triangle (its
+  // planes): the pixels of a quad come one after another in a tile's blocks.
+  struct LodCache {
+    struct Entry {
+      int qx = INT32_MIN, qy = 0;
+      const float* planes = nullptr;
+      float lod = 0.0f;
+    } entries[4];
+  };
   // The texel of a triangle (its planes) at pixel (i, j), 0..1: the level of
   // detail from the texture coordinates across the pixel's 2 x 2 quad, as
   // llvmpipe computes it for each quad of its framebuffer (rows from the
   // image's top), then GL_LINEAR_MIPMAP_LINEAR with GL_REPEAT.
-  void texel(const Texture& texture, const float* planes, int i, int j, float out[3]) const;
+  void texel(const Texture& texture, const float* planes, int i, int j, float out[3], LodCache& lods) const;
   // GL_MODULATE: the primary color times the texel, then the secondary added
   // (separate specular) or, unclamped and without separate specular, the
   // sum of both times the texel.
   void modulate(const float primary[3], const float secondary[3], const float tex[3], float c[3]) const;
   // A gouraud or flat triangle's color at pixel (i, j) as triangle_color's,
   // textured where its material has a texture.
-  void textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const;
+  void textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3], LodCache& lods) const;
 
   void shade_tile(int tile, TileScratch& s, Image& image) const;
 

@@ -37,10 +37,11 @@ void Pipeline::shade_tile(int tile, TileScratch& s, Image& image) const {
     write_colors(s, w, h, out_pixel);
     return;
   }
+  LodCache lods;
   for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
     float c[3];
     if (textured_)
-      textured_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
+      textured_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c, lods);
     else
       triangle_color(s.triangles[id], planes_of(s, id), tx0 + i, ty0 + j, c);
     put(out_pixel(i, j), c[0], c[1], c[2]);
@@ -52,7 +53,7 @@ const Texture* Pipeline::texture_of(std::uint32_t slot, bool back) const {
   return scene_.objects[at.object].material_of(at.run, back).texture.get();
 }
 
-void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, float out[3]) const {
+void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, float out[3], LodCache& lods) const {
   const float* q = planes + plane_q;
   const float* ps = planes + plane_p + 3 * layout_.tex;
   const float* pt = ps + 3;
@@ -64,13 +65,19 @@ void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, 
   };
   // The quad's upper left, upper right and lower left pixels (j counts up from the bottom row).
   const int row = height_ - 1 - j;
-  const int top = height_ - 1 - (row & ~1), left = i & ~1;
-  float s0, t0, s1, t1, s2, t2, s, t;
-  at(left, top, s0, t0);
-  at(left + 1, top, s1, t1);
-  at(left, top - 1, s2, t2);
+  const int qx = i >> 1, qy = row >> 1;
+  LodCache::Entry& e = lods.entries[(qx & 1) | (qy & 1) << 1];
+  if (e.qx != qx || e.qy != qy || e.planes != planes) {
+    const int top = height_ - 1 - (row & ~1), left = i & ~1;
+    float s0, t0, s1, t1, s2, t2;
+    at(left, top, s0, t0);
+    at(left + 1, top, s1, t1);
+    at(left, top - 1, s2, t2);
+    e = {qx, qy, planes, texture_lod(texture, s1 - s0, t1 - t0, s2 - s0, t2 - t0)};
+  }
+  const float lod = e.lod;
+  float s, t;
   at(i, j, s, t);
-  const float lod = texture_lod(texture, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
   std::uint8_t rgb[3];
   sample_texture(texture, s, t, lod, rgb);
   for (int c = 0; c < 3; ++c) out[c] = float(rgb[c]) * (1.0f / 255.0f);
@@ -82,7 +89,8 @@ void Pipeline::modulate(const float primary[3], const float secondary[3], const 
                                                 : (primary[k] + secondary[k]) * tex[k];
 }
 
-void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3]) const {
+void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3],
+                              LodCache& lods) const {
   const bool back = scene_.light_model.two_sided && !t.tri->front();
   const std::uint32_t slot = shading_ == Shading::flat ? w_.face_slots[t.face] : t.tri->source();
   const Texture* texture = texture_of(slot, back);
@@ -99,7 +107,7 @@ void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i,
     plane_color(planes, offset, false, i, j, primary);
     if (layout_.secondary) plane_color(planes, offset + 3, false, i, j, secondary);
   }
-  texel(*texture, planes, i, j, tex);
+  texel(*texture, planes, i, j, tex, lods);
   modulate(primary, secondary, tex, c);
 }
 
@@ -224,6 +232,7 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     return;
   }
   PhongBatch* last = nullptr;
+  LodCache lods;
   for_each_visible(s, w, h, out_pixel, bg, [&](int i, int j, std::uint32_t id) {
     const TileTriangle& t = s.triangles[id];
     const float* planes = planes_of(s, id);
@@ -241,7 +250,7 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     if (textured_)
       if (const Texture* texture = texture_of(t.key >> 1, t.key & 1u)) {
         float tex[3];
-        texel(*texture, planes, tx0 + i, ty0 + j, tex);
+        texel(*texture, planes, tx0 + i, ty0 + j, tex, lods);
         for (int c = 0; c < 3; ++c) soa[(static_cast<std::size_t>(layout_.count) + 6 + c) * n_max + q] = tex[c];
       }
     batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
