@@ -104,6 +104,28 @@ TEST_F(Cli, MoreThreadsThanCoresRenderQuietlyAndAlike) {
   EXPECT_EQ(slurp(dir / "one.png"), slurp(dir / "many.png")) << "the same image, and the same PNG bytes";
 }
 
+TEST_F(Cli, TexturesThatAreNoImagesAreOneLineErrors) {
+  const std::string head = R"({"width": 16, "height": 16, "lights": [{}], "objects": [{"sphere": {}, "material": )";
+  expect_bad("render '" + write("a.json", head + R"({"texture": "gone.png"}}]})").string() + "'",
+             "cannot open texture file");
+  write("bad.png", "\x89PNG\r\n\x1a\nthis is not the rest of a PNG");
+  expect_bad("render '" + write("b.json", head + R"({"texture": "bad.png"}}]})").string() + "'", "damaged PNG");
+  write("bad.jpg", "\xff\xd8\xff\xe0 and then nothing a JPEG has");
+  expect_bad("render '" + write("c.json", head + R"({"texture": "bad.jpg"}}]})").string() + "'", "damaged JPEG");
+  // An OBJ whose MTL names a damaged image: the same error, for a bare model and its thumbnail.
+  write("m.mtl", "newmtl a\nKd 1 1 1\nmap_Kd bad.png\n");
+  const fs::path obj = write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
+  expect_bad("render '" + obj.string() + "'", (dir / "bad.png").string() + ": damaged PNG");
+  const Result r = run("thumbnail '" + obj.string() + "' '" + (dir / "t.png").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "t.png"));
+  // A textured scene renders.
+  fs::copy_file(std::string(GLINT_SOURCE_DIR) + "/tests/conformance/textures/checker.png", dir / "c.png");
+  const Result ok = run("render '" + write("d.json", head + R"({"texture": "c.png"}}]})").string() + "' -o '" +
+                        (dir / "d.png").string() + "'");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
 TEST_F(Cli, BenchPrintsMsPerFrameLast) {
   const Result r = run("bench --frames 2 --width 64 --height 48");
   ASSERT_EQ(r.code, 0) << r.err;

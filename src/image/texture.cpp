@@ -119,6 +119,7 @@ Image decode_jpeg(std::span<const std::uint8_t> bytes, const std::string& name, 
   int w = 0, h = 0, subsampling = 0, colorspace = 0;
   if (tjDecompressHeader3(handle.h, data, size, &w, &h, &subsampling, &colorspace) != 0)
     throw InputError(name, std::string("damaged JPEG: ") + tjGetErrorStr2(handle.h));
+  if (w <= 0 || h <= 0) throw InputError(name, "damaged JPEG: no image size in its header");
   check_size(name, static_cast<std::size_t>(std::max(w, 0)), static_cast<std::size_t>(std::max(h, 0)), max_pixels);
   Image image;
   image.width = w, image.height = h;
