@@ -235,8 +235,9 @@ class Pipeline {
   // same; attribute_a = p_a / q.
   struct TileTriangle {
     const Triangle* tri;
-    std::uint32_t face;  // flat shading: the source triangle
-    std::uint32_t key;   // phong: the material, object << 1 | back side
+    std::uint32_t face;                // flat shading: the source triangle
+    std::uint32_t key;                 // phong: the material, object << 1 | back side
+    const Texture* texture = nullptr;  // its side's texture, or null
   };
   static constexpr int plane_x0 = 0, plane_y0 = 1, plane_q = 2, plane_p = 5;
 
@@ -304,11 +305,13 @@ class Pipeline {
       float lod = 0.0f;
     } entries[4];
   };
-  // The texel of a triangle (its planes) at pixel (i, j), 0..1: the level of
-  // detail from the texture coordinates across the pixel's 2 x 2 quad, as
-  // llvmpipe computes it for each quad of its framebuffer (rows from the
-  // image's top), then GL_LINEAR_MIPMAP_LINEAR with GL_REPEAT.
-  void texel(const Texture& texture, const float* planes, int i, int j, float out[3], LodCache& lods) const;
+  // The texel of a triangle (its planes) at pixel (i, j), whose texture
+  // coordinates are (s, t), 0..1: the level of detail from the texture
+  // coordinates across the pixel's 2 x 2 quad, as llvmpipe computes it for
+  // each quad of its framebuffer (rows from the image's top), then
+  // GL_LINEAR_MIPMAP_LINEAR with GL_REPEAT.
+  void texel(const Texture& texture, const float* planes, int i, int j, float s, float t, float out[3],
+             LodCache& lods) const;
   // GL_MODULATE: the primary color times the texel, then the secondary added
   // (separate specular) or, unclamped and without separate specular, the
   // sum of both times the texel.

@@ -69,7 +69,10 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
 
 // A drawn triangle as the tile keeps it (its planes apart).
 void Pipeline::add_triangle(const Triangle& t, TileScratch& s) const {
-  s.triangles.push_back({&t, t.source(), (t.source() << 1) | (scene_.light_model.two_sided && !t.front() ? 1u : 0u)});
+  const bool back = scene_.light_model.two_sided && !t.front();
+  const Texture* texture =
+      textured_ ? texture_of(shading_ == Shading::flat ? w_.face_slots[t.source()] : t.source(), back) : nullptr;
+  s.triangles.push_back({&t, t.source(), (t.source() << 1) | (back ? 1u : 0u), texture});
 }
 
 // A drawn triangle's interpolation planes, for the deferred pass: q = 1/w

@@ -53,15 +53,16 @@ const Texture* Pipeline::texture_of(std::uint32_t slot, bool back) const {
   return scene_.objects[at.object].material_of(at.run, back).texture.get();
 }
 
-void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, float out[3], LodCache& lods) const {
+void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, float s, float t, float out[3],
+                     LodCache& lods) const {
   const float* q = planes + plane_q;
   const float* ps = planes + plane_p + 3 * layout_.tex;
   const float* pt = ps + 3;
-  const auto at = [&](int x, int y, float& s, float& t) {
+  const auto at = [&](int x, int y, float& s_at, float& t_at) {
     const float di = float(x) - planes[plane_x0], dj = float(y) - planes[plane_y0];
     const float inv = 1.0f / (q[0] + q[1] * di + q[2] * dj);
-    s = (ps[0] + ps[1] * di + ps[2] * dj) * inv;
-    t = (pt[0] + pt[1] * di + pt[2] * dj) * inv;
+    s_at = (ps[0] + ps[1] * di + ps[2] * dj) * inv;
+    t_at = (pt[0] + pt[1] * di + pt[2] * dj) * inv;
   };
   // The quad's upper left, upper right and lower left pixels (j counts up from the bottom row).
   const int row = height_ - 1 - j;
@@ -76,8 +77,6 @@ void Pipeline::texel(const Texture& texture, const float* planes, int i, int j, 
     e = {qx, qy, planes, texture_lod(texture, s1 - s0, t1 - t0, s2 - s0, t2 - t0)};
   }
   const float lod = e.lod;
-  float s, t;
-  at(i, j, s, t);
   std::uint8_t rgb[3];
   sample_texture(texture, s, t, lod, rgb);
   for (int c = 0; c < 3; ++c) out[c] = float(rgb[c]) * (1.0f / 255.0f);
@@ -91,23 +90,30 @@ void Pipeline::modulate(const float primary[3], const float secondary[3], const 
 
 void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3],
                               LodCache& lods) const {
-  const bool back = scene_.light_model.two_sided && !t.tri->front();
-  const std::uint32_t slot = shading_ == Shading::flat ? w_.face_slots[t.face] : t.tri->source();
-  const Texture* texture = texture_of(slot, back);
-  if (!texture) {
+  if (!t.texture) {
     triangle_color(t, planes, i, j, c);
     return;
   }
+  const bool back = scene_.light_model.two_sided && !t.tri->front();
+  // Each attribute as plane_color interpolates it, with one division.
+  const float di = float(i) - planes[plane_x0], dj = float(j) - planes[plane_y0];
+  const float* q = planes + plane_q;
+  const float inv = 1.0f / (q[0] + q[1] * di + q[2] * dj);
+  const auto attribute = [&](int a) {
+    const float* pa = planes + plane_p + 3 * a;
+    return (pa[0] + pa[1] * di + pa[2] * dj) * inv;
+  };
   float primary[3], secondary[3] = {0.0f, 0.0f, 0.0f}, tex[3];
   if (shading_ == Shading::flat) {
     const float* f = &w_.face_colors[t.face * face_stride_ + (back ? face_stride_ / 2 : 0)];
     for (int k = 0; k < 3; ++k) primary[k] = f[k], secondary[k] = f[3 + k];
   } else {
     const int offset = back ? layout_.back : 0;
-    plane_color(planes, offset, false, i, j, primary);
-    if (layout_.secondary) plane_color(planes, offset + 3, false, i, j, secondary);
+    for (int k = 0; k < 3; ++k) primary[k] = attribute(offset + k);
+    if (layout_.secondary)
+      for (int k = 0; k < 3; ++k) secondary[k] = attribute(offset + 3 + k);
   }
-  texel(*texture, planes, i, j, tex, lods);
+  texel(*t.texture, planes, i, j, attribute(layout_.tex), attribute(layout_.tex + 1), tex, lods);
   modulate(primary, secondary, tex, c);
 }
 
@@ -247,12 +253,12 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
       const float* pa = planes + plane_p + 3 * a;
       soa[a * n_max + q] = (pa[0] + pa[1] * di + pa[2] * dj) * inv;
     }
-    if (textured_)
-      if (const Texture* texture = texture_of(t.key >> 1, t.key & 1u)) {
-        float tex[3];
-        texel(*texture, planes, tx0 + i, ty0 + j, tex, lods);
-        for (int c = 0; c < 3; ++c) soa[(static_cast<std::size_t>(layout_.count) + 6 + c) * n_max + q] = tex[c];
-      }
+    if (t.texture) {
+      float tex[3];
+      const std::size_t st = static_cast<std::size_t>(layout_.tex) * n_max + q;
+      texel(*t.texture, planes, tx0 + i, ty0 + j, soa[st], soa[st + n_max], tex, lods);
+      for (int c = 0; c < 3; ++c) soa[(static_cast<std::size_t>(layout_.count) + 6 + c) * n_max + q] = tex[c];
+    }
     batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
   });
   const bool sep = scene_.light_model.separate_specular || unclamped_;
