@@ -197,6 +197,94 @@ TEST(Kernels, RasterizerDepthsAreTheSameOnEveryTargetOfAKind) {
   hwy::SetSupportedTargetsForTest(0);
 }
 
+// Multisampling in one pass draws each sample as a pass over the window
+// moved by the sample's shift would: the same depths, the same triangle at
+// every sample, the same gouraud colors, on every target. Triangles of every
+// size the kernel draws (by samples, by stamps) and one it leaves to the
+// caller, overlapping at close depths.
+TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> pos(0.0f, 60.0f), size(0.3f, 24.0f), depth(0.4f, 0.41f), color(0.0f, 1.0f);
+  std::vector<std::array<float, 4>> vertices;
+  std::vector<BinnedTriangle> triangles;
+  std::vector<float> varyings;
+  for (std::uint32_t t = 0; t < 300; ++t) {
+    const float x = pos(rng), y = pos(rng), s = t % 4 == 0 ? 1.0f : size(rng);
+    const auto snap = [](float v) { return std::round(v * 256.0f) / 256.0f; };
+    vertices.push_back({snap(64 + x), snap(128 + y), depth(rng), 1.0f});
+    vertices.push_back({snap(64 + x + s), snap(128 + y + 0.37f * s), depth(rng), 0.5f});
+    vertices.push_back({snap(64 + x + 0.21f * s), snap(128 + y + s), depth(rng), 0.25f});
+    triangles.push_back({{3 * t, 3 * t + 1, 3 * t + 2}, 1});
+    if (t == 150) triangles.push_back({{0, 3 * t + 1, 3 * t + 2}, 1});  // vertices far apart: maybe too large
+  }
+  for (std::size_t v = 0; v < 3 * vertices.size(); ++v) varyings.push_back(color(rng));
+  const auto n = static_cast<std::uint32_t>(vertices.size());
+  const std::int32_t shift_x[4] = {32, -96, 96, -32}, shift_y[4] = {96, 32, -32, -96};
+  for (const bool gouraud : {false, true}) {
+    for_each_target([&] {
+      RasterColors colors;
+      colors.varyings = varyings.data();
+      colors.stride = 3;
+      // One pass a sample, over the moved window: what each sample's pixel holds.
+      TestTile passes[4];
+      std::vector<std::vector<RasterDrawn>> pass_drawn(4);
+      for (int k = 0; k < 4; ++k) {
+        auto moved = vertices;
+        for (auto& v : moved) v[0] += float(shift_x[k]) / 256.0f, v[1] += float(shift_y[k]) / 256.0f;
+        const auto screen = screen_of(moved);
+        RasterColors pass_colors = colors;
+        pass_colors.shift_x = float(shift_x[k]) / 256.0f, pass_colors.shift_y = float(shift_y[k]) / 256.0f;
+        const RasterInput in{triangles.data(), screen.data(), n, n, 64, 128, 64, 64, gouraud ? &pass_colors : nullptr};
+        std::vector<RasterDrawn> drawn(triangles.size());
+        std::size_t count = 0, total = 0;
+        for (std::size_t at = 0; at < triangles.size();) {
+          const std::size_t stop = rasterize_triangles(in, passes[k].target(), at, triangles.size(),
+                                                       static_cast<std::uint32_t>(total), drawn.data() + total, count);
+          total += count;
+          at = stop + 1;  // a triangle left to the caller is skipped here and below alike
+        }
+        drawn.resize(total);
+        pass_drawn[k] = drawn;
+      }
+      // All samples at once.
+      TestTile at_once[4];
+      RasterSamples samples;
+      samples.count = 4;
+      for (int k = 0; k < 4; ++k) {
+        samples.targets[k] = at_once[k].target();
+        samples.shift_x[k] = shift_x[k], samples.shift_y[k] = shift_y[k];
+        samples.colors[k] = colors;
+        samples.colors[k].shift_x = float(shift_x[k]) / 256.0f, samples.colors[k].shift_y = float(shift_y[k]) / 256.0f;
+      }
+      const auto screen = screen_of(vertices);
+      const RasterInput in{triangles.data(), screen.data(), n, n, 64, 128, 64, 64, gouraud ? &colors : nullptr};
+      std::vector<RasterDrawn> drawn(triangles.size());
+      std::size_t count = 0, total = 0;
+      for (std::size_t at = 0; at < triangles.size();) {
+        const std::size_t stop = rasterize_triangles(in, samples, at, triangles.size(),
+                                                     static_cast<std::uint32_t>(total), drawn.data() + total, count);
+        total += count;
+        at = stop + 1;
+      }
+      std::size_t covered = 0;
+      for (int k = 0; k < 4; ++k)
+        for (int p = 0; p < 64 * 64; ++p) {
+          ASSERT_EQ(at_once[k].depth[p], passes[k].depth[p]) << "sample " << k << " pixel " << p;
+          if (passes[k].depth[p] == 0xFFFFFFu) continue;
+          ++covered;
+          if (gouraud)
+            ASSERT_EQ(at_once[k].ids[p], passes[k].ids[p]) << "sample " << k << " pixel " << p;
+          else
+            ASSERT_EQ(drawn[at_once[k].ids[p]].index, pass_drawn[k][passes[k].ids[p]].index)
+                << "sample " << k << " pixel " << p;
+        }
+      EXPECT_GT(covered, 4u * 2000u);
+      for (int k = 0; k < 4; ++k)
+        for (int b = 0; b < 256; ++b) ASSERT_EQ(at_once[k].block_max[b], passes[k].block_max[b]);
+    });
+  }
+}
+
 TEST(Kernels, RasterizerColorsArePerspectiveCorrect) {
   // Gouraud colors written by the rasterizer: at each pixel,
   // c = sum(lambda_k c_k / w_k) / sum(lambda_k / w_k), lambda by screen position.

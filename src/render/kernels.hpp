@@ -121,6 +121,9 @@ struct RasterInput {
   // reads them: vertex 0 in pixel units, then q = 1/w and each varying / w
   // as value, d/di, d/dj over pixel indices relative to vertex 0. Or null.
   float* planes = nullptr;
+  // Multisampling: the window moved by (shift_x, shift_y), in 1/256 pixel,
+  // so that a sample lands on the pixel grid.
+  std::int32_t shift_x = 0, shift_y = 0;
 };
 
 // A tile's buffers, 64 x 64 pixels in tile_index order, each aligned to 64 bytes.
@@ -162,6 +165,23 @@ inline void triangle_planes(const RasterDrawn& d, const float oow[3], const floa
 // than 32 bits) and returns its index, or end: the caller draws that one and
 // calls again from the next.
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
+
+// Multisampling: the samples of a pixel, each a target of its own and the
+// window's move that lands it on the pixel grid (in 1/256 pixel).
+struct RasterSamples {
+  int count = 1;
+  RasterTarget targets[4];
+  std::int32_t shift_x[4] = {}, shift_y[4] = {};
+  // Gouraud: the colors of each sample's pass (RasterColors::shift set).
+  RasterColors colors[4];
+};
+
+// rasterize_triangles into each sample's target at once: every sample of a
+// triangle from one fetch of its vertices, as rasterize_triangles with the
+// sample's shift would draw it. A triangle gets one id when it draws in any
+// sample; its planes and its entry in drawn are those of sample 0's window.
+std::size_t rasterize_triangles(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
 
 // A pixel's output byte: round(clamp(c, 0, 1) * 255), NaN giving 0.
@@ -307,6 +327,10 @@ struct SetupInput {
   // The binned record's info for triangle t: (first_info + t info_step) | front.
   std::uint32_t first_info, info_step;
   int tiles_x;  // tiles of raster_tile_size pixels a row
+  // Multisampling: each box grown by this much (1/256 pixel) on every side,
+  // so that it holds every sample's pass; no triangle is then culled for
+  // covering no pixel center.
+  std::int32_t margin = 0;
 };
 
 // What setup keeps of n triangles, in order: room for n + 16 of each.

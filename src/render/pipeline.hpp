@@ -250,6 +250,16 @@ class Pipeline {
     std::vector<std::uint32_t> packed;  // the lit pixels' bytes
   };
 
+  static constexpr int max_samples = 4;
+  // Multisampling in one pass: one sample's buffers of a tile, and the
+  // colors its shading layer wrote.
+  struct SampleBuffers {
+    alignas(64) std::uint32_t depth[tile_size * tile_size];
+    alignas(64) std::uint32_t ids[tile_size * tile_size];
+    std::uint32_t block_max[tile_size * tile_size / 16];
+    std::uint8_t colors[tile_size * tile_size * 3];  // rows of tile_size pixels, from the tile's first
+  };
+
   struct TileScratch {
     alignas(64) std::uint32_t depth[tile_size * tile_size];  // 4 x 4 blocks, see tile_index
     alignas(64) std::uint32_t ids[tile_size * tile_size];
@@ -261,6 +271,11 @@ class Pipeline {
     std::vector<std::int32_t> pixels;  // phong: the covered pixels, as interpolate_tile lists them
     std::vector<float> interpolated;   // phong, several materials: their varyings, 6 planes
     bool drew = false;                 // a pixel passed the depth test
+    std::unique_ptr<SampleBuffers[]> samples;  // multisampling in one pass: 4, made on first use
+    // Multisampling: the pixels (tile_index) that layers past the first
+    // shade, and for each the layers, bit k for sample k.
+    std::uint16_t edges[tile_size * tile_size];
+    std::uint8_t edge_layers[tile_size * tile_size];
   };
 
   void tile_stage(Image& image, RenderTimings* timings);
@@ -282,7 +297,9 @@ class Pipeline {
 
   // One triangle too large for the rasterizer kernel (or any, where the
   // kernel cannot address the vertices), in 64-bit edge functions.
-  void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s) const;
+  // Multisampling in one pass: into each sample's target.
+  void rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s,
+                 const RasterSamples& samples) const;
 
   // A pixel's gouraud or flat color, RGB bytes in the low 24 bits.
   std::uint32_t packed_color(const TileTriangle& t, const float* planes, int i, int j) const;
@@ -320,7 +337,13 @@ class Pipeline {
   // textured where its material has a texture.
   void textured_color(const TileTriangle& t, const float* planes, int i, int j, float c[3], LodCache& lods) const;
 
-  void shade_tile(int tile, TileScratch& s, Image& image) const;
+  // Shades the tile into rows of 3-byte pixels: pixel (i, j) of the tile at
+  // first + j row + 3 i.
+  void shade_tile(int tile, TileScratch& s, std::uint8_t* first, std::ptrdiff_t row) const;
+  // Multisampling in one pass: the tile's samples shaded (each pixel once for
+  // each distinct triangle its samples hold, at the pixel center) and
+  // resolved into the image: each pixel the mean of its samples' bytes.
+  void resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) const;
 
   // Writes the tile to the image from the packed colors in s.ids, the
   // background where no triangle drew.
@@ -356,6 +379,15 @@ class Pipeline {
   // The window's move for the current sample, in 1/256 pixel: added to every
   // snapped vertex, taken off the planes the deferred pass interpolates.
   std::int32_t shift_x_ = 0, shift_y_ = 0;
+  // Multisampling in one pass (without a float image): the samples each tile
+  // rasterizes at once (1: none), each with the window's move that lands it on
+  // the pixel grid; setup's boxes grown to hold them all.
+  int tile_samples_ = 1;
+  std::int32_t sample_shift_x_[4] = {}, sample_shift_y_[4] = {};
+  std::int32_t setup_margin_ = 0;
+  // The move the tile's planes are taken back by: the pass's, or sample 0's.
+  std::int32_t plane_shift_x() const noexcept { return tile_samples_ > 1 ? sample_shift_x_[0] : shift_x_; }
+  std::int32_t plane_shift_y() const noexcept { return tile_samples_ > 1 ? sample_shift_y_[0] : shift_y_; }
   std::vector<Light> lights_;
   const std::atomic<bool>* cancel_;
   KernelLights kernel_lights_;

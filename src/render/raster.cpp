@@ -3,6 +3,7 @@
 #include "render/pipeline.hpp"
 
 #include <algorithm>
+#include <optional>
 
 namespace glint::pipeline {
 
@@ -13,15 +14,32 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
   if (std::all_of(w_.chunks.begin(), w_.chunks.end(),
                   [&](const Chunk& c) { return c.bins[static_cast<std::size_t>(tile)].empty(); }))
     return false;  // nothing binned here: no buffers to clear
-  std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
-  std::fill(std::begin(s.block_max), std::end(s.block_max), cleared_depth);
+  // The targets: the tile's buffers, or with multisampling in one pass each sample's.
+  RasterSamples samples;
+  samples.count = tile_samples_;
+  if (tile_samples_ == 1) {
+    samples.targets[0] = {s.depth, s.ids, s.block_max};
+  } else {
+    if (!s.samples) s.samples = std::make_unique<SampleBuffers[]>(max_samples);
+    for (int k = 0; k < tile_samples_; ++k) {
+      SampleBuffers& b = s.samples[static_cast<std::size_t>(k)];
+      samples.targets[k] = {b.depth, b.ids, b.block_max};
+      samples.shift_x[k] = sample_shift_x_[k], samples.shift_y[k] = sample_shift_y_[k];
+      samples.colors[k] = raster_colors_;
+      samples.colors[k].shift_x = float(sample_shift_x_[k]) / subpixel_one;
+      samples.colors[k].shift_y = float(sample_shift_y_[k]) / subpixel_one;
+    }
+  }
+  for (int k = 0; k < samples.count; ++k) {
+    std::fill_n(samples.targets[k].depth, tile_size * tile_size, cleared_depth);
+    std::fill_n(samples.targets[k].block_max, tile_size * tile_size / 16, cleared_depth);
+  }
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
-  const RasterTarget target{s.depth, s.ids, s.block_max};
   for (const Chunk& chunk : w_.chunks) {
     const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
     if (!batched_raster_) {
-      for (const Triangle& t : bin) rasterize(chunk, t, tx0, ty0, tx1, ty1, s);
+      for (const Triangle& t : bin) rasterize(chunk, t, tx0, ty0, tx1, ty1, s, samples);
       continue;
     }
     RasterInput in{bin.data(),
@@ -44,20 +62,22 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
     for (std::size_t k = 0; k < bin.size();) {
       if (!colors_in_raster_) in.planes = s.planes.data();  // the kernel writes the drawing triangles' planes
       std::size_t count = 0;
-      const std::size_t stop =
-          rasterize_triangles(in, target, k, bin.size(), static_cast<std::uint32_t>(s.triangles.size()), drawn, count);
+      const auto first_id = static_cast<std::uint32_t>(s.triangles.size());
+      const std::size_t stop = samples.count == 1
+                                   ? rasterize_triangles(in, samples.targets[0], k, bin.size(), first_id, drawn, count)
+                                   : rasterize_triangles(in, samples, k, bin.size(), first_id, drawn, count);
       s.drew |= count > 0;
       if (!colors_in_raster_)
         for (std::size_t d = 0; d < count; ++d) add_triangle(bin[drawn[d].index], s);
       if (stop == bin.size()) break;
-      rasterize(chunk, bin[stop], tx0, ty0, tx1, ty1, s);  // too large for the kernel
+      rasterize(chunk, bin[stop], tx0, ty0, tx1, ty1, s, samples);  // too large for the kernel
       k = stop + 1;
     }
   }
-  if ((shift_x_ | shift_y_) != 0) {
-    // A sample's pass: the planes' vertex 0 back where it is, so that the
+  if ((plane_shift_x() | plane_shift_y()) != 0) {
+    // A sample's window: the planes' vertex 0 back where it is, so that the
     // deferred pass interpolates at the pixel centers.
-    const float dx = float(shift_x_) / subpixel_one, dy = float(shift_y_) / subpixel_one;
+    const float dx = float(plane_shift_x()) / subpixel_one, dy = float(plane_shift_y()) / subpixel_one;
     for (std::size_t t = 0; t < s.triangles.size(); ++t) {
       float* planes = s.planes.data() + t * plane_stride_;
       planes[plane_x0] -= dx;
@@ -90,60 +110,76 @@ void Pipeline::add_planes(const Chunk& chunk, const Triangle& t, const RasterDra
 }
 
 // One triangle too large for the rasterizer kernel (or any, where the
-// kernel cannot address the vertices), in 64-bit edge functions.
-void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1,
-                         TileScratch& s) const {
+// kernel cannot address the vertices), in 64-bit edge functions, into each
+// sample's target.
+void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0, int tx1, int ty1, TileScratch& s,
+                         const RasterSamples& samples) const {
   const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
-  const std::int64_t X[3] = {s0.x, s1.x, s2.x};
-  const std::int64_t Y[3] = {s0.y, s1.y, s2.y};
-  const std::int64_t i0 = std::max<std::int64_t>(ceil_pixel(std::min({X[0], X[1], X[2]})), tx0);
-  const std::int64_t i1 = std::min<std::int64_t>(floor_pixel(std::max({X[0], X[1], X[2]})), tx1);
-  const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
-  const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
-  if (i0 > i1 || j0 > j1) return;
-  // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
-  // smallest vertex depth (less a margin for rounding), so where every block
-  // is already nearer than that, nothing can pass GL_LESS.
   const float z[3] = {s0.z, s1.z, s2.z};
-  const float zlow = std::min({z[0], z[1], z[2]});
-  const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
-  LargeTriangle large;
-  large.zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * depth_scale - 2.0f));
-  bool open = false;
-  for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2 && !open; ++by)
-    for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx)
-      if (s.block_max[by * (tile_size / 4) + bx] > large.zmin) {
-        open = true;
-        break;
-      }
-  if (!open) return;
+  // The planes come from sample 0's window, as the kernel's do.
+  std::optional<std::uint32_t> local;
+  bool any = false;
+  for (int k = 0; k < samples.count; ++k) {
+    const std::int64_t dx = samples.shift_x[k], dy = samples.shift_y[k];
+    const std::int64_t X[3] = {s0.x + dx, s1.x + dx, s2.x + dx};
+    const std::int64_t Y[3] = {s0.y + dy, s1.y + dy, s2.y + dy};
+    const std::int64_t i0 = std::max<std::int64_t>(ceil_pixel(std::min({X[0], X[1], X[2]})), tx0);
+    const std::int64_t i1 = std::min<std::int64_t>(floor_pixel(std::max({X[0], X[1], X[2]})), tx1);
+    const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
+    const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
+    if (i0 > i1 || j0 > j1) continue;
+    const RasterTarget& target = samples.targets[k];
+    // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
+    // smallest vertex depth (less a margin for rounding), so where every block
+    // is already nearer than that, nothing can pass GL_LESS.
+    const float zlow = std::min({z[0], z[1], z[2]});
+    const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
+    LargeTriangle large;
+    large.zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * depth_scale - 2.0f));
+    bool open = false;
+    for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2 && !open; ++by)
+      for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx)
+        if (target.block_max[by * (tile_size / 4) + bx] > large.zmin) {
+          open = true;
+          break;
+        }
+    if (!open) continue;
 
-  RasterDrawn d;
-  set_up_large(X, Y, z, large, d);
-  large.tx0 = tx0, large.ty0 = ty0;
-  large.i0 = int(i0), large.i1 = int(i1), large.j0 = int(j0), large.j1 = int(j1);
-  // Colors written here (gouraud, flat) come from the same planes as the deferred pass's.
-  add_planes(chunk, t, d, s);
-  const auto local = static_cast<std::uint32_t>(s.triangles.size() - 1);
-  const TileTriangle& tt = s.triangles.back();
-  if (colors_in_raster_ &&
-      (shift_x_ | shift_y_) != 0) {  // colors at the pixel centers (the ids' planes are moved later)
-    float* planes = s.planes.data() + local * plane_stride_;
-    planes[plane_x0] -= float(shift_x_) / subpixel_one;
-    planes[plane_y0] -= float(shift_y_) / subpixel_one;
+    RasterDrawn d;
+    set_up_large(X, Y, z, large, d);
+    large.tx0 = tx0, large.ty0 = ty0;
+    large.i0 = int(i0), large.i1 = int(i1), large.j0 = int(j0), large.j1 = int(j1);
+    if (!local) {
+      RasterDrawn d0 = d;
+      if (k > 0) {
+        const std::int64_t X0[3] = {s0.x + samples.shift_x[0], s1.x + samples.shift_x[0], s2.x + samples.shift_x[0]};
+        const std::int64_t Y0[3] = {s0.y + samples.shift_y[0], s1.y + samples.shift_y[0], s2.y + samples.shift_y[0]};
+        LargeTriangle unused;
+        set_up_large(X0, Y0, z, unused, d0);
+      }
+      // Colors written here (gouraud, flat) come from the same planes as the deferred pass's.
+      add_planes(chunk, t, d0, s);
+      local = static_cast<std::uint32_t>(s.triangles.size() - 1);
+      if (colors_in_raster_ && (plane_shift_x() | plane_shift_y()) != 0) {
+        // Colors at the pixel centers (the ids' planes are moved later).
+        float* planes = s.planes.data() + *local * plane_stride_;
+        planes[plane_x0] -= float(plane_shift_x()) / subpixel_one;
+        planes[plane_y0] -= float(plane_shift_y()) / subpixel_one;
+      }
+    }
+    const TileTriangle& tt = s.triangles[*local];
+    large.value = *local;
+    if (shading_ == Shading::flat && colors_in_raster_) {
+      large.value = packed_color(tt, planes_of(s, *local), 0, 0);
+    } else if (colors_in_raster_) {
+      large.planes = planes_of(s, *local);
+      large.offset = scene_.light_model.two_sided && !t.front() ? layout_.back : 0;
+      large.secondary = layout_.secondary;
+    }
+    any |= rasterize_large(large, target);
   }
-  large.value = local;
-  if (shading_ == Shading::flat && colors_in_raster_) {
-    large.value = packed_color(tt, planes_of(s, local), 0, 0);
-  } else if (colors_in_raster_) {
-    large.planes = planes_of(s, local);
-    large.offset = scene_.light_model.two_sided && !t.front() ? layout_.back : 0;
-    large.secondary = layout_.secondary;
-  }
-  const RasterTarget target{s.depth, s.ids, s.block_max};
-  const bool any = rasterize_large(large, target);
   s.drew |= any;
-  if (!any || colors_in_raster_) s.triangles.pop_back();
+  if (local && (!any || colors_in_raster_)) s.triangles.pop_back();
 }
 
 // A pixel's gouraud or flat color, RGB bytes in the low 24 bits.

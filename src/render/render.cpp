@@ -105,7 +105,19 @@ void Pipeline::run(Image& image, RenderTimings* timings, FloatImage* floats) {
   if (!w_.arena || w_.arena->threads() != threads_) w_.arena = std::make_unique<Arena>(threads_);
   if (timings) *timings = {};
   w_.arena->execute([&] {
-    if (samples_ > 1) return run_samples(image, timings, floats);
+    // A float image takes the samples in passes; otherwise each tile takes
+    // them at once.
+    if (samples_ > 1 && floats) return run_samples(image, timings, floats);
+    if (samples_ > 1) {
+      tile_samples_ = samples_;
+      for (int k = 0; k < samples_; ++k) {
+        // Sample k at (sx, sy) from the pixel's corner is at (sx - 0.5, sy - 0.5)
+        // from its center: the window moves the other way.
+        sample_shift_x_[k] = static_cast<std::int32_t>((0.5f - sample_positions[k][0]) * subpixel_one);
+        sample_shift_y_[k] = static_cast<std::int32_t>((0.5f - sample_positions[k][1]) * subpixel_one);
+        setup_margin_ = std::max({setup_margin_, std::abs(sample_shift_x_[k]), std::abs(sample_shift_y_[k])});
+      }
+    }
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     vertex_stage();
@@ -259,11 +271,17 @@ void Pipeline::tile_stage(Image& image, RenderTimings* timings) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool drawn = rasterize_tile(tile, scratch);
     const auto t1 = std::chrono::steady_clock::now();
-    if (drawn)
-      shade_tile(tile, scratch, image);
-    else
-      fill_background(tile, image);
-    if (!image.alpha.empty()) write_alpha(tile, drawn ? scratch.depth : nullptr, bg_alpha, image);
+    if (tile_samples_ > 1) {
+      resolve_tile(tile, scratch, drawn, image);
+    } else {
+      if (drawn) {
+        const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+        shade_tile(tile, scratch, image.pixel(tx0, height_ - 1 - ty0), -3 * std::ptrdiff_t{width_});
+      } else {
+        fill_background(tile, image);
+      }
+      if (!image.alpha.empty()) write_alpha(tile, drawn ? scratch.depth : nullptr, bg_alpha, image);
+    }
     if (timed) {
       const auto t2 = std::chrono::steady_clock::now();
       raster_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();

@@ -139,7 +139,8 @@ bool Pipeline::setup_run(Chunk& chunk, std::uint32_t object, std::uint32_t slot,
                         height_,
                         static_cast<std::uint32_t>(flat ? f : slot) << 1,
                         flat ? 2u : 0u,
-                        tiles_x_};
+                        tiles_x_,
+                        setup_margin_};
     const std::size_t kept = setup_triangles(in, n, out);
     if (past != no_face) {  // the kernel stopped at an index past the mesh's vertices
       note_bad_face(f + past);
@@ -258,12 +259,15 @@ void Pipeline::setup(Chunk& chunk, std::uint32_t i0, std::uint32_t i1, std::uint
   const std::int64_t area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
   if (area == 0) return;  // degenerate after snapping: draws nothing, as in GL
   // Cull what covers no sample inside the viewport.
-  const std::int64_t i_lo = std::max<std::int64_t>(ceil_pixel(std::min({x0, x1, x2})), 0);
-  const std::int64_t i_hi = std::min<std::int64_t>(floor_pixel(std::max({x0, x1, x2})), width_ - 1);
-  const std::int64_t j_lo = std::max<std::int64_t>(ceil_pixel(std::min({y0, y1, y2})), 0);
-  const std::int64_t j_hi = std::min<std::int64_t>(floor_pixel(std::max({y0, y1, y2})), height_ - 1);
+  // (Multisampling: the box grown by the margin, to hold every sample's pass.)
+  const std::int64_t m = setup_margin_;
+  const std::int64_t i_lo = std::max<std::int64_t>(ceil_pixel(std::min({x0, x1, x2}) - m), 0);
+  const std::int64_t i_hi = std::min<std::int64_t>(floor_pixel(std::max({x0, x1, x2}) + m), width_ - 1);
+  const std::int64_t j_lo = std::max<std::int64_t>(ceil_pixel(std::min({y0, y1, y2}) - m), 0);
+  const std::int64_t j_hi = std::min<std::int64_t>(floor_pixel(std::max({y0, y1, y2}) + m), height_ - 1);
   if (i_lo > i_hi || j_lo > j_hi) return;
-  if (i_hi - i_lo <= 1 && j_hi - j_lo <= 1 && !covers_a_sample(x0, y0, x1, y1, x2, y2, area, i_lo, i_hi, j_lo, j_hi))
+  if (m == 0 && i_hi - i_lo <= 1 && j_hi - j_lo <= 1 &&
+      !covers_a_sample(x0, y0, x1, y1, x2, y2, area, i_lo, i_hi, j_lo, j_hi))
     return;  // a tiny triangle between the samples draws nothing
   const float z0 = s0.z, z1 = s1.z, z2 = s2.z;
   if (!(z0 == z0 && z1 == z1 && z2 == z2)) return;  // NaN depth: nothing GL could draw

@@ -23,11 +23,11 @@ void Pipeline::fill_background(int tile, Image& image) const {
   for (int j = 0; j < h; ++j) std::memcpy(image.pixel(tx0, height_ - 1 - (ty0 + j)), row, 3 * std::size_t(w));
 }
 
-void Pipeline::shade_tile(int tile, TileScratch& s, Image& image) const {
+void Pipeline::shade_tile(int tile, TileScratch& s, std::uint8_t* first, std::ptrdiff_t row) const {
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
-  auto out_pixel = [&](int i, int j) { return image.pixel(tx0 + i, height_ - 1 - (ty0 + j)); };
+  auto out_pixel = [first, row](int i, int j) { return first + j * row + 3 * i; };
 
   if (shading_ == Shading::phong) {
     shade_tile_phong(s, tx0, ty0, w, h, out_pixel, bg);
@@ -115,6 +115,103 @@ void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i,
   }
   texel(*t.texture, planes, i, j, attribute(layout_.tex), attribute(layout_.tex + 1), tex, lods);
   modulate(primary, secondary, tex, c);
+}
+
+void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) const {
+  const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+  const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+  const std::uint8_t bg_alpha = to_byte(scene_.background.a);
+  if (!drawn) {
+    fill_background(tile, image);
+    if (!image.alpha.empty()) write_alpha(tile, nullptr, bg_alpha, image);
+    return;
+  }
+  constexpr int pixels = tile_size * tile_size;
+  constexpr std::ptrdiff_t row = tile_size * 3;
+  const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
+  const SampleBuffers* b = s.samples.get();
+  static_assert(max_samples == 4);
+  // Pixels whose 4 samples hold one triangle (most, inside surfaces): sample
+  // 0's color is theirs.
+  alignas(64) std::uint8_t whole[pixels];
+  for (int p = 0; p < pixels; ++p)
+    whole[p] = (b[0].depth[p] < cleared_depth) & (b[1].depth[p] < cleared_depth) & (b[2].depth[p] < cleared_depth) &
+               (b[3].depth[p] < cleared_depth) & (b[0].ids[p] == b[1].ids[p]) & (b[0].ids[p] == b[2].ids[p]) &
+               (b[0].ids[p] == b[3].ids[p]);
+  // Elsewhere sample k takes its color from the first sample j <= k that
+  // holds the same triangle: layer j shades the pixels where it is that first.
+  const auto first_alike = [&](int k, int p) {
+    int j = 0;
+    while (j < k && !(b[j].depth[p] < cleared_depth && b[j].ids[p] == b[k].ids[p])) ++j;
+    return j;
+  };
+  if (!colors_in_raster_) {
+    // Layer 0 shades sample 0 throughout; layer k > 0 the other pixels whose
+    // sample k holds a triangle no earlier sample holds.
+    std::uint16_t* edges = s.edges;
+    int edge_count = 0;
+    unsigned layers = 0;
+    for (int p = 0; p < pixels; ++p) {
+      if (whole[p]) continue;
+      std::uint8_t bits = 0;
+      for (int k = 1; k < max_samples; ++k)
+        if (b[k].depth[p] < cleared_depth && first_alike(k, p) == k) bits |= static_cast<std::uint8_t>(1u << k);
+      if (!bits) continue;
+      edges[edge_count] = static_cast<std::uint16_t>(p);
+      s.edge_layers[edge_count++] = bits;
+      layers |= bits;
+    }
+    std::memcpy(s.depth, b[0].depth, sizeof s.depth);
+    std::memcpy(s.ids, b[0].ids, sizeof s.ids);
+    shade_tile(tile, s, s.samples[0].colors, row);
+    for (int k = 1; k < max_samples; ++k) {
+      if (!(layers & (1u << k))) continue;
+      std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
+      for (int e = 0; e < edge_count; ++e)
+        if (s.edge_layers[e] & (1u << k)) {
+          const int p = edges[e];
+          s.depth[p] = b[k].depth[p], s.ids[p] = b[k].ids[p];
+        }
+      shade_tile(tile, s, s.samples[k].colors, row);
+    }
+  }
+  for (int j = 0; j < h; ++j) {
+    std::uint8_t* out = image.pixel(tx0, height_ - 1 - (ty0 + j));
+    std::uint8_t* alpha =
+        image.alpha.empty() ? nullptr : &image.alpha[static_cast<std::size_t>(height_ - 1 - (ty0 + j)) * width_ + tx0];
+    for (int i = 0; i < w; ++i) {
+      const int p = tile_index(i, j);
+      if (whole[p]) {
+        if (colors_in_raster_) {
+          const std::uint32_t c = b[0].ids[p];
+          out[3 * i] = static_cast<std::uint8_t>(c), out[3 * i + 1] = static_cast<std::uint8_t>(c >> 8),
+                  out[3 * i + 2] = static_cast<std::uint8_t>(c >> 16);
+        } else {
+          const std::uint8_t* c = b[0].colors + j * row + 3 * i;
+          out[3 * i] = c[0], out[3 * i + 1] = c[1], out[3 * i + 2] = c[2];
+        }
+        if (alpha) alpha[i] = 255;
+        continue;
+      }
+      unsigned sum[4] = {0, 0, 0, 0};
+      for (int k = 0; k < max_samples; ++k) {
+        if (!(b[k].depth[p] < cleared_depth)) {
+          sum[0] += bg[0], sum[1] += bg[1], sum[2] += bg[2], sum[3] += bg_alpha;
+          continue;
+        }
+        sum[3] += 255;
+        if (colors_in_raster_) {
+          const std::uint32_t c = b[k].ids[p];
+          sum[0] += c & 0xFFu, sum[1] += (c >> 8) & 0xFFu, sum[2] += (c >> 16) & 0xFFu;
+        } else {
+          const std::uint8_t* c = b[first_alike(k, p)].colors + j * row + 3 * i;
+          sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
+        }
+      }
+      for (int c = 0; c < 3; ++c) out[3 * i + c] = static_cast<std::uint8_t>((sum[c] + 2) >> 2);
+      if (alpha) alpha[i] = static_cast<std::uint8_t>((sum[3] + 2) >> 2);
+    }
+  }
 }
 
 // Writes the tile to the image from the packed colors in s.ids, the

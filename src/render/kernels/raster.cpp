@@ -24,6 +24,8 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   const VI count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
   const VI delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
   const VI ox = hn::Set(di, in.tx0 * formats::subpixel_units), oy = hn::Set(di, in.ty0 * formats::subpixel_units);
+  // Relative to the tile, and moved by the multisample shift.
+  const VI mx = hn::Sub(hn::Set(di, in.shift_x), ox), my = hn::Sub(hn::Set(di, in.shift_y), oy);
   VI X[3], Y[3];
   V Z[3], W[3];
   for (int k = 0; k < 3; ++k) {
@@ -31,8 +33,8 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
 #if HWY_TARGET == HWY_SCALAR
     const float* screen_f = reinterpret_cast<const float*>(in.screen);
     const VI word = hn::ShiftLeft<2>(v[k]);
-    X[k] = hn::Sub(hn::GatherIndex(di, in.screen, word), ox);  // relative to the tile
-    Y[k] = hn::Sub(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), oy);
+    X[k] = hn::Add(hn::GatherIndex(di, in.screen, word), mx);
+    Y[k] = hn::Add(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), my);
     Z[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 2)));
     W[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 3)));
 #else
@@ -46,8 +48,8 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const VI xy_hi = hn::BitCast(di, hn::GatherIndex(dl, pairs, hi));
     const V zw_lo = hn::BitCast(df, hn::GatherIndex(dl, pairs, hn::Add(lo, hn::Set(dl, 1))));
     const V zw_hi = hn::BitCast(df, hn::GatherIndex(dl, pairs, hn::Add(hi, hn::Set(dl, 1))));
-    X[k] = hn::Sub(hn::ConcatEven(di, xy_hi, xy_lo), ox);  // relative to the tile
-    Y[k] = hn::Sub(hn::ConcatOdd(di, xy_hi, xy_lo), oy);
+    X[k] = hn::Add(hn::ConcatEven(di, xy_hi, xy_lo), mx);
+    Y[k] = hn::Add(hn::ConcatOdd(di, xy_hi, xy_lo), my);
     Z[k] = hn::ConcatEven(df, zw_hi, zw_lo);
     W[k] = hn::ConcatOdd(df, zw_hi, zw_lo);
 #endif
@@ -306,12 +308,19 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   return any;
 }
 
-std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
-                               std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
+                             std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
   const std::size_t lanes = hn::Lanes(df);
   drawn_count = 0;
-  RasterGroup g;
+  const int count = samples.count;
+  RasterGroup g[4];
+  RasterInput sample_in[4];
+  for (int s = 0; s < count; ++s) {
+    sample_in[s] = in;
+    sample_in[s].shift_x = samples.shift_x[s], sample_in[s].shift_y = samples.shift_y[s];
+    if (in.colors && in.colors->varyings) sample_in[s].colors = &samples.colors[s];
+  }
   HWY_ALIGN BinnedTriangle tail[max_lanes];
   const RasterColors* colors = in.colors;
   for (std::size_t first = begin; first < end; first += lanes) {
@@ -330,31 +339,51 @@ std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, s
         if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
         if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
       }
-    SetupGroup(in, tris, g);
+    for (int s = 0; s < count; ++s) SetupGroup(sample_in[s], tris, g[s]);
     for (std::size_t l = 0; l < m; ++l) {
-      if (g.code[l] == 0) continue;
-      if (g.code[l] == 2) return first + l;
+      // Too large in one sample is too large in all: the box's span is the same.
+      if (g[0].code[l] == 2) return first + l;
+      std::uint32_t flat = 0;
       if (colors && !colors->varyings) {
         const BinnedTriangle& t = tris[l];
         const bool back = colors->two_sided && !t.front();
         const float* f = colors->faces + std::size_t{t.source()} * (colors->two_sided ? 6 : 3) + (back ? 3 : 0);
-        std::uint32_t rgb = 0;
         for (int c = 0; c < 3; ++c) {
           const float clamped = f[c] > 0.0f ? (f[c] < 1.0f ? f[c] : 1.0f) : 0.0f;
-          rgb |= static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f)) << (8 * c);
+          flat |= static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f)) << (8 * c);
         }
-        g.flat[l] = rgb;
       }
       const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
-      if (g.code[l] == 3 ? !DrawSamples(in, out, g, l, colors && !colors->varyings ? g.flat[l] : id)
-                         : !StampTriangle(in, out, g, l, id))
-        continue;
-      if (in.planes) WritePlanes(in, g, tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
-      drawn[drawn_count++] = {
-          static_cast<std::uint32_t>(first + l), g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
+      bool drew = false;
+      for (int s = 0; s < count; ++s) {
+        RasterGroup& gs = g[s];
+        if (gs.code[l] == 0) continue;
+        gs.flat[l] = flat;
+        drew |= gs.code[l] == 3
+                    ? DrawSamples(sample_in[s], samples.targets[s], gs, l, colors && !colors->varyings ? flat : id)
+                    : StampTriangle(sample_in[s], samples.targets[s], gs, l, id);
+      }
+      if (!drew) continue;
+      if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
+      drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l),
+                              g[0].fx0[l],
+                              g[0].fy0[l],
+                              g[0].a1[l],
+                              g[0].b1[l],
+                              g[0].a2[l],
+                              g[0].b2[l]};
     }
   }
   return end;
+}
+
+std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
+                               std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+  RasterSamples one;
+  one.targets[0] = out;
+  one.shift_x[0] = in.shift_x, one.shift_y[0] = in.shift_y;
+  if (in.colors) one.colors[0] = *in.colors;
+  return RasterizeSamples(in, one, begin, end, first_id, drawn, drawn_count);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -365,6 +394,12 @@ HWY_AFTER_NAMESPACE();
 namespace glint {
 
 HWY_EXPORT(RasterizeTriangles);
+HWY_EXPORT(RasterizeSamples);
+
+std::size_t rasterize_triangles(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
+                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeSamples)(in, samples, begin, end, first_id, drawn, drawn_count);
+}
 
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {

@@ -25,6 +25,7 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
            subpixel = hn::Set(dd, static_cast<double>(formats::subpixel_units));
   const VD inv_subpixel = hn::Set(dd, 1.0 / formats::subpixel_units), limit = hn::Set(dd, 16777216.0);
   const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
+  const VD margin = hn::Set(dd, static_cast<double>(in.margin));
   const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
   const hn::RebindToSigned<decltype(dd)> dl;
   const VI zero_i = hn::Zero(di), one_i = hn::Set(di, 1), two_i = hn::Set(di, 2), three_i = hn::Set(di, 3);
@@ -63,15 +64,17 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
     const auto fast = hn::Lt(big, limit);
     const VD area =
         hn::Sub(hn::Mul(hn::Sub(x[1], x[0]), hn::Sub(y[2], y[0])), hn::Mul(hn::Sub(x[2], x[0]), hn::Sub(y[1], y[0])));
-    const VD i_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(x[0], hn::Min(x[1], x[2])), inv_subpixel)), zero);
-    const VD i_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(x[0], hn::Max(x[1], x[2])), inv_subpixel)), last_i);
-    const VD j_lo = hn::Max(hn::Ceil(hn::Mul(hn::Min(y[0], hn::Min(y[1], y[2])), inv_subpixel)), zero);
-    const VD j_hi = hn::Min(hn::Floor(hn::Mul(hn::Max(y[0], hn::Max(y[1], y[2])), inv_subpixel)), last_j);
+    const VD i_lo = hn::Max(hn::Ceil(hn::Mul(hn::Sub(hn::Min(x[0], hn::Min(x[1], x[2])), margin), inv_subpixel)), zero);
+    const VD i_hi =
+        hn::Min(hn::Floor(hn::Mul(hn::Add(hn::Max(x[0], hn::Max(x[1], x[2])), margin), inv_subpixel)), last_i);
+    const VD j_lo = hn::Max(hn::Ceil(hn::Mul(hn::Sub(hn::Min(y[0], hn::Min(y[1], y[2])), margin), inv_subpixel)), zero);
+    const VD j_hi =
+        hn::Min(hn::Floor(hn::Mul(hn::Add(hn::Max(y[0], hn::Max(y[1], y[2])), margin), inv_subpixel)), last_j);
     auto drawn = hn::And(hn::Ne(area, zero), hn::And(hn::Le(i_lo, i_hi), hn::Le(j_lo, j_hi)));
     // A box of at most 2 x 2 samples: drawn only where a sample is inside, by
     // the rasterizer's edge functions and fill rule.
     const auto tiny = hn::And(hn::Le(hn::Sub(i_hi, i_lo), one), hn::Le(hn::Sub(j_hi, j_lo), one));
-    if (!hn::AllFalse(dd, hn::And(drawn, tiny))) {
+    if (in.margin == 0 && !hn::AllFalse(dd, hn::And(drawn, tiny))) {
       const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
       const VD X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
       const VD Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
