@@ -145,25 +145,34 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     while (j < k && !(b[j].depth[p] < cleared_depth && b[j].ids[p] == b[k].ids[p])) ++j;
     return j;
   };
-  if (!colors_in_raster_) {
-    // Layer 0 shades sample 0 throughout; layer k > 0 the other pixels whose
-    // sample k holds a triangle no earlier sample holds.
-    std::uint16_t* edges = s.edges;
-    int edge_count = 0;
-    unsigned layers = 0;
-    for (int p = 0; p < pixels; ++p) {
-      if (whole[p]) continue;
-      std::uint8_t bits = 0;
-      for (int k = 1; k < max_samples; ++k)
-        if (b[k].depth[p] < cleared_depth && first_alike(k, p) == k) bits |= static_cast<std::uint8_t>(1u << k);
-      if (!bits) continue;
-      edges[edge_count] = static_cast<std::uint16_t>(p);
-      s.edge_layers[edge_count++] = bits;
-      layers |= bits;
-    }
+  // The pixels where the samples differ, and for each the layers past the
+  // first that shade it (bit k: sample k holds a triangle no earlier sample does).
+  std::uint16_t* edges = s.edges;
+  int edge_count = 0;
+  unsigned layers = 0;
+  for (int p = 0; p < pixels; ++p) {
+    if (whole[p]) continue;
+    std::uint8_t bits = 0, covered = 0;
+    for (int k = 0; k < max_samples; ++k)
+      if (b[k].depth[p] < cleared_depth) {
+        covered = 1;
+        if (k > 0 && first_alike(k, p) == k) bits |= static_cast<std::uint8_t>(1u << k);
+      }
+    if (!covered) continue;  // the background throughout, as layer 0 writes it
+    edges[edge_count] = static_cast<std::uint16_t>(p);
+    s.edge_layers[edge_count++] = bits;
+    layers |= bits;
+  }
+  // Layer 0, sample 0 throughout, straight to the image.
+  std::uint8_t* first = image.pixel(tx0, height_ - 1 - ty0);
+  const std::ptrdiff_t image_row = -3 * std::ptrdiff_t{width_};
+  if (colors_in_raster_) {
+    const std::uint32_t background = std::uint32_t{bg[0]} | std::uint32_t{bg[1]} << 8 | std::uint32_t{bg[2]} << 16;
+    write_tile_colors(b[0].ids, b[0].depth, cleared_depth, background, w, h, first, image_row);
+  } else {
     std::memcpy(s.depth, b[0].depth, sizeof s.depth);
     std::memcpy(s.ids, b[0].ids, sizeof s.ids);
-    shade_tile(tile, s, s.samples[0].colors, row);
+    shade_tile(tile, s, first, image_row);
     for (int k = 1; k < max_samples; ++k) {
       if (!(layers & (1u << k))) continue;
       std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
@@ -175,41 +184,36 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
       shade_tile(tile, s, s.samples[k].colors, row);
     }
   }
-  for (int j = 0; j < h; ++j) {
-    std::uint8_t* out = image.pixel(tx0, height_ - 1 - (ty0 + j));
-    std::uint8_t* alpha =
-        image.alpha.empty() ? nullptr : &image.alpha[static_cast<std::size_t>(height_ - 1 - (ty0 + j)) * width_ + tx0];
-    for (int i = 0; i < w; ++i) {
-      const int p = tile_index(i, j);
-      if (whole[p]) {
+  // Where the samples differ: their mean.
+  for (int e = 0; e < edge_count; ++e) {
+    const int p = edges[e], block = p >> 4;
+    const int i = (block % (tile_size / 4)) * 4 + (p & 3), j = (block / (tile_size / 4)) * 4 + ((p >> 2) & 3);
+    std::uint8_t* out = first + j * image_row + 3 * i;
+    const std::uint8_t sample0[3] = {out[0], out[1], out[2]};  // as layer 0 wrote it
+    unsigned sum[3] = {sample0[0], sample0[1], sample0[2]};
+    for (int k = 1; k < max_samples; ++k) {
+      const std::uint8_t* c = bg;
+      if (b[k].depth[p] < cleared_depth) {
+        const int from = first_alike(k, p);
         if (colors_in_raster_) {
-          const std::uint32_t c = b[0].ids[p];
-          out[3 * i] = static_cast<std::uint8_t>(c), out[3 * i + 1] = static_cast<std::uint8_t>(c >> 8),
-                  out[3 * i + 2] = static_cast<std::uint8_t>(c >> 16);
-        } else {
-          const std::uint8_t* c = b[0].colors + j * row + 3 * i;
-          out[3 * i] = c[0], out[3 * i + 1] = c[1], out[3 * i + 2] = c[2];
-        }
-        if (alpha) alpha[i] = 255;
-        continue;
-      }
-      unsigned sum[4] = {0, 0, 0, 0};
-      for (int k = 0; k < max_samples; ++k) {
-        if (!(b[k].depth[p] < cleared_depth)) {
-          sum[0] += bg[0], sum[1] += bg[1], sum[2] += bg[2], sum[3] += bg_alpha;
+          const std::uint32_t packed = b[k].ids[p];
+          sum[0] += packed & 0xFFu, sum[1] += (packed >> 8) & 0xFFu, sum[2] += (packed >> 16) & 0xFFu;
           continue;
         }
-        sum[3] += 255;
-        if (colors_in_raster_) {
-          const std::uint32_t c = b[k].ids[p];
-          sum[0] += c & 0xFFu, sum[1] += (c >> 8) & 0xFFu, sum[2] += (c >> 16) & 0xFFu;
-        } else {
-          const std::uint8_t* c = b[first_alike(k, p)].colors + j * row + 3 * i;
-          sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
-        }
+        c = from == 0 ? sample0 : b[from].colors + j * row + 3 * i;
       }
-      for (int c = 0; c < 3; ++c) out[3 * i + c] = static_cast<std::uint8_t>((sum[c] + 2) >> 2);
-      if (alpha) alpha[i] = static_cast<std::uint8_t>((sum[3] + 2) >> 2);
+      sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
+    }
+    for (int c = 0; c < 3; ++c) out[c] = static_cast<std::uint8_t>((sum[c] + 2) >> 2);
+  }
+  if (image.alpha.empty()) return;
+  for (int j = 0; j < h; ++j) {
+    std::uint8_t* alpha = &image.alpha[static_cast<std::size_t>(height_ - 1 - (ty0 + j)) * width_ + tx0];
+    for (int i = 0; i < w; ++i) {
+      const int p = tile_index(i, j);
+      unsigned sum = 0;
+      for (int k = 0; k < max_samples; ++k) sum += b[k].depth[p] < cleared_depth ? 255u : bg_alpha;
+      alpha[i] = static_cast<std::uint8_t>((sum + 2) >> 2);
     }
   }
 }
