@@ -84,6 +84,11 @@ struct RasterGroup {
   HWY_ALIGN float zc[max_lanes], za[max_lanes], zb[max_lanes];
   HWY_ALIGN float fx0[max_lanes], fy0[max_lanes], a1[max_lanes], b1[max_lanes], a2[max_lanes], b2[max_lanes];
   HWY_ALIGN float w[3][max_lanes];  // each vertex's 1/w, where the planes are written
+  // The vertices' box relative to the tile, and vertex 0 (x, y in 1/256
+  // pixel, z), in the group's window: what another sample's group is made from.
+  HWY_ALIGN std::int32_t min_x[max_lanes], max_x[max_lanes], min_y[max_lanes], max_y[max_lanes];
+  HWY_ALIGN std::int32_t vx0[max_lanes], vy0[max_lanes];
+  HWY_ALIGN float vz0[max_lanes];
   // Perspective-correct color planes over pixel indices relative to vertex 0:
   // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
   HWY_ALIGN float plane[7][3][max_lanes];

@@ -13,6 +13,8 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
+HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g);
+
 // Sets up one group of lanes triangles (past m, copies of the last).
 HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
   const D df;
@@ -56,6 +58,10 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   }
   const VI min_x = hn::Min(X[0], hn::Min(X[1], X[2])), max_x = hn::Max(X[0], hn::Max(X[1], X[2]));
   const VI min_y = hn::Min(Y[0], hn::Min(Y[1], Y[2])), max_y = hn::Max(Y[0], hn::Max(Y[1], Y[2]));
+  // What the other samples' groups are made from (ShiftGroup).
+  hn::Store(min_x, di, g.min_x), hn::Store(max_x, di, g.max_x), hn::Store(min_y, di, g.min_y),
+      hn::Store(max_y, di, g.max_y);
+  hn::Store(hn::Add(X[0], ox), di, g.vx0), hn::Store(hn::Add(Y[0], oy), di, g.vy0), hn::Store(Z[0], df, g.vz0);
   const VI span = hn::Set(di, raster_tile_size * formats::subpixel_units - 1);
   const auto large = hn::Or(hn::Gt(hn::Sub(max_x, min_x), span), hn::Gt(hn::Sub(max_y, min_y), span));
   // The samples the box covers: ceil and floor of coordinate / 256.
@@ -122,8 +128,21 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     }
   }
 
-  // Small boxes: each sample's coverage, depth and color here, across the
-  // group, computed as a stamp would compute them.
+  SmallBoxes(in, g);
+}
+
+// Small boxes: each sample's coverage, depth and color here, across the
+// group, computed as a stamp would compute them.
+HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
+  const VI x0 = hn::Load(di, g.x0), x1 = hn::Load(di, g.x1), y0 = hn::Load(di, g.y0), y1 = hn::Load(di, g.y1);
+  const V fx0 = hn::Load(df, g.fx0), fy0 = hn::Load(df, g.fy0);
+  const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
+  const RasterColors* colors = in.colors;
+  const bool gouraud = colors && colors->varyings;
+  const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
   const VI one_i = hn::Set(di, 1), side = hn::Set(di, sample_side);
   const VI wide = hn::Sub(x1, x0), tall = hn::Sub(y1, y0);
   const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i), hn::And(hn::Lt(wide, side), hn::Lt(tall, side)));
@@ -171,6 +190,50 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   }
   hn::Store(cover, di, g.cover);
   hn::Store(hn::IfThenElse(tiny, hn::Set(di, 3), hn::Load(di, g.code)), di, g.code);
+}
+
+// Another sample's group from g, set up for the window moved by (dx, dy)
+// more (1/256 pixel): what SetupGroup would set up for that window (in
+// carries its shift), without fetching the vertices again.
+HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int32_t dx, std::int32_t dy,
+                           RasterGroup& out) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
+  out = g;
+  const VI sx = hn::Set(di, dx), sy = hn::Set(di, dy);
+  const VI min_x = hn::Add(hn::Load(di, g.min_x), sx), max_x = hn::Add(hn::Load(di, g.max_x), sx);
+  const VI min_y = hn::Add(hn::Load(di, g.min_y), sy), max_y = hn::Add(hn::Load(di, g.max_y), sy);
+  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, formats::subpixel_units - 1);
+  const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
+  const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
+  const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
+  const VI y1 = hn::Min(hn::ShiftRight<8>(max_y), hn::Set(di, in.height - 1));
+  const auto empty = hn::Or(hn::Gt(x0, x1), hn::Gt(y0, y1));
+  const VI two = hn::Set(di, 2);
+  const auto large = hn::Eq(hn::Load(di, g.code), two);
+  hn::Store(hn::IfThenElse(large, two, hn::IfThenZeroElse(empty, hn::Set(di, 1))), di, out.code);
+  hn::Store(x0, di, out.x0), hn::Store(x1, di, out.x1), hn::Store(y0, di, out.y0), hn::Store(y1, di, out.y1);
+  // E_k's constant for the moved vertices: dy (x_a + dx) - dx_k (y_a + dy),
+  // with the edge's dy = -ea / 256 and dx_k = eb / 256 (wrapping as SetupGroup's).
+  for (int k = 0; k < 3; ++k) {
+    const VI edge_dy = hn::Neg(hn::ShiftRight<8>(hn::Load(di, g.ea[k])));
+    const VI edge_dx = hn::ShiftRight<8>(hn::Load(di, g.eb[k]));
+    const VI moved = hn::Sub(hn::Mul(edge_dy, sx), hn::Mul(edge_dx, sy));
+    hn::Store(hn::Add(hn::Load(di, g.ec[k]), moved), di, out.ec[k]);
+  }
+  const VI vx0 = hn::Add(hn::Load(di, g.vx0), sx), vy0 = hn::Add(hn::Load(di, g.vy0), sy);
+  hn::Store(vx0, di, out.vx0), hn::Store(vy0, di, out.vy0);
+  hn::Store(min_x, di, out.min_x), hn::Store(max_x, di, out.max_x), hn::Store(min_y, di, out.min_y),
+      hn::Store(max_y, di, out.max_y);
+  const V sub = hn::Set(df, 1.0f / static_cast<float>(formats::subpixel_units));
+  const V fx0 = hn::Mul(hn::ConvertTo(df, vx0), sub), fy0 = hn::Mul(hn::ConvertTo(df, vy0), sub);
+  hn::Store(fx0, df, out.fx0), hn::Store(fy0, df, out.fy0);
+  const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb);
+  const V zc = hn::Add(hn::Add(hn::Load(df, g.vz0), hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
+                       hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
+  hn::Store(zc, df, out.zc);
+  SmallBoxes(in, out);
 }
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
@@ -339,7 +402,10 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
         if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
       }
-    for (int s = 0; s < count; ++s) SetupGroup(sample_in[s], tris, g[s]);
+    SetupGroup(sample_in[0], tris, g[0]);
+    for (int s = 1; s < count; ++s)
+      ShiftGroup(sample_in[s], g[0], samples.shift_x[s] - samples.shift_x[0], samples.shift_y[s] - samples.shift_y[0],
+                 g[s]);
     for (std::size_t l = 0; l < m; ++l) {
       // Too large in one sample is too large in all: the box's span is the same.
       if (g[0].code[l] == 2) return first + l;
