@@ -266,6 +266,29 @@ TEST(Multisample, APixelIsTheMeanOfItsCoveredSamples) {
   EXPECT_THROW(render(s, {.samples = 2}), InputError);
 }
 
+// A pixel whose 4 samples each hold another triangle is the mean of all 4
+// colors, each shaded once: vertical strips across column 1 (window x from 1
+// to 2), one a sample, at x = 1.125 (sample 2), 1.375 (0), 1.625 (3) and
+// 1.875 (1); in every shading, the image's rows alike.
+TEST(Multisample, EachOfFourTrianglesInAPixelIsShaded) {
+  Scene s = pixel_scene();
+  s.samples = 4;
+  const Color colors[4] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0.2f, 0.6f, 0.8f, 1}};
+  const float edges[5] = {-2.0f, -0.75f, -0.5f, -0.25f, 2.0f};
+  for (int k = 0; k < 4; ++k) s.objects.push_back(emissive(rect(edges[k], -2, edges[k + 1], 2), colors[k]));
+  // Samples 2, 0, 3, 1 of column 1 take strips 0, 1, 2, 3: each strip once.
+  const int expected[3] = {(255 + 0 + 0 + 51 + 2) / 4, (0 + 255 + 0 + 153 + 2) / 4, (0 + 0 + 255 + 204 + 2) / 4};
+  for (const Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    SCOPED_TRACE(std::string(to_string(shading)));
+    s.shading = shading;
+    const Image img = render(s);
+    for (int y = 0; y < 4; ++y)
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(img.pixel(1, y)[c], expected[c]) << y << " " << c;
+    EXPECT_EQ(img.pixel(0, 1)[0], 255);  // strip 0 alone
+    EXPECT_EQ(img.pixel(2, 1)[1], 153);  // strip 3 alone
+  }
+}
+
 // Depth is tested per sample: two rectangles crossing in depth split a pixel
 // where they cross, sample by sample.
 TEST(Multisample, DepthIsTestedAtEachSample) {

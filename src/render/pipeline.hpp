@@ -272,10 +272,11 @@ class Pipeline {
     std::vector<float> interpolated;   // phong, several materials: their varyings, 6 planes
     bool drew = false;                 // a pixel passed the depth test
     std::unique_ptr<SampleBuffers[]> samples;  // multisampling in one pass: 4, made on first use
-    // Multisampling: the pixels (tile_index) that layers past the first
-    // shade, and for each the layers, bit k for sample k.
+    // Multisampling: where each sample of each pixel takes its color from
+    // (resolve_tile), and the pixels whose samples differ (tile_index).
+    std::uint16_t sources[tile_size * tile_size];
     std::uint16_t edges[tile_size * tile_size];
-    std::uint8_t edge_layers[tile_size * tile_size];
+    std::uint8_t edge_origins[tile_size * tile_size];
   };
 
   void tile_stage(Image& image, RenderTimings* timings);

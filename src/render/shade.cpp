@@ -131,38 +131,63 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
   const SampleBuffers* b = s.samples.get();
   static_assert(max_samples == 4);
-  // Pixels whose 4 samples hold one triangle (most, inside surfaces): sample
-  // 0's color is theirs.
-  alignas(64) std::uint8_t whole[pixels];
-  for (int p = 0; p < pixels; ++p)
-    whole[p] = (b[0].depth[p] < cleared_depth) & (b[1].depth[p] < cleared_depth) & (b[2].depth[p] < cleared_depth) &
-               (b[3].depth[p] < cleared_depth) & (b[0].ids[p] == b[1].ids[p]) & (b[0].ids[p] == b[2].ids[p]) &
-               (b[0].ids[p] == b[3].ids[p]);
-  // Elsewhere sample k takes its color from the first sample j <= k that
-  // holds the same triangle: layer j shades the pixels where it is that first.
-  const auto first_alike = [&](int k, int p) {
-    int j = 0;
-    while (j < k && !(b[j].depth[p] < cleared_depth && b[j].ids[p] == b[k].ids[p])) ++j;
-    return j;
-  };
-  // The pixels where the samples differ, and for each the layers past the
-  // first that shade it (bit k: sample k holds a triangle no earlier sample does).
-  std::uint16_t* edges = s.edges;
-  int edge_count = 0;
-  unsigned layers = 0;
+  // Where each sample of each pixel takes its color from, 3 bits a sample:
+  // the first sample j <= k that holds the same triangle (layer j shades the
+  // pixels where it is that first), or 4, the background.
+  constexpr unsigned background_source = 4;
+  constexpr std::uint16_t whole = 0;  // every sample holds sample 0's triangle (most, inside surfaces)
+  constexpr std::uint16_t empty = 04444;
+  std::uint16_t* sources = s.sources;
+  // In masks (all ones: true), so that the loop runs in vectors: depths are
+  // below 2^24 and compare alike as signed integers.
+  const auto* d0 = reinterpret_cast<const std::int32_t*>(b[0].depth);
+  const auto* d1 = reinterpret_cast<const std::int32_t*>(b[1].depth);
+  const auto* d2 = reinterpret_cast<const std::int32_t*>(b[2].depth);
+  const auto* d3 = reinterpret_cast<const std::int32_t*>(b[3].depth);
+  const std::int32_t cleared = static_cast<std::int32_t>(cleared_depth);
   for (int p = 0; p < pixels; ++p) {
-    if (whole[p]) continue;
-    std::uint8_t bits = 0, covered = 0;
-    for (int k = 0; k < max_samples; ++k)
-      if (b[k].depth[p] < cleared_depth) {
-        covered = 1;
-        if (k > 0 && first_alike(k, p) == k) bits |= static_cast<std::uint8_t>(1u << k);
-      }
-    if (!covered) continue;  // the background throughout, as layer 0 writes it
-    edges[edge_count] = static_cast<std::uint16_t>(p);
-    s.edge_layers[edge_count++] = bits;
-    layers |= bits;
+    const std::uint32_t c0 = -std::uint32_t{d0[p] < cleared}, c1 = -std::uint32_t{d1[p] < cleared},
+                        c2 = -std::uint32_t{d2[p] < cleared}, c3 = -std::uint32_t{d3[p] < cleared};
+    const std::uint32_t i0 = b[0].ids[p], i1 = b[1].ids[p], i2 = b[2].ids[p], i3 = b[3].ids[p];
+    const std::uint32_t m01 = c0 & -std::uint32_t{i0 == i1}, m02 = c0 & -std::uint32_t{i0 == i2},
+                        m03 = c0 & -std::uint32_t{i0 == i3}, m12 = c1 & -std::uint32_t{i1 == i2},
+                        m13 = c1 & -std::uint32_t{i1 == i3}, m23 = c2 & -std::uint32_t{i2 == i3};
+    const std::uint32_t s0 = ~c0 & background_source;
+    const std::uint32_t s1 = (c1 & ~m01 & 1u) | (~c1 & background_source);
+    const std::uint32_t s2 = (c2 & ~m02 & ((m12 & 1u) | (~m12 & 2u))) | (~c2 & background_source);
+    const std::uint32_t s3 =
+        (c3 & ~m03 & ((m13 & 1u) | (~m13 & ((m23 & 2u) | (~m23 & 3u))))) | (~c3 & background_source);
+    sources[p] = static_cast<std::uint16_t>(s0 | s1 << 3 | s2 << 6 | s3 << 9);
   }
+  const auto source = [&](int p, int k) { return (sources[p] >> (3 * k)) & 7u; };
+  // The pixels where the samples differ. Layer 0 shades sample 0's triangle
+  // at each; layer m > 0 the m-th other triangle its samples hold, from the
+  // sample that first holds it (origins, 2 bits a layer), so that the layers
+  // past the first are only as many as the most triangles one pixel meets.
+  std::uint16_t* edges = s.edges;
+  std::uint8_t* origins = s.edge_origins;
+  int edge_count = 0, layers = 1;
+  for (int p = 0; p < pixels; ++p) {  // without branches: edges and the rest mix closely
+    unsigned origin = 0, m = 1;
+    for (unsigned k = 1; k < max_samples; ++k) {
+      const unsigned first_here = source(p, int(k)) == k;
+      origin |= (k * first_here) << (2 * m);
+      m += first_here;
+    }
+    edges[edge_count] = static_cast<std::uint16_t>(p);
+    origins[edge_count] = static_cast<std::uint8_t>(origin | (m - 1));  // the count in bits 0-1
+    const bool edge = sources[p] != whole && sources[p] != empty;       // else layer 0 writes it
+    edge_count += edge;
+    layers = std::max(layers, edge ? int(m) : 1);
+  }
+  // The layer of a sample's color: 0, or the m of its origin, or background_source.
+  const auto layer_of = [&](int e, int k) {
+    const unsigned from = source(edges[e], k);
+    if (from == 0 || from == background_source) return from;
+    unsigned m = 1;
+    while (((origins[e] >> (2 * m)) & 3u) != from) ++m;
+    return m;
+  };
   // Layer 0, sample 0 throughout, straight to the image.
   std::uint8_t* first = image.pixel(tx0, height_ - 1 - ty0);
   const std::ptrdiff_t image_row = -3 * std::ptrdiff_t{width_};
@@ -173,15 +198,14 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     std::memcpy(s.depth, b[0].depth, sizeof s.depth);
     std::memcpy(s.ids, b[0].ids, sizeof s.ids);
     shade_tile(tile, s, first, image_row);
-    for (int k = 1; k < max_samples; ++k) {
-      if (!(layers & (1u << k))) continue;
+    for (int m = 1; m < layers; ++m) {
       std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
       for (int e = 0; e < edge_count; ++e)
-        if (s.edge_layers[e] & (1u << k)) {
-          const int p = edges[e];
+        if (int(origins[e] & 3u) >= m) {
+          const int p = edges[e], k = (origins[e] >> (2 * m)) & 3;
           s.depth[p] = b[k].depth[p], s.ids[p] = b[k].ids[p];
         }
-      shade_tile(tile, s, s.samples[k].colors, row);
+      shade_tile(tile, s, s.samples[m].colors, row);
     }
   }
   // Where the samples differ: their mean.
@@ -192,15 +216,12 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     const std::uint8_t sample0[3] = {out[0], out[1], out[2]};  // as layer 0 wrote it
     unsigned sum[3] = {sample0[0], sample0[1], sample0[2]};
     for (int k = 1; k < max_samples; ++k) {
-      const std::uint8_t* c = bg;
-      if (b[k].depth[p] < cleared_depth) {
-        const int from = first_alike(k, p);
-        if (colors_in_raster_) {
-          const std::uint32_t packed = b[k].ids[p];
-          sum[0] += packed & 0xFFu, sum[1] += (packed >> 8) & 0xFFu, sum[2] += (packed >> 16) & 0xFFu;
-          continue;
-        }
-        c = from == 0 ? sample0 : b[from].colors + j * row + 3 * i;
+      const unsigned from = colors_in_raster_ ? source(p, k) : layer_of(e, k);
+      const std::uint8_t* c = from == background_source ? bg : from == 0 ? sample0 : b[from].colors + j * row + 3 * i;
+      if (colors_in_raster_ && from != background_source) {
+        const std::uint32_t packed = b[k].ids[p];
+        sum[0] += packed & 0xFFu, sum[1] += (packed >> 8) & 0xFFu, sum[2] += (packed >> 16) & 0xFFu;
+        continue;
       }
       sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
     }
@@ -212,7 +233,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     for (int i = 0; i < w; ++i) {
       const int p = tile_index(i, j);
       unsigned sum = 0;
-      for (int k = 0; k < max_samples; ++k) sum += b[k].depth[p] < cleared_depth ? 255u : bg_alpha;
+      for (int k = 0; k < max_samples; ++k) sum += source(p, k) == background_source ? bg_alpha : 255u;
       alpha[i] = static_cast<std::uint8_t>((sum + 2) >> 2);
     }
   }
