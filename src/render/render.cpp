@@ -338,8 +338,10 @@ void check_render(const Scene& scene, const RenderOptions& options, std::size_t 
   const int samples = options.samples.value_or(scene.samples);
   if (samples != 1 && samples != 4)
     throw InputError("", "samples must be 1 or 4 (4: OpenGL multisampling), not " + std::to_string(samples));
-  // Multisampling keeps a sample's image and the sums of the samples (16 bits a channel) besides the result.
-  if (samples > 1) bytes_per_pixel = 3 * bytes_per_pixel + 1;
+  // Multisampling with a float image (more than 3 bytes a pixel) draws the
+  // samples in passes: it keeps a sample's image and the sums of the samples
+  // besides the result. Without, each tile holds its own samples (per thread).
+  if (samples > 1 && bytes_per_pixel > 3) bytes_per_pixel = 3 * bytes_per_pixel + 1;
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     const Mesh* mesh = scene.objects[o].mesh.get();
     const std::string where = "objects[" + std::to_string(o) + "]";
