@@ -46,7 +46,7 @@ for target in scene obj render explorer spectral manifest model image; do
       echo
     done
   fi
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
   [ -n "$runs" ] || runs=$(grep -oE '#[0-9]+' "$log" | tail -1 | tr -d '#')
   echo "fuzz_$target: ${runs:-?} executions in ${seconds}s, corpus $(ls "$corpus" | wc -l) inputs"
 done

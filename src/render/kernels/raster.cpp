@@ -15,6 +15,21 @@ namespace HWY_NAMESPACE {
 
 HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g);
 
+// The box's samples in the tile (ceil and floor of the vertices' box / 256,
+// inside the tile) and the lanes' codes: too large, drawing nothing, or stamps.
+template <class VI, class M>
+HWY_INLINE void StoreBox(const RasterInput& in, VI min_x, VI max_x, VI min_y, VI max_y, M large, RasterGroup& g) {
+  const hn::DFromV<VI> di;
+  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, formats::subpixel_units - 1);
+  const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
+  const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
+  const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
+  const VI y1 = hn::Min(hn::ShiftRight<8>(max_y), hn::Set(di, in.height - 1));
+  const auto empty = hn::Or(hn::Gt(x0, x1), hn::Gt(y0, y1));
+  hn::Store(hn::IfThenElse(large, hn::Set(di, 2), hn::IfThenZeroElse(empty, hn::Set(di, 1))), di, g.code);
+  hn::Store(x0, di, g.x0), hn::Store(x1, di, g.x1), hn::Store(y0, di, g.y0), hn::Store(y1, di, g.y1);
+}
+
 // Sets up one group of lanes triangles (past m, copies of the last).
 HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
   const D df;
@@ -64,15 +79,8 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   hn::Store(hn::Add(X[0], ox), di, g.vx0), hn::Store(hn::Add(Y[0], oy), di, g.vy0), hn::Store(Z[0], df, g.vz0);
   const VI span = hn::Set(di, raster_tile_size * formats::subpixel_units - 1);
   const auto large = hn::Or(hn::Gt(hn::Sub(max_x, min_x), span), hn::Gt(hn::Sub(max_y, min_y), span));
-  // The samples the box covers: ceil and floor of coordinate / 256.
-  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, formats::subpixel_units - 1);
-  const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
-  const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
-  const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
-  const VI y1 = hn::Min(hn::ShiftRight<8>(max_y), hn::Set(di, in.height - 1));
-  const auto empty = hn::Or(hn::Gt(x0, x1), hn::Gt(y0, y1));
-  hn::Store(hn::IfThenElse(large, hn::Set(di, 2), hn::IfThenZeroElse(empty, hn::Set(di, 1))), di, g.code);
-  hn::Store(x0, di, g.x0), hn::Store(x1, di, g.x1), hn::Store(y0, di, g.y0), hn::Store(y1, di, g.y1);
+  StoreBox(in, min_x, max_x, min_y, max_y, large, g);
+  const VI zero_i = hn::Zero(di);
   // Edge functions E_k = (b - a) x (p - a) for edge a -> b, > 0 inside; a
   // sample on an edge belongs to it when it is a left edge (going down) or a
   // bottom edge (going right): the others test E - 1 >= 0.
@@ -204,16 +212,7 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
   const VI sx = hn::Set(di, dx), sy = hn::Set(di, dy);
   const VI min_x = hn::Add(hn::Load(di, g.min_x), sx), max_x = hn::Add(hn::Load(di, g.max_x), sx);
   const VI min_y = hn::Add(hn::Load(di, g.min_y), sy), max_y = hn::Add(hn::Load(di, g.max_y), sy);
-  const VI zero_i = hn::Zero(di), round_up = hn::Set(di, formats::subpixel_units - 1);
-  const VI x0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_x, round_up)), zero_i);
-  const VI x1 = hn::Min(hn::ShiftRight<8>(max_x), hn::Set(di, in.width - 1));
-  const VI y0 = hn::Max(hn::ShiftRight<8>(hn::Add(min_y, round_up)), zero_i);
-  const VI y1 = hn::Min(hn::ShiftRight<8>(max_y), hn::Set(di, in.height - 1));
-  const auto empty = hn::Or(hn::Gt(x0, x1), hn::Gt(y0, y1));
-  const VI two = hn::Set(di, 2);
-  const auto large = hn::Eq(hn::Load(di, g.code), two);
-  hn::Store(hn::IfThenElse(large, two, hn::IfThenZeroElse(empty, hn::Set(di, 1))), di, out.code);
-  hn::Store(x0, di, out.x0), hn::Store(x1, di, out.x1), hn::Store(y0, di, out.y0), hn::Store(y1, di, out.y1);
+  StoreBox(in, min_x, max_x, min_y, max_y, hn::Eq(hn::Load(di, g.code), hn::Set(di, 2)), out);
   // E_k's constant for the moved vertices: dy (x_a + dx) - dx_k (y_a + dy),
   // with the edge's dy = -ea / 256 and dx_k = eb / 256 (wrapping as SetupGroup's).
   for (int k = 0; k < 3; ++k) {
