@@ -176,7 +176,12 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     }
     edges[edge_count] = static_cast<std::uint16_t>(p);
     origins[edge_count] = static_cast<std::uint8_t>(origin | (m - 1));  // the count in bits 0-1
-    const bool edge = sources[p] != whole && sources[p] != empty;       // else layer 0 writes it
+    // Else layer 0 writes it, or it lies past the viewport (where stamps may
+    // still have drawn).
+    const int block = p >> 4;
+    const bool inside =
+        (block % (tile_size / 4)) * 4 + (p & 3) < w && (block / (tile_size / 4)) * 4 + ((p >> 2) & 3) < h;
+    const bool edge = sources[p] != whole && sources[p] != empty && inside;
     edge_count += edge;
     layers = std::max(layers, edge ? int(m) : 1);
   }
