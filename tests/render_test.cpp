@@ -289,6 +289,39 @@ TEST(Multisample, EachOfFourTrianglesInAPixelIsShaded) {
   }
 }
 
+// An image whose size is no multiple of the rasterizer's stamps (17 x 14):
+// surfaces that run past the viewport are resolved inside it only, and
+// every pixel they cover whole is their color, with a transparent
+// background's alpha opaque there; in every shading. (Under AddressSanitizer
+// this also checks that nothing past the image is touched.)
+TEST(Multisample, ImagesOfOddSizesResolveInsideTheViewport) {
+  Scene s;
+  s.width = 17, s.height = 14;
+  s.camera.orthographic_height = 14.0f;
+  s.model = IlluminationModel::emissive;
+  s.samples = 4;
+  s.background = {0, 0, 0, 0};
+  // The view spans x in [-8.5, 8.5], y in [-7, 7]: a rectangle from window
+  // x = 5 on, past the bottom, its right and top edges cutting the pixels
+  // just past the viewport (window x = 18.2, y = 14.3), which stamps draw
+  // and the resolve must leave alone; and a strip at window y from 8 to 9.
+  s.objects = {emissive(rect(-3.5f, -20.0f, 9.7f, 7.3f), green), emissive(rect(-8.5f, 1.0f, -4.5f, 2.0f), red)};
+  for (const Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
+    SCOPED_TRACE(std::string(to_string(shading)));
+    s.shading = shading;
+    const Image img = render(s);
+    ASSERT_EQ(img.alpha.size(), 17u * 14u);
+    for (int y = 0; y < 14; ++y)
+      for (int x = 0; x < 17; ++x) {
+        // Image row y is window row 13 - y; a pixel is covered whole or not at all.
+        const bool green_here = x >= 5, red_here = x < 4 && 13 - y == 8;
+        EXPECT_EQ(img.pixel(x, y)[1], green_here ? 255 : 0) << x << "," << y;
+        EXPECT_EQ(img.pixel(x, y)[0], red_here ? 255 : 0) << x << "," << y;
+        EXPECT_EQ(img.alpha[std::size_t(y) * 17 + x], green_here || red_here ? 255 : 0) << x << "," << y;
+      }
+  }
+}
+
 // Depth is tested per sample: two rectangles crossing in depth split a pixel
 // where they cross, sample by sample.
 TEST(Multisample, DepthIsTestedAtEachSample) {
