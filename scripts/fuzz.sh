@@ -20,7 +20,7 @@ cmake --build build-fuzz >/dev/null
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
-for target in scene obj render explorer spectral manifest model image; do
+for target in scene obj render explorer spectral manifest model model_reply image; do
   corpus="build-fuzz/corpus/$target"
   mkdir -p "$corpus" "build-fuzz/artifacts/$target"
   seeds=("tests/fuzz/seeds/$target" "tests/fuzz/regressions/$target")

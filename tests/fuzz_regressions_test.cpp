@@ -55,6 +55,7 @@ TEST(FuzzRegressions, ExplorerInputs) { EXPECT_GT(replay("explorer", glint::fuzz
 TEST(FuzzRegressions, SpectralInputs) { EXPECT_GT(replay("spectral", glint::fuzz::spectral_one), 0u); }
 TEST(FuzzRegressions, ManifestInputs) { EXPECT_GT(replay("manifest", glint::fuzz::manifest_one), 0u); }
 TEST(FuzzRegressions, ImageInputs) { EXPECT_GT(replay("image", glint::fuzz::image_one), 0u); }
+TEST(FuzzRegressions, ModelReplyInputs) { EXPECT_GT(replay("model_reply", glint::fuzz::reply_one), 0u); }
 TEST(FuzzRegressions, ModelInputs) { EXPECT_GT(replay("model", glint::fuzz::model_one), 0u); }
 
 }  // namespace

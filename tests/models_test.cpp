@@ -7,6 +7,7 @@
 #include "glint/render.hpp"
 #include "glint/scene.hpp"
 #include "glint/texture.hpp"
+#include "models/reply.hpp"
 #include "platform/platform.hpp"
 #include "scratch.hpp"
 
@@ -196,6 +197,56 @@ TEST(Models, TheThumbnailerNamesEveryFormatsMimeType) {
   }
   EXPECT_TRUE(glint::is_model_file("A.STL"));
   EXPECT_FALSE(glint::is_model_file("a.json"));
+}
+
+// What the isolated reader sends home is read as hostile input: a reader
+// that a model file took over may send anything. The fuzz seeds (a triangle
+// with a warning; two runs with materials, vertex colors, texture
+// coordinates and a texture) are read back and written again byte for
+// byte; every damage below is a one-line error, never a crash or a broken mesh.
+TEST(Models, ReaderRepliesAreReadAsHostileInput) {
+  const fs::path dir = fs::path(GLINT_SOURCE_DIR) / "tests/fuzz/seeds/model_reply";
+  const std::string triangle = slurp(dir / "triangle.bin"), runs = slurp(dir / "runs-texture.bin");
+  glint::Warnings warnings;
+  const glint::Mesh t = glint::detail::read_model_reply(triangle, &warnings);
+  EXPECT_EQ(t.positions.size(), 3u);
+  EXPECT_EQ(t.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_EQ(warnings, (glint::Warnings{"a warning"}));
+  EXPECT_EQ(glint::detail::write_model_reply(t, warnings), triangle);
+  const glint::Mesh r = glint::detail::read_model_reply(runs, nullptr);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[1].first_triangle, 1u);
+  ASSERT_TRUE(r.runs[0].material && r.runs[0].material->texture);
+  EXPECT_EQ(r.runs[0].material->texture, r.material->texture);  // one texture, sent once
+  EXPECT_EQ(r.colors.size(), 6u);
+  EXPECT_EQ(glint::detail::write_model_reply(r, {}), runs);
+
+  const auto damaged = [](const std::string& bytes, const char* what) {
+    SCOPED_TRACE(what);
+    try {
+      glint::detail::read_model_reply(bytes, nullptr);
+      ADD_FAILURE() << "read";
+    } catch (const glint::InputError& e) {
+      EXPECT_STREQ(e.what(), "a damaged mesh from the reader");
+    }
+  };
+  for (std::size_t n = 0; n < runs.size(); ++n) damaged(runs.substr(0, n), "cut short");
+  // The triangle's layout: warnings (8 + 8 + 9 bytes), positions (8 + 36),
+  // normals (8 + 36), colors (8), texcoords (8), indices (8 + 12), textures
+  // (8), the material's flag (1), runs (8).
+  const std::size_t index_at = 25 + 44 + 44 + 8 + 8 + 8, flag_at = index_at + 12 + 8;
+  std::string bad = triangle;
+  bad[index_at + 8] = 3;  // the third index past the positions
+  damaged(bad, "index past the positions");
+  bad = triangle;
+  bad[flag_at] = 2;  // no bool
+  damaged(bad, "a flag of 2");
+  bad = triangle;
+  bad[25 + 44] = 2;  // two normals for three positions (and the rest shifted)
+  damaged(bad, "normals short");
+  bad = triangle;
+  bad[25] = static_cast<char>(0xFF);  // a count past the bytes
+  damaged(bad, "a count past the bytes");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "glint/models.hpp"
 #include "glint/texture.hpp"
 
+#include "models/reply.hpp"
 #include "platform/platform.hpp"
 
 #include <assimp/material.h>
@@ -311,7 +312,7 @@ class Bytes {
     }
   }
   void put_material(const std::optional<Material>& m) {
-    put(m.has_value());
+    put(std::uint8_t{m.has_value()});
     if (!m) return;
     for (const Color& c : {m->emission, m->ambient, m->diffuse, m->specular}) put(c), put(m->shininess);
     put(m->texture ? texture_index.at(m->texture.get()) : std::int64_t{-1});
@@ -357,8 +358,14 @@ class Reader {
       textures_.push_back(std::make_shared<const Texture>(std::move(t)));
     }
   }
+  // A flag, one byte: 0 or 1 (any other byte is no bool).
+  bool get_flag() {
+    const auto b = get<std::uint8_t>();
+    if (b > 1) throw InputError("", "a damaged mesh from the reader");
+    return b == 1;
+  }
   std::optional<Material> get_material() {
-    if (!get<bool>()) return std::nullopt;
+    if (!get_flag()) return std::nullopt;
     Material m;
     for (Color* c : {&m.emission, &m.ambient, &m.diffuse, &m.specular}) *c = get<Color>(), m.shininess = get<float>();
     const auto texture = get<std::int64_t>();
@@ -380,8 +387,10 @@ class Reader {
   std::vector<std::shared_ptr<const Texture>> textures_;
 };
 
+}  // namespace
+
 // The mesh, with the warnings its reading gave.
-[[maybe_unused]] std::string to_bytes(const Mesh& mesh, const Warnings& warnings) {
+std::string detail::write_model_reply(const Mesh& mesh, const Warnings& warnings) {
   Bytes b;
   b.put(warnings.size());
   for (const std::string& w : warnings) b.put_string(w);
@@ -398,7 +407,7 @@ class Reader {
   return std::move(b.out);
 }
 
-[[maybe_unused]] Mesh from_bytes(std::string_view bytes, Warnings* warnings) {
+Mesh detail::read_model_reply(std::string_view bytes, Warnings* warnings) {
   Reader r(bytes);
   const auto notes = r.get<std::size_t>();
   for (std::size_t i = 0; i < notes && i < bytes.size(); ++i) {
@@ -418,8 +427,26 @@ class Reader {
     run.material = r.get_material();
     mesh.runs.push_back(std::move(run));
   }
+  // What every mesh glint makes holds, and the renderer relies on.
+  const auto damaged = [] { throw InputError("", "a damaged mesh from the reader"); };
+  const std::size_t n = mesh.positions.size();
+  if (mesh.normals.size() != n || (!mesh.colors.empty() && mesh.colors.size() != n) ||
+      (!mesh.texcoords.empty() && mesh.texcoords.size() != n) || mesh.indices.size() % 3 != 0)
+    damaged();
+  for (const std::uint32_t i : mesh.indices)
+    if (i >= n) damaged();
+  if (mesh.runs.size() == 1 ||
+      (!mesh.runs.empty() && (mesh.runs[0].first_triangle != 0 || mesh.runs[0].first_vertex != 0)))
+    damaged();
+  for (std::size_t k = 1; k < mesh.runs.size(); ++k)
+    if (mesh.runs[k].first_triangle <= mesh.runs[k - 1].first_triangle ||
+        mesh.runs[k].first_triangle >= mesh.triangle_count() ||
+        mesh.runs[k].first_vertex < mesh.runs[k - 1].first_vertex || mesh.runs[k].first_vertex > n)
+      damaged();
   return mesh;
 }
+
+namespace {
 
 // Assimp is someone else's parser of many formats and hangs on some damaged
 // files (fuzz_model found a PLY header that does): each file is read in a
@@ -461,17 +488,18 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size
   if (size > max_bytes / 4)
     throw InputError(file, "the model file is over a quarter of the memory limit of " +
                                std::to_string(max_bytes >> 20) + " MiB (--max-memory)");
-  return from_bytes(platform::run_isolated(
-                        [&] {
-                          Assimp::Importer importer;
-                          Warnings notes;
-                          const Mesh mesh = import(
-                              importer, file, ext, [&](unsigned flags) { return importer.ReadFile(file, flags); },
-                              max_bytes, normals, notes);
-                          return to_bytes(mesh, notes);
-                        },
-                        seconds, max_bytes, file),
-                    warnings);
+  return detail::read_model_reply(platform::run_isolated(
+                                      [&] {
+                                        Assimp::Importer importer;
+                                        Warnings notes;
+                                        const Mesh mesh = import(
+                                            importer, file, ext,
+                                            [&](unsigned flags) { return importer.ReadFile(file, flags); }, max_bytes,
+                                            normals, notes);
+                                        return detail::write_model_reply(mesh, notes);
+                                      },
+                                      seconds, max_bytes, file),
+                                  warnings);
 #endif
 }
 
@@ -483,20 +511,21 @@ Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, 
   (void)normals, (void)seconds, (void)ext;
   throw InputError(name, "this glint was built without assimp (-DGLINT_MODELS=OFF): it reads OBJ models only");
 #else
-  return from_bytes(platform::run_isolated(
-                        [&] {
-                          Assimp::Importer importer;
-                          Warnings notes;
-                          const Mesh mesh = import(
-                              importer, name, ext,
-                              [&](unsigned flags) {
-                                return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, ext.c_str() + 1);
-                              },
-                              max_bytes, normals, notes);
-                          return to_bytes(mesh, notes);
-                        },
-                        seconds, max_bytes, name),
-                    nullptr);
+  return detail::read_model_reply(platform::run_isolated(
+                                      [&] {
+                                        Assimp::Importer importer;
+                                        Warnings notes;
+                                        const Mesh mesh = import(
+                                            importer, name, ext,
+                                            [&](unsigned flags) {
+                                              return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags,
+                                                                                 ext.c_str() + 1);
+                                            },
+                                            max_bytes, normals, notes);
+                                        return detail::write_model_reply(mesh, notes);
+                                      },
+                                      seconds, max_bytes, name),
+                                  nullptr);
 #endif
 }
 

@@ -7,6 +7,7 @@
 #include "glint/render.hpp"
 #include "glint/texture.hpp"
 
+#include "models/reply.hpp"
 #include "session.hpp"
 #include "spectral/cie_files.hpp"
 
@@ -240,6 +241,25 @@ inline void model_one(const std::uint8_t* data, std::size_t size) {
       if (i >= mesh.positions.size()) std::abort();
     for (std::size_t r = 1; r < mesh.runs.size(); ++r)
       if (mesh.runs[r].first_triangle <= mesh.runs[r - 1].first_triangle) std::abort();
+  } catch (const InputError& e) {
+    (void)e.describe();
+  }
+}
+
+// The bytes the isolated model reader sends home, as the parent reads them (a
+// reader that a model file took over may send anything): a mesh that keeps
+// what meshes hold, written again to the same bytes, or InputError.
+inline void reply_one(const std::uint8_t* data, std::size_t size) {
+  try {
+    Warnings warnings;
+    const Mesh mesh = detail::read_model_reply({reinterpret_cast<const char*>(data), size}, &warnings);
+    if (mesh.normals.size() != mesh.positions.size() || mesh.indices.size() % 3 != 0) std::abort();
+    for (const std::uint32_t i : mesh.indices)
+      if (i >= mesh.positions.size()) std::abort();
+    const std::string bytes = detail::write_model_reply(mesh, warnings);
+    if (detail::write_model_reply(detail::read_model_reply(bytes, &warnings), {}) !=
+        detail::write_model_reply(mesh, {}))
+      std::abort();
   } catch (const InputError& e) {
     (void)e.describe();
   }
