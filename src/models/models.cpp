@@ -246,8 +246,14 @@ Mesh mesh_of(const aiScene& scene, const std::string& file, const std::string& e
       n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
     }
   }
-  if (!runs.empty()) mesh.material = runs.front().material;
-  set_runs(mesh, std::move(runs));
+  // Runs whose faces were none of them triangles are dropped (each run draws something).
+  const std::size_t total = mesh.triangle_count();
+  std::vector<MeshRun> drawn;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    if (runs[r].first_triangle < (r + 1 < runs.size() ? runs[r + 1].first_triangle : total))
+      drawn.push_back(std::move(runs[r]));
+  if (!drawn.empty()) mesh.material = drawn.front().material;
+  set_runs(mesh, std::move(drawn));
   return mesh;
 }
 
