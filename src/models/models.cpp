@@ -460,6 +460,27 @@ namespace {
 // limit.
 }  // namespace
 
+#if GLINT_ASSIMP
+namespace {
+
+// The mesh assimp reads (read(importer, flags) runs the importer) in a
+// process of its own; the warnings its reading gave go to `warnings`.
+template <class Read>
+Mesh import_isolated(const std::string& name, const std::string& ext, Read read, std::size_t max_bytes,
+                     const NormalOptions& normals, double seconds, Warnings* warnings) {
+  const auto work = [&] {
+    Assimp::Importer importer;
+    Warnings notes;
+    const Mesh mesh = import(
+        importer, name, ext, [&](unsigned flags) { return read(importer, flags); }, max_bytes, normals, notes);
+    return detail::write_model_reply(mesh, notes);
+  };
+  return detail::read_model_reply(platform::run_isolated(work, seconds, max_bytes, name), warnings);
+}
+
+}  // namespace
+#endif
+
 std::span<const ModelFormat> model_formats() noexcept { return formats; }
 
 MeshCache model_mesh_cache() {
@@ -494,18 +515,9 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size
   if (size > max_bytes / 4)
     throw InputError(file, "the model file is over a quarter of the memory limit of " +
                                std::to_string(max_bytes >> 20) + " MiB (--max-memory)");
-  return detail::read_model_reply(platform::run_isolated(
-                                      [&] {
-                                        Assimp::Importer importer;
-                                        Warnings notes;
-                                        const Mesh mesh = import(
-                                            importer, file, ext,
-                                            [&](unsigned flags) { return importer.ReadFile(file, flags); }, max_bytes,
-                                            normals, notes);
-                                        return detail::write_model_reply(mesh, notes);
-                                      },
-                                      seconds, max_bytes, file),
-                                  warnings);
+  return import_isolated(
+      file, ext, [&](Assimp::Importer& importer, unsigned flags) { return importer.ReadFile(file, flags); }, max_bytes,
+      normals, seconds, warnings);
 #endif
 }
 
@@ -517,21 +529,12 @@ Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, 
   (void)normals, (void)seconds, (void)ext;
   throw InputError(name, "this glint was built without assimp (-DGLINT_MODELS=OFF): it reads OBJ models only");
 #else
-  return detail::read_model_reply(platform::run_isolated(
-                                      [&] {
-                                        Assimp::Importer importer;
-                                        Warnings notes;
-                                        const Mesh mesh = import(
-                                            importer, name, ext,
-                                            [&](unsigned flags) {
-                                              return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags,
-                                                                                 ext.c_str() + 1);
-                                            },
-                                            max_bytes, normals, notes);
-                                        return detail::write_model_reply(mesh, notes);
-                                      },
-                                      seconds, max_bytes, name),
-                                  nullptr);
+  return import_isolated(
+      name, ext,
+      [&](Assimp::Importer& importer, unsigned flags) {
+        return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, ext.c_str() + 1);
+      },
+      max_bytes, normals, seconds, nullptr);
 #endif
 }
 
