@@ -384,7 +384,7 @@ class Pipeline {
   // rasterizes at once (1: none), each with the window's move that lands it on
   // the pixel grid; setup's boxes grown to hold them all.
   int tile_samples_ = 1;
-  std::int32_t sample_shift_x_[4] = {}, sample_shift_y_[4] = {};
+  std::int32_t sample_shift_x_[max_samples] = {}, sample_shift_y_[max_samples] = {};
   std::int32_t setup_margin_ = 0;
   // The move the tile's planes are taken back by: the pass's, or sample 0's.
   std::int32_t plane_shift_x() const noexcept { return tile_samples_ > 1 ? sample_shift_x_[0] : shift_x_; }

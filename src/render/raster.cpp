@@ -116,6 +116,12 @@ void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0
                          const RasterSamples& samples) const {
   const Screen &s0 = screen_of(chunk, t.v[0]), &s1 = screen_of(chunk, t.v[1]), &s2 = screen_of(chunk, t.v[2]);
   const float z[3] = {s0.z, s1.z, s2.z};
+  // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
+  // smallest vertex depth (less a margin for rounding), so where every block
+  // is already nearer than that, nothing can pass GL_LESS.
+  const float zlow = std::min({z[0], z[1], z[2]});
+  const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
+  const auto zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * depth_scale - 2.0f));
   // The planes come from sample 0's window, as the kernel's do.
   std::optional<std::uint32_t> local;
   bool any = false;
@@ -129,13 +135,8 @@ void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0
     const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
     if (i0 > i1 || j0 > j1) continue;
     const RasterTarget& target = samples.targets[k];
-    // Hidden-surface rejection by 4 x 4 blocks: a pixel's depth is at least the
-    // smallest vertex depth (less a margin for rounding), so where every block
-    // is already nearer than that, nothing can pass GL_LESS.
-    const float zlow = std::min({z[0], z[1], z[2]});
-    const float zlow_clamped = zlow > 0.0f ? (zlow < 1.0f ? zlow : 1.0f) : 0.0f;
     LargeTriangle large;
-    large.zmin = static_cast<std::uint32_t>(std::max(0.0f, zlow_clamped * depth_scale - 2.0f));
+    large.zmin = zmin;
     bool open = false;
     for (int by = (int(j0) - ty0) >> 2; by <= (int(j1) - ty0) >> 2 && !open; ++by)
       for (int bx = (int(i0) - tx0) >> 2; bx <= (int(i1) - tx0) >> 2; ++bx)
