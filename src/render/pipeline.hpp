@@ -251,8 +251,9 @@ class Pipeline {
   };
 
   static constexpr int max_samples = 4;
-  // Multisampling in one pass: one sample's buffers of a tile, and the
-  // colors its shading layer wrote.
+  // Multisampling in one pass: one sample's buffers of a tile (samples 1-3:
+  // sample 0 draws into the tile's own), and the colors the shading layer of
+  // the same number wrote (layers 1-3: layer 0 writes to the image).
   struct SampleBuffers {
     alignas(64) std::uint32_t depth[tile_size * tile_size];
     alignas(64) std::uint32_t ids[tile_size * tile_size];
@@ -273,10 +274,12 @@ class Pipeline {
     bool drew = false;                 // a pixel passed the depth test
     std::unique_ptr<SampleBuffers[]> samples;  // multisampling in one pass: 4, made on first use
     // Multisampling: where each sample of each pixel takes its color from
-    // (resolve_tile), and the pixels whose samples differ (tile_index).
+    // (resolve_tile), and the pixels whose samples differ (tile_index), each
+    // with its layers' samples and its samples' layers (edge_layout).
     std::uint16_t sources[tile_size * tile_size];
     std::uint16_t edges[tile_size * tile_size];
     std::uint8_t edge_origins[tile_size * tile_size];
+    std::uint16_t edge_layers[tile_size * tile_size];
   };
 
   void tile_stage(Image& image, RenderTimings* timings);

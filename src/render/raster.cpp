@@ -20,10 +20,12 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
   if (tile_samples_ == 1) {
     samples.targets[0] = {s.depth, s.ids, s.block_max};
   } else {
+    // Sample 0 into the tile's own buffers, which its shading layer reads.
     if (!s.samples) s.samples = std::make_unique<SampleBuffers[]>(max_samples);
     for (int k = 0; k < tile_samples_; ++k) {
       SampleBuffers& b = s.samples[static_cast<std::size_t>(k)];
-      samples.targets[k] = {b.depth, b.ids, b.block_max};
+      samples.targets[k] =
+          k == 0 ? RasterTarget{s.depth, s.ids, s.block_max} : RasterTarget{b.depth, b.ids, b.block_max};
       samples.shift_x[k] = sample_shift_x_[k], samples.shift_y[k] = sample_shift_y_[k];
       samples.colors[k] = raster_colors_;
       samples.colors[k].shift_x = float(sample_shift_x_[k]) / subpixel_one;

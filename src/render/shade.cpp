@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 
 namespace glint::pipeline {
@@ -117,6 +118,42 @@ void Pipeline::textured_color(const TileTriangle& t, const float* planes, int i,
   modulate(primary, secondary, tex, c);
 }
 
+namespace {
+
+// The shading layers of a pixel whose samples take their colors from
+// `sources` (3 bits a sample: the first sample that holds the same triangle,
+// or 4, the background; see resolve_tile). Layer 0 shades sample 0's
+// triangle; layer m > 0 the m-th other triangle the samples hold, from the
+// sample that first holds it, so that the layers past the first are only as
+// many as the most triangles one pixel meets. Bits 0-1: the layers past the
+// first; bits 2-7: each such layer's sample, 2 bits a layer; bits 8-16: the
+// layer whose color each of samples 1-3 takes (3 bits a sample), or 4, the
+// background.
+constexpr std::uint32_t edge_layout(unsigned sources) {
+  unsigned origin = 0, m = 1, firsts = 0, code = 0;
+  for (unsigned k = 1; k < 4; ++k) {
+    const unsigned from = (sources >> (3 * k)) & 7u, first_here = from == k;
+    origin |= (k * first_here) << (2 * m);
+    firsts |= first_here << k;
+    m += first_here;
+    unsigned layer = from;  // 0 (sample 0's) or 4 (the background)
+    if (from != 0 && from < 4) {
+      layer = 1;
+      for (unsigned j = 1; j < from; ++j) layer += (firsts >> j) & 1u;
+    }
+    code |= layer << (3 * (k - 1));
+  }
+  return origin | (m - 1) | code << 8;
+}
+
+constexpr auto edge_layouts = [] {
+  std::array<std::uint32_t, 1 << 12> table{};
+  for (unsigned s = 0; s < table.size(); ++s) table[s] = edge_layout(s);
+  return table;
+}();
+
+}  // namespace
+
 void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) const {
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
@@ -129,8 +166,10 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   constexpr int pixels = tile_size * tile_size;
   constexpr std::ptrdiff_t row = tile_size * 3;
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
-  const SampleBuffers* b = s.samples.get();
+  const SampleBuffers* b = s.samples.get();  // samples 1-3 (sample 0 drew into s.depth and s.ids)
   static_assert(max_samples == 4);
+  const std::uint32_t* depth[max_samples] = {s.depth, b[1].depth, b[2].depth, b[3].depth};
+  const std::uint32_t* ids[max_samples] = {s.ids, b[1].ids, b[2].ids, b[3].ids};
   // Where each sample of each pixel takes its color from, 3 bits a sample:
   // the first sample j <= k that holds the same triangle (layer j shades the
   // pixels where it is that first), or 4, the background.
@@ -140,15 +179,15 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   std::uint16_t* sources = s.sources;
   // In masks (all ones: true), so that the loop runs in vectors: depths are
   // below 2^24 and compare alike as signed integers.
-  const auto* d0 = reinterpret_cast<const std::int32_t*>(b[0].depth);
-  const auto* d1 = reinterpret_cast<const std::int32_t*>(b[1].depth);
-  const auto* d2 = reinterpret_cast<const std::int32_t*>(b[2].depth);
-  const auto* d3 = reinterpret_cast<const std::int32_t*>(b[3].depth);
+  const auto* d0 = reinterpret_cast<const std::int32_t*>(depth[0]);
+  const auto* d1 = reinterpret_cast<const std::int32_t*>(depth[1]);
+  const auto* d2 = reinterpret_cast<const std::int32_t*>(depth[2]);
+  const auto* d3 = reinterpret_cast<const std::int32_t*>(depth[3]);
   const std::int32_t cleared = static_cast<std::int32_t>(cleared_depth);
   for (int p = 0; p < pixels; ++p) {
     const std::uint32_t c0 = -std::uint32_t{d0[p] < cleared}, c1 = -std::uint32_t{d1[p] < cleared},
                         c2 = -std::uint32_t{d2[p] < cleared}, c3 = -std::uint32_t{d3[p] < cleared};
-    const std::uint32_t i0 = b[0].ids[p], i1 = b[1].ids[p], i2 = b[2].ids[p], i3 = b[3].ids[p];
+    const std::uint32_t i0 = ids[0][p], i1 = ids[1][p], i2 = ids[2][p], i3 = ids[3][p];
     const std::uint32_t m01 = c0 & -std::uint32_t{i0 == i1}, m02 = c0 & -std::uint32_t{i0 == i2},
                         m03 = c0 & -std::uint32_t{i0 == i3}, m12 = c1 & -std::uint32_t{i1 == i2},
                         m13 = c1 & -std::uint32_t{i1 == i3}, m23 = c2 & -std::uint32_t{i2 == i3};
@@ -160,55 +199,41 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     sources[p] = static_cast<std::uint16_t>(s0 | s1 << 3 | s2 << 6 | s3 << 9);
   }
   const auto source = [&](int p, int k) { return (sources[p] >> (3 * k)) & 7u; };
-  // The pixels where the samples differ. Layer 0 shades sample 0's triangle
-  // at each; layer m > 0 the m-th other triangle its samples hold, from the
-  // sample that first holds it (origins, 2 bits a layer), so that the layers
-  // past the first are only as many as the most triangles one pixel meets.
+  // The pixels where the samples differ, each with its layout (edge_layouts).
   std::uint16_t* edges = s.edges;
   std::uint8_t* origins = s.edge_origins;
+  std::uint16_t* edge_layers = s.edge_layers;
   int edge_count = 0, layers = 1;
+  const bool whole_tile = w == tile_size && h == tile_size;
   for (int p = 0; p < pixels; ++p) {  // without branches: edges and the rest mix closely
-    unsigned origin = 0, m = 1;
-    for (unsigned k = 1; k < max_samples; ++k) {
-      const unsigned first_here = source(p, int(k)) == k;
-      origin |= (k * first_here) << (2 * m);
-      m += first_here;
-    }
+    const std::uint16_t from = sources[p];
+    const std::uint32_t layout = edge_layouts[from];
     edges[edge_count] = static_cast<std::uint16_t>(p);
-    origins[edge_count] = static_cast<std::uint8_t>(origin | (m - 1));  // the count in bits 0-1
+    origins[edge_count] = static_cast<std::uint8_t>(layout);
+    edge_layers[edge_count] = static_cast<std::uint16_t>(layout >> 8);
     // Else layer 0 writes it, or it lies past the viewport (where stamps may
     // still have drawn).
     const int block = p >> 4;
-    const bool inside =
-        (block % (tile_size / 4)) * 4 + (p & 3) < w && (block / (tile_size / 4)) * 4 + ((p >> 2) & 3) < h;
-    const bool edge = sources[p] != whole && sources[p] != empty && inside;
+    const bool inside = whole_tile || ((block % (tile_size / 4)) * 4 + (p & 3) < w &&
+                                       (block / (tile_size / 4)) * 4 + ((p >> 2) & 3) < h);
+    const bool edge = from != whole && from != empty && inside;
     edge_count += edge;
-    layers = std::max(layers, edge ? int(m) : 1);
+    layers = std::max(layers, edge ? int(layout & 3u) + 1 : 1);
   }
-  // The layer of a sample's color: 0, or the m of its origin, or background_source.
-  const auto layer_of = [&](int e, int k) {
-    const unsigned from = source(edges[e], k);
-    if (from == 0 || from == background_source) return from;
-    unsigned m = 1;
-    while (((origins[e] >> (2 * m)) & 3u) != from) ++m;
-    return m;
-  };
   // Layer 0, sample 0 throughout, straight to the image.
   std::uint8_t* first = image.pixel(tx0, height_ - 1 - ty0);
   const std::ptrdiff_t image_row = -3 * std::ptrdiff_t{width_};
+  const std::uint32_t background = std::uint32_t{bg[0]} | std::uint32_t{bg[1]} << 8 | std::uint32_t{bg[2]} << 16;
   if (colors_in_raster_) {
-    const std::uint32_t background = std::uint32_t{bg[0]} | std::uint32_t{bg[1]} << 8 | std::uint32_t{bg[2]} << 16;
-    write_tile_colors(b[0].ids, b[0].depth, cleared_depth, background, w, h, first, image_row);
+    write_tile_colors(ids[0], depth[0], cleared_depth, background, w, h, first, image_row);
   } else {
-    std::memcpy(s.depth, b[0].depth, sizeof s.depth);
-    std::memcpy(s.ids, b[0].ids, sizeof s.ids);
     shade_tile(tile, s, first, image_row);
     for (int m = 1; m < layers; ++m) {
       std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
       for (int e = 0; e < edge_count; ++e)
         if (int(origins[e] & 3u) >= m) {
           const int p = edges[e], k = (origins[e] >> (2 * m)) & 3;
-          s.depth[p] = b[k].depth[p], s.ids[p] = b[k].ids[p];
+          s.depth[p] = depth[k][p], s.ids[p] = ids[k][p];
         }
       shade_tile(tile, s, s.samples[m].colors, row);
     }
@@ -218,17 +243,19 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     const int p = edges[e], block = p >> 4;
     const int i = (block % (tile_size / 4)) * 4 + (p & 3), j = (block / (tile_size / 4)) * 4 + ((p >> 2) & 3);
     std::uint8_t* out = first + j * image_row + 3 * i;
-    const std::uint8_t sample0[3] = {out[0], out[1], out[2]};  // as layer 0 wrote it
-    unsigned sum[3] = {sample0[0], sample0[1], sample0[2]};
-    for (int k = 1; k < max_samples; ++k) {
-      const unsigned from = colors_in_raster_ ? source(p, k) : layer_of(e, k);
-      const std::uint8_t* c = from == background_source ? bg : from == 0 ? sample0 : b[from].colors + j * row + 3 * i;
-      if (colors_in_raster_ && from != background_source) {
-        const std::uint32_t packed = b[k].ids[p];
-        sum[0] += packed & 0xFFu, sum[1] += (packed >> 8) & 0xFFu, sum[2] += (packed >> 16) & 0xFFu;
-        continue;
+    unsigned sum[3] = {out[0], out[1], out[2]};  // sample 0, as layer 0 wrote it
+    if (colors_in_raster_) {                     // each sample's color is in its ids
+      for (int k = 1; k < max_samples; ++k) {
+        const std::uint32_t c = source(p, k) == background_source ? background : ids[k][p];
+        sum[0] += c & 0xFFu, sum[1] += (c >> 8) & 0xFFu, sum[2] += (c >> 16) & 0xFFu;
       }
-      sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
+    } else {
+      const std::ptrdiff_t at = j * row + 3 * i;
+      const std::uint8_t* from[5] = {out, b[1].colors + at, b[2].colors + at, b[3].colors + at, bg};
+      for (int k = 1; k < max_samples; ++k) {
+        const std::uint8_t* c = from[(edge_layers[e] >> (3 * (k - 1))) & 7u];
+        sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
+      }
     }
     for (int c = 0; c < 3; ++c) out[c] = static_cast<std::uint8_t>((sum[c] + 2) >> 2);
   }

@@ -208,7 +208,16 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
-  out = g;
+  // What the moved window keeps (the rest is set below; the planes that
+  // WritePlanes and the drawn list take come from sample 0's group).
+  std::copy_n(g.zmin, max_lanes, out.zmin);
+  std::copy_n(&g.ea[0][0], 3 * max_lanes, &out.ea[0][0]);
+  std::copy_n(&g.eb[0][0], 3 * max_lanes, &out.eb[0][0]);
+  std::copy_n(g.za, max_lanes, out.za);
+  std::copy_n(g.zb, max_lanes, out.zb);
+  std::copy_n(g.vz0, max_lanes, out.vz0);
+  if (in.colors && in.colors->varyings)
+    std::copy_n(&g.plane[0][0][0], (in.colors->secondary ? 7 : 4) * 3 * max_lanes, &out.plane[0][0][0]);
   const VI sx = hn::Set(di, dx), sy = hn::Set(di, dy);
   const VI min_x = hn::Add(hn::Load(di, g.min_x), sx), max_x = hn::Add(hn::Load(di, g.max_x), sx);
   const VI min_y = hn::Add(hn::Load(di, g.min_y), sy), max_y = hn::Add(hn::Load(di, g.max_y), sy);
