@@ -24,7 +24,11 @@ trap 'rm -rf "$native"' EXIT
 GLINT="$root/build/glint" bash scripts/render-all.sh "$native/x86-64"
 status=0
 for cpu in max cortex-a72; do
-  QEMU_CPU=$cpu GLINT="qemu-aarch64 $root/$build/glint" bash scripts/render-all.sh "$native/$cpu"
+  # One thread under qemu-user: pixels do not depend on the thread count, and
+  # its emulation of a multithreaded guest once died in CI ("free(): corrupted
+  # unsorted chunks", then SIGSEGV in qemu) where thousands of the same renders
+  # under qemu, and native ones under ASan with 4- and 16-lane SIMD, never did.
+  QEMU_CPU=$cpu THREADS=1 GLINT="qemu-aarch64 $root/$build/glint" bash scripts/render-all.sh "$native/$cpu"
   same=0 differ=()
   for f in "$native"/x86-64/*.png; do
     if cmp -s "$f" "$native/$cpu/$(basename "$f")"; then same=$((same + 1)); else differ+=("$(basename "$f" .png)"); fi
