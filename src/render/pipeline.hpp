@@ -250,6 +250,9 @@ class Pipeline {
     std::vector<std::uint32_t> packed;  // the lit pixels' bytes
   };
 
+  // A batch's room: a whole tile and the kernels' whole-vector stores.
+  static constexpr std::size_t batch_points = tile_size * tile_size + 16;
+
   static constexpr int max_samples = 4;
   // Multisampling in one pass: one sample's buffers of a tile (samples 1-3:
   // sample 0 draws into the tile's own), and the colors the shading layer of
@@ -281,6 +284,9 @@ class Pipeline {
     std::uint8_t edge_origins[tile_size * tile_size];
     std::uint16_t edge_layers[tile_size * tile_size];
   };
+
+  // The batch of material `key` among the first `used` of s.batches, or a new, empty one.
+  PhongBatch& phong_batch(TileScratch& s, std::size_t& used, std::uint32_t key) const;
 
   void tile_stage(Image& image, RenderTimings* timings);
 
@@ -348,6 +354,10 @@ class Pipeline {
   // each distinct triangle its samples hold, at the pixel center) and
   // resolved into the image: each pixel the mean of its samples' bytes.
   void resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) const;
+  // Phong in bytes: the shading layers past the first (resolve_tile) lit at
+  // their own pixels only, into each layer's colors. ids: each sample's.
+  void shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, int layers,
+                    const std::uint32_t* const ids[]) const;
 
   // Writes the tile to the image from the packed colors in s.ids, the
   // background where no triangle drew.

@@ -228,7 +228,10 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     write_tile_colors(ids[0], depth[0], cleared_depth, background, w, h, first, image_row);
   } else {
     shade_tile(tile, s, first, image_row);
-    for (int m = 1; m < layers; ++m) {
+    // Phong's bytes, one material or several: only the layers' own pixels lit.
+    const bool sparse = shading_ == Shading::phong && !floats_ && !show_normals_ && layout_.count == interpolated;
+    if (sparse && layers > 1) shade_layers(s, tx0, ty0, edge_count, layers, ids);
+    for (int m = 1; m < (sparse ? 1 : layers); ++m) {
       std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
       for (int e = 0; e < edge_count; ++e)
         if (int(origins[e] & 3u) >= m) {
@@ -313,28 +316,76 @@ void Pipeline::for_each_visible(const TileScratch& s, int w, int h, OutPixel out
     }
 }
 
+Pipeline::PhongBatch& Pipeline::phong_batch(TileScratch& s, std::size_t& used, std::uint32_t key) const {
+  for (std::size_t b = 0; b < used; ++b)
+    if (s.batches[b].key == key) return s.batches[b];
+  if (s.batches.size() <= used) s.batches.emplace_back();
+  PhongBatch& batch = s.batches[used++];
+  batch.key = key;
+  batch.n = 0;
+  // The varyings, 6 planes of lit color, and with textures 3 of the texel.
+  batch.soa.resize((static_cast<std::size_t>(layout_.count) + (textured_ ? 9 : 6)) * batch_points);
+  batch.pixels.resize(batch_points);
+  batch.packed.resize(batch_points);
+  return batch;
+}
+
+void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, int layers,
+                            const std::uint32_t* const ids[]) const {
+  constexpr std::size_t n_max = batch_points;
+  for (int m = 1; m < layers; ++m) {
+    std::size_t used = 0;
+    PhongBatch* last = nullptr;
+    for (int e = 0; e < edge_count; ++e) {
+      if (int(s.edge_origins[e] & 3u) < m) continue;
+      const int p = s.edges[e], k = (s.edge_origins[e] >> (2 * m)) & 3;
+      const std::uint32_t id = ids[k][p];
+      const std::uint32_t key = s.triangles[id].key;
+      PhongBatch& batch = last && last->key == key ? *last : phong_batch(s, used, key);
+      last = &batch;
+      // As interpolate_tile interpolates, in the same order of operations.
+      const float* r = planes_of(s, id);
+      const int block = p >> 4;
+      const int i = (block % (tile_size / 4)) * 4 + (p & 3), j = (block / (tile_size / 4)) * 4 + ((p >> 2) & 3);
+      const float di = float(tx0 + i) - r[plane_x0], dj = float(ty0 + j) - r[plane_y0];
+      const float inv = 1.0f / ((r[plane_q] + r[plane_q + 1] * di) + r[plane_q + 2] * dj);
+      const std::size_t q = batch.n++;
+      for (int a = 0; a < interpolated; ++a) {
+        const float* pa = r + plane_p + 3 * a;
+        batch.soa[a * n_max + q] = ((pa[0] + pa[1] * di) + pa[2] * dj) * inv;
+      }
+      batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
+    }
+    std::uint8_t* colors = s.samples[static_cast<std::size_t>(m)].colors;
+    for (std::size_t b = 0; b < used; ++b) {
+      PhongBatch& batch = s.batches[b];
+      float* soa = batch.soa.data();
+      const bool back = batch.key & 1u;
+      const Lighting lit = lighting(batch.key >> 1, back);
+      KernelInput in{
+          soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
+          true, true};
+      in.packed = batch.packed.data();
+      shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
+      for (std::size_t q = 0; q < batch.n; ++q) {
+        std::uint8_t* out = colors + 3 * std::size_t{batch.pixels[q]};
+        const std::uint32_t rgb = batch.packed[q];
+        out[0] = static_cast<std::uint8_t>(rgb), out[1] = static_cast<std::uint8_t>(rgb >> 8),
+        out[2] = static_cast<std::uint8_t>(rgb >> 16);
+      }
+    }
+  }
+}
+
 // Phong shading: interpolate position and normal for every visible pixel
 // into batches that share a material (object and side), then light each
 // batch with the SIMD kernel.
 template <class OutPixel>
 void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, OutPixel out_pixel,
                                 const std::uint8_t bg[3]) const {
-  // Each plane holds a whole tile and room for the kernels' whole-vector stores.
-  constexpr std::size_t n_max = tile_size * tile_size + 16;
+  constexpr std::size_t n_max = batch_points;
   std::size_t used = 0;  // batches in use; each holds up to a whole tile
-  auto batch_of = [&](std::uint32_t key) -> PhongBatch& {
-    for (std::size_t b = 0; b < used; ++b)
-      if (s.batches[b].key == key) return s.batches[b];
-    if (s.batches.size() <= used) s.batches.emplace_back();
-    PhongBatch& batch = s.batches[used++];
-    batch.key = key;
-    batch.n = 0;
-    // The varyings, 6 planes of lit color, and with textures 3 of the texel.
-    batch.soa.resize((static_cast<std::size_t>(layout_.count) + (textured_ ? 9 : 6)) * n_max);
-    batch.pixels.resize(n_max);
-    batch.packed.resize(n_max);
-    return batch;
-  };
+  auto batch_of = [&](std::uint32_t key) -> PhongBatch& { return phong_batch(s, used, key); };
   // One material in the tile, bytes out: interpolated and written in SIMD.
   const std::uint32_t key = s.triangles.front().key;
   const bool fast = !floats_ && !show_normals_ && layout_.count == 6;  // no vertex colors
