@@ -287,6 +287,8 @@ class Pipeline {
 
   // The batch of material `key` among the first `used` of s.batches, or a new, empty one.
   PhongBatch& phong_batch(TileScratch& s, std::size_t& used, std::uint32_t key) const;
+  // Lights a batch of interpolated positions and normals into batch.packed (clamped bytes).
+  void light_bytes(PhongBatch& batch) const;
 
   void tile_stage(Image& image, RenderTimings* timings);
 

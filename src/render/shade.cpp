@@ -330,6 +330,17 @@ Pipeline::PhongBatch& Pipeline::phong_batch(TileScratch& s, std::size_t& used, s
   return batch;
 }
 
+void Pipeline::light_bytes(PhongBatch& batch) const {
+  constexpr std::size_t n_max = batch_points;
+  float* soa = batch.soa.data();
+  const bool back = batch.key & 1u;
+  const Lighting lit = lighting(batch.key >> 1, back);
+  KernelInput in{soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
+                 true, true};
+  in.packed = batch.packed.data();
+  shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
+}
+
 void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, int layers,
                             const std::uint32_t* const ids[]) const {
   constexpr std::size_t n_max = batch_points;
@@ -359,14 +370,7 @@ void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, in
     std::uint8_t* colors = s.samples[static_cast<std::size_t>(m)].colors;
     for (std::size_t b = 0; b < used; ++b) {
       PhongBatch& batch = s.batches[b];
-      float* soa = batch.soa.data();
-      const bool back = batch.key & 1u;
-      const Lighting lit = lighting(batch.key >> 1, back);
-      KernelInput in{
-          soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
-          true, true};
-      in.packed = batch.packed.data();
-      shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
+      light_bytes(batch);
       for (std::size_t q = 0; q < batch.n; ++q) {
         std::uint8_t* out = colors + 3 * std::size_t{batch.pixels[q]};
         const std::uint32_t rgb = batch.packed[q];
@@ -398,11 +402,8 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     const auto stride = static_cast<std::uint32_t>(plane_stride_);
     const InterpolateInput interpolate{s.depth, s.ids, s.planes.data(), stride, tx0, ty0};
     const std::size_t n = interpolate_tile(interpolate, planes, s.pixels.data());
-    const bool back = key & 1u;
-    const Lighting lit = lighting(key >> 1, back);
-    KernelInput in{planes[0], planes[1], planes[2], planes[3], planes[4], planes[5], n, back, true, true};
-    in.packed = batch.packed.data();
-    shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
+    batch.n = n;
+    light_bytes(batch);
     for (std::size_t q = 0; q < n; ++q) s.ids[s.pixels[q]] = batch.packed[q];
     write_colors(s, w, h, out_pixel);
     return;
@@ -429,14 +430,7 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
     }
     for (std::size_t b = 0; b < used; ++b) {
       PhongBatch& batch = s.batches[b];
-      float* soa = batch.soa.data();
-      const bool back = batch.key & 1u;
-      const Lighting lit = lighting(batch.key >> 1, back);
-      KernelInput in{
-          soa,  soa + n_max, soa + 2 * n_max, soa + 3 * n_max, soa + 4 * n_max, soa + 5 * n_max, batch.n, back,
-          true, true};
-      in.packed = batch.packed.data();
-      shade_points(lit.kernel, make_kernel_material(lit.material), model_, lit.light_model, in, soa + 6 * n_max);
+      light_bytes(batch);
       for (std::size_t q = 0; q < batch.n; ++q) s.ids[batch.pixels[q]] = batch.packed[q];
     }
     write_colors(s, w, h, out_pixel);
