@@ -278,20 +278,10 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
   triangle_planes(d, oow, v, in.stride, out);
 }
 
-// Rasterizes lane `l` of the groups of the samples in `which` (each drawn
-// by stamps there: `count` of them, 1 unless kMany) by stamps of up to 4 x 4
-// pixels (one block of the tile), in one walk of the samples' boxes' union.
-// Sample s's edge functions at a stamp are the first sample's moved by a
-// constant (the same lines, moved by whole 1/256 pixels); the pixels a
-// sample's box does not hold are outside its triangle, so each sample gets
-// the depths and writes of a walk of its own box. With gouraud each pixel's
-// color (GL's, at the pixel center) is interpolated once for all samples
-// where their planes agree to the bit (always, but in windows too wide for
-// floats to hold 1/256 pixels). Returns whether a pixel passed the depth test.
-template <bool kMany>
-HWY_INLINE bool StampSamples(const RasterInput* ins, const RasterTarget* outs, const RasterGroup* gs, const int* which,
-                             int count, std::size_t l, std::uint32_t id) {
-  if constexpr (!kMany) count = 1;
+// Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
+// of the tile); returns whether a pixel passed the depth test.
+HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
+                              std::uint32_t id) {
   const StampTag di;
   const hn::Rebind<float, decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
@@ -300,25 +290,6 @@ HWY_INLINE bool StampSamples(const RasterInput* ins, const RasterTarget* outs, c
   const StampShape stamp = Stamp();
   const int sw = stamp.width, rows = stamp.rows;
   const auto [lx, ly] = LanesOf(stamp);
-  const auto zmin = static_cast<std::uint32_t>(gs[which[0]].zmin[l]);
-  // The samples whose boxes are not already hidden throughout, where every
-  // block is nearer than the triangle can be: the others need none of the work below.
-  int open[4], n = 0;
-  for (int w = 0; w < count; ++w) {
-    const RasterGroup& g = gs[which[w]];
-    const RasterTarget& out = outs[which[w]];
-    bool visible = false;
-    for (int by = g.y0[l] >> 2; by <= g.y1[l] >> 2 && !visible; ++by)
-      for (int bx = g.x0[l] >> 2; bx <= g.x1[l] >> 2 && !visible; ++bx) visible = out.block_max[by * 16 + bx] > zmin;
-    if (visible) open[n++] = which[w];
-  }
-  if (n == 0) return false;
-  const RasterGroup& g = gs[open[0]];  // edges' slopes, depth slopes and color planes: the same in every sample
-  int x0 = g.x0[l], x1 = g.x1[l], y0 = g.y0[l], y1 = g.y1[l];
-  for (int k = 1; k < (kMany ? n : 1); ++k) {
-    const RasterGroup& o = gs[open[k]];
-    x0 = std::min(x0, o.x0[l]), x1 = std::max(x1, o.x1[l]), y0 = std::min(y0, o.y0[l]), y1 = std::max(y1, o.y1[l]);
-  }
   VI off[3];
   for (int k = 0; k < 3; ++k)
     off[k] = hn::Add(hn::Mul(lx, hn::Set(di, g.ea[k][l])), hn::Mul(ly, hn::Set(di, g.eb[k][l])));
@@ -327,45 +298,42 @@ HWY_INLINE bool StampSamples(const RasterInput* ins, const RasterTarget* outs, c
   const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
            half = hn::Set(df, 0.5f);
-  const RasterColors* colors = ins[open[0]].colors;
+  const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
+  {
+    // Hidden already where every block of the box is nearer than the
+    // triangle can be: then none of the work below.
+    bool open = false;
+    for (int by = g.y0[l] >> 2; by <= g.y1[l] >> 2 && !open; ++by)
+      for (int bx = g.x0[l] >> 2; bx <= g.x1[l] >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
+    if (!open) return false;
+  }
+  const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
   const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
   VF plane[7][3];
   for (int c = 0; c < planes; ++c)
     for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
   const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
-  // Each sample's move of the edge functions, and where its pixels' colors come from.
-  VI moved[4][3];
-  float color_x[4] = {}, color_y[4] = {};
-  bool shared = true;
-  for (int k = 0; k < n; ++k) {
-    const RasterGroup& o = gs[open[k]];
-    if constexpr (kMany)
-      for (int e = 0; e < 3; ++e)
-        moved[k][e] = hn::Set(di, static_cast<std::int32_t>(static_cast<std::uint32_t>(o.ec[e][l]) -
-                                                            static_cast<std::uint32_t>(g.ec[e][l])));
-    if (gouraud) {
-      color_x[k] = o.fx0[l] - ins[open[k]].colors->shift_x, color_y[k] = o.fy0[l] - ins[open[k]].colors->shift_y;
-      shared &= color_x[k] == color_x[0] && color_y[k] == color_y[0];
-    }
-  }
   bool any = false;
   // Edge functions at the stamps' pixels, stepped from stamp to stamp (exact: integers).
-  const int x_first = x0 & ~(sw - 1);
+  const int x_first = g.x0[l] & ~(sw - 1);
   VI row[3], step_x[3], step_y[3];
   for (int k = 0; k < 3; ++k) {
-    const int y_first = y0 & ~(rows - 1);
+    const int y_first = g.y0[l] & ~(rows - 1);
     row[k] = hn::Add(hn::Set(di, g.ec[k][l] + g.ea[k][l] * x_first + g.eb[k][l] * y_first), off[k]);
     step_x[k] = hn::Set(di, g.ea[k][l] * sw), step_y[k] = hn::Set(di, g.eb[k][l] * rows);
   }
-  const int tx0 = ins[open[0]].tx0, ty0 = ins[open[0]].ty0;
-  for (int y = y0 & ~(rows - 1); y <= y1; y += rows) {
+  for (int y = g.y0[l] & ~(rows - 1); y <= g.y1[l]; y += rows) {
     VI e[3] = {row[0], row[1], row[2]};
     for (int k = 0; k < 3; ++k) row[k] = hn::Add(row[k], step_y[k]);
-    for (int x = x_first; x <= x1; x += sw) {
+    for (int x = x_first; x <= g.x1[l]; x += sw) {
       const VI e0 = e[0], e1 = e[1], e2 = e[2];
       for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], step_x[k]);
       const int block = tile_index(x, y & ~3) >> 4;
+      // Hidden where the block is nearer throughout: nothing here can pass GL_LESS.
+      if (out.block_max[block] <= zmin) continue;
+      const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1));  // all E >= 0
+      if (hn::AllFalse(di, inside)) continue;
       // Depth from the 4 x 4 block's origin, whatever the stamp's shape (the
       // lanes of the target), so that every target computes the same depths.
       const int bx = x & ~3, by = y & ~3;
@@ -373,51 +341,39 @@ HWY_INLINE bool StampSamples(const RasterInput* ins, const RasterTarget* outs, c
                                   ? zoff
                                   : hn::Add(hn::Mul(hn::ConvertTo(df, hn::Add(lx, hn::Set(di, x - bx))), za),
                                             hn::Mul(hn::ConvertTo(df, hn::Add(ly, hn::Set(di, y - by))), zb));
+      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(bx) + g.zb[l] * float(by)), block_offset);
+      z = hn::Min(hn::Max(z, zero), one);
+      // Depths are below 2^24 and compare alike as signed integers.
+      const VI d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
+      std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(x, y);
+      std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(x, y);
+      const VI old = hn::Load(di, dp);
+      const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
+      if (hn::AllFalse(di, pass)) continue;
+      any = true;
+      hn::Store(hn::IfThenElse(pass, d, old), di, dp);
       VI written = value;
-      int colored = -1;  // the sample whose colors `written` holds
-      for (int k = 0; k < n; ++k) {
-        const int s = open[k];
-        const RasterTarget& out = outs[s];
-        // Hidden where the block is nearer throughout: nothing here can pass GL_LESS.
-        if (out.block_max[block] <= zmin) continue;
-        VI f0 = e0, f1 = e1, f2 = e2;
-        if constexpr (kMany)
-          f0 = hn::Add(e0, moved[k][0]), f1 = hn::Add(e1, moved[k][1]), f2 = hn::Add(e2, moved[k][2]);
-        const auto inside = hn::Gt(hn::Or(hn::Or(f0, f1), f2), hn::Set(di, -1));  // all E >= 0
-        if (hn::AllFalse(di, inside)) continue;
-        const RasterGroup& o = gs[s];
-        VF z = hn::Add(hn::Set(df, o.zc[l] + o.za[l] * float(bx) + o.zb[l] * float(by)), block_offset);
-        z = hn::Min(hn::Max(z, zero), one);
-        // Depths are below 2^24 and compare alike as signed integers.
-        const VI d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
-        std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(x, y);
-        std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(x, y);
-        const VI old = hn::Load(di, dp);
-        const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
-        if (hn::AllFalse(di, pass)) continue;
-        any = true;
-        hn::Store(hn::IfThenElse(pass, d, old), di, dp);
-        if (gouraud && (colored < 0 || !shared)) {
-          // Interpolated as the deferred pass would: di, dj from vertex 0, in pixels.
-          const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, tx0 + x), lx)), hn::Set(df, color_x[k]));
-          const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, ty0 + y), ly)), hn::Set(df, color_y[k]));
-          const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
-          const VF inv = hn::Div(one, at(plane[0]));
-          VI rgb = hn::Zero(di);
-          for (int c = 0; c < 3; ++c) {
-            VF color = hn::Mul(at(plane[1 + c]), inv);
-            if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
-            rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
-          }
-          written = rgb;
-          colored = k;
+      if (gouraud) {
+        // Interpolated as the deferred pass would: di, dj from vertex 0, in pixels.
+        const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0 + x), lx)),
+                              hn::Set(df, g.fx0[l] - in.colors->shift_x));
+        const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + y), ly)),
+                              hn::Set(df, g.fy0[l] - in.colors->shift_y));
+        const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
+        const VF inv = hn::Div(one, at(plane[0]));
+        VI rgb = hn::Zero(di);
+        for (int c = 0; c < 3; ++c) {
+          VF color = hn::Mul(at(plane[1 + c]), inv);
+          if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
+          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
         }
-        hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
-        // The block's largest depth: a stamp of 16 holds the whole block.
-        out.block_max[block] =
-            lanes < 16 ? BlockMax(out.depth, block)
-                       : static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElse(pass, d, old))));
+        written = rgb;
       }
+      hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
+      // The block's largest depth: a stamp of 16 holds the whole block.
+      out.block_max[block] =
+          lanes < 16 ? BlockMax(out.depth, block)
+                     : static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElse(pass, d, old))));
     }
   }
   return any;
@@ -473,20 +429,14 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       }
       const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
       bool drew = false;
-      int stamped[4], stamps = 0;  // the samples drawn by stamps: one walk for them all
       for (int s = 0; s < count; ++s) {
         RasterGroup& gs = g[s];
         if (gs.code[l] == 0) continue;
         gs.flat[l] = flat;
-        if (gs.code[l] == 3)
-          drew |= DrawSamples(sample_in[s], samples.targets[s], gs, l, colors && !colors->varyings ? flat : id);
-        else
-          stamped[stamps++] = s;
+        drew |= gs.code[l] == 3
+                    ? DrawSamples(sample_in[s], samples.targets[s], gs, l, colors && !colors->varyings ? flat : id)
+                    : StampTriangle(sample_in[s], samples.targets[s], gs, l, id);
       }
-      if (stamps == 1)
-        drew |= StampSamples<false>(sample_in, samples.targets, g, stamped, 1, l, id);
-      else if (stamps > 1)
-        drew |= StampSamples<true>(sample_in, samples.targets, g, stamped, stamps, l, id);
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
       drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l),
