@@ -281,14 +281,16 @@ class Pipeline {
     // with its layers' samples and its samples' layers (edge_layout).
     std::uint16_t sources[tile_size * tile_size];
     std::uint16_t edges[tile_size * tile_size];
-    std::uint8_t edge_origins[tile_size * tile_size];
-    std::uint16_t edge_layers[tile_size * tile_size];
+    std::uint32_t edge_layouts[tile_size * tile_size];
   };
 
   // The batch of material `key` among the first `used` of s.batches, or a new, empty one.
   PhongBatch& phong_batch(TileScratch& s, std::size_t& used, std::uint32_t key) const;
   // Lights a batch of interpolated positions and normals into batch.packed (clamped bytes).
   void light_bytes(PhongBatch& batch) const;
+  // Phong's fast paths: bytes out, position and normal the only varyings
+  // (no float image, normals view, vertex colors or textures).
+  bool phong_in_bytes() const noexcept { return !floats_ && !show_normals_ && layout_.count == 6; }
 
   void tile_stage(Image& image, RenderTimings* timings);
 

@@ -146,7 +146,16 @@ constexpr std::uint32_t edge_layout(unsigned sources) {
   return origin | (m - 1) | code << 8;
 }
 
-constexpr auto edge_layouts = [] {
+// Pixel (i, j) of the tile at tile_index p: the inverse of tile_index.
+struct TilePixel {
+  int i, j;
+};
+constexpr TilePixel tile_pixel(int p) {
+  const int block = p >> 4;
+  return {(block % (tile_size / 4)) * 4 + (p & 3), (block / (tile_size / 4)) * 4 + ((p >> 2) & 3)};
+}
+
+constexpr auto layout_table = [] {
   std::array<std::uint32_t, 1 << 12> table{};
   for (unsigned s = 0; s < table.size(); ++s) table[s] = edge_layout(s);
   return table;
@@ -199,23 +208,19 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     sources[p] = static_cast<std::uint16_t>(s0 | s1 << 3 | s2 << 6 | s3 << 9);
   }
   const auto source = [&](int p, int k) { return (sources[p] >> (3 * k)) & 7u; };
-  // The pixels where the samples differ, each with its layout (edge_layouts).
+  // The pixels where the samples differ, each with its layout (edge_layout).
   std::uint16_t* edges = s.edges;
-  std::uint8_t* origins = s.edge_origins;
-  std::uint16_t* edge_layers = s.edge_layers;
+  std::uint32_t* layouts = s.edge_layouts;
   int edge_count = 0, layers = 1;
   const bool whole_tile = w == tile_size && h == tile_size;
   for (int p = 0; p < pixels; ++p) {  // without branches: edges and the rest mix closely
     const std::uint16_t from = sources[p];
-    const std::uint32_t layout = edge_layouts[from];
+    const std::uint32_t layout = layout_table[from];
     edges[edge_count] = static_cast<std::uint16_t>(p);
-    origins[edge_count] = static_cast<std::uint8_t>(layout);
-    edge_layers[edge_count] = static_cast<std::uint16_t>(layout >> 8);
+    layouts[edge_count] = layout;
     // Else layer 0 writes it, or it lies past the viewport (where stamps may
     // still have drawn).
-    const int block = p >> 4;
-    const bool inside = whole_tile || ((block % (tile_size / 4)) * 4 + (p & 3) < w &&
-                                       (block / (tile_size / 4)) * 4 + ((p >> 2) & 3) < h);
+    const bool inside = whole_tile || (tile_pixel(p).i < w && tile_pixel(p).j < h);
     const bool edge = from != whole && from != empty && inside;
     edge_count += edge;
     layers = std::max(layers, edge ? int(layout & 3u) + 1 : 1);
@@ -229,13 +234,13 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   } else {
     shade_tile(tile, s, first, image_row);
     // Phong's bytes, one material or several: only the layers' own pixels lit.
-    const bool sparse = shading_ == Shading::phong && !floats_ && !show_normals_ && layout_.count == interpolated;
+    const bool sparse = shading_ == Shading::phong && phong_in_bytes();
     if (sparse && layers > 1) shade_layers(s, tx0, ty0, edge_count, layers, ids);
     for (int m = 1; m < (sparse ? 1 : layers); ++m) {
       std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
       for (int e = 0; e < edge_count; ++e)
-        if (int(origins[e] & 3u) >= m) {
-          const int p = edges[e], k = (origins[e] >> (2 * m)) & 3;
+        if (int(layouts[e] & 3u) >= m) {
+          const int p = edges[e], k = (layouts[e] >> (2 * m)) & 3;
           s.depth[p] = depth[k][p], s.ids[p] = ids[k][p];
         }
       shade_tile(tile, s, s.samples[m].colors, row);
@@ -243,8 +248,8 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   }
   // Where the samples differ: their mean.
   for (int e = 0; e < edge_count; ++e) {
-    const int p = edges[e], block = p >> 4;
-    const int i = (block % (tile_size / 4)) * 4 + (p & 3), j = (block / (tile_size / 4)) * 4 + ((p >> 2) & 3);
+    const int p = edges[e];
+    const auto [i, j] = tile_pixel(p);
     std::uint8_t* out = first + j * image_row + 3 * i;
     unsigned sum[3] = {out[0], out[1], out[2]};  // sample 0, as layer 0 wrote it
     if (colors_in_raster_) {                     // each sample's color is in its ids
@@ -256,7 +261,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
       const std::ptrdiff_t at = j * row + 3 * i;
       const std::uint8_t* from[5] = {out, b[1].colors + at, b[2].colors + at, b[3].colors + at, bg};
       for (int k = 1; k < max_samples; ++k) {
-        const std::uint8_t* c = from[(edge_layers[e] >> (3 * (k - 1))) & 7u];
+        const std::uint8_t* c = from[(layouts[e] >> (8 + 3 * (k - 1))) & 7u];
         sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
       }
     }
@@ -348,16 +353,15 @@ void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, in
     std::size_t used = 0;
     PhongBatch* last = nullptr;
     for (int e = 0; e < edge_count; ++e) {
-      if (int(s.edge_origins[e] & 3u) < m) continue;
-      const int p = s.edges[e], k = (s.edge_origins[e] >> (2 * m)) & 3;
+      if (int(s.edge_layouts[e] & 3u) < m) continue;
+      const int p = s.edges[e], k = (s.edge_layouts[e] >> (2 * m)) & 3;
       const std::uint32_t id = ids[k][p];
       const std::uint32_t key = s.triangles[id].key;
       PhongBatch& batch = last && last->key == key ? *last : phong_batch(s, used, key);
       last = &batch;
       // As interpolate_tile interpolates, in the same order of operations.
       const float* r = planes_of(s, id);
-      const int block = p >> 4;
-      const int i = (block % (tile_size / 4)) * 4 + (p & 3), j = (block / (tile_size / 4)) * 4 + ((p >> 2) & 3);
+      const auto [i, j] = tile_pixel(p);
       const float di = float(tx0 + i) - r[plane_x0], dj = float(ty0 + j) - r[plane_y0];
       const float inv = 1.0f / ((r[plane_q] + r[plane_q + 1] * di) + r[plane_q + 2] * dj);
       const std::size_t q = batch.n++;
@@ -392,7 +396,7 @@ void Pipeline::shade_tile_phong(TileScratch& s, int tx0, int ty0, int w, int h, 
   auto batch_of = [&](std::uint32_t key) -> PhongBatch& { return phong_batch(s, used, key); };
   // One material in the tile, bytes out: interpolated and written in SIMD.
   const std::uint32_t key = s.triangles.front().key;
-  const bool fast = !floats_ && !show_normals_ && layout_.count == 6;  // no vertex colors
+  const bool fast = phong_in_bytes();
   if (fast &&
       std::all_of(s.triangles.begin(), s.triangles.end(), [&](const TileTriangle& t) { return t.key == key; })) {
     PhongBatch& batch = batch_of(key);
