@@ -96,15 +96,19 @@ TEST(Batch, MalformedLinesAreTheirItemsErrors) {
       "{\"input\": \"a.json\", \"options\": {\"shininess\": 3}}\n"
       "{\"output\": \"a.png\"}\n"
       "{\"input\": \"a\"} x\n"
-      "{\"input\": 7}\n");
-  ASSERT_EQ(m.items.size(), 7u);
+      "{\"input\": 7}\n"
+      "{\"input\": \"a.json\", \"options\": {\"crease\": 1e999}}\n");
+  ASSERT_EQ(m.items.size(), 8u);
   EXPECT_EQ(m.items[0].error, "");
   const std::vector<std::string> words = {
-      "not JSON", "[1, 1048576]", "unknown key 'shininess'", "missing key 'input'", "not JSON", "expected a string"};
+      "not JSON", "[1, 1048576]",      "unknown key 'shininess'",        "missing key 'input'",
+      "not JSON", "expected a string", "number overflow parsing '1e999'"};
   for (std::size_t i = 1; i < m.items.size(); ++i) {
     EXPECT_EQ(m.items[i].error.rfind("in/list.txt:" + std::to_string(i + 1) + ":", 0), 0u) << m.items[i].error;
     EXPECT_NE(m.items[i].error.find(words[i - 1]), std::string::npos) << m.items[i].error;
   }
+  // The number too large for a double is pointed at: column 43.
+  EXPECT_EQ(m.items[7].error.rfind("in/list.txt:8:43:", 0), 0u) << m.items[7].error;
 }
 
 TEST(Batch, UnreadableManifestsThrow) {
