@@ -13,6 +13,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <random>
@@ -727,12 +728,35 @@ TEST(Kernels, TileColorsReachTheImageAsTheScalarDefinitionWrites) {
       ASSERT_EQ(out[3 * w], 0xAB);
     }
     for_each_target([&] {
-      std::vector<std::uint8_t> image(row * 64, 0xAB);
-      write_tile_colors(colors.data(), depth.data(), 0xFFFFFFu, 0x00332211u, w, h, image.data() + row * (h - 1) + 3,
-                        -row);
-      ASSERT_EQ(image, expected);
+      for (const bool stream : {false, true}) {
+        std::vector<std::uint8_t> image(row * 64, 0xAB);
+        write_tile_colors(colors.data(), depth.data(), 0xFFFFFFu, 0x00332211u, w, h,
+                          image.data() + row * (h - 1) + 3, -row, stream);
+        ASSERT_EQ(image, expected) << "stream " << stream;
+      }
     });
   }
+}
+
+// Rows streamed past the caches: the bytes of a copy, at every alignment,
+// and nothing outside them touched.
+TEST(Kernels, StreamedRowsAreCopies) {
+  constexpr std::ptrdiff_t from_row = 3 * 64;
+  std::vector<std::uint8_t> tile(5 * from_row);
+  for (std::size_t i = 0; i < tile.size(); ++i) tile[i] = static_cast<std::uint8_t>(7 * i + 1);
+  for (const std::ptrdiff_t from_step : {from_row, std::ptrdiff_t{0}})
+    for (const int bytes : {192, 191, 64, 17, 3, 1})
+      for (int offset = 0; offset < 64; offset += 5) {
+        constexpr std::ptrdiff_t row = 3 * 70 + 1;  // written bottom row first
+        std::vector<std::uint8_t> expected(row * 6 + 64, 0xAB);
+        for (int j = 0; j < 5; ++j)
+          std::memcpy(expected.data() + offset + (4 - j) * row, tile.data() + j * from_step, bytes);
+        for_each_target([&] {
+          std::vector<std::uint8_t> image(row * 6 + 64, 0xAB);
+          stream_rows(tile.data(), from_step, bytes, 5, image.data() + offset + 4 * row, -row);
+          ASSERT_EQ(image, expected) << bytes << " bytes at " << offset << ", rows " << from_step << " apart";
+        });
+      }
 }
 
 }  // namespace

@@ -266,12 +266,20 @@ bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
 // w x h pixels of an RGB image, the tile's row j at rows + j * row_step;
 // pixels whose depth is still `cleared` get `background`. Writes nothing
 // outside those 3 w bytes of each row. The definition write_tile_colors
-// computes in SIMD.
+// computes in SIMD; with `stream`, a tile's full rows go past the caches
+// (the image is not read before the lines are written back: for an image
+// that nothing reads again soon).
 void write_tile_colors_scalar(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
                               std::uint32_t background, int w, int h, std::uint8_t* rows,
                               std::ptrdiff_t row_step) noexcept;
 void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
-                       std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step);
+                       std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step,
+                       bool stream = false);
+
+// h rows of `bytes` bytes, row j from + j * from_step to to + j * to_step
+// (from_step 0: the same row to each), past the caches where the rows allow.
+void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
+                 std::ptrdiff_t to_step);
 
 // Phong's deferred pass over one tile: the varyings of each covered pixel,
 // from its triangle's perspective-correct planes.

@@ -21,7 +21,7 @@ void Pipeline::fill_background(int tile, Image& image) const {
   for (int i = 0; i < tile_size; ++i)
     row[3 * i] = to_byte(scene_.background.r), row[3 * i + 1] = to_byte(scene_.background.g),
             row[3 * i + 2] = to_byte(scene_.background.b);
-  for (int j = 0; j < h; ++j) std::memcpy(image.pixel(tx0, height_ - 1 - (ty0 + j)), row, 3 * std::size_t(w));
+  stream_rows(row, 0, 3 * w, h, image.pixel(tx0, height_ - 1 - ty0), -3 * std::ptrdiff_t{width_});
 }
 
 void Pipeline::shade_tile(int tile, TileScratch& s, std::uint8_t* first, std::ptrdiff_t row) const {
@@ -225,14 +225,14 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     edge_count += edge;
     layers = std::max(layers, edge ? int(layout & 3u) + 1 : 1);
   }
-  // Layer 0, sample 0 throughout, straight to the image.
-  std::uint8_t* first = image.pixel(tx0, height_ - 1 - ty0);
-  const std::ptrdiff_t image_row = -3 * std::ptrdiff_t{width_};
+  // Layer 0, sample 0 throughout, into the tile's colors (the edges' means
+  // are taken there, then the tile goes to the image at once).
+  std::uint8_t* first = s.samples[0].colors;
   const std::uint32_t background = std::uint32_t{bg[0]} | std::uint32_t{bg[1]} << 8 | std::uint32_t{bg[2]} << 16;
   if (colors_in_raster_) {
-    write_tile_colors(ids[0], depth[0], cleared_depth, background, w, h, first, image_row);
+    write_tile_colors(ids[0], depth[0], cleared_depth, background, w, h, first, row);
   } else {
-    shade_tile(tile, s, first, image_row);
+    shade_tile(tile, s, first, row);
     // Phong's bytes, one material or several: only the layers' own pixels lit.
     const bool sparse = shading_ == Shading::phong && phong_in_bytes();
     if (sparse && layers > 1) shade_layers(s, tx0, ty0, edge_count, layers, ids);
@@ -250,7 +250,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   for (int e = 0; e < edge_count; ++e) {
     const int p = edges[e];
     const auto [i, j] = tile_pixel(p);
-    std::uint8_t* out = first + j * image_row + 3 * i;
+    std::uint8_t* out = first + j * row + 3 * i;
     unsigned sum[3] = {out[0], out[1], out[2]};  // sample 0, as layer 0 wrote it
     if (colors_in_raster_) {                     // each sample's color is in its ids
       for (int k = 1; k < max_samples; ++k) {
@@ -267,6 +267,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     }
     for (int c = 0; c < 3; ++c) out[c] = static_cast<std::uint8_t>((sum[c] + 2) >> 2);
   }
+  stream_rows(first, row, 3 * w, h, image.pixel(tx0, height_ - 1 - ty0), -3 * std::ptrdiff_t{width_});
   if (image.alpha.empty()) return;
   for (int j = 0; j < h; ++j) {
     std::uint8_t* alpha = &image.alpha[static_cast<std::size_t>(height_ - 1 - (ty0 + j)) * width_ + tx0];
@@ -287,7 +288,10 @@ void Pipeline::write_colors(const TileScratch& s, int w, int h, OutPixel out_pix
                            std::uint32_t{to_byte(scene_.background.g)} << 8 |
                            std::uint32_t{to_byte(scene_.background.b)} << 16;
   std::uint8_t* first = out_pixel(0, 0);
-  write_tile_colors(s.ids, s.depth, cleared_depth, bg, w, h, first, h > 1 ? out_pixel(0, 1) - first : 0);
+  // Streamed past the caches when nothing reads the tile back (multisampling's
+  // resolve reads its pixels again).
+  write_tile_colors(s.ids, s.depth, cleared_depth, bg, w, h, first, h > 1 ? out_pixel(0, 1) - first : 0,
+                    tile_samples_ == 1);
 }
 
 // Calls visit(i, j, id) for each covered pixel of the tile in block order,

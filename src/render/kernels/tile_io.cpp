@@ -83,9 +83,29 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
 // write_tile_colors_scalar, four pixels (one row of a 4 x 4 block) at a
 // time: their bytes packed to 12 in a 16-byte store, the next store
 // overwriting the 4 past them; near a row's end, through a buffer.
+// `bytes` bytes of line to out: the whole vectors of out's aligned span
+// streamed (no read of the cache lines they fill), the ends stored.
+HWY_INLINE void StreamRow(const std::uint8_t* line, int bytes, std::uint8_t* out) {
+  const hn::ScalableTag<std::uint8_t> d;
+  const auto lanes = static_cast<int>(hn::Lanes(d));
+  const int head = std::min(bytes, static_cast<int>((lanes - reinterpret_cast<std::uintptr_t>(out) % lanes) % lanes));
+  std::memcpy(out, line, static_cast<std::size_t>(head));
+  int b = head;
+  for (; b + lanes <= bytes; b += lanes) hn::Stream(hn::LoadU(d, line + b), d, out + b);
+  std::memcpy(out + b, line + b, static_cast<std::size_t>(bytes - b));
+}
+
+void StreamRows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
+                std::ptrdiff_t to_step) {
+  for (int j = 0; j < h; ++j) StreamRow(from + j * from_step, bytes, to + j * to_step);
+  hwy::FlushStream();  // the streamed lines visible to the threads that read the image next
+}
+
 void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
-                     std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step) {
+                     std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step,
+                     bool stream) {
 #if HWY_TARGET == HWY_SCALAR
+  (void)stream;
   write_tile_colors_scalar(colors, depth, cleared, background, w, h, rows, row_step);
 #else
   const hn::Full128<std::uint32_t> du;
@@ -93,6 +113,20 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
   const auto bg = hn::Set(du, background), empty = hn::Set(du, cleared);
   alignas(16) static constexpr std::uint8_t pack[16] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 15, 15, 15, 15};
   const auto table = hn::Load(d8, pack);
+  if (stream && w == raster_tile_size) {
+    // Each row assembled (4 pixels a vector, 12 bytes of its 16 kept), then streamed.
+    HWY_ALIGN std::uint8_t line[3 * raster_tile_size + 4];
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; i += 4) {
+        const int p = tile_index(i, j);
+        const auto rgb = hn::IfThenElse(hn::Eq(hn::Load(du, depth + p), empty), bg, hn::Load(du, colors + p));
+        hn::StoreU(hn::TableLookupBytes(hn::BitCast(d8, rgb), table), d8, line + 3 * i);
+      }
+      StreamRow(line, 3 * w, rows + j * row_step);
+    }
+    hwy::FlushStream();
+    return;
+  }
   for (int j = 0; j < h; ++j) {
     std::uint8_t* out = rows + j * row_step;
     for (int i = 0; i < w; i += 4) {
@@ -120,14 +154,21 @@ namespace glint {
 
 HWY_EXPORT(InterpolateTile);
 HWY_EXPORT(WriteTileColors);
+HWY_EXPORT(StreamRows);
 
 std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
   return HWY_DYNAMIC_DISPATCH(InterpolateTile)(in, out, pixels);
 }
 
 void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
-                       std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step) {
-  HWY_DYNAMIC_DISPATCH(WriteTileColors)(colors, depth, cleared, background, w, h, rows, row_step);
+                       std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step,
+                       bool stream) {
+  HWY_DYNAMIC_DISPATCH(WriteTileColors)(colors, depth, cleared, background, w, h, rows, row_step, stream);
+}
+
+void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
+                 std::ptrdiff_t to_step) {
+  HWY_DYNAMIC_DISPATCH(StreamRows)(from, from_step, bytes, h, to, to_step);
 }
 
 // The scalar definition.
