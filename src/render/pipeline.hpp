@@ -306,6 +306,8 @@ class Pipeline {
 
   // A tile with nothing drawn: the clear color.
   void fill_background(int tile, Image& image) const;
+  // The partly written cache lines of the tile's rows in the image, fetched ahead.
+  void prefetch_tile_rows(int tile, const Image& image) const;
   // The tile's alpha channel: opaque where `depth` (the tile's, or null: nothing drawn) was written.
   void write_alpha(int tile, const std::uint32_t* depth, std::uint8_t background, Image& image) const;
 

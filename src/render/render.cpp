@@ -269,6 +269,7 @@ void Pipeline::tile_stage(Image& image, RenderTimings* timings) {
     check_cancel();
     thread_local TileScratch scratch;
     const auto t0 = std::chrono::steady_clock::now();
+    prefetch_tile_rows(tile, image);
     const bool drawn = rasterize_tile(tile, scratch);
     const auto t1 = std::chrono::steady_clock::now();
     if (tile_samples_ > 1) {
@@ -288,6 +289,22 @@ void Pipeline::tile_stage(Image& image, RenderTimings* timings) {
       shade_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
     }
   });
+}
+
+// The cache lines at the ends of the tile's rows in the image, which the
+// tile shares with its neighbours and so writes in part (the whole lines
+// between are streamed): fetched while the tile rasterizes, so that those
+// writes do not wait for memory.
+void Pipeline::prefetch_tile_rows(int tile, const Image& image) const {
+  constexpr std::uintptr_t line = 64;
+  const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
+  const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
+  for (int j = 0; j < h; ++j) {
+    const std::uint8_t* first = image.pixel(tx0, height_ - 1 - (ty0 + j));
+    const std::uint8_t* last = first + 3 * w - 1;
+    if (reinterpret_cast<std::uintptr_t>(first) % line) __builtin_prefetch(first, 1);
+    if ((reinterpret_cast<std::uintptr_t>(last) + 1) % line) __builtin_prefetch(last, 1);
+  }
 }
 
 // A tile's alpha: opaque where its depth was written, else the background's.
