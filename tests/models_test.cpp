@@ -142,6 +142,12 @@ TEST(Models, TexturesComeWithTheirMaterials) {
   EXPECT_FALSE(missing.material->texture);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0], (dir / "external.gltf").string() + ": texture 'c.png' not found; drawn without it");
+  // The same from memory: the same warning.
+  glint::Warnings from_memory;
+  const glint::Mesh in_memory = glint::load_model_from_memory(gltf, ".gltf", (dir / "external.gltf").string(),
+                                                              SIZE_MAX, {}, 30.0, &from_memory);
+  EXPECT_FALSE(in_memory.material && in_memory.material->texture);
+  EXPECT_EQ(from_memory, warnings);
   // There, but no image: an error naming it.
   std::ofstream(dir / "c.png") << "no picture";
   EXPECT_THROW((void)glint::load_model(dir / "external.gltf"), glint::InputError);

@@ -43,9 +43,11 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings = nullptr,
 // A MeshCache whose scenes' meshes may be in any format load_model reads.
 MeshCache model_mesh_cache();
 
-// The same from bytes in memory (the fuzz target), `extension` naming the
-// format, read within `seconds`.
+// The same from bytes in memory (the fuzz target), `extension` naming one of
+// the formats assimp reads (not ".obj"), read within `seconds`; the reader's
+// warnings go to `warnings`.
 Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, const std::string& name,
-                            std::size_t max_bytes = SIZE_MAX, const NormalOptions& normals = {}, double seconds = 30.0);
+                            std::size_t max_bytes = SIZE_MAX, const NormalOptions& normals = {}, double seconds = 30.0,
+                            Warnings* warnings = nullptr);
 
 }  // namespace glint

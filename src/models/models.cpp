@@ -522,11 +522,11 @@ Mesh load_model(const std::filesystem::path& path, Warnings* warnings, std::size
 }
 
 Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, const std::string& name,
-                            std::size_t max_bytes, const NormalOptions& normals, double seconds) {
+                            std::size_t max_bytes, const NormalOptions& normals, double seconds, Warnings* warnings) {
   const std::string ext(extension);
   if (bytes.size() > max_bytes / 4) throw InputError(name, "the model is over a quarter of the memory limit");
 #if !GLINT_ASSIMP
-  (void)normals, (void)seconds, (void)ext;
+  (void)normals, (void)seconds, (void)ext, (void)warnings;
   throw InputError(name, "this glint was built without assimp (-DGLINT_MODELS=OFF): it reads OBJ models only");
 #else
   return import_isolated(
@@ -534,7 +534,7 @@ Mesh load_model_from_memory(std::string_view bytes, std::string_view extension, 
       [&](Assimp::Importer& importer, unsigned flags) {
         return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, ext.c_str() + 1);
       },
-      max_bytes, normals, seconds, nullptr);
+      max_bytes, normals, seconds, warnings);
 #endif
 }
 
