@@ -55,11 +55,41 @@ HWY_INLINE V Power(D d, V x, float y) {
 
 HWY_INLINE V Clamp01(D d, V x) { return hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 1.0f)); }
 
-// round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes.
+// hn::ConvertTo (toward zero) for lanes known to be neither NaN nor outside
+// int32's range: on x86 without the fix-up of such lanes that ConvertTo adds
+// (four more instructions a conversion), the same integers otherwise.
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
+template <std::size_t N>
+HWY_INLINE hn::Vec128<std::int32_t, N> TruncateInRange(hn::Vec128<float, N> v) {
+  return hn::Vec128<std::int32_t, N>{_mm_cvttps_epi32(v.raw)};
+}
+#if HWY_TARGET <= HWY_AVX2
+HWY_INLINE hn::Vec256<std::int32_t> TruncateInRange(hn::Vec256<float> v) {
+  return hn::Vec256<std::int32_t>{_mm256_cvttps_epi32(v.raw)};
+}
+#endif
+#if HWY_TARGET <= HWY_AVX3
+HWY_INLINE hn::Vec512<std::int32_t> TruncateInRange(hn::Vec512<float> v) {
+  return hn::Vec512<std::int32_t>{_mm512_cvttps_epi32(v.raw)};
+}
+#endif
+template <class DI, class VF>
+HWY_INLINE hn::Vec<DI> ConvertInRange(DI, VF v) {
+  return TruncateInRange(v);
+}
+#else
+template <class DI, class VF>
+HWY_INLINE hn::Vec<DI> ConvertInRange(DI di, VF v) {
+  return hn::ConvertTo(di, v);
+}
+#endif
+
+// round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes (Clamp01
+// takes NaN to 0: Max returns its second operand where either is NaN).
 template <class DF, class VF>
 HWY_INLINE auto ToByte(DF df, VF c) {
   const hn::RebindToSigned<DF> di;
-  return hn::ConvertTo(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
+  return ConvertInRange(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
 }
 
 // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).

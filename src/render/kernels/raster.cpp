@@ -115,7 +115,7 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     for (int k = 0; k < 3; ++k) hn::Store(W[k], df, g.w[k]);
   // No pixel is nearer than the nearest vertex, less a margin for rounding.
   const V zlow = Clamp01(df, hn::Min(Z[0], hn::Min(Z[1], Z[2])));
-  hn::Store(hn::ConvertTo(di, hn::Max(hn::Zero(df),
+  hn::Store(ConvertInRange(di, hn::Max(hn::Zero(df),
                                       hn::Sub(hn::Mul(zlow, hn::Set(df, formats::depth_scale)), hn::Set(df, 2.0f)))),
             di, g.zmin);
   const RasterColors* colors = in.colors;
@@ -177,7 +177,7 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     const V z_origin = hn::Add(hn::Add(zc, hn::Mul(za, hn::ConvertTo(df, sx))), hn::Mul(zb, hn::ConvertTo(df, sy)));
     const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
     const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
-    hn::Store(hn::ConvertTo(di, depth), di, g.sample_depth[s]);
+    hn::Store(ConvertInRange(di, depth), di, g.sample_depth[s]);
     if (!gouraud) continue;
     const V pi =
         hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), hn::Sub(fx0, hn::Set(df, colors->shift_x)));
@@ -344,7 +344,7 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
       VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(bx) + g.zb[l] * float(by)), block_offset);
       z = hn::Min(hn::Max(z, zero), one);
       // Depths are below 2^24 and compare alike as signed integers.
-      const VI d = hn::ConvertTo(di, hn::MulAdd(z, scale, half));
+      const VI d = ConvertInRange(di, hn::MulAdd(z, scale, half));
       std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(x, y);
       std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(x, y);
       const VI old = hn::Load(di, dp);

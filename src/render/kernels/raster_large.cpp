@@ -89,7 +89,7 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
       if (outside || hn::AllFalse(di, inside)) continue;
       const StampFloat fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
       const StampFloat z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
-      const StampInt d = hn::ConvertTo(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
+      const StampInt d = ConvertInRange(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
       // Depths are below 2^24 and compare alike as signed integers.
       std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(u, v);
       std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(u, v);
