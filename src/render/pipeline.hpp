@@ -256,7 +256,8 @@ class Pipeline {
   static constexpr int max_samples = 4;
   // Multisampling in one pass: one sample's buffers of a tile (samples 1-3:
   // sample 0 draws into the tile's own), and the colors the shading layer of
-  // the same number wrote (layers 1-3: layer 0 writes to the image).
+  // the same number wrote (layer 0's take the resolved means, then go to the
+  // image).
   struct SampleBuffers {
     alignas(64) std::uint32_t depth[tile_size * tile_size];
     alignas(64) std::uint32_t ids[tile_size * tile_size];
