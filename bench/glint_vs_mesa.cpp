@@ -159,15 +159,14 @@ class GlintBench {
   }
   const glint::Image& image() const { return all_image_; }
 
-  // Mean frame times over `frames` frames on all threads and on one, in
-  // alternating rounds of two frames so that a busy neighbour slows both alike.
+  // Mean frame times over `frames` frames in a row on all threads (after a
+  // warm-up frame, as llvmpipe's are timed: one renderer drawing frame after
+  // frame, as an application draws), then on one thread likewise.
   void means(int frames) {
-    for (int done = 0; done < frames;) {
-      const int n = std::min(2, frames - done);
-      for (int f = 0; f < n; ++f) all_ms += frame(all_, all_options_, all_image_);
-      for (int f = 0; f < n; ++f) one_ms += frame(one_, one_options_, one_image_);
-      done += n;
-    }
+    frame(all_, all_options_, all_image_);
+    for (int f = 0; f < frames; ++f) all_ms += frame(all_, all_options_, all_image_);
+    frame(one_, one_options_, one_image_);
+    for (int f = 0; f < frames; ++f) one_ms += frame(one_, one_options_, one_image_);
     all_ms /= frames, one_ms /= frames;
   }
 
