@@ -80,9 +80,6 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
   return n;
 }
 
-// write_tile_colors_scalar, four pixels (one row of a 4 x 4 block) at a
-// time: their bytes packed to 12 in a 16-byte store, the next store
-// overwriting the 4 past them; near a row's end, through a buffer.
 // `bytes` bytes of line to out: the whole vectors of out's aligned span
 // streamed (no read of the cache lines they fill), the ends stored.
 HWY_INLINE void StreamRow(const std::uint8_t* line, int bytes, std::uint8_t* out) {
@@ -101,6 +98,10 @@ void StreamRows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, i
   hwy::FlushStream();  // the streamed lines visible to the threads that read the image next
 }
 
+// write_tile_colors_scalar, four pixels (one row of a 4 x 4 block) at a
+// time: their bytes packed to 12 in a 16-byte store, the next store
+// overwriting the 4 past them; near a row's end, through a buffer. With
+// `stream`, whole rows of a tile are assembled, then streamed.
 void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
                      std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step,
                      bool stream) {
