@@ -7,6 +7,7 @@
 #include "glint/render.hpp"
 #include "glint/spectral.hpp"
 #include "platform/platform.hpp"
+#include "scene/scene_io.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -265,22 +266,11 @@ Manifest parse_manifest(std::string_view text, const fs::path& file, const fs::p
       if (content[0] == '{') {
         Json j;
         try {
-          j = Json::parse(content);
-        } catch (const Json::parse_error& e) {
+          j = scene_io::parse_json(content, "");  // a syntax error, or a value JSON cannot hold (1e999)
+        } catch (const InputError& e) {
           std::string what = e.what();
-          if (const auto colon = what.rfind(": "); colon != std::string::npos) what = what.substr(colon + 2);
-          fail("not JSON: " + what, first + std::min(e.byte, content.size()));
-        } catch (const Json::exception& e) {
-          // A value JSON cannot hold, such as a number too large for a
-          // double: "number overflow parsing '1e999'". Point at it.
-          std::string what = e.what();
-          if (const auto space = what.find("] "); space != std::string::npos) what = what.substr(space + 2);
-          std::size_t column = 1;
-          const auto q0 = what.find('\''), q1 = what.rfind('\'');
-          if (q0 != std::string::npos && q1 > q0)
-            if (const auto at = content.find(what.substr(q0 + 1, q1 - q0 - 1)); at != std::string::npos)
-              column = at + 1;
-          fail("not JSON: " + what, first + column);
+          if (what.rfind("invalid JSON: ", 0) == 0) what = what.substr(14);
+          fail("not JSON: " + what, first + static_cast<std::size_t>(std::max(e.column(), 1)));
         }
         if (!j.is_object()) fail("expected a JSON object, found " + type_of(j), first + 1);
         for (auto it = j.begin(); it != j.end(); ++it)
