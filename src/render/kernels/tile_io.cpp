@@ -114,15 +114,19 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
   const auto bg = hn::Set(du, background), empty = hn::Set(du, cleared);
   alignas(16) static constexpr std::uint8_t pack[16] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 15, 15, 15, 15};
   const auto table = hn::Load(d8, pack);
+  // Pixels i..i + 3 of row j, their 12 bytes first in the vector.
+  const auto packed = [&](int i, int j) {
+    const int p = tile_index(i, j);
+    const auto rgb = hn::IfThenElse(hn::Eq(hn::Load(du, depth + p), empty), bg, hn::Load(du, colors + p));
+    return hn::TableLookupBytes(hn::BitCast(d8, rgb), table);
+  };
   if (stream && w == raster_tile_size) {
-    // Each row assembled (4 pixels a vector, 12 bytes of its 16 kept), then streamed.
+    // Each row assembled (its last store 4 bytes past it), then streamed; a
+    // loop of its own: the row's end through a buffer as below costs a
+    // quarter more.
     HWY_ALIGN std::uint8_t line[3 * raster_tile_size + 4];
     for (int j = 0; j < h; ++j) {
-      for (int i = 0; i < w; i += 4) {
-        const int p = tile_index(i, j);
-        const auto rgb = hn::IfThenElse(hn::Eq(hn::Load(du, depth + p), empty), bg, hn::Load(du, colors + p));
-        hn::StoreU(hn::TableLookupBytes(hn::BitCast(d8, rgb), table), d8, line + 3 * i);
-      }
+      for (int i = 0; i < w; i += 4) hn::StoreU(packed(i, j), d8, line + 3 * i);
       StreamRow(line, 3 * w, rows + j * row_step);
     }
     hwy::FlushStream();
@@ -131,9 +135,7 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
   for (int j = 0; j < h; ++j) {
     std::uint8_t* out = rows + j * row_step;
     for (int i = 0; i < w; i += 4) {
-      const int p = tile_index(i, j);
-      const auto rgb = hn::IfThenElse(hn::Eq(hn::Load(du, depth + p), empty), bg, hn::Load(du, colors + p));
-      const auto bytes = hn::TableLookupBytes(hn::BitCast(d8, rgb), table);
+      const auto bytes = packed(i, j);
       if (3 * i + 16 <= 3 * w) {
         hn::StoreU(bytes, d8, out + 3 * i);
       } else {
