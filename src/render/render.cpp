@@ -294,8 +294,9 @@ void Pipeline::tile_stage(Image& image, RenderTimings* timings) {
 // The cache lines at the ends of the tile's rows in the image, which the
 // tile shares with its neighbours and so writes in part (the whole lines
 // between are streamed): fetched while the tile rasterizes, so that those
-// writes do not wait for memory.
-void Pipeline::prefetch_tile_rows(int tile, const Image& image) const {
+// writes do not wait for memory. Inlined: a function whose only effect is a
+// prefetch is taken by GCC for one without effects, and its calls dropped.
+[[gnu::always_inline]] inline void Pipeline::prefetch_tile_rows(int tile, const Image& image) const {
   constexpr std::uintptr_t line = 64;
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int w = std::min(tile_size, width_ - tx0), h = std::min(tile_size, height_ - ty0);
