@@ -7,6 +7,9 @@
 
 #include <hwy/highway.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "render/kernels/common-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -61,7 +64,26 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
       for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
         row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
     }
-    for (int u = u0 & ~(sw - 1); u <= u1; u += sw) {
+    // The row's stamps that no edge leaves wholly outside (E + high >= 0 for
+    // each), from the edges' crossings of the row, less and more a stamp for
+    // rounding: the stamps outside are not visited, the test below still
+    // decides the rest.
+    const std::int64_t j_row = t.ty0 + v;
+    int u_first = u0 & ~(sw - 1), u_last = u1;
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t r = t.ec[k] + t.eb[k] * j_row + high[k];  // E + high at the row's i = 0
+      if (t.ea[k] == 0) {
+        if (r < 0) u_last = u_first - 1;  // the whole row outside
+        continue;
+      }
+      // E + high >= 0 where i >= -r / ea (ea > 0), or i <= r / -ea (ea < 0).
+      const double i = std::clamp(-double(r) / double(t.ea[k]), -1e7, 1e7) - double(t.tx0);
+      if (t.ea[k] > 0)
+        u_first = std::max(u_first, (static_cast<int>(std::floor(i)) - 1) & ~(sw - 1));
+      else
+        u_last = std::min(u_last, static_cast<int>(std::ceil(i)) + 1);
+    }
+    for (int u = u_first; u <= u_last; u += sw) {
       const int block = tile_index(u, v & ~3) >> 4;
       if (out.block_max[block] <= t.zmin) continue;
       const std::int64_t i = t.tx0 + u, j = t.ty0 + v;
