@@ -30,6 +30,24 @@ HWY_INLINE void StoreBox(const RasterInput& in, VI min_x, VI max_x, VI min_y, VI
   hn::Store(x0, di, g.x0), hn::Store(x1, di, g.x1), hn::Store(y0, di, g.y0), hn::Store(y1, di, g.y1);
 }
 
+// Whether SetupGroup codes triangle t too large (its box wider or taller
+// than the kernel's span), in the same wrapping 32-bit differences.
+HWY_INLINE bool TooLarge(const RasterInput& in, const BinnedTriangle& t) {
+  std::uint32_t x[3], y[3];
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t v = t.v[k];
+    const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
+    x[k] = static_cast<std::uint32_t>(in.screen[4 * vertex]),
+    y[k] = static_cast<std::uint32_t>(in.screen[4 * vertex + 1]);
+  }
+  const auto span = [](const std::uint32_t c[3]) {
+    const auto s = [](std::uint32_t u) { return static_cast<std::int32_t>(u); };
+    return std::uint32_t(std::max({s(c[0]), s(c[1]), s(c[2])})) - std::uint32_t(std::min({s(c[0]), s(c[1]), s(c[2])}));
+  };
+  constexpr std::int32_t limit = raster_tile_size * formats::subpixel_units - 1;
+  return static_cast<std::int32_t>(span(x)) > limit || static_cast<std::int32_t>(span(y)) > limit;
+}
+
 // Sets up one group of lanes triangles (past m, copies of the last).
 HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
   const D df;
@@ -394,6 +412,9 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
   }
   HWY_ALIGN BinnedTriangle tail[max_lanes];
   const RasterColors* colors = in.colors;
+  // The first triangle too large for the kernel (a bin of large triangles
+  // comes here once for each): told before any group is set up.
+  if (begin < end && TooLarge(in, in.triangles[begin])) return begin;
   for (std::size_t first = begin; first < end; first += lanes) {
     const std::size_t m = std::min(lanes, end - first);
     const BinnedTriangle* tris = in.triangles + first;
