@@ -759,5 +759,64 @@ TEST(Kernels, StreamedRowsAreCopies) {
       }
 }
 
+// Multisampling's first look at a tile: each pixel's sources and its edge
+// list, from the SIMD kernel as from its scalar definition, on every target,
+// for whole and partial tiles; the definition itself on a few pixels.
+TEST(Kernels, SampleClassesAreTheScalarDefinitions) {
+  std::mt19937 rng(23);
+  constexpr int pixels = 64 * 64;
+  constexpr std::uint32_t cleared = 0xFFFFFFu;
+  std::vector<std::uint32_t> depth[4], ids[4];
+  for (int k = 0; k < 4; ++k) depth[k].resize(pixels), ids[k].resize(pixels);
+  for (int p = 0; p < pixels; ++p) {
+    // Most pixels inside one triangle, some empty, the rest mixed (a few ids, so that samples meet).
+    const auto kind = static_cast<unsigned>(rng() % 4), id = static_cast<unsigned>(rng() % 3);
+    for (int k = 0; k < 4; ++k) {
+      const bool drawn = kind == 0 ? true : kind == 1 ? false : rng() % 3 != 0;
+      depth[k][p] = drawn ? static_cast<std::uint32_t>(rng() % cleared) : cleared;
+      ids[k][p] = kind == 0 ? id : static_cast<std::uint32_t>(rng() % 3);
+    }
+  }
+  // Pixel 5: samples A, B, A, B; pixel 6: sample 0 empty, then A, A, B.
+  for (int k = 0; k < 4; ++k) depth[k][5] = depth[k][6] = 7, ids[k][5] = k % 2, ids[k][6] = k < 3 ? 1 : 2;
+  depth[0][6] = cleared;
+  std::vector<std::uint32_t> layout(1 << 12);
+  for (std::uint32_t& l : layout) l = static_cast<std::uint32_t>(rng());
+  const std::uint32_t* const d[4] = {depth[0].data(), depth[1].data(), depth[2].data(), depth[3].data()};
+  const std::uint32_t* const i[4] = {ids[0].data(), ids[1].data(), ids[2].data(), ids[3].data()};
+  for (const auto& size : {std::pair{64, 64}, std::pair{1, 1}, std::pair{5, 3}, std::pair{63, 64}, std::pair{64, 2}}) {
+    const int w = size.first, h = size.second;
+    SCOPED_TRACE(std::to_string(w) + " x " + std::to_string(h));
+    std::vector<std::uint16_t> sources(pixels);
+    std::vector<std::uint32_t> edges(pixels), layouts(pixels);
+    const SampleClasses expected =
+        classify_samples_scalar(d, i, cleared, w, h, layout.data(), sources.data(), edges.data(), layouts.data());
+    if (w == 64 && h == 64) {
+      EXPECT_EQ(sources[5], 0u | 1u << 3 | 0u << 6 | 1u << 9);
+      EXPECT_EQ(sources[6], 4u | 1u << 3 | 1u << 6 | 3u << 9);
+      EXPECT_GT(expected.edges, 1000);
+      EXPECT_EQ(expected.layers, 4);
+    }
+    for (int e = 0; e < expected.edges; ++e) {
+      const std::uint16_t from = sources[edges[e]];
+      ASSERT_TRUE(from != 0 && from != 04444);
+      ASSERT_EQ(layouts[e], layout[from]);
+    }
+    for_each_target([&] {
+      std::vector<std::uint16_t> got_sources(pixels);
+      std::vector<std::uint32_t> got_edges(pixels), got_layouts(pixels);
+      const SampleClasses got = classify_samples(d, i, cleared, w, h, layout.data(), got_sources.data(),
+                                                 got_edges.data(), got_layouts.data());
+      ASSERT_EQ(got_sources, sources);
+      ASSERT_EQ(got.edges, expected.edges);
+      ASSERT_EQ(got.layers, expected.layers);
+      for (int e = 0; e < expected.edges; ++e) {
+        ASSERT_EQ(got_edges[e], edges[e]) << "edge " << e;
+        ASSERT_EQ(got_layouts[e], layouts[e]) << "edge " << e;
+      }
+    });
+  }
+}
+
 }  // namespace
 }  // namespace glint

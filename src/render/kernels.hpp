@@ -281,6 +281,25 @@ void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, 
 void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
                  std::ptrdiff_t to_step);
 
+// Multisampling's resolve, the first look at a tile's 4 samples a pixel
+// (depth and id or color each, tile_index order; a sample is drawn where its
+// depth is below `cleared`). sources[p]: where each sample of pixel p takes
+// its color from, 3 bits a sample k: the first sample j <= k that holds the
+// same triangle, or 4, the background. The pixels of the w x h viewport part
+// whose samples differ (sources neither all 0 nor all 4) are listed in
+// `edges`, in order, each with layout[sources] in `layouts`; returns their
+// count, and sets `layers` to 1 + the most of layout & 3 among them (1 where
+// none). The definition classify_samples computes in SIMD.
+struct SampleClasses {
+  int edges = 0, layers = 1;
+};
+SampleClasses classify_samples_scalar(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
+                                      std::uint32_t cleared, int w, int h, const std::uint32_t* layout,
+                                      std::uint16_t* sources, std::uint32_t* edges, std::uint32_t* layouts) noexcept;
+SampleClasses classify_samples(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
+                               std::uint32_t cleared, int w, int h, const std::uint32_t* layout, std::uint16_t* sources,
+                               std::uint32_t* edges, std::uint32_t* layouts);
+
 // Phong's deferred pass over one tile: the varyings of each covered pixel,
 // from its triangle's perspective-correct planes.
 struct InterpolateInput {

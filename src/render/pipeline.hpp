@@ -281,7 +281,7 @@ class Pipeline {
     // (resolve_tile), and the pixels whose samples differ (tile_index), each
     // with its layers' samples and its samples' layers (edge_layout).
     std::uint16_t sources[tile_size * tile_size];
-    std::uint16_t edges[tile_size * tile_size];
+    std::uint32_t edges[tile_size * tile_size];
     std::uint32_t edge_layouts[tile_size * tile_size];
   };
 

@@ -172,7 +172,6 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     if (!image.alpha.empty()) write_alpha(tile, nullptr, bg_alpha, image);
     return;
   }
-  constexpr int pixels = tile_size * tile_size;
   constexpr std::ptrdiff_t row = tile_size * 3;
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
   const SampleBuffers* b = s.samples.get();  // samples 1-3 (sample 0 drew into s.depth and s.ids)
@@ -181,50 +180,16 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   const std::uint32_t* ids[max_samples] = {s.ids, b[1].ids, b[2].ids, b[3].ids};
   // Where each sample of each pixel takes its color from, 3 bits a sample:
   // the first sample j <= k that holds the same triangle (layer j shades the
-  // pixels where it is that first), or 4, the background.
+  // pixels where it is that first), or 4, the background; and the pixels
+  // where the samples differ, each with its layout (edge_layout).
   constexpr unsigned background_source = 4;
-  constexpr std::uint16_t whole = 0;  // every sample holds sample 0's triangle (most, inside surfaces)
-  constexpr std::uint16_t empty = 04444;
-  std::uint16_t* sources = s.sources;
-  // In masks (all ones: true), so that the loop runs in vectors: depths are
-  // below 2^24 and compare alike as signed integers.
-  const auto* d0 = reinterpret_cast<const std::int32_t*>(depth[0]);
-  const auto* d1 = reinterpret_cast<const std::int32_t*>(depth[1]);
-  const auto* d2 = reinterpret_cast<const std::int32_t*>(depth[2]);
-  const auto* d3 = reinterpret_cast<const std::int32_t*>(depth[3]);
-  const std::int32_t cleared = static_cast<std::int32_t>(cleared_depth);
-  for (int p = 0; p < pixels; ++p) {
-    const std::uint32_t c0 = -std::uint32_t{d0[p] < cleared}, c1 = -std::uint32_t{d1[p] < cleared},
-                        c2 = -std::uint32_t{d2[p] < cleared}, c3 = -std::uint32_t{d3[p] < cleared};
-    const std::uint32_t i0 = ids[0][p], i1 = ids[1][p], i2 = ids[2][p], i3 = ids[3][p];
-    const std::uint32_t m01 = c0 & -std::uint32_t{i0 == i1}, m02 = c0 & -std::uint32_t{i0 == i2},
-                        m03 = c0 & -std::uint32_t{i0 == i3}, m12 = c1 & -std::uint32_t{i1 == i2},
-                        m13 = c1 & -std::uint32_t{i1 == i3}, m23 = c2 & -std::uint32_t{i2 == i3};
-    const std::uint32_t s0 = ~c0 & background_source;
-    const std::uint32_t s1 = (c1 & ~m01 & 1u) | (~c1 & background_source);
-    const std::uint32_t s2 = (c2 & ~m02 & ((m12 & 1u) | (~m12 & 2u))) | (~c2 & background_source);
-    const std::uint32_t s3 =
-        (c3 & ~m03 & ((m13 & 1u) | (~m13 & ((m23 & 2u) | (~m23 & 3u))))) | (~c3 & background_source);
-    sources[p] = static_cast<std::uint16_t>(s0 | s1 << 3 | s2 << 6 | s3 << 9);
-  }
+  const std::uint16_t* sources = s.sources;
   const auto source = [&](int p, int k) { return (sources[p] >> (3 * k)) & 7u; };
-  // The pixels where the samples differ, each with its layout (edge_layout).
-  std::uint16_t* edges = s.edges;
-  std::uint32_t* layouts = s.edge_layouts;
-  int edge_count = 0, layers = 1;
-  const bool whole_tile = w == tile_size && h == tile_size;
-  for (int p = 0; p < pixels; ++p) {  // without branches: edges and the rest mix closely
-    const std::uint16_t from = sources[p];
-    const std::uint32_t layout = layout_table[from];
-    edges[edge_count] = static_cast<std::uint16_t>(p);
-    layouts[edge_count] = layout;
-    // Else layer 0 writes it, or it lies past the viewport (where stamps may
-    // still have drawn).
-    const bool inside = whole_tile || (tile_pixel(p).i < w && tile_pixel(p).j < h);
-    const bool edge = from != whole && from != empty && inside;
-    edge_count += edge;
-    layers = std::max(layers, edge ? int(layout & 3u) + 1 : 1);
-  }
+  const std::uint32_t* edges = s.edges;
+  const std::uint32_t* layouts = s.edge_layouts;
+  const SampleClasses classes =
+      classify_samples(depth, ids, cleared_depth, w, h, layout_table.data(), s.sources, s.edges, s.edge_layouts);
+  const int edge_count = classes.edges, layers = classes.layers;
   // Layer 0, sample 0 throughout, into the tile's colors (the edges' means
   // are taken there, then the tile goes to the image at once).
   std::uint8_t* first = s.samples[0].colors;

@@ -1,6 +1,7 @@
 // A tile's buffers in and out: the deferred pass's interpolation of
-// position and normal, and a tile's colors to the image (beside its scalar
-// definition, write_tile_colors_scalar in kernels.hpp).
+// position and normal, a tile's colors to the image, and multisampling's
+// sorting of a tile's samples (beside their scalar definitions,
+// write_tile_colors_scalar and classify_samples_scalar in kernels.hpp).
 // Highway's dynamic dispatch: this file is compiled once per SIMD target.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/kernels/tile_io.cpp"
@@ -148,6 +149,51 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
 #endif
 }
 
+SampleClasses ClassifySamples(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
+                              std::uint32_t cleared, int w, int h, const std::uint32_t* layout, std::uint16_t* sources,
+                              std::uint32_t* edges, std::uint32_t* layouts) {
+  const hn::ScalableTag<std::int32_t> di;
+  const hn::Rebind<std::uint16_t, decltype(di)> d16;
+  using VI = hn::Vec<decltype(di)>;
+  const auto lanes = static_cast<int>(hn::Lanes(di));
+  // Depths are below 2^24 and compare alike as signed integers.
+  const VI clear = hn::Set(di, static_cast<std::int32_t>(cleared));
+  const VI zero = hn::Zero(di), one = hn::Set(di, 1), two = hn::Set(di, 2), three = hn::Set(di, 3),
+           background = hn::Set(di, 4), all_background = hn::Set(di, 04444);
+  const VI width = hn::Set(di, w), height = hn::Set(di, h);
+  const auto* lookup = reinterpret_cast<const std::int32_t*>(layout);
+  VI most = zero;  // layout & 3 at the edges
+  int count = 0;
+  for (int p = 0; p < raster_tile_size * raster_tile_size; p += lanes) {
+    const auto at = [&](const std::uint32_t* a) { return hn::LoadU(di, reinterpret_cast<const std::int32_t*>(a) + p); };
+    const auto c0 = hn::Lt(at(depth[0]), clear), c1 = hn::Lt(at(depth[1]), clear), c2 = hn::Lt(at(depth[2]), clear),
+               c3 = hn::Lt(at(depth[3]), clear);
+    const VI i0 = at(ids[0]), i1 = at(ids[1]), i2 = at(ids[2]), i3 = at(ids[3]);
+    const auto m01 = hn::And(c0, hn::Eq(i0, i1)), m02 = hn::And(c0, hn::Eq(i0, i2)), m03 = hn::And(c0, hn::Eq(i0, i3));
+    const auto m12 = hn::And(c1, hn::Eq(i1, i2)), m13 = hn::And(c1, hn::Eq(i1, i3)), m23 = hn::And(c2, hn::Eq(i2, i3));
+    const VI s0 = hn::IfThenZeroElse(c0, background);
+    const VI s1 = hn::IfThenElse(c1, hn::IfThenZeroElse(m01, one), background);
+    const VI s2 = hn::IfThenElse(c2, hn::IfThenZeroElse(m02, hn::IfThenElse(m12, one, two)), background);
+    const VI s3 = hn::IfThenElse(c3, hn::IfThenZeroElse(m03, hn::IfThenElse(m13, one, hn::IfThenElse(m23, two, three))),
+                                 background);
+    const VI from = hn::Or(hn::Or(s0, hn::ShiftLeft<3>(s1)), hn::Or(hn::ShiftLeft<6>(s2), hn::ShiftLeft<9>(s3)));
+    hn::StoreU(hn::DemoteTo(d16, from), d16, sources + p);
+    // The pixel's place: tile_index's inverse (16 blocks a row).
+    static_assert(raster_tile_size == 64);
+    const VI pixel = hn::Iota(di, p);
+    const VI i = hn::Or(hn::ShiftLeft<2>(hn::And(hn::ShiftRight<4>(pixel), hn::Set(di, 15))), hn::And(pixel, three));
+    const VI j = hn::Or(hn::ShiftLeft<2>(hn::ShiftRight<8>(pixel)), hn::And(hn::ShiftRight<2>(pixel), three));
+    const auto edge = hn::AndNot(hn::Or(hn::Eq(from, zero), hn::Eq(from, all_background)),
+                                 hn::And(hn::Lt(i, width), hn::Lt(j, height)));
+    if (hn::AllFalse(di, edge)) continue;
+    const VI code = hn::GatherIndex(di, lookup, from);  // every source code is an index of layout
+    most = hn::Max(most, hn::IfThenElseZero(edge, hn::And(code, three)));
+    hn::CompressStore(code, edge, di, reinterpret_cast<std::int32_t*>(layouts) + count);
+    count += static_cast<int>(hn::CompressStore(pixel, edge, di, reinterpret_cast<std::int32_t*>(edges) + count));
+  }
+  return {count, 1 + hn::GetLane(hn::MaxOfLanes(di, most))};
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();
@@ -158,6 +204,7 @@ namespace glint {
 HWY_EXPORT(InterpolateTile);
 HWY_EXPORT(WriteTileColors);
 HWY_EXPORT(StreamRows);
+HWY_EXPORT(ClassifySamples);
 
 std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
   return HWY_DYNAMIC_DISPATCH(InterpolateTile)(in, out, pixels);
@@ -174,7 +221,42 @@ void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, 
   HWY_DYNAMIC_DISPATCH(StreamRows)(from, from_step, bytes, h, to, to_step);
 }
 
-// The scalar definition.
+SampleClasses classify_samples(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
+                               std::uint32_t cleared, int w, int h, const std::uint32_t* layout, std::uint16_t* sources,
+                               std::uint32_t* edges, std::uint32_t* layouts) {
+  return HWY_DYNAMIC_DISPATCH(ClassifySamples)(depth, ids, cleared, w, h, layout, sources, edges, layouts);
+}
+
+// The scalar definitions.
+SampleClasses classify_samples_scalar(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
+                                      std::uint32_t cleared, int w, int h, const std::uint32_t* layout,
+                                      std::uint16_t* sources, std::uint32_t* edges, std::uint32_t* layouts) noexcept {
+  constexpr unsigned background = 4;
+  SampleClasses classes;
+  for (int p = 0; p < raster_tile_size * raster_tile_size; ++p) {
+    bool drawn[4];
+    for (int k = 0; k < 4; ++k) drawn[k] = depth[k][p] < cleared;
+    unsigned from = 0;
+    for (int k = 0; k < 4; ++k) {
+      unsigned source = background;
+      if (drawn[k]) {
+        source = static_cast<unsigned>(k);
+        for (int j = k - 1; j >= 0; --j)
+          if (drawn[j] && ids[j][p] == ids[k][p]) source = static_cast<unsigned>(j);
+      }
+      from |= source << (3 * k);
+    }
+    sources[p] = static_cast<std::uint16_t>(from);
+    const int i = ((p >> 4) % (raster_tile_size / 4)) * 4 + (p & 3),
+              j = ((p >> 4) / (raster_tile_size / 4)) * 4 + ((p >> 2) & 3);
+    if (from == 0 || from == 04444 || i >= w || j >= h) continue;
+    edges[classes.edges] = static_cast<std::uint32_t>(p);
+    layouts[classes.edges++] = layout[from];
+    classes.layers = std::max(classes.layers, 1 + static_cast<int>(layout[from] & 3u));
+  }
+  return classes;
+}
+
 void write_tile_colors_scalar(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
                               std::uint32_t background, int w, int h, std::uint8_t* rows,
                               std::ptrdiff_t row_step) noexcept {
