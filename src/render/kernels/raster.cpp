@@ -13,7 +13,7 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
-HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g);
+HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g);
 
 // The box's samples in the tile (ceil and floor of the vertices' box / 256,
 // inside the tile) and the lanes' codes: too large, drawing nothing, or stamps.
@@ -154,18 +154,20 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     }
   }
 
-  SmallBoxes(in, g);
+  SmallBoxes(in, g, g);
 }
 
 // Small boxes: each sample's coverage, depth and color here, across the
-// group, computed as a stamp would compute them.
-HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
+// group, computed as a stamp would compute them (g's boxes, edge constants
+// and depth offsets; the rest of the triangles' setup from `shared`, sample
+// 0's group).
+HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
   const VI x0 = hn::Load(di, g.x0), x1 = hn::Load(di, g.x1), y0 = hn::Load(di, g.y0), y1 = hn::Load(di, g.y1);
   const V fx0 = hn::Load(df, g.fx0), fy0 = hn::Load(df, g.fy0);
-  const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
+  const V za = hn::Load(df, shared.za), zb = hn::Load(df, shared.zb), zc = hn::Load(df, g.zc);
   const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
   const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
@@ -183,8 +185,8 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
     VI e[3];
     for (int k = 0; k < 3; ++k)
-      e[k] =
-          hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)), hn::Mul(hn::Load(di, g.eb[k]), y));
+      e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, shared.ea[k]), x)),
+                     hn::Mul(hn::Load(di, shared.eb[k]), y));
     const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
                                 hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
     cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
@@ -202,8 +204,8 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     const V pj =
         hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), hn::Sub(fy0, hn::Set(df, colors->shift_y)));
     const auto at = [&](int c) {
-      return hn::Add(hn::Add(hn::Load(df, g.plane[c][0]), hn::Mul(hn::Load(df, g.plane[c][1]), pi)),
-                     hn::Mul(hn::Load(df, g.plane[c][2]), pj));
+      return hn::Add(hn::Add(hn::Load(df, shared.plane[c][0]), hn::Mul(hn::Load(df, shared.plane[c][1]), pi)),
+                     hn::Mul(hn::Load(df, shared.plane[c][2]), pj));
     };
     const V inv = hn::Div(one, at(0));
     VI rgb = hn::Zero(di);
@@ -220,22 +222,14 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
 
 // Another sample's group from g, set up for the window moved by (dx, dy)
 // more (1/256 pixel): what SetupGroup would set up for that window (in
-// carries its shift), without fetching the vertices again.
+// carries its shift), without fetching the vertices again. Only what differs
+// from g is set (boxes, edge constants, vertex 0 and depth offsets, small
+// boxes); the rest is read from g.
 HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int32_t dx, std::int32_t dy,
                            RasterGroup& out) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
-  // What the moved window keeps (the rest is set below; the planes that
-  // WritePlanes and the drawn list take come from sample 0's group).
-  std::copy_n(g.zmin, max_lanes, out.zmin);
-  std::copy_n(&g.ea[0][0], 3 * max_lanes, &out.ea[0][0]);
-  std::copy_n(&g.eb[0][0], 3 * max_lanes, &out.eb[0][0]);
-  std::copy_n(g.za, max_lanes, out.za);
-  std::copy_n(g.zb, max_lanes, out.zb);
-  std::copy_n(g.vz0, max_lanes, out.vz0);
-  if (in.colors && in.colors->varyings)
-    std::copy_n(&g.plane[0][0][0], (in.colors->secondary ? 7 : 4) * 3 * max_lanes, &out.plane[0][0][0]);
   const VI sx = hn::Set(di, dx), sy = hn::Set(di, dy);
   const VI min_x = hn::Add(hn::Load(di, g.min_x), sx), max_x = hn::Add(hn::Load(di, g.max_x), sx);
   const VI min_y = hn::Add(hn::Load(di, g.min_y), sy), max_y = hn::Add(hn::Load(di, g.max_y), sy);
@@ -249,9 +243,6 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
     hn::Store(hn::Add(hn::Load(di, g.ec[k]), moved), di, out.ec[k]);
   }
   const VI vx0 = hn::Add(hn::Load(di, g.vx0), sx), vy0 = hn::Add(hn::Load(di, g.vy0), sy);
-  hn::Store(vx0, di, out.vx0), hn::Store(vy0, di, out.vy0);
-  hn::Store(min_x, di, out.min_x), hn::Store(max_x, di, out.max_x), hn::Store(min_y, di, out.min_y),
-      hn::Store(max_y, di, out.max_y);
   const V sub = hn::Set(df, 1.0f / static_cast<float>(formats::subpixel_units));
   const V fx0 = hn::Mul(hn::ConvertTo(df, vx0), sub), fy0 = hn::Mul(hn::ConvertTo(df, vy0), sub);
   hn::Store(fx0, df, out.fx0), hn::Store(fy0, df, out.fy0);
@@ -259,7 +250,7 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
   const V zc = hn::Add(hn::Add(hn::Load(df, g.vz0), hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
                        hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
   hn::Store(zc, df, out.zc);
-  SmallBoxes(in, out);
+  SmallBoxes(in, g, out);
 }
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
@@ -297,9 +288,11 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
 }
 
 // Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
-// of the tile); returns whether a pixel passed the depth test.
-HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
-                              std::uint32_t id) {
+// of the tile) with g's boxes, edge constants and depth offsets, the rest
+// from `shared` (sample 0's group); returns whether a pixel passed the depth
+// test.
+HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& shared,
+                              const RasterGroup& g, std::size_t l, std::uint32_t id) {
   const StampTag di;
   const hn::Rebind<float, decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
@@ -310,13 +303,13 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const auto [lx, ly] = LanesOf(stamp);
   VI off[3];
   for (int k = 0; k < 3; ++k)
-    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, g.ea[k][l])), hn::Mul(ly, hn::Set(di, g.eb[k][l])));
+    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, shared.ea[k][l])), hn::Mul(ly, hn::Set(di, shared.eb[k][l])));
   const VF flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
-  const VF za = hn::Set(df, g.za[l]), zb = hn::Set(df, g.zb[l]);
+  const VF za = hn::Set(df, shared.za[l]), zb = hn::Set(df, shared.zb[l]);
   const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
            half = hn::Set(df, 0.5f);
-  const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
+  const auto zmin = static_cast<std::uint32_t>(shared.zmin[l]);
   {
     // Hidden already where every block of the box is nearer than the
     // triangle can be: then none of the work below.
@@ -330,16 +323,16 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
   VF plane[7][3];
   for (int c = 0; c < planes; ++c)
-    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
-  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, shared.plane[c][k][l]);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? shared.flat[l] : id));
   bool any = false;
   // Edge functions at the stamps' pixels, stepped from stamp to stamp (exact: integers).
   const int x_first = g.x0[l] & ~(sw - 1);
   VI row[3], step_x[3], step_y[3];
   for (int k = 0; k < 3; ++k) {
     const int y_first = g.y0[l] & ~(rows - 1);
-    row[k] = hn::Add(hn::Set(di, g.ec[k][l] + g.ea[k][l] * x_first + g.eb[k][l] * y_first), off[k]);
-    step_x[k] = hn::Set(di, g.ea[k][l] * sw), step_y[k] = hn::Set(di, g.eb[k][l] * rows);
+    row[k] = hn::Add(hn::Set(di, g.ec[k][l] + shared.ea[k][l] * x_first + shared.eb[k][l] * y_first), off[k]);
+    step_x[k] = hn::Set(di, shared.ea[k][l] * sw), step_y[k] = hn::Set(di, shared.eb[k][l] * rows);
   }
   for (int y = g.y0[l] & ~(rows - 1); y <= g.y1[l]; y += rows) {
     VI e[3] = {row[0], row[1], row[2]};
@@ -359,7 +352,7 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
                                   ? zoff
                                   : hn::Add(hn::Mul(hn::ConvertTo(df, hn::Add(lx, hn::Set(di, x - bx))), za),
                                             hn::Mul(hn::ConvertTo(df, hn::Add(ly, hn::Set(di, y - by))), zb));
-      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(bx) + g.zb[l] * float(by)), block_offset);
+      VF z = hn::Add(hn::Set(df, g.zc[l] + shared.za[l] * float(bx) + shared.zb[l] * float(by)), block_offset);
       z = hn::Min(hn::Max(z, zero), one);
       // Depths are below 2^24 and compare alike as signed integers.
       const VI d = ConvertInRange(di, hn::MulAdd(z, scale, half));
@@ -450,13 +443,13 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       }
       const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
       bool drew = false;
+      g[0].flat[l] = flat;
       for (int s = 0; s < count; ++s) {
-        RasterGroup& gs = g[s];
+        const RasterGroup& gs = g[s];
         if (gs.code[l] == 0) continue;
-        gs.flat[l] = flat;
         drew |= gs.code[l] == 3
                     ? DrawSamples(sample_in[s], samples.targets[s], gs, l, colors && !colors->varyings ? flat : id)
-                    : StampTriangle(sample_in[s], samples.targets[s], gs, l, id);
+                    : StampTriangle(sample_in[s], samples.targets[s], g[0], gs, l, id);
       }
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
