@@ -105,7 +105,9 @@ HWY_INLINE void StorePlane(D d, const PlaneCoefficients& p, V f0, V f1, V f2, fl
 
 constexpr std::size_t max_lanes = HWY_MAX_BYTES / sizeof(float);
 
-// What setup found for each triangle of a group, one lane each.
+// What setup found for each triangle of a group, one lane each. Another
+// sample's group (ShiftGroup) sets only the boxes and codes, ec, zc, fx0 and
+// fy0, and the small boxes; the rest is read from sample 0's.
 struct RasterGroup {
   HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large, 3: by samples
   HWY_ALIGN std::int32_t x0[max_lanes], x1[max_lanes], y0[max_lanes], y1[max_lanes];  // box in the tile
