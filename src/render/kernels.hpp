@@ -72,6 +72,14 @@ constexpr int raster_tile_size = formats::tile_size;
 constexpr int tile_index(int i, int j) noexcept {
   return ((j >> 2) * (raster_tile_size / 4) + (i >> 2)) * 16 + (j & 3) * 4 + (i & 3);
 }
+// Pixel (i, j) of the tile at tile_index p: the inverse of tile_index.
+struct TilePixel {
+  int i, j;
+};
+constexpr TilePixel tile_pixel(int p) noexcept {
+  const int block = p >> 4;
+  return {(block % (raster_tile_size / 4)) * 4 + (p & 3), (block / (raster_tile_size / 4)) * 4 + ((p >> 2) & 3)};
+}
 
 // A triangle as setup bins it.
 struct BinnedTriangle {

@@ -146,15 +146,6 @@ constexpr std::uint32_t edge_layout(unsigned sources) {
   return origin | (m - 1) | code << 8;
 }
 
-// Pixel (i, j) of the tile at tile_index p: the inverse of tile_index.
-struct TilePixel {
-  int i, j;
-};
-constexpr TilePixel tile_pixel(int p) {
-  const int block = p >> 4;
-  return {(block % (tile_size / 4)) * 4 + (p & 3), (block / (tile_size / 4)) * 4 + ((p >> 2) & 3)};
-}
-
 constexpr auto layout_table = [] {
   std::array<std::uint32_t, 1 << 12> table{};
   for (unsigned s = 0; s < table.size(); ++s) table[s] = edge_layout(s);

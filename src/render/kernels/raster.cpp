@@ -33,19 +33,18 @@ HWY_INLINE void StoreBox(const RasterInput& in, VI min_x, VI max_x, VI min_y, VI
 // Whether SetupGroup codes triangle t too large (its box wider or taller
 // than the kernel's span), in the same wrapping 32-bit differences.
 HWY_INLINE bool TooLarge(const RasterInput& in, const BinnedTriangle& t) {
-  std::uint32_t x[3], y[3];
+  std::int32_t x[3], y[3];
   for (int k = 0; k < 3; ++k) {
     const std::uint32_t v = t.v[k];
     const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
-    x[k] = static_cast<std::uint32_t>(in.screen[4 * vertex]),
-    y[k] = static_cast<std::uint32_t>(in.screen[4 * vertex + 1]);
+    x[k] = in.screen[4 * vertex], y[k] = in.screen[4 * vertex + 1];
   }
-  const auto span = [](const std::uint32_t c[3]) {
-    const auto s = [](std::uint32_t u) { return static_cast<std::int32_t>(u); };
-    return std::uint32_t(std::max({s(c[0]), s(c[1]), s(c[2])})) - std::uint32_t(std::min({s(c[0]), s(c[1]), s(c[2])}));
+  const auto span = [](const std::int32_t c[3]) {
+    return static_cast<std::int32_t>(std::uint32_t(std::max({c[0], c[1], c[2]})) -
+                                     std::uint32_t(std::min({c[0], c[1], c[2]})));
   };
   constexpr std::int32_t limit = raster_tile_size * formats::subpixel_units - 1;
-  return static_cast<std::int32_t>(span(x)) > limit || static_cast<std::int32_t>(span(y)) > limit;
+  return span(x) > limit || span(y) > limit;
 }
 
 // Sets up one group of lanes triangles (past m, copies of the last).

@@ -65,8 +65,8 @@ bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
         row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
     }
     // The row's stamps that no edge leaves wholly outside (E + high >= 0 for
-    // each), from the edges' crossings of the row, less and more a stamp for
-    // rounding: the stamps outside are not visited, the test below still
+    // each), from the edges' crossings of the row, a pixel of slack each way
+    // for rounding: the stamps outside are not visited, the test below still
     // decides the rest.
     const std::int64_t j_row = t.ty0 + v;
     int u_first = u0 & ~(sw - 1), u_last = u1;

@@ -247,9 +247,7 @@ SampleClasses classify_samples_scalar(const std::uint32_t* const depth[4], const
       from |= source << (3 * k);
     }
     sources[p] = static_cast<std::uint16_t>(from);
-    const int i = ((p >> 4) % (raster_tile_size / 4)) * 4 + (p & 3),
-              j = ((p >> 4) / (raster_tile_size / 4)) * 4 + ((p >> 2) & 3);
-    if (from == 0 || from == 04444 || i >= w || j >= h) continue;
+    if (from == 0 || from == 04444 || tile_pixel(p).i >= w || tile_pixel(p).j >= h) continue;
     edges[classes.edges] = static_cast<std::uint32_t>(p);
     layouts[classes.edges++] = layout[from];
     classes.layers = std::max(classes.layers, 1 + static_cast<int>(layout[from] & 3u));
