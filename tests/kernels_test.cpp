@@ -117,6 +117,23 @@ struct TestTile {
   RasterTarget target() { return {depth, ids, block_max}; }
 };
 
+// Multisampling's buffers: 4 samples a pixel, side by side (sample_index).
+struct TestSamples {
+  alignas(64) std::uint32_t depth[4 * 64 * 64], ids[4 * 64 * 64], block_max[256];
+  TestSamples() {
+    std::fill(std::begin(depth), std::end(depth), 0xFFFFFFu);
+    std::fill(std::begin(ids), std::end(ids), 0xFFFFFFFFu);
+    std::fill(std::begin(block_max), std::end(block_max), 0xFFFFFFu);
+  }
+  RasterTarget target() { return {depth, ids, block_max}; }
+  // No block's entry is below one of its samples' depths (the skips rely on it).
+  bool blocks_hold_their_depths() const {
+    for (int b = 0; b < 256; ++b)
+      if (*std::max_element(depth + 64 * b, depth + 64 * b + 64) > block_max[b]) return false;
+    return true;
+  }
+};
+
 // Vertices in pixels, as the vertex stage leaves them (snapped, pixel centers on integers).
 std::vector<std::int32_t> screen_of(const std::vector<std::array<float, 4>>& vertices) {
   std::vector<std::int32_t> screen;
@@ -248,11 +265,11 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
         pass_drawn[k] = drawn;
       }
       // All samples at once.
-      TestTile at_once[4];
+      TestSamples at_once;
       RasterSamples samples;
       samples.count = 4;
+      samples.target = at_once.target();
       for (int k = 0; k < 4; ++k) {
-        samples.targets[k] = at_once[k].target();
         samples.shift_x[k] = shift_x[k], samples.shift_y[k] = shift_y[k];
         samples.colors[k] = colors;
         samples.colors[k].shift_x = float(shift_x[k]) / 256.0f, samples.colors[k].shift_y = float(shift_y[k]) / 256.0f;
@@ -270,18 +287,18 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
       std::size_t covered = 0;
       for (int k = 0; k < 4; ++k)
         for (int p = 0; p < 64 * 64; ++p) {
-          ASSERT_EQ(at_once[k].depth[p], passes[k].depth[p]) << "sample " << k << " pixel " << p;
+          const int q = sample_index(p, k);
+          ASSERT_EQ(at_once.depth[q], passes[k].depth[p]) << "sample " << k << " pixel " << p;
           if (passes[k].depth[p] == 0xFFFFFFu) continue;
           ++covered;
           if (gouraud)
-            ASSERT_EQ(at_once[k].ids[p], passes[k].ids[p]) << "sample " << k << " pixel " << p;
+            ASSERT_EQ(at_once.ids[q], passes[k].ids[p]) << "sample " << k << " pixel " << p;
           else
-            ASSERT_EQ(drawn[at_once[k].ids[p]].index, pass_drawn[k][passes[k].ids[p]].index)
+            ASSERT_EQ(drawn[at_once.ids[q]].index, pass_drawn[k][passes[k].ids[p]].index)
                 << "sample " << k << " pixel " << p;
         }
       EXPECT_GT(covered, 4u * 2000u);
-      for (int k = 0; k < 4; ++k)
-        for (int b = 0; b < 256; ++b) ASSERT_EQ(at_once[k].block_max[b], passes[k].block_max[b]);
+      EXPECT_TRUE(at_once.blocks_hold_their_depths());
     });
   }
 }
@@ -681,6 +698,52 @@ TEST(Kernels, LargeTrianglesAreTheScalarDefinitionBitForBit) {
           ASSERT_EQ(tile.ids[p], expected.ids[p]) << "pixel " << p;
         }
         for (int b = 0; b < 256; ++b) ASSERT_EQ(tile.block_max[b], expected.block_max[b]) << "block " << b;
+      });
+    }
+    // Multisampling: the 4 samples' windows at once, each sample as the
+    // scalar definition draws it into a tile of its own (one sample now and
+    // then drawing nothing), over the same tile as before.
+    for (int mode = 0; mode < 2; ++mode) {
+      SCOPED_TRACE("triangle " + std::to_string(n) + " samples, mode " + std::to_string(mode));
+      const std::int64_t shift_x[4] = {32, -96, 96, -32}, shift_y[4] = {96, 32, -32, -96};
+      LargeTriangle sample[4];
+      bool sample_drawn[4];
+      TestTile expected[4];
+      for (int k = 0; k < 4; ++k) {
+        const std::int64_t Xk[3] = {X[0] + shift_x[k], X[1] + shift_x[k], X[2] + shift_x[k]};
+        const std::int64_t Yk[3] = {Y[0] + shift_y[k], Y[1] + shift_y[k], Y[2] + shift_y[k]};
+        LargeTriangle& m = sample[k];
+        RasterDrawn unused;
+        set_up_large(Xk, Yk, z, m, unused);
+        m.tx0 = tx0, m.ty0 = ty0, m.zmin = t.zmin, m.value = t.value;
+        if (mode > 0) m.planes = planes, m.offset = 6, m.secondary = true;
+        m.i0 = int(std::max<std::int64_t>(ceil_pixel(std::min({Xk[0], Xk[1], Xk[2]})), lo_i));
+        m.i1 = int(std::min<std::int64_t>(std::max({Xk[0], Xk[1], Xk[2]}) >> 8, hi_i));
+        m.j0 = int(std::max<std::int64_t>(ceil_pixel(std::min({Yk[0], Yk[1], Yk[2]})), lo_j));
+        m.j1 = int(std::min<std::int64_t>(std::max({Yk[0], Yk[1], Yk[2]}) >> 8, hi_j));
+        sample_drawn[k] = m.i0 <= m.i1 && m.j0 <= m.j1 && !(n % 3 == 0 && k == 2);
+        expected[k] = before;
+        if (sample_drawn[k]) rasterize_large_scalar(m, expected[k].target());
+      }
+      if (std::none_of(std::begin(sample_drawn), std::end(sample_drawn), [](bool on) { return on; })) continue;
+      TestSamples interleaved;
+      for (int p = 0; p < 64 * 64; ++p)
+        for (int k = 0; k < 4; ++k)
+          interleaved.depth[sample_index(p, k)] = before.depth[p], interleaved.ids[sample_index(p, k)] = before.ids[p];
+      std::copy(std::begin(before.block_max), std::end(before.block_max), interleaved.block_max);
+      for_each_target([&] {
+        TestSamples tile = interleaved;
+        rasterize_large_samples(sample, sample_drawn, tile.target());
+        for (int k = 0; k < 4; ++k)
+          for (int p = 0; p < 64 * 64; ++p) {
+            ASSERT_EQ(tile.depth[sample_index(p, k)], expected[k].depth[p]) << "sample " << k << " pixel " << p;
+            ASSERT_EQ(tile.ids[sample_index(p, k)], expected[k].ids[p]) << "sample " << k << " pixel " << p;
+          }
+        // Every block's largest depth exact, as the scalar definition leaves each sample's.
+        for (int b = 0; b < 256; ++b)
+          ASSERT_EQ(tile.block_max[b], std::max({expected[0].block_max[b], expected[1].block_max[b],
+                                                 expected[2].block_max[b], expected[3].block_max[b]}))
+              << "block " << b;
       });
     }
     // Cleared, nothing is skipped: the covered pixels are the fill rule's.

@@ -175,20 +175,28 @@ inline void triangle_planes(const RasterDrawn& d, const float oow[3], const floa
 std::size_t rasterize_triangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
 
-// Multisampling: the samples of a pixel, each a target of its own and the
-// window's move that lands it on the pixel grid (in 1/256 pixel).
+// Multisampling's buffers hold a pixel's 4 samples side by side: sample k of
+// the pixel at tile_index p at sample_index(p, k). A 4 x 4 block's samples
+// are one run of 64 words, and its entry in block_max their largest depth.
+constexpr int max_raster_samples = 4;
+constexpr int sample_index(int p, int k) noexcept { return max_raster_samples * p + k; }
+
+// Multisampling: the samples of a pixel, each with the window's move that
+// lands it on the pixel grid (in 1/256 pixel), in one target: with 4
+// samples, 4 x 64 x 64 words in sample_index order; with 1, a tile's.
 struct RasterSamples {
-  int count = 1;
-  RasterTarget targets[4];
-  std::int32_t shift_x[4] = {}, shift_y[4] = {};
+  int count = 1;  // 1 or 4
+  RasterTarget target;
+  std::int32_t shift_x[max_raster_samples] = {}, shift_y[max_raster_samples] = {};
   // Gouraud: the colors of each sample's pass (RasterColors::shift set).
-  RasterColors colors[4];
+  RasterColors colors[max_raster_samples];
 };
 
-// rasterize_triangles into each sample's target at once: every sample of a
+// rasterize_triangles into the samples' target at once: every sample of a
 // triangle from one fetch of its vertices, as rasterize_triangles with the
-// sample's shift would draw it. A triangle gets one id when it draws in any
-// sample; its planes and its entry in drawn are those of sample 0's window.
+// sample's shift would draw it into a tile of its own. A triangle gets one
+// id when it draws in any sample; its planes and its entry in drawn are
+// those of sample 0's window.
 std::size_t rasterize_triangles(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
                                 std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count);
 
@@ -269,6 +277,18 @@ bool rasterize_large_scalar(const LargeTriangle& t, const RasterTarget& out) noe
 
 // rasterize_large_scalar in SIMD, 4 x 4 blocks a stamp.
 bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
+
+// Multisampling: rasterize_large for each sample k where drawn[k], t[k] set
+// up for its window (edge constants, vertex 0 and the pixels to test differ;
+// the slopes are the same), into the samples' target (sample_index order)
+// at once. Each sample's pixels are what rasterize_large_scalar draws into
+// a tile of its own.
+bool rasterize_large_samples(const LargeTriangle t[max_raster_samples], const bool drawn[max_raster_samples],
+                             const RasterTarget& out);
+
+// Multisampling: the samples' buffer (sample_index order, 4 x 64 x 64 words)
+// split into a tile-sized buffer a sample (tile_index order).
+void split_samples(const std::uint32_t* samples, std::uint32_t* const out[max_raster_samples]);
 
 // A tile's packed colors (RGB in the low 24 bits, tile_index order) to its
 // w x h pixels of an RGB image, the tile's row j at rows + j * row_step;

@@ -261,8 +261,14 @@ class Pipeline {
   struct SampleBuffers {
     alignas(64) std::uint32_t depth[tile_size * tile_size];
     alignas(64) std::uint32_t ids[tile_size * tile_size];
-    std::uint32_t block_max[tile_size * tile_size / 16];
     std::uint8_t colors[tile_size * tile_size * 3];  // rows of tile_size pixels, from the tile's first
+  };
+  // What the rasterizer draws a tile's samples into, side by side
+  // (sample_index order), before the resolve splits them into SampleBuffers.
+  struct SampleTarget {
+    alignas(64) std::uint32_t depth[max_samples * tile_size * tile_size];
+    alignas(64) std::uint32_t ids[max_samples * tile_size * tile_size];
+    std::uint32_t block_max[tile_size * tile_size / 16];  // over each 4 x 4 block's samples
   };
 
   struct TileScratch {
@@ -277,6 +283,7 @@ class Pipeline {
     std::vector<float> interpolated;   // phong, several materials: their varyings, 6 planes
     bool drew = false;                 // a pixel passed the depth test
     std::unique_ptr<SampleBuffers[]> samples;  // multisampling in one pass: 4, made on first use
+    std::unique_ptr<SampleTarget> sample_target;  // the same, made with them
     // Multisampling: where each sample of each pixel takes its color from
     // (resolve_tile), and the pixels whose samples differ (tile_index), each
     // with its layers' samples and its samples' layers (edge_layout).

@@ -18,24 +18,23 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
   RasterSamples samples;
   samples.count = tile_samples_;
   if (tile_samples_ == 1) {
-    samples.targets[0] = {s.depth, s.ids, s.block_max};
+    samples.target = {s.depth, s.ids, s.block_max};
   } else {
-    // Sample 0 into the tile's own buffers, which its shading layer reads.
-    if (!s.samples) s.samples = std::make_unique<SampleBuffers[]>(max_samples);
+    static_assert(max_samples == max_raster_samples);
+    if (!s.samples) {
+      s.samples = std::make_unique<SampleBuffers[]>(max_samples);
+      s.sample_target = std::make_unique<SampleTarget>();
+    }
+    samples.target = {s.sample_target->depth, s.sample_target->ids, s.sample_target->block_max};
     for (int k = 0; k < tile_samples_; ++k) {
-      SampleBuffers& b = s.samples[static_cast<std::size_t>(k)];
-      samples.targets[k] =
-          k == 0 ? RasterTarget{s.depth, s.ids, s.block_max} : RasterTarget{b.depth, b.ids, b.block_max};
       samples.shift_x[k] = sample_shift_x_[k], samples.shift_y[k] = sample_shift_y_[k];
       samples.colors[k] = raster_colors_;
       samples.colors[k].shift_x = float(sample_shift_x_[k]) / subpixel_one;
       samples.colors[k].shift_y = float(sample_shift_y_[k]) / subpixel_one;
     }
   }
-  for (int k = 0; k < samples.count; ++k) {
-    std::fill_n(samples.targets[k].depth, tile_size * tile_size, cleared_depth);
-    std::fill_n(samples.targets[k].block_max, tile_size * tile_size / 16, cleared_depth);
-  }
+  std::fill_n(samples.target.depth, samples.count * tile_size * tile_size, cleared_depth);
+  std::fill_n(samples.target.block_max, tile_size * tile_size / 16, cleared_depth);
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
   for (const Chunk& chunk : w_.chunks) {
@@ -66,7 +65,7 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
       std::size_t count = 0;
       const auto first_id = static_cast<std::uint32_t>(s.triangles.size());
       const std::size_t stop = samples.count == 1
-                                   ? rasterize_triangles(in, samples.targets[0], k, bin.size(), first_id, drawn, count)
+                                   ? rasterize_triangles(in, samples.target, k, bin.size(), first_id, drawn, count)
                                    : rasterize_triangles(in, samples, k, bin.size(), first_id, drawn, count);
       s.drew |= count > 0;
       if (!colors_in_raster_)
@@ -127,6 +126,10 @@ void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0
   // The planes come from sample 0's window, as the kernel's do.
   std::optional<std::uint32_t> local;
   bool any = false;
+  // Multisampling: each sample's setup, drawn at once at the end.
+  LargeTriangle sample_large[max_raster_samples];
+  bool sample_drawn[max_raster_samples] = {};
+  const RasterTarget& target = samples.target;
   for (int k = 0; k < samples.count; ++k) {
     const std::int64_t dx = samples.shift_x[k], dy = samples.shift_y[k];
     const std::int64_t X[3] = {s0.x + dx, s1.x + dx, s2.x + dx};
@@ -136,7 +139,6 @@ void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0
     const std::int64_t j0 = std::max<std::int64_t>(ceil_pixel(std::min({Y[0], Y[1], Y[2]})), ty0);
     const std::int64_t j1 = std::min<std::int64_t>(floor_pixel(std::max({Y[0], Y[1], Y[2]})), ty1);
     if (i0 > i1 || j0 > j1) continue;
-    const RasterTarget& target = samples.targets[k];
     LargeTriangle large;
     large.zmin = zmin;
     bool open = false;
@@ -179,8 +181,14 @@ void Pipeline::rasterize(const Chunk& chunk, const Triangle& t, int tx0, int ty0
       large.offset = scene_.light_model.two_sided && !t.front() ? layout_.back : 0;
       large.secondary = layout_.secondary;
     }
-    any |= rasterize_large(large, target);
+    if (samples.count == 1) {
+      any = rasterize_large(large, target);
+    } else {
+      sample_large[k] = large;
+      sample_drawn[k] = true;
+    }
   }
+  if (samples.count > 1 && local) any = rasterize_large_samples(sample_large, sample_drawn, target);
   s.drew |= any;
   if (local && (!any || colors_in_raster_)) s.triangles.pop_back();
 }

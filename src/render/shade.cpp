@@ -165,8 +165,14 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   }
   constexpr std::ptrdiff_t row = tile_size * 3;
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
-  const SampleBuffers* b = s.samples.get();  // samples 1-3 (sample 0 drew into s.depth and s.ids)
+  SampleBuffers* b = s.samples.get();  // samples 1-3 (sample 0 in s.depth and s.ids, which layer 0 reads)
   static_assert(max_samples == 4);
+  {
+    std::uint32_t* const split_depth[max_samples] = {s.depth, b[1].depth, b[2].depth, b[3].depth};
+    std::uint32_t* const split_ids[max_samples] = {s.ids, b[1].ids, b[2].ids, b[3].ids};
+    split_samples(s.sample_target->depth, split_depth);
+    split_samples(s.sample_target->ids, split_ids);
+  }
   const std::uint32_t* depth[max_samples] = {s.depth, b[1].depth, b[2].depth, b[3].depth};
   const std::uint32_t* ids[max_samples] = {s.ids, b[1].ids, b[2].ids, b[3].ids};
   // Where each sample of each pixel takes its color from, 3 bits a sample:

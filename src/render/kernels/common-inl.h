@@ -170,6 +170,37 @@ HWY_INLINE std::uint32_t BlockMax(const std::uint32_t* depth, int b) {
   return static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
 }
 
+// Multisampling's stamps: `pixels` pixels of a row, `samples` samples each,
+// one run of the samples' buffer (sample_index order): lane l is sample
+// l % samples of pixel l / samples.
+struct SampleStampShape {
+  int pixels, samples, sample_shift;
+};
+HWY_INLINE SampleStampShape SampleStamp() {
+  const int lanes = static_cast<int>(hn::Lanes(StampTag()));
+  const int samples = std::min(lanes, max_raster_samples);
+  return {lanes / samples, samples, samples == 4 ? 2 : samples == 2 ? 1 : 0};
+}
+
+// Per-sample values to a stamp's lanes: lane l gets v[first + l % samples]
+// (first 0 where a stamp holds all 4 samples). v: 4 values, 16-byte aligned.
+template <class DV, typename T>
+HWY_INLINE hn::Vec<DV> PerSample(DV d, const T* v, int first) {
+  if (hn::Lanes(d) >= max_raster_samples) return hn::LoadDup128(d, v);
+  return hn::LoadU(d, v + first);
+}
+
+// The largest of 4 x 4 block b's depths over all its samples (the samples'
+// buffer, sample_index order), loaded.
+HWY_INLINE std::uint32_t SamplesBlockMax(const std::uint32_t* depth, int b) {
+  const StampTag di;
+  const std::int32_t* bp = reinterpret_cast<const std::int32_t*>(depth) + b * 16 * max_raster_samples;
+  auto m = hn::Load(di, bp);
+  for (int k = static_cast<int>(hn::Lanes(di)); k < 16 * max_raster_samples; k += static_cast<int>(hn::Lanes(di)))
+    m = hn::Max(m, hn::Load(di, bp + k));
+  return static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();

@@ -253,14 +253,15 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
 }
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
-// returns whether a pixel passed the depth test.
+// returns whether a pixel passed the depth test. Into a tile's buffers
+// (samples 1), or as sample k of the samples' buffers (samples 4).
 HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
-                            std::uint32_t value) {
+                            std::uint32_t value, int samples = 1, int k = 0) {
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
   for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
     const int s = std::countr_zero(bits);
-    const int p = tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side);
+    const int p = samples * tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side) + k;
     const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
@@ -389,6 +390,135 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   return any;
 }
 
+// Rasterizes lane `l` of the samples' groups g by sample stamps into the
+// samples' buffers, every sample whose group draws here (code 1 or 3) from
+// one walk over their boxes together: each sample's pixels as StampTriangle
+// draws them into a tile of the sample's own, from g[k]'s edge constants,
+// depth offsets and vertex 0 and the rest from g[0]. Returns whether a
+// sample passed the depth test.
+HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& out, const RasterGroup g[],
+                             std::size_t l, std::uint32_t id) {
+  const StampTag di;
+  const hn::Rebind<float, decltype(di)> df;
+  using VI = hn::Vec<decltype(di)>;
+  using VF = hn::Vec<decltype(df)>;
+  const RasterGroup& shared = g[0];
+  const SampleStampShape stamp = SampleStamp();
+  const int sw = stamp.pixels;
+  // The samples' boxes together, and what differs by sample.
+  int x0 = raster_tile_size, x1 = -1, y0 = raster_tile_size, y1 = -1;
+  HWY_ALIGN std::int32_t on[max_raster_samples], ec[3][max_raster_samples];
+  HWY_ALIGN float zc[max_raster_samples], fx[max_raster_samples], fy[max_raster_samples];
+  const RasterColors* colors = sample_in[0].colors;
+  const bool gouraud = colors && colors->varyings;
+  for (int k = 0; k < max_raster_samples; ++k) {
+    const RasterGroup& gk = g[k];
+    on[k] = gk.code[l] == 0 ? 0 : -1;
+    if (on[k])
+      x0 = std::min(x0, gk.x0[l]), x1 = std::max(x1, gk.x1[l]), y0 = std::min(y0, gk.y0[l]),
+      y1 = std::max(y1, gk.y1[l]);
+    for (int e = 0; e < 3; ++e) ec[e][k] = gk.ec[e][l];
+    zc[k] = gk.zc[l];
+    if (gouraud) fx[k] = gk.fx0[l] - sample_in[k].colors->shift_x, fy[k] = gk.fy0[l] - sample_in[k].colors->shift_y;
+  }
+  const auto zmin = static_cast<std::uint32_t>(shared.zmin[l]);
+  {
+    // Hidden already where every block of the boxes is nearer than the
+    // triangle can be: then none of the work below.
+    bool open = false;
+    for (int by = y0 >> 2; by <= y1 >> 2 && !open; ++by)
+      for (int bx = x0 >> 2; bx <= x1 >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
+    if (!open) return false;
+  }
+  const VI iota = hn::Iota(di, 0);
+  const VI px = hn::ShiftRightSame(iota, stamp.sample_shift);  // the lane's pixel in the stamp
+  const VF za = hn::Set(df, shared.za[l]), zb = hn::Set(df, shared.zb[l]);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
+           half = hn::Set(df, 0.5f);
+  const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
+  VF plane[7][3];
+  for (int c = 0; c < planes; ++c)
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, shared.plane[c][k][l]);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? shared.flat[l] : id));
+  // The blocks drawn in, their largest depths set at the end (until then a
+  // block's skip reads its largest depth as it was before: never less).
+  std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
+  const int x_first = x0 & ~(sw - 1);
+  for (int first = 0; first < max_raster_samples; first += stamp.samples) {
+    const auto drawing = hn::Ne(PerSample(di, on, first), hn::Zero(di));
+    if (hn::AllFalse(di, drawing)) continue;
+    // Edge functions at the stamps' samples, stepped from stamp to stamp (exact: integers).
+    VI row[3], step_x[3], step_y[3];
+    for (int k = 0; k < 3; ++k) {
+      row[k] = hn::Add(hn::Add(PerSample(di, ec[k], first), hn::Mul(px, hn::Set(di, shared.ea[k][l]))),
+                       hn::Set(di, shared.ea[k][l] * x_first + shared.eb[k][l] * y0));
+      step_x[k] = hn::Set(di, shared.ea[k][l] * sw), step_y[k] = hn::Set(di, shared.eb[k][l]);
+    }
+    const VF zck = PerSample(df, zc, first);
+    VF fxk = zero, fyk = zero;
+    if (gouraud) fxk = PerSample(df, fx, first), fyk = PerSample(df, fy, first);
+    for (int y = y0; y <= y1; ++y) {
+      VI e[3] = {row[0], row[1], row[2]};
+      for (int k = 0; k < 3; ++k) row[k] = hn::Add(row[k], step_y[k]);
+      const int by = y & ~3;
+      // Depth from the 4 x 4 block's origin, as StampTriangle takes it.
+      const VF row_offset = hn::Mul(hn::ConvertTo(df, hn::Set(di, y - by)), zb);
+      VF pj = zero;
+      if (gouraud) pj = hn::Sub(hn::ConvertTo(df, hn::Set(di, sample_in[0].ty0 + y)), fyk);
+      for (int x = x_first; x <= x1; x += sw) {
+        const VI e0 = e[0], e1 = e[1], e2 = e[2];
+        for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], step_x[k]);
+        const int block = tile_index(x, by) >> 4;
+        // Hidden where the block is nearer throughout: nothing here can pass GL_LESS.
+        if (out.block_max[block] <= zmin) continue;
+        const auto inside = hn::And(drawing, hn::Gt(hn::Or(hn::Or(e0, e1), e2), hn::Set(di, -1)));  // all E >= 0
+        if (hn::AllFalse(di, inside)) continue;
+        const int bx = x & ~3;
+        const VF block_offset = hn::Add(hn::Mul(hn::ConvertTo(df, hn::Add(px, hn::Set(di, x - bx))), za), row_offset);
+        VF z =
+            hn::Add(hn::Add(hn::Add(zck, hn::Set(df, shared.za[l] * float(bx))), hn::Set(df, shared.zb[l] * float(by))),
+                    block_offset);
+        z = hn::Min(hn::Max(z, zero), one);
+        // Depths are below 2^24 and compare alike as signed integers.
+        const VI d = ConvertInRange(di, hn::MulAdd(z, scale, half));
+        const int at = sample_index(tile_index(x, y), first);
+        std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + at;
+        std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + at;
+        const VI old = hn::Load(di, dp);
+        const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
+        if (hn::AllFalse(di, pass)) continue;
+        hn::Store(hn::IfThenElse(pass, d, old), di, dp);
+        VI written = value;
+        if (gouraud) {
+          // Interpolated at the pixel center, as StampTriangle does.
+          const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, sample_in[0].tx0 + x), px)), fxk);
+          const auto at_pixel = [&](const VF* f) {
+            return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj));
+          };
+          const VF inv = hn::Div(one, at_pixel(plane[0]));
+          VI rgb = hn::Zero(di);
+          for (int c = 0; c < 3; ++c) {
+            VF color = hn::Mul(at_pixel(plane[1 + c]), inv);
+            if (planes == 7) color = hn::Add(color, hn::Mul(at_pixel(plane[4 + c]), inv));
+            rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+          }
+          written = rgb;
+        }
+        hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
+        drew[block >> 6] |= std::uint64_t{1} << (block & 63);
+      }
+    }
+  }
+  bool any = false;
+  for (int word = 0; word < int(std::size(drew)); ++word)
+    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
+      any = true;
+      const int b = 64 * word + std::countr_zero(bits);
+      out.block_max[b] = SamplesBlockMax(out.depth, b);
+    }
+  return any;
+}
+
 std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
                              std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
@@ -441,14 +571,24 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         }
       }
       const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
+      const std::uint32_t value = colors && !colors->varyings ? flat : id;
       bool drew = false;
       g[0].flat[l] = flat;
-      for (int s = 0; s < count; ++s) {
-        const RasterGroup& gs = g[s];
-        if (gs.code[l] == 0) continue;
-        drew |= gs.code[l] == 3
-                    ? DrawSamples(sample_in[s], samples.targets[s], gs, l, colors && !colors->varyings ? flat : id)
-                    : StampTriangle(sample_in[s], samples.targets[s], g[0], gs, l, id);
+      if (count == 1) {
+        if (g[0].code[l] == 0) continue;
+        drew = g[0].code[l] == 3 ? DrawSamples(in, samples.target, g[0], l, value)
+                                 : StampTriangle(in, samples.target, g[0], g[0], l, id);
+      } else {
+        // By stamps of all samples where one sample's box needs stamps (the
+        // others' pixels come out as DrawSamples would draw them), else by samples.
+        bool stamps = false;
+        for (int s = 0; s < count; ++s) stamps |= g[s].code[l] == 1;
+        if (stamps) {
+          drew = StampSamples(sample_in, samples.target, g, l, id);
+        } else {
+          for (int s = 0; s < count; ++s)
+            if (g[s].code[l] == 3) drew |= DrawSamples(sample_in[s], samples.target, g[s], l, value, count, s);
+        }
       }
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
@@ -467,7 +607,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
 std::size_t RasterizeTriangles(const RasterInput& in, const RasterTarget& out, std::size_t begin, std::size_t end,
                                std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   RasterSamples one;
-  one.targets[0] = out;
+  one.target = out;
   one.shift_x[0] = in.shift_x, one.shift_y[0] = in.shift_y;
   if (in.colors) one.colors[0] = *in.colors;
   return RasterizeSamples(in, one, begin, end, first_id, drawn, drawn_count);

@@ -194,6 +194,18 @@ SampleClasses ClassifySamples(const std::uint32_t* const depth[4], const std::ui
   return {count, 1 + hn::GetLane(hn::MaxOfLanes(di, most))};
 }
 
+void SplitSamples(const std::uint32_t* samples, std::uint32_t* const out[max_raster_samples]) {
+  static_assert(max_raster_samples == 4);
+  const hn::ScalableTag<std::uint32_t> du;
+  const auto lanes = static_cast<int>(hn::Lanes(du));
+  for (int p = 0; p < raster_tile_size * raster_tile_size; p += lanes) {
+    hn::Vec<decltype(du)> s0, s1, s2, s3;
+    hn::LoadInterleaved4(du, samples + sample_index(p, 0), s0, s1, s2, s3);
+    hn::Store(s0, du, out[0] + p), hn::Store(s1, du, out[1] + p), hn::Store(s2, du, out[2] + p),
+        hn::Store(s3, du, out[3] + p);
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();
@@ -205,6 +217,11 @@ HWY_EXPORT(InterpolateTile);
 HWY_EXPORT(WriteTileColors);
 HWY_EXPORT(StreamRows);
 HWY_EXPORT(ClassifySamples);
+HWY_EXPORT(SplitSamples);
+
+void split_samples(const std::uint32_t* samples, std::uint32_t* const out[max_raster_samples]) {
+  HWY_DYNAMIC_DISPATCH(SplitSamples)(samples, out);
+}
 
 std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
   return HWY_DYNAMIC_DISPATCH(InterpolateTile)(in, out, pixels);
