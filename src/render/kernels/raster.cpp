@@ -216,7 +216,9 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, Ras
     hn::Store(rgb, di, g.sample_color[s]);
   }
   hn::Store(cover, di, g.cover);
-  hn::Store(hn::IfThenElse(tiny, hn::Set(di, 3), hn::Load(di, g.code)), di, g.code);
+  // A small box that covers no sample draws nothing.
+  const VI small = hn::IfThenZeroElse(hn::Eq(cover, hn::Zero(di)), hn::Set(di, 3));
+  hn::Store(hn::IfThenElse(tiny, small, hn::Load(di, g.code)), di, g.code);
 }
 
 // Another sample's group from g, set up for the window moved by (dx, dy)
@@ -253,19 +255,50 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
 }
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
-// returns whether a pixel passed the depth test. Into a tile's buffers
-// (samples 1), or as sample k of the samples' buffers (samples 4).
+// returns whether a pixel passed the depth test.
 HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
-                            std::uint32_t value, int samples = 1, int k = 0) {
+                            std::uint32_t value) {
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
   for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
     const int s = std::countr_zero(bits);
-    const int p = samples * tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side) + k;
+    const int p = tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side);
     const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
       out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[s][l]) : value;
+      any = true;
+    }
+  }
+  return any;
+}
+
+// Multisampling: DrawSamples for each sample k of lane `l` whose group g[k]
+// draws it by samples (code 3), in one loop over all their samples.
+HWY_INLINE bool DrawAllSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup g[], std::size_t l,
+                               std::uint32_t value) {
+  static_assert(max_raster_samples * sample_side * sample_side <= 64);
+  constexpr int box = sample_side * sample_side;
+  // Bit b: sample b % box of the box of sample b / box.
+  static constexpr auto place = [] {
+    std::array<std::uint8_t, max_raster_samples * box> k{}, i{}, j{};
+    for (int b = 0; b < max_raster_samples * box; ++b)
+      k[b] = std::uint8_t(b / box), i[b] = std::uint8_t(b % box % sample_side), j[b] = std::uint8_t(b % box / sample_side);
+    return std::array{k, i, j};
+  }();
+  const bool gouraud = in.colors && in.colors->varyings;
+  std::uint64_t bits = 0;
+  for (int k = 0; k < max_raster_samples; ++k)
+    bits |= std::uint64_t{g[k].code[l] == 3 ? static_cast<std::uint32_t>(g[k].cover[l]) : 0u} << (box * k);
+  bool any = false;
+  for (; bits; bits &= bits - 1) {
+    const int b = std::countr_zero(bits), k = place[0][b], s = b - box * k;
+    const RasterGroup& gk = g[k];
+    const int p = sample_index(tile_index(gk.x0[l] + place[1][b], gk.y0[l] + place[2][b]), k);
+    const auto depth = static_cast<std::uint32_t>(gk.sample_depth[s][l]);
+    if (depth < out.depth[p]) {  // GL_LESS
+      out.depth[p] = depth;
+      out.ids[p] = gouraud ? static_cast<std::uint32_t>(gk.sample_color[s][l]) : value;
       any = true;
     }
   }
@@ -583,12 +616,8 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         // others' pixels come out as DrawSamples would draw them), else by samples.
         bool stamps = false;
         for (int s = 0; s < count; ++s) stamps |= g[s].code[l] == 1;
-        if (stamps) {
-          drew = StampSamples(sample_in, samples.target, g, l, id);
-        } else {
-          for (int s = 0; s < count; ++s)
-            if (g[s].code[l] == 3) drew |= DrawSamples(sample_in[s], samples.target, g[s], l, value, count, s);
-        }
+        drew = stamps ? StampSamples(sample_in, samples.target, g, l, id)
+                      : DrawAllSamples(in, samples.target, g, l, value);
       }
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
