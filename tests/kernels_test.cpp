@@ -238,8 +238,26 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
   for (std::size_t v = 0; v < 3 * vertices.size(); ++v) varyings.push_back(color(rng));
   const auto n = static_cast<std::uint32_t>(vertices.size());
   const std::int32_t shift_x[4] = {32, -96, 96, -32}, shift_y[4] = {96, 32, -32, -96};
-  for (const bool gouraud : {false, true}) {
-    for_each_target([&] {
+  // The tile at (64, 128), and far to the right (6.3M pixels, where float's
+  // steps of 1/256 pixel are coarser than the samples' shifts), where one
+  // sample's vertex 0 in float is rounded otherwise than another's: there
+  // the samples' gouraud colors are each made from their own.
+  int rounded_apart = 0;
+  for (const std::int32_t origin : {0, (6'300'000 - 64) * 256 + 1}) {
+    const int tx0 = 64 + origin / 256;
+    const auto screen_at = [&](std::int32_t dx, std::int32_t dy) {
+      auto screen = screen_of(vertices);
+      for (std::size_t v = 0; v < screen.size(); v += 4) screen[v] += origin + dx, screen[v + 1] += dy;
+      return screen;
+    };
+    for (std::size_t v = 0; v < vertices.size(); v += 3) {
+      const std::int32_t x = screen_at(0, 0)[4 * v];
+      const float center0 = float(x + shift_x[0]) / 256.0f - float(shift_x[0]) / 256.0f;
+      for (int k = 1; k < 4; ++k)
+        rounded_apart += float(x + shift_x[k]) / 256.0f - float(shift_x[k]) / 256.0f != center0;
+    }
+    for (const bool gouraud : {false, true}) {
+      for_each_target([&] {
       RasterColors colors;
       colors.varyings = varyings.data();
       colors.stride = 3;
@@ -247,12 +265,10 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
       TestTile passes[4];
       std::vector<std::vector<RasterDrawn>> pass_drawn(4);
       for (int k = 0; k < 4; ++k) {
-        auto moved = vertices;
-        for (auto& v : moved) v[0] += float(shift_x[k]) / 256.0f, v[1] += float(shift_y[k]) / 256.0f;
-        const auto screen = screen_of(moved);
+        const auto screen = screen_at(shift_x[k], shift_y[k]);
         RasterColors pass_colors = colors;
         pass_colors.shift_x = float(shift_x[k]) / 256.0f, pass_colors.shift_y = float(shift_y[k]) / 256.0f;
-        const RasterInput in{triangles.data(), screen.data(), n, n, 64, 128, 64, 64, gouraud ? &pass_colors : nullptr};
+        const RasterInput in{triangles.data(), screen.data(), n, n, tx0, 128, 64, 64, gouraud ? &pass_colors : nullptr};
         std::vector<RasterDrawn> drawn(triangles.size());
         std::size_t count = 0, total = 0;
         for (std::size_t at = 0; at < triangles.size();) {
@@ -274,8 +290,8 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
         samples.colors[k] = colors;
         samples.colors[k].shift_x = float(shift_x[k]) / 256.0f, samples.colors[k].shift_y = float(shift_y[k]) / 256.0f;
       }
-      const auto screen = screen_of(vertices);
-      const RasterInput in{triangles.data(), screen.data(), n, n, 64, 128, 64, 64, gouraud ? &colors : nullptr};
+      const auto screen = screen_at(0, 0);
+      const RasterInput in{triangles.data(), screen.data(), n, n, tx0, 128, 64, 64, gouraud ? &colors : nullptr};
       std::vector<RasterDrawn> drawn(triangles.size());
       std::size_t count = 0, total = 0;
       for (std::size_t at = 0; at < triangles.size();) {
@@ -301,6 +317,8 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
       EXPECT_TRUE(at_once.blocks_hold_their_depths());
     });
   }
+  }
+  EXPECT_GT(rounded_apart, 50);  // the far tile has such triangles
 }
 
 TEST(Kernels, RasterizerColorsArePerspectiveCorrect) {

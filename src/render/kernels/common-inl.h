@@ -129,6 +129,7 @@ struct RasterGroup {
   HWY_ALIGN std::int32_t cover[max_lanes];            // bit s: inside the triangle and the box
   HWY_ALIGN std::int32_t sample_depth[9][max_lanes];  // 24-bit
   HWY_ALIGN std::int32_t sample_color[9][max_lanes];  // gouraud: packed RGB
+  HWY_ALIGN std::int32_t sample_at[9][max_lanes];     // its place in the target
 };
 
 // Triangles whose box is at most this many samples a side are drawn sample

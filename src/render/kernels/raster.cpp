@@ -13,7 +13,8 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
-HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g);
+HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g, int samples,
+                           int sample);
 
 // The box's samples in the tile (ceil and floor of the vertices' box / 256,
 // inside the tile) and the lanes' codes: too large, drawing nothing, or stamps.
@@ -48,7 +49,7 @@ HWY_INLINE bool TooLarge(const RasterInput& in, const BinnedTriangle& t) {
 }
 
 // Sets up one group of lanes triangles (past m, copies of the last).
-HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g) {
+HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g, int samples) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -153,14 +154,15 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     }
   }
 
-  SmallBoxes(in, g, g);
+  SmallBoxes(in, g, g, samples, 0);
 }
 
 // Small boxes: each sample's coverage, depth and color here, across the
 // group, computed as a stamp would compute them (g's boxes, edge constants
 // and depth offsets; the rest of the triangles' setup from `shared`, sample
 // 0's group).
-HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g) {
+HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g, int samples,
+                           int sample) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -197,6 +199,11 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, Ras
     const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
     const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
     hn::Store(ConvertInRange(di, depth), di, g.sample_depth[s]);
+    // Its place: pixel tile_index(x, y), or with 4 samples its sample_index.
+    const VI place = hn::Add(hn::Add(hn::ShiftLeft<8>(hn::ShiftRight<2>(y)), hn::ShiftLeft<4>(hn::ShiftRight<2>(x))),
+                             hn::Add(hn::ShiftLeft<2>(hn::And(y, hn::Set(di, 3))), hn::And(x, hn::Set(di, 3))));
+    static_assert(raster_tile_size == 64);
+    hn::Store(samples == 1 ? place : hn::Add(hn::ShiftLeft<2>(place), hn::Set(di, sample)), di, g.sample_at[s]);
     if (!gouraud) continue;
     const V pi =
         hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), hn::Sub(fx0, hn::Set(df, colors->shift_x)));
@@ -227,7 +234,7 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, Ras
 // from g is set (boxes, edge constants, vertex 0 and depth offsets, small
 // boxes); the rest is read from g.
 HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int32_t dx, std::int32_t dy,
-                           RasterGroup& out) {
+                           int samples, int sample, RasterGroup& out) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -251,7 +258,7 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
   const V zc = hn::Add(hn::Add(hn::Load(df, g.vz0), hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
                        hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
   hn::Store(zc, df, out.zc);
-  SmallBoxes(in, g, out);
+  SmallBoxes(in, g, out, samples, sample);
 }
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
@@ -262,7 +269,7 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
   bool any = false;
   for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
     const int s = std::countr_zero(bits);
-    const int p = tile_index(g.x0[l] + s % sample_side, g.y0[l] + s / sample_side);
+    const int p = g.sample_at[s][l];
     const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
@@ -277,24 +284,18 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 // draws it by samples (code 3), in one loop over all their samples.
 HWY_INLINE bool DrawAllSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup g[], std::size_t l,
                                std::uint32_t value) {
-  static_assert(max_raster_samples * sample_side * sample_side <= 64);
-  constexpr int box = sample_side * sample_side;
   // Bit b: sample b % box of the box of sample b / box.
-  static constexpr auto place = [] {
-    std::array<std::uint8_t, max_raster_samples * box> k{}, i{}, j{};
-    for (int b = 0; b < max_raster_samples * box; ++b)
-      k[b] = std::uint8_t(b / box), i[b] = std::uint8_t(b % box % sample_side), j[b] = std::uint8_t(b % box / sample_side);
-    return std::array{k, i, j};
-  }();
+  constexpr int box = sample_side * sample_side;
+  static_assert(max_raster_samples * box <= 64);
   const bool gouraud = in.colors && in.colors->varyings;
   std::uint64_t bits = 0;
   for (int k = 0; k < max_raster_samples; ++k)
     bits |= std::uint64_t{g[k].code[l] == 3 ? static_cast<std::uint32_t>(g[k].cover[l]) : 0u} << (box * k);
   bool any = false;
   for (; bits; bits &= bits - 1) {
-    const int b = std::countr_zero(bits), k = place[0][b], s = b - box * k;
+    const int b = std::countr_zero(bits), k = b / box, s = b - box * k;
     const RasterGroup& gk = g[k];
-    const int p = sample_index(tile_index(gk.x0[l] + place[1][b], gk.y0[l] + place[2][b]), k);
+    const int p = gk.sample_at[s][l];
     const auto depth = static_cast<std::uint32_t>(gk.sample_depth[s][l]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
@@ -438,21 +439,13 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
   const RasterGroup& shared = g[0];
   const SampleStampShape stamp = SampleStamp();
   const int sw = stamp.pixels;
-  // The samples' boxes together, and what differs by sample.
+  // The samples' boxes together.
   int x0 = raster_tile_size, x1 = -1, y0 = raster_tile_size, y1 = -1;
-  HWY_ALIGN std::int32_t on[max_raster_samples], ec[3][max_raster_samples];
-  HWY_ALIGN float zc[max_raster_samples], fx[max_raster_samples], fy[max_raster_samples];
-  const RasterColors* colors = sample_in[0].colors;
-  const bool gouraud = colors && colors->varyings;
   for (int k = 0; k < max_raster_samples; ++k) {
     const RasterGroup& gk = g[k];
-    on[k] = gk.code[l] == 0 ? 0 : -1;
-    if (on[k])
+    if (gk.code[l] != 0)
       x0 = std::min(x0, gk.x0[l]), x1 = std::max(x1, gk.x1[l]), y0 = std::min(y0, gk.y0[l]),
       y1 = std::max(y1, gk.y1[l]);
-    for (int e = 0; e < 3; ++e) ec[e][k] = gk.ec[e][l];
-    zc[k] = gk.zc[l];
-    if (gouraud) fx[k] = gk.fx0[l] - sample_in[k].colors->shift_x, fy[k] = gk.fy0[l] - sample_in[k].colors->shift_y;
   }
   const auto zmin = static_cast<std::uint32_t>(shared.zmin[l]);
   {
@@ -462,6 +455,18 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
     for (int by = y0 >> 2; by <= y1 >> 2 && !open; ++by)
       for (int bx = x0 >> 2; bx <= x1 >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
     if (!open) return false;
+  }
+  // What differs by sample.
+  HWY_ALIGN std::int32_t on[max_raster_samples], ec[3][max_raster_samples];
+  HWY_ALIGN float zc[max_raster_samples], fx[max_raster_samples], fy[max_raster_samples];
+  const RasterColors* colors = sample_in[0].colors;
+  const bool gouraud = colors && colors->varyings;
+  for (int k = 0; k < max_raster_samples; ++k) {
+    const RasterGroup& gk = g[k];
+    on[k] = gk.code[l] == 0 ? 0 : -1;
+    for (int e = 0; e < 3; ++e) ec[e][k] = gk.ec[e][l];
+    zc[k] = gk.zc[l];
+    if (gouraud) fx[k] = gk.fx0[l] - sample_in[k].colors->shift_x, fy[k] = gk.fy0[l] - sample_in[k].colors->shift_y;
   }
   const VI iota = hn::Iota(di, 0);
   const VI px = hn::ShiftRightSame(iota, stamp.sample_shift);  // the lane's pixel in the stamp
@@ -586,10 +591,10 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
         if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
       }
-    SetupGroup(sample_in[0], tris, g[0]);
+    SetupGroup(sample_in[0], tris, g[0], count);
     for (int s = 1; s < count; ++s)
       ShiftGroup(sample_in[s], g[0], samples.shift_x[s] - samples.shift_x[0], samples.shift_y[s] - samples.shift_y[0],
-                 g[s]);
+                 count, s, g[s]);
     for (std::size_t l = 0; l < m; ++l) {
       // Too large in one sample is too large in all: the box's span is the same.
       if (g[0].code[l] == 2) return first + l;
