@@ -107,9 +107,9 @@ constexpr std::size_t max_lanes = HWY_MAX_BYTES / sizeof(float);
 
 // What setup found for each triangle of a group, one lane each. Another
 // sample's group (ShiftGroup) sets only the boxes and codes, ec, zc, fx0 and
-// fy0, and the small boxes; the rest is read from sample 0's.
+// fy0; the rest is read from sample 0's.
 struct RasterGroup {
-  HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large, 3: by samples
+  HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large, 3: by samples (one sample only)
   HWY_ALIGN std::int32_t x0[max_lanes], x1[max_lanes], y0[max_lanes], y1[max_lanes];  // box in the tile
   HWY_ALIGN std::int32_t zmin[max_lanes];
   HWY_ALIGN std::int32_t ea[3][max_lanes], eb[3][max_lanes], ec[3][max_lanes];  // E_k = ec + ea i + eb j
@@ -130,6 +130,13 @@ struct RasterGroup {
   HWY_ALIGN std::int32_t sample_depth[9][max_lanes];  // 24-bit
   HWY_ALIGN std::int32_t sample_color[9][max_lanes];  // gouraud: packed RGB
   HWY_ALIGN std::int32_t sample_at[9][max_lanes];     // its place in the target
+  // Multisampling, in sample 0's group (GatherSamples): the samples' boxes
+  // together, and what differs by sample, each lane's 4 values side by side
+  // (lane l's at 4 l): drawn here (-1) or not (0), edge constants, depth
+  // offsets, vertex 0 less the shift.
+  HWY_ALIGN std::int32_t all_x0[max_lanes], all_x1[max_lanes], all_y0[max_lanes], all_y1[max_lanes];
+  HWY_ALIGN std::int32_t by_sample_on[4 * max_lanes], by_sample_ec[3][4 * max_lanes];
+  HWY_ALIGN float by_sample_zc[4 * max_lanes], by_sample_fx[4 * max_lanes], by_sample_fy[4 * max_lanes];
 };
 
 // Triangles whose box is at most this many samples a side are drawn sample

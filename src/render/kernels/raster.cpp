@@ -13,8 +13,7 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
-HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g, int samples,
-                           int sample);
+HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g);
 
 // The box's samples in the tile (ceil and floor of the vertices' box / 256,
 // inside the tile) and the lanes' codes: too large, drawing nothing, or stamps.
@@ -49,7 +48,7 @@ HWY_INLINE bool TooLarge(const RasterInput& in, const BinnedTriangle& t) {
 }
 
 // Sets up one group of lanes triangles (past m, copies of the last).
-HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g, int samples) {
+HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g, bool small_boxes) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -154,21 +153,18 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     }
   }
 
-  SmallBoxes(in, g, g, samples, 0);
+  if (small_boxes) SmallBoxes(in, g);
 }
 
 // Small boxes: each sample's coverage, depth and color here, across the
-// group, computed as a stamp would compute them (g's boxes, edge constants
-// and depth offsets; the rest of the triangles' setup from `shared`, sample
-// 0's group).
-HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, RasterGroup& g, int samples,
-                           int sample) {
+// group, computed as a stamp would compute them.
+HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
   const VI x0 = hn::Load(di, g.x0), x1 = hn::Load(di, g.x1), y0 = hn::Load(di, g.y0), y1 = hn::Load(di, g.y1);
   const V fx0 = hn::Load(df, g.fx0), fy0 = hn::Load(df, g.fy0);
-  const V za = hn::Load(df, shared.za), zb = hn::Load(df, shared.zb), zc = hn::Load(df, g.zc);
+  const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
   const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
   const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
@@ -186,8 +182,8 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, Ras
     const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
     VI e[3];
     for (int k = 0; k < 3; ++k)
-      e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, shared.ea[k]), x)),
-                     hn::Mul(hn::Load(di, shared.eb[k]), y));
+      e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)),
+                     hn::Mul(hn::Load(di, g.eb[k]), y));
     const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
                                 hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
     cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
@@ -203,15 +199,15 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, Ras
     const VI place = hn::Add(hn::Add(hn::ShiftLeft<8>(hn::ShiftRight<2>(y)), hn::ShiftLeft<4>(hn::ShiftRight<2>(x))),
                              hn::Add(hn::ShiftLeft<2>(hn::And(y, hn::Set(di, 3))), hn::And(x, hn::Set(di, 3))));
     static_assert(raster_tile_size == 64);
-    hn::Store(samples == 1 ? place : hn::Add(hn::ShiftLeft<2>(place), hn::Set(di, sample)), di, g.sample_at[s]);
+    hn::Store(place, di, g.sample_at[s]);
     if (!gouraud) continue;
     const V pi =
         hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), hn::Sub(fx0, hn::Set(df, colors->shift_x)));
     const V pj =
         hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), hn::Sub(fy0, hn::Set(df, colors->shift_y)));
     const auto at = [&](int c) {
-      return hn::Add(hn::Add(hn::Load(df, shared.plane[c][0]), hn::Mul(hn::Load(df, shared.plane[c][1]), pi)),
-                     hn::Mul(hn::Load(df, shared.plane[c][2]), pj));
+      return hn::Add(hn::Add(hn::Load(df, g.plane[c][0]), hn::Mul(hn::Load(df, g.plane[c][1]), pi)),
+                     hn::Mul(hn::Load(df, g.plane[c][2]), pj));
     };
     const V inv = hn::Div(one, at(0));
     VI rgb = hn::Zero(di);
@@ -231,10 +227,11 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, const RasterGroup& shared, Ras
 // Another sample's group from g, set up for the window moved by (dx, dy)
 // more (1/256 pixel): what SetupGroup would set up for that window (in
 // carries its shift), without fetching the vertices again. Only what differs
-// from g is set (boxes, edge constants, vertex 0 and depth offsets, small
-// boxes); the rest is read from g.
+// from g is set (boxes, edge constants, vertex 0 and depth offsets); the
+// rest is read from g. (Multisampling has no small boxes: see
+// RasterizeSamples.)
 HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int32_t dx, std::int32_t dy,
-                           int samples, int sample, RasterGroup& out) {
+                           RasterGroup& out) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -258,7 +255,6 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
   const V zc = hn::Add(hn::Add(hn::Load(df, g.vz0), hn::Mul(za, hn::Sub(hn::Set(df, float(in.tx0)), fx0))),
                        hn::Mul(zb, hn::Sub(hn::Set(df, float(in.ty0)), fy0)));
   hn::Store(zc, df, out.zc);
-  SmallBoxes(in, g, out, samples, sample);
 }
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
@@ -274,32 +270,6 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
       out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[s][l]) : value;
-      any = true;
-    }
-  }
-  return any;
-}
-
-// Multisampling: DrawSamples for each sample k of lane `l` whose group g[k]
-// draws it by samples (code 3), in one loop over all their samples.
-HWY_INLINE bool DrawAllSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup g[], std::size_t l,
-                               std::uint32_t value) {
-  // Bit b: sample b % box of the box of sample b / box.
-  constexpr int box = sample_side * sample_side;
-  static_assert(max_raster_samples * box <= 64);
-  const bool gouraud = in.colors && in.colors->varyings;
-  std::uint64_t bits = 0;
-  for (int k = 0; k < max_raster_samples; ++k)
-    bits |= std::uint64_t{g[k].code[l] == 3 ? static_cast<std::uint32_t>(g[k].cover[l]) : 0u} << (box * k);
-  bool any = false;
-  for (; bits; bits &= bits - 1) {
-    const int b = std::countr_zero(bits), k = b / box, s = b - box * k;
-    const RasterGroup& gk = g[k];
-    const int p = gk.sample_at[s][l];
-    const auto depth = static_cast<std::uint32_t>(gk.sample_depth[s][l]);
-    if (depth < out.depth[p]) {  // GL_LESS
-      out.depth[p] = depth;
-      out.ids[p] = gouraud ? static_cast<std::uint32_t>(gk.sample_color[s][l]) : value;
       any = true;
     }
   }
@@ -424,6 +394,42 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   return any;
 }
 
+// Multisampling: what the sample stamps read in sample 0's group, from the
+// samples' groups g (see RasterGroup::all_x0).
+HWY_INLINE void GatherSamples(const RasterInput sample_in[], RasterGroup g[]) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
+  static_assert(max_raster_samples == 4);
+  VI x0 = hn::Set(di, raster_tile_size), x1 = hn::Set(di, -1), y0 = x0, y1 = x1, on[4], ec[3][4];
+  V zc[4], fx[4], fy[4];
+  const RasterColors* colors = sample_in[0].colors;
+  const bool gouraud = colors && colors->varyings;
+  for (int k = 0; k < 4; ++k) {
+    const RasterGroup& gk = g[k];
+    const auto drawn = hn::Ne(hn::Load(di, gk.code), hn::Zero(di));
+    on[k] = hn::VecFromMask(di, drawn);
+    x0 = hn::IfThenElse(drawn, hn::Min(x0, hn::Load(di, gk.x0)), x0);
+    x1 = hn::IfThenElse(drawn, hn::Max(x1, hn::Load(di, gk.x1)), x1);
+    y0 = hn::IfThenElse(drawn, hn::Min(y0, hn::Load(di, gk.y0)), y0);
+    y1 = hn::IfThenElse(drawn, hn::Max(y1, hn::Load(di, gk.y1)), y1);
+    for (int e = 0; e < 3; ++e) ec[e][k] = hn::Load(di, gk.ec[e]);
+    zc[k] = hn::Load(df, gk.zc);
+    fx[k] = fy[k] = hn::Zero(df);
+    if (gouraud)
+      fx[k] = hn::Sub(hn::Load(df, gk.fx0), hn::Set(df, sample_in[k].colors->shift_x)),
+      fy[k] = hn::Sub(hn::Load(df, gk.fy0), hn::Set(df, sample_in[k].colors->shift_y));
+  }
+  RasterGroup& shared = g[0];
+  hn::Store(x0, di, shared.all_x0), hn::Store(x1, di, shared.all_x1), hn::Store(y0, di, shared.all_y0),
+      hn::Store(y1, di, shared.all_y1);
+  hn::StoreInterleaved4(on[0], on[1], on[2], on[3], di, shared.by_sample_on);
+  for (int e = 0; e < 3; ++e) hn::StoreInterleaved4(ec[e][0], ec[e][1], ec[e][2], ec[e][3], di, shared.by_sample_ec[e]);
+  hn::StoreInterleaved4(zc[0], zc[1], zc[2], zc[3], df, shared.by_sample_zc);
+  hn::StoreInterleaved4(fx[0], fx[1], fx[2], fx[3], df, shared.by_sample_fx);
+  hn::StoreInterleaved4(fy[0], fy[1], fy[2], fy[3], df, shared.by_sample_fy);
+}
+
 // Rasterizes lane `l` of the samples' groups g by sample stamps into the
 // samples' buffers, every sample whose group draws here (code 1 or 3) from
 // one walk over their boxes together: each sample's pixels as StampTriangle
@@ -439,14 +445,7 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
   const RasterGroup& shared = g[0];
   const SampleStampShape stamp = SampleStamp();
   const int sw = stamp.pixels;
-  // The samples' boxes together.
-  int x0 = raster_tile_size, x1 = -1, y0 = raster_tile_size, y1 = -1;
-  for (int k = 0; k < max_raster_samples; ++k) {
-    const RasterGroup& gk = g[k];
-    if (gk.code[l] != 0)
-      x0 = std::min(x0, gk.x0[l]), x1 = std::max(x1, gk.x1[l]), y0 = std::min(y0, gk.y0[l]),
-      y1 = std::max(y1, gk.y1[l]);
-  }
+  const int x0 = shared.all_x0[l], x1 = shared.all_x1[l], y0 = shared.all_y0[l], y1 = shared.all_y1[l];
   const auto zmin = static_cast<std::uint32_t>(shared.zmin[l]);
   {
     // Hidden already where every block of the boxes is nearer than the
@@ -457,17 +456,12 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
     if (!open) return false;
   }
   // What differs by sample.
-  HWY_ALIGN std::int32_t on[max_raster_samples], ec[3][max_raster_samples];
-  HWY_ALIGN float zc[max_raster_samples], fx[max_raster_samples], fy[max_raster_samples];
+  const std::int32_t* on = shared.by_sample_on + 4 * l;
+  const std::int32_t* ec[3] = {shared.by_sample_ec[0] + 4 * l, shared.by_sample_ec[1] + 4 * l,
+                               shared.by_sample_ec[2] + 4 * l};
+  const float *zc = shared.by_sample_zc + 4 * l, *fx = shared.by_sample_fx + 4 * l, *fy = shared.by_sample_fy + 4 * l;
   const RasterColors* colors = sample_in[0].colors;
   const bool gouraud = colors && colors->varyings;
-  for (int k = 0; k < max_raster_samples; ++k) {
-    const RasterGroup& gk = g[k];
-    on[k] = gk.code[l] == 0 ? 0 : -1;
-    for (int e = 0; e < 3; ++e) ec[e][k] = gk.ec[e][l];
-    zc[k] = gk.zc[l];
-    if (gouraud) fx[k] = gk.fx0[l] - sample_in[k].colors->shift_x, fy[k] = gk.fy0[l] - sample_in[k].colors->shift_y;
-  }
   const VI iota = hn::Iota(di, 0);
   const VI px = hn::ShiftRightSame(iota, stamp.sample_shift);  // the lane's pixel in the stamp
   const VF za = hn::Set(df, shared.za[l]), zb = hn::Set(df, shared.zb[l]);
@@ -591,10 +585,14 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
         if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
       }
-    SetupGroup(sample_in[0], tris, g[0], count);
+    // Multisampling draws every triangle by sample stamps, small boxes too:
+    // StampSamples draws all 4 samples at once, where SmallBoxes and
+    // DrawSamples would draw each sample in turn.
+    SetupGroup(sample_in[0], tris, g[0], count == 1);
     for (int s = 1; s < count; ++s)
       ShiftGroup(sample_in[s], g[0], samples.shift_x[s] - samples.shift_x[0], samples.shift_y[s] - samples.shift_y[0],
-                 count, s, g[s]);
+                 g[s]);
+    if (count > 1) GatherSamples(sample_in, g);
     for (std::size_t l = 0; l < m; ++l) {
       // Too large in one sample is too large in all: the box's span is the same.
       if (g[0].code[l] == 2) return first + l;
@@ -617,12 +615,8 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         drew = g[0].code[l] == 3 ? DrawSamples(in, samples.target, g[0], l, value)
                                  : StampTriangle(in, samples.target, g[0], g[0], l, id);
       } else {
-        // By stamps of all samples where one sample's box needs stamps (the
-        // others' pixels come out as DrawSamples would draw them), else by samples.
-        bool stamps = false;
-        for (int s = 0; s < count; ++s) stamps |= g[s].code[l] == 1;
-        drew = stamps ? StampSamples(sample_in, samples.target, g, l, id)
-                      : DrawAllSamples(in, samples.target, g, l, value);
+        if (g[0].all_x1[l] < 0) continue;  // no sample's box has a sample here
+        drew = StampSamples(sample_in, samples.target, g, l, id);
       }
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
