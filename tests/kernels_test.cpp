@@ -841,8 +841,9 @@ TEST(Kernels, StreamedRowsAreCopies) {
 }
 
 // Multisampling's first look at a tile: each pixel's sources and its edge
-// list, from the SIMD kernel as from its scalar definition, on every target,
-// for whole and partial tiles; the definition itself on a few pixels.
+// list (and sample 0's buffers copied out), from the SIMD kernel as from its
+// scalar definition, on every target, for whole and partial tiles; the
+// definition itself on a few pixels.
 TEST(Kernels, SampleClassesAreTheScalarDefinitions) {
   std::mt19937 rng(23);
   constexpr int pixels = 64 * 64;
@@ -863,15 +864,21 @@ TEST(Kernels, SampleClassesAreTheScalarDefinitions) {
   depth[0][6] = cleared;
   std::vector<std::uint32_t> layout(1 << 12);
   for (std::uint32_t& l : layout) l = static_cast<std::uint32_t>(rng());
-  const std::uint32_t* const d[4] = {depth[0].data(), depth[1].data(), depth[2].data(), depth[3].data()};
-  const std::uint32_t* const i[4] = {ids[0].data(), ids[1].data(), ids[2].data(), ids[3].data()};
+  // As the rasterizer leaves them: side by side.
+  std::vector<std::uint32_t> depths(4 * pixels), all_ids(4 * pixels);
+  for (int p = 0; p < pixels; ++p)
+    for (int k = 0; k < 4; ++k)
+      depths[sample_index(p, k)] = depth[k][p], all_ids[sample_index(p, k)] = ids[k][p];
   for (const auto& size : {std::pair{64, 64}, std::pair{1, 1}, std::pair{5, 3}, std::pair{63, 64}, std::pair{64, 2}}) {
     const int w = size.first, h = size.second;
     SCOPED_TRACE(std::to_string(w) + " x " + std::to_string(h));
     std::vector<std::uint16_t> sources(pixels);
-    std::vector<std::uint32_t> edges(pixels), layouts(pixels);
+    std::vector<std::uint32_t> edges(pixels), layouts(pixels), depth0(pixels), ids0(pixels);
     const SampleClasses expected =
-        classify_samples_scalar(d, i, cleared, w, h, layout.data(), sources.data(), edges.data(), layouts.data());
+        classify_samples_scalar({depths.data(), all_ids.data(), depth0.data(), ids0.data()}, cleared, w, h,
+                                layout.data(), sources.data(), edges.data(), layouts.data());
+    ASSERT_EQ(depth0, depth[0]);  // sample 0's, as the first layer reads them
+    ASSERT_EQ(ids0, ids[0]);
     if (w == 64 && h == 64) {
       EXPECT_EQ(sources[5], 0u | 1u << 3 | 0u << 6 | 1u << 9);
       EXPECT_EQ(sources[6], 4u | 1u << 3 | 1u << 6 | 3u << 9);
@@ -885,10 +892,13 @@ TEST(Kernels, SampleClassesAreTheScalarDefinitions) {
     }
     for_each_target([&] {
       std::vector<std::uint16_t> got_sources(pixels);
-      std::vector<std::uint32_t> got_edges(pixels), got_layouts(pixels);
-      const SampleClasses got = classify_samples(d, i, cleared, w, h, layout.data(), got_sources.data(),
-                                                 got_edges.data(), got_layouts.data());
+      std::vector<std::uint32_t> got_edges(pixels), got_layouts(pixels), got_depth0(pixels), got_ids0(pixels);
+      const SampleClasses got =
+          classify_samples({depths.data(), all_ids.data(), got_depth0.data(), got_ids0.data()}, cleared, w, h,
+                           layout.data(), got_sources.data(), got_edges.data(), got_layouts.data());
       ASSERT_EQ(got_sources, sources);
+      ASSERT_EQ(got_depth0, depth[0]);
+      ASSERT_EQ(got_ids0, ids[0]);
       ASSERT_EQ(got.edges, expected.edges);
       ASSERT_EQ(got.layers, expected.layers);
       for (int e = 0; e < expected.edges; ++e) {

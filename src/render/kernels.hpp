@@ -286,10 +286,6 @@ bool rasterize_large(const LargeTriangle& t, const RasterTarget& out);
 bool rasterize_large_samples(const LargeTriangle t[max_raster_samples], const bool drawn[max_raster_samples],
                              const RasterTarget& out);
 
-// Multisampling: the samples' buffer (sample_index order, 4 x 64 x 64 words)
-// split into a tile-sized buffer a sample (tile_index order).
-void split_samples(const std::uint32_t* samples, std::uint32_t* const out[max_raster_samples]);
-
 // A tile's packed colors (RGB in the low 24 bits, tile_index order) to its
 // w x h pixels of an RGB image, the tile's row j at rows + j * row_step;
 // pixels whose depth is still `cleared` get `background`. Writes nothing
@@ -310,8 +306,10 @@ void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, 
                  std::ptrdiff_t to_step);
 
 // Multisampling's resolve, the first look at a tile's 4 samples a pixel
-// (depth and id or color each, tile_index order; a sample is drawn where its
-// depth is below `cleared`). sources[p]: where each sample of pixel p takes
+// (depth and id or color each, the samples' buffers in sample_index order; a
+// sample is drawn where its depth is below `cleared`), which also copies
+// sample 0's depths and ids to depth0 and ids0 (tile_index order: what the
+// first layer is shaded from). sources[p]: where each sample of pixel p takes
 // its color from, 3 bits a sample k: the first sample j <= k that holds the
 // same triangle, or 4, the background. The pixels of the w x h viewport part
 // whose samples differ (sources neither all 0 nor all 4) are listed in
@@ -321,12 +319,16 @@ void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, 
 struct SampleClasses {
   int edges = 0, layers = 1;
 };
-SampleClasses classify_samples_scalar(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
-                                      std::uint32_t cleared, int w, int h, const std::uint32_t* layout,
-                                      std::uint16_t* sources, std::uint32_t* edges, std::uint32_t* layouts) noexcept;
-SampleClasses classify_samples(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
-                               std::uint32_t cleared, int w, int h, const std::uint32_t* layout, std::uint16_t* sources,
-                               std::uint32_t* edges, std::uint32_t* layouts);
+struct SampleBuffersIn {
+  const std::uint32_t *depth, *ids;  // 4 x 64 x 64 words, sample_index order
+  std::uint32_t *depth0, *ids0;      // sample 0's, 64 x 64 words, tile_index order
+};
+SampleClasses classify_samples_scalar(const SampleBuffersIn& in, std::uint32_t cleared, int w, int h,
+                                      const std::uint32_t* layout, std::uint16_t* sources, std::uint32_t* edges,
+                                      std::uint32_t* layouts) noexcept;
+SampleClasses classify_samples(const SampleBuffersIn& in, std::uint32_t cleared, int w, int h,
+                               const std::uint32_t* layout, std::uint16_t* sources, std::uint32_t* edges,
+                               std::uint32_t* layouts);
 
 // Phong's deferred pass over one tile: the varyings of each covered pixel,
 // from its triangle's perspective-correct planes.

@@ -254,17 +254,13 @@ class Pipeline {
   static constexpr std::size_t batch_points = tile_size * tile_size + 16;
 
   static constexpr int max_samples = 4;
-  // Multisampling in one pass: one sample's buffers of a tile (samples 1-3:
-  // sample 0 draws into the tile's own), and the colors the shading layer of
-  // the same number wrote (layer 0's take the resolved means, then go to the
-  // image).
+  // Multisampling in one pass: the colors a shading layer of a tile wrote
+  // (layer 0's take the resolved means, then go to the image).
   struct SampleBuffers {
-    alignas(64) std::uint32_t depth[tile_size * tile_size];
-    alignas(64) std::uint32_t ids[tile_size * tile_size];
     std::uint8_t colors[tile_size * tile_size * 3];  // rows of tile_size pixels, from the tile's first
   };
   // What the rasterizer draws a tile's samples into, side by side
-  // (sample_index order), before the resolve splits them into SampleBuffers.
+  // (sample_index order).
   struct SampleTarget {
     alignas(64) std::uint32_t depth[max_samples * tile_size * tile_size];
     alignas(64) std::uint32_t ids[max_samples * tile_size * tile_size];
@@ -369,9 +365,8 @@ class Pipeline {
   // resolved into the image: each pixel the mean of its samples' bytes.
   void resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) const;
   // Phong in bytes: the shading layers past the first (resolve_tile) lit at
-  // their own pixels only, into each layer's colors. ids: each sample's.
-  void shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, int layers,
-                    const std::uint32_t* const ids[]) const;
+  // their own pixels only, into each layer's colors. ids: the samples' (sample_index order).
+  void shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, int layers, const std::uint32_t* ids) const;
 
   // Writes the tile to the image from the packed colors in s.ids, the
   // background where no triangle drew.

@@ -165,16 +165,11 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   }
   constexpr std::ptrdiff_t row = tile_size * 3;
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
-  SampleBuffers* b = s.samples.get();  // samples 1-3 (sample 0 in s.depth and s.ids, which layer 0 reads)
+  const SampleBuffers* b = s.samples.get();  // the layers' colors
   static_assert(max_samples == 4);
-  {
-    std::uint32_t* const split_depth[max_samples] = {s.depth, b[1].depth, b[2].depth, b[3].depth};
-    std::uint32_t* const split_ids[max_samples] = {s.ids, b[1].ids, b[2].ids, b[3].ids};
-    split_samples(s.sample_target->depth, split_depth);
-    split_samples(s.sample_target->ids, split_ids);
-  }
-  const std::uint32_t* depth[max_samples] = {s.depth, b[1].depth, b[2].depth, b[3].depth};
-  const std::uint32_t* ids[max_samples] = {s.ids, b[1].ids, b[2].ids, b[3].ids};
+  // The samples as drawn (sample_index order); sample 0's go to s.depth and
+  // s.ids, which layer 0 is shaded from.
+  const std::uint32_t *depth = s.sample_target->depth, *ids = s.sample_target->ids;
   // Where each sample of each pixel takes its color from, 3 bits a sample:
   // the first sample j <= k that holds the same triangle (layer j shades the
   // pixels where it is that first), or 4, the background; and the pixels
@@ -184,15 +179,15 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   const auto source = [&](int p, int k) { return (sources[p] >> (3 * k)) & 7u; };
   const std::uint32_t* edges = s.edges;
   const std::uint32_t* layouts = s.edge_layouts;
-  const SampleClasses classes =
-      classify_samples(depth, ids, cleared_depth, w, h, layout_table.data(), s.sources, s.edges, s.edge_layouts);
+  const SampleClasses classes = classify_samples({depth, ids, s.depth, s.ids}, cleared_depth, w, h,
+                                                 layout_table.data(), s.sources, s.edges, s.edge_layouts);
   const int edge_count = classes.edges, layers = classes.layers;
   // Layer 0, sample 0 throughout, into the tile's colors (the edges' means
   // are taken there, then the tile goes to the image at once).
   std::uint8_t* first = s.samples[0].colors;
   const std::uint32_t background = std::uint32_t{bg[0]} | std::uint32_t{bg[1]} << 8 | std::uint32_t{bg[2]} << 16;
   if (colors_in_raster_) {
-    write_tile_colors(ids[0], depth[0], cleared_depth, background, w, h, first, row);
+    write_tile_colors(s.ids, s.depth, cleared_depth, background, w, h, first, row);
   } else {
     shade_tile(tile, s, first, row);
     // Phong's bytes, one material or several: only the layers' own pixels lit.
@@ -203,7 +198,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
       for (int e = 0; e < edge_count; ++e)
         if (int(layouts[e] & 3u) >= m) {
           const int p = edges[e], k = (layouts[e] >> (2 * m)) & 3;
-          s.depth[p] = depth[k][p], s.ids[p] = ids[k][p];
+          s.depth[p] = depth[sample_index(p, k)], s.ids[p] = ids[sample_index(p, k)];
         }
       shade_tile(tile, s, s.samples[m].colors, row);
     }
@@ -216,7 +211,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     unsigned sum[3] = {out[0], out[1], out[2]};  // sample 0, as layer 0 wrote it
     if (colors_in_raster_) {                     // each sample's color is in its ids
       for (int k = 1; k < max_samples; ++k) {
-        const std::uint32_t c = source(p, k) == background_source ? background : ids[k][p];
+        const std::uint32_t c = source(p, k) == background_source ? background : ids[sample_index(p, k)];
         sum[0] += c & 0xFFu, sum[1] += (c >> 8) & 0xFFu, sum[2] += (c >> 16) & 0xFFu;
       }
     } else {
@@ -313,7 +308,7 @@ void Pipeline::light_bytes(PhongBatch& batch) const {
 }
 
 void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, int layers,
-                            const std::uint32_t* const ids[]) const {
+                            const std::uint32_t* ids) const {
   constexpr std::size_t n_max = batch_points;
   for (int m = 1; m < layers; ++m) {
     std::size_t used = 0;
@@ -321,7 +316,7 @@ void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, in
     for (int e = 0; e < edge_count; ++e) {
       if (int(s.edge_layouts[e] & 3u) < m) continue;
       const int p = s.edges[e], k = (s.edge_layouts[e] >> (2 * m)) & 3;
-      const std::uint32_t id = ids[k][p];
+      const std::uint32_t id = ids[sample_index(p, k)];
       const std::uint32_t key = s.triangles[id].key;
       PhongBatch& batch = last && last->key == key ? *last : phong_batch(s, used, key);
       last = &batch;

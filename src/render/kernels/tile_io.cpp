@@ -149,9 +149,9 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
 #endif
 }
 
-SampleClasses ClassifySamples(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
-                              std::uint32_t cleared, int w, int h, const std::uint32_t* layout, std::uint16_t* sources,
-                              std::uint32_t* edges, std::uint32_t* layouts) {
+SampleClasses ClassifySamples(const SampleBuffersIn& in, std::uint32_t cleared, int w, int h,
+                              const std::uint32_t* layout, std::uint16_t* sources, std::uint32_t* edges,
+                              std::uint32_t* layouts) {
   const hn::ScalableTag<std::int32_t> di;
   const hn::Rebind<std::uint16_t, decltype(di)> d16;
   using VI = hn::Vec<decltype(di)>;
@@ -165,10 +165,12 @@ SampleClasses ClassifySamples(const std::uint32_t* const depth[4], const std::ui
   VI most = zero;  // layout & 3 at the edges
   int count = 0;
   for (int p = 0; p < raster_tile_size * raster_tile_size; p += lanes) {
-    const auto at = [&](const std::uint32_t* a) { return hn::LoadU(di, reinterpret_cast<const std::int32_t*>(a) + p); };
-    const auto c0 = hn::Lt(at(depth[0]), clear), c1 = hn::Lt(at(depth[1]), clear), c2 = hn::Lt(at(depth[2]), clear),
-               c3 = hn::Lt(at(depth[3]), clear);
-    const VI i0 = at(ids[0]), i1 = at(ids[1]), i2 = at(ids[2]), i3 = at(ids[3]);
+    VI d0, d1, d2, d3, i0, i1, i2, i3;
+    hn::LoadInterleaved4(di, reinterpret_cast<const std::int32_t*>(in.depth) + sample_index(p, 0), d0, d1, d2, d3);
+    hn::LoadInterleaved4(di, reinterpret_cast<const std::int32_t*>(in.ids) + sample_index(p, 0), i0, i1, i2, i3);
+    hn::StoreU(d0, di, reinterpret_cast<std::int32_t*>(in.depth0) + p);
+    hn::StoreU(i0, di, reinterpret_cast<std::int32_t*>(in.ids0) + p);
+    const auto c0 = hn::Lt(d0, clear), c1 = hn::Lt(d1, clear), c2 = hn::Lt(d2, clear), c3 = hn::Lt(d3, clear);
     const auto m01 = hn::And(c0, hn::Eq(i0, i1)), m02 = hn::And(c0, hn::Eq(i0, i2)), m03 = hn::And(c0, hn::Eq(i0, i3));
     const auto m12 = hn::And(c1, hn::Eq(i1, i2)), m13 = hn::And(c1, hn::Eq(i1, i3)), m23 = hn::And(c2, hn::Eq(i2, i3));
     const VI s0 = hn::IfThenZeroElse(c0, background);
@@ -194,18 +196,6 @@ SampleClasses ClassifySamples(const std::uint32_t* const depth[4], const std::ui
   return {count, 1 + hn::GetLane(hn::MaxOfLanes(di, most))};
 }
 
-void SplitSamples(const std::uint32_t* samples, std::uint32_t* const out[max_raster_samples]) {
-  static_assert(max_raster_samples == 4);
-  const hn::ScalableTag<std::uint32_t> du;
-  const auto lanes = static_cast<int>(hn::Lanes(du));
-  for (int p = 0; p < raster_tile_size * raster_tile_size; p += lanes) {
-    hn::Vec<decltype(du)> s0, s1, s2, s3;
-    hn::LoadInterleaved4(du, samples + sample_index(p, 0), s0, s1, s2, s3);
-    hn::Store(s0, du, out[0] + p), hn::Store(s1, du, out[1] + p), hn::Store(s2, du, out[2] + p),
-        hn::Store(s3, du, out[3] + p);
-  }
-}
-
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();
@@ -217,11 +207,6 @@ HWY_EXPORT(InterpolateTile);
 HWY_EXPORT(WriteTileColors);
 HWY_EXPORT(StreamRows);
 HWY_EXPORT(ClassifySamples);
-HWY_EXPORT(SplitSamples);
-
-void split_samples(const std::uint32_t* samples, std::uint32_t* const out[max_raster_samples]) {
-  HWY_DYNAMIC_DISPATCH(SplitSamples)(samples, out);
-}
 
 std::size_t interpolate_tile(const InterpolateInput& in, float* const out[], std::int32_t* pixels) {
   return HWY_DYNAMIC_DISPATCH(InterpolateTile)(in, out, pixels);
@@ -238,28 +223,31 @@ void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, 
   HWY_DYNAMIC_DISPATCH(StreamRows)(from, from_step, bytes, h, to, to_step);
 }
 
-SampleClasses classify_samples(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
-                               std::uint32_t cleared, int w, int h, const std::uint32_t* layout, std::uint16_t* sources,
-                               std::uint32_t* edges, std::uint32_t* layouts) {
-  return HWY_DYNAMIC_DISPATCH(ClassifySamples)(depth, ids, cleared, w, h, layout, sources, edges, layouts);
+SampleClasses classify_samples(const SampleBuffersIn& in, std::uint32_t cleared, int w, int h,
+                               const std::uint32_t* layout, std::uint16_t* sources, std::uint32_t* edges,
+                               std::uint32_t* layouts) {
+  return HWY_DYNAMIC_DISPATCH(ClassifySamples)(in, cleared, w, h, layout, sources, edges, layouts);
 }
 
 // The scalar definitions.
-SampleClasses classify_samples_scalar(const std::uint32_t* const depth[4], const std::uint32_t* const ids[4],
-                                      std::uint32_t cleared, int w, int h, const std::uint32_t* layout,
-                                      std::uint16_t* sources, std::uint32_t* edges, std::uint32_t* layouts) noexcept {
+SampleClasses classify_samples_scalar(const SampleBuffersIn& in, std::uint32_t cleared, int w, int h,
+                                      const std::uint32_t* layout, std::uint16_t* sources, std::uint32_t* edges,
+                                      std::uint32_t* layouts) noexcept {
   constexpr unsigned background = 4;
   SampleClasses classes;
   for (int p = 0; p < raster_tile_size * raster_tile_size; ++p) {
+    const auto depth = [&](int k) { return in.depth[sample_index(p, k)]; };
+    const auto ids = [&](int k) { return in.ids[sample_index(p, k)]; };
+    in.depth0[p] = depth(0), in.ids0[p] = ids(0);
     bool drawn[4];
-    for (int k = 0; k < 4; ++k) drawn[k] = depth[k][p] < cleared;
+    for (int k = 0; k < 4; ++k) drawn[k] = depth(k) < cleared;
     unsigned from = 0;
     for (int k = 0; k < 4; ++k) {
       unsigned source = background;
       if (drawn[k]) {
         source = static_cast<unsigned>(k);
         for (int j = k - 1; j >= 0; --j)
-          if (drawn[j] && ids[j][p] == ids[k][p]) source = static_cast<unsigned>(j);
+          if (drawn[j] && ids(j) == ids(k)) source = static_cast<unsigned>(j);
       }
       from |= source << (3 * k);
     }
