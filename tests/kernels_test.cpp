@@ -321,6 +321,75 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
   EXPECT_GT(rounded_apart, 50);  // the far tile has such triangles
 }
 
+// Hidden triangles are skipped without changing a pixel: small triangles of
+// every size the kernel draws, in two layers of depth (each layer's own
+// triangles overlapping at close depths), drawn near layer first (the far
+// one mostly hidden, skipped by blocks) and far layer first (nothing
+// hidden): the same triangle wins every pixel, at 1 and at 4 samples, on
+// every target.
+TEST(Kernels, RasterizerSkipsOnlyHiddenTriangles) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> pos(0.0f, 60.0f), size(0.3f, 9.0f), near(0.2f, 0.21f), far(0.6f, 0.61f);
+  std::vector<std::array<float, 4>> vertices;
+  std::vector<BinnedTriangle> near_first, far_first;
+  for (std::uint32_t t = 0; t < 1200; ++t) {
+    const bool is_near = t < 600;
+    auto& depth = is_near ? near : far;
+    const float x = pos(rng), y = pos(rng), s = size(rng);
+    const auto snap = [](float v) { return std::round(v * 256.0f) / 256.0f; };
+    vertices.push_back({snap(64 + x), snap(128 + y), depth(rng), 1.0f});
+    vertices.push_back({snap(64 + x + s), snap(128 + y + 0.37f * s), depth(rng), 1.0f});
+    vertices.push_back({snap(64 + x + 0.21f * s), snap(128 + y + s), depth(rng), 1.0f});
+    near_first.push_back({{3 * t, 3 * t + 1, 3 * t + 2}, 1});
+  }
+  far_first.assign(near_first.begin() + 600, near_first.end());
+  far_first.insert(far_first.end(), near_first.begin(), near_first.begin() + 600);
+  const auto screen = screen_of(vertices);
+  const auto n = static_cast<std::uint32_t>(vertices.size());
+  const RasterInput in{nullptr, screen.data(), n, n, 64, 128, 64, 64, nullptr};
+  const std::int32_t shift_x[4] = {32, -96, 96, -32}, shift_y[4] = {96, 32, -32, -96};
+  for (const int count : {1, 4}) {
+    SCOPED_TRACE(std::to_string(count) + " samples");
+    for_each_target([&] {
+      // Each sample's depth and winning triangle (its vertex 0, naming it in either order).
+      const auto draw = [&](const std::vector<BinnedTriangle>& order) {
+        TestSamples buffers;
+        RasterSamples samples;
+        samples.count = count;
+        samples.target = buffers.target();
+        for (int k = 0; k < count; ++k) samples.shift_x[k] = shift_x[k], samples.shift_y[k] = shift_y[k];
+        RasterInput at = in;
+        at.triangles = order.data();
+        std::vector<RasterDrawn> drawn(order.size());
+        std::size_t drawn_count = 0, total = 0;
+        for (std::size_t k = 0; k < order.size();) {
+          const std::size_t stop = rasterize_triangles(at, samples, k, order.size(), static_cast<std::uint32_t>(total),
+                                                       drawn.data() + total, drawn_count);
+          total += drawn_count;
+          k = stop + 1;  // none spans 64 pixels
+        }
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> won(static_cast<std::size_t>(count) * 64 * 64);
+        for (int p = 0; p < 64 * 64; ++p)
+          for (int k = 0; k < count; ++k) {
+            const int q = count == 1 ? p : sample_index(p, k);
+            const std::uint32_t depth = buffers.depth[q];
+            won[static_cast<std::size_t>(count * p + k)] = {
+                depth, depth == 0xFFFFFFu ? 0u : order[drawn[buffers.ids[q]].index].v[0]};
+          }
+        return std::pair{won, total};
+      };
+      const auto [hiding, drawn_hiding] = draw(near_first);
+      const auto [seen, drawn_seen] = draw(far_first);
+      ASSERT_EQ(hiding, seen);
+      const auto far_won = std::count_if(seen.begin(), seen.end(), [](const auto& w) {
+        return w.first != 0xFFFFFFu && w.second >= 3 * 600;
+      });
+      EXPECT_GT(far_won, 100 * count);           // some of the far layer shows
+      EXPECT_LT(drawn_hiding + 200, drawn_seen);  // and much of it was hidden
+    });
+  }
+}
+
 TEST(Kernels, RasterizerColorsArePerspectiveCorrect) {
   // Gouraud colors written by the rasterizer: at each pixel,
   // c = sum(lambda_k c_k / w_k) / sum(lambda_k / w_k), lambda by screen position.

@@ -551,6 +551,46 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
   return any;
 }
 
+// The group's first m lanes to visit, in order, as bits: those too large
+// for the kernel, and those that may draw here. A lane whose box (the
+// samples' boxes together with several samples) lies in at most 2 x 2
+// blocks, each nearer throughout than the triangle can be, draws nothing, and
+// still draws nothing after the lanes before it: a block's largest depth
+// only falls.
+HWY_INLINE std::uint64_t LanesToVisit(const RasterGroup& g, bool samples, const RasterTarget& out, std::size_t m) {
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
+  const VI code = hn::Load(di, g.code), zero = hn::Zero(di), two = hn::Set(di, 2);
+  const VI x0 = hn::Load(di, samples ? g.all_x0 : g.x0), x1 = hn::Load(di, samples ? g.all_x1 : g.x1);
+  const VI y0 = hn::Load(di, samples ? g.all_y0 : g.y0), y1 = hn::Load(di, samples ? g.all_y1 : g.y1);
+  const auto large = hn::Eq(code, two);
+  const auto drawn = hn::AndNot(large, samples ? hn::Gt(x1, hn::Set(di, -1)) : hn::Not(hn::Eq(code, zero)));
+  // Looked at: the lanes drawn by stamps (at one sample, small boxes cost
+  // DrawSamples less than the look).
+  const auto stamped = samples ? drawn : hn::Eq(code, hn::Set(di, 1));
+  const VI bx0 = hn::ShiftRight<2>(x0), bx1 = hn::ShiftRight<2>(x1);
+  const VI by0 = hn::ShiftRight<2>(y0), by1 = hn::ShiftRight<2>(y1);
+  const auto near = hn::And(stamped, hn::And(hn::Lt(hn::Sub(bx1, bx0), two), hn::Lt(hn::Sub(by1, by0), two)));
+  auto visit = hn::Or(large, drawn);
+  if (!hn::AllFalse(di, near)) {
+    static_assert(raster_tile_size / 4 == 16);
+    const auto block = [&](VI bx, VI by) { return hn::IfThenElseZero(near, hn::Add(hn::ShiftLeft<4>(by), bx)); };
+    const auto* block_max = reinterpret_cast<const std::int32_t*>(out.block_max);
+    const VI largest = hn::Max(hn::Max(hn::GatherIndex(di, block_max, block(bx0, by0)),
+                                       hn::GatherIndex(di, block_max, block(bx1, by0))),
+                               hn::Max(hn::GatherIndex(di, block_max, block(bx0, by1)),
+                                       hn::GatherIndex(di, block_max, block(bx1, by1))));
+    // Depths are below 2^24 and compare alike as signed integers.
+    const auto hidden = hn::AndNot(hn::Gt(largest, hn::Load(di, g.zmin)), near);
+    visit = hn::AndNot(hidden, visit);
+  }
+  std::uint8_t bytes[8] = {};
+  hn::StoreMaskBits(di, visit, bytes);
+  std::uint64_t bits;
+  std::memcpy(&bits, bytes, sizeof bits);
+  return m < 64 ? bits & ((std::uint64_t{1} << m) - 1) : bits;
+}
+
 std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
                              std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
@@ -593,7 +633,8 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       ShiftGroup(sample_in[s], g[0], samples.shift_x[s] - samples.shift_x[0], samples.shift_y[s] - samples.shift_y[0],
                  g[s]);
     if (count > 1) GatherSamples(sample_in, g);
-    for (std::size_t l = 0; l < m; ++l) {
+    for (std::uint64_t visit = LanesToVisit(g[0], count > 1, samples.target, m); visit; visit &= visit - 1) {
+      const auto l = static_cast<std::size_t>(std::countr_zero(visit));
       // Too large in one sample is too large in all: the box's span is the same.
       if (g[0].code[l] == 2) return first + l;
       std::uint32_t flat = 0;
@@ -610,14 +651,11 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       const std::uint32_t value = colors && !colors->varyings ? flat : id;
       bool drew = false;
       g[0].flat[l] = flat;
-      if (count == 1) {
-        if (g[0].code[l] == 0) continue;
+      if (count == 1)
         drew = g[0].code[l] == 3 ? DrawSamples(in, samples.target, g[0], l, value)
                                  : StampTriangle(in, samples.target, g[0], g[0], l, id);
-      } else {
-        if (g[0].all_x1[l] < 0) continue;  // no sample's box has a sample here
+      else
         drew = StampSamples(sample_in, samples.target, g, l, id);
-      }
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
       drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l),
