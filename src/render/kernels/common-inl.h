@@ -209,6 +209,21 @@ HWY_INLINE std::uint32_t SamplesBlockMax(const std::uint32_t* depth, int b) {
   return static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, m)));
 }
 
+// Sets the largest depth of each block whose bit is set in drew (a tile's
+// blocks, 64 a word), over its pixels (samples false) or its samples' (the
+// samples' buffers); returns whether any was set.
+HWY_INLINE bool SetDrawnBlocks(const std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64],
+                               const RasterTarget& out, bool samples) {
+  bool any = false;
+  for (int word = 0; word < raster_tile_size * raster_tile_size / 16 / 64; ++word)
+    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
+      any = true;
+      const int b = 64 * word + std::countr_zero(bits);
+      out.block_max[b] = samples ? SamplesBlockMax(out.depth, b) : BlockMax(out.depth, b);
+    }
+  return any;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace glint
 HWY_AFTER_NAMESPACE();

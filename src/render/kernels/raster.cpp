@@ -541,14 +541,7 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
       }
     }
   }
-  bool any = false;
-  for (int word = 0; word < int(std::size(drew)); ++word)
-    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
-      any = true;
-      const int b = 64 * word + std::countr_zero(bits);
-      out.block_max[b] = SamplesBlockMax(out.depth, b);
-    }
-  return any;
+  return SetDrawnBlocks(drew, out, true);
 }
 
 // The group's first m lanes to visit, in order, as bits: those too large

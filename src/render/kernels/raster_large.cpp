@@ -16,199 +16,89 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
-// rasterize_large_scalar, a stamp (a 4 x 4 block, or the rows of one that
-// fill a vector) at a time: each edge's value at the stamp's first pixel in
-// 64 bits decides whether the stamp is inside it, outside, or crossed, and
-// only a crossed edge is tested lane by lane: in 32 bits where its steps
-// across the stamp fit them, else lane by lane in scalar 64 bits.
-bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
+// rasterize_large_scalar, a stamp at a time: each edge's value at the
+// stamp's first pixel in 64 bits decides whether the stamp is inside it,
+// outside, or crossed, and only a crossed edge is tested lane by lane: in 32
+// bits where its steps across the stamp fit them, else lane by lane in
+// scalar 64 bits. One sample: a stamp is a 4 x 4 block, or the rows of one
+// that fill a vector. Several (kSamples, the samples k where drawn[k], t[k]
+// set up for each one's window): a sample stamp (SampleStamp) into the
+// samples' buffers, each lane with its sample's edge constants (one
+// sample's plus a difference) and vertex 0.
+template <bool kSamples>
+HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const RasterTarget& out) {
   const StampTag di;
   const hn::Rebind<float, StampTag> df;
   const StampShape stamp = Stamp();
-  const int sw = stamp.width, rows = stamp.rows, lanes = sw * rows;
-  const auto [lx, ly] = LanesOf(stamp);
-  // Each edge's offsets over a stamp, and their least and largest (at its corners).
-  StampInt off[3];
-  std::int64_t low[3], high[3];
-  bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
-  for (int k = 0; k < 3; ++k) {
-    const std::int64_t ea = t.ea[k] < 0 ? -t.ea[k] : t.ea[k], eb = t.eb[k] < 0 ? -t.eb[k] : t.eb[k];
-    narrow[k] = 3 * (ea + eb) < (std::int64_t{1} << 30);
-    off[k] = narrow[k] ? hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
-                                 hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.eb[k]))))
-                       : hn::Zero(di);
-    const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
-    low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down);
-    high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down);
-  }
-  const StampFloat x0 = hn::Set(df, t.x0), y0 = hn::Set(df, t.y0), z0 = hn::Set(df, t.z0);
-  const StampFloat za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
-  const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
-                   half = hn::Set(df, 0.5f);
-  const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
-  const int u0 = t.i0 - t.tx0, u1 = t.i1 - t.tx0, v0 = t.j0 - t.ty0, v1 = t.j1 - t.ty0;
-  // The blocks this triangle drew in, their largest depths set at the end:
-  // until then each block's skip reads its largest depth as it was before.
-  std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
-  for (int v = v0 & ~(rows - 1); v <= v1; v += rows) {
-    const StampInt jl = hn::Add(hn::Set(di, v), ly);
-    const auto rows_in = hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1)));
-    const StampFloat fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
-    const StampFloat zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
-    // Gouraud: each plane's term in dj, the same along the row of stamps
-    // (q, then the primary colors, then the secondary).
-    StampFloat row_terms[7] = {zero, zero, zero, zero, zero, zero, zero};
-    if (t.planes) {
-      const StampFloat dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
-      row_terms[0] = hn::Mul(hn::Set(df, t.planes[4]), dJ);
-      for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
-        row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
-    }
-    // The row's stamps that no edge leaves wholly outside (E + high >= 0 for
-    // each), from the edges' crossings of the row, a pixel of slack each way
-    // for rounding: the stamps outside are not visited, the test below still
-    // decides the rest.
-    const std::int64_t j_row = t.ty0 + v;
-    int u_first = u0 & ~(sw - 1), u_last = u1;
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t r = t.ec[k] + t.eb[k] * j_row + high[k];  // E + high at the row's i = 0
-      if (t.ea[k] == 0) {
-        if (r < 0) u_last = u_first - 1;  // the whole row outside
-        continue;
-      }
-      // E + high >= 0 where i >= -r / ea (ea > 0), or i <= r / -ea (ea < 0).
-      const double i = std::clamp(-double(r) / double(t.ea[k]), -1e7, 1e7) - double(t.tx0);
-      if (t.ea[k] > 0)
-        u_first = std::max(u_first, (static_cast<int>(std::floor(i)) - 1) & ~(sw - 1));
-      else
-        u_last = std::min(u_last, static_cast<int>(std::ceil(i)) + 1);
-    }
-    for (int u = u_first; u <= u_last; u += sw) {
-      const int block = tile_index(u, v & ~3) >> 4;
-      if (out.block_max[block] <= t.zmin) continue;
-      const std::int64_t i = t.tx0 + u, j = t.ty0 + v;
-      auto inside = rows_in;
-      if (u < u0 || u + sw - 1 > u1) {
-        const StampInt il = hn::Add(hn::Set(di, u), lx);
-        inside = hn::And(inside, hn::And(hn::Gt(il, hn::Set(di, u0 - 1)), hn::Lt(il, hn::Set(di, u1 + 1))));
-      }
-      bool outside = false;
-      for (int k = 0; k < 3 && !outside; ++k) {
-        const std::int64_t e = t.ec[k] + t.ea[k] * i + t.eb[k] * j;
-        if (e + low[k] >= 0) continue;  // the whole stamp inside this edge
-        outside = e + high[k] < 0;
-        if (narrow[k]) {  // crossed: here |e| is below 2^30, and so is each sum
-          inside = hn::And(inside, hn::Gt(hn::Add(hn::Set(di, static_cast<std::int32_t>(e)), off[k]), hn::Set(di, -1)));
-          continue;
-        }
-        std::uint64_t bits = 0;
-        for (int l = 0; l < lanes; ++l)
-          bits |= std::uint64_t{e + t.ea[k] * (l & (sw - 1)) + t.eb[k] * (l >> stamp.width_shift) >= 0} << l;
-        std::uint8_t bytes[8];
-        std::memcpy(bytes, &bits, sizeof bytes);
-        inside = hn::And(inside, hn::LoadMaskBits(di, bytes));
-      }
-      if (outside || hn::AllFalse(di, inside)) continue;
-      const StampFloat fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
-      const StampFloat z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
-      const StampInt d = ConvertInRange(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
-      // Depths are below 2^24 and compare alike as signed integers.
-      std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + tile_index(u, v);
-      std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + tile_index(u, v);
-      const StampInt old = hn::Load(di, dp);
-      const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
-      if (hn::AllFalse(di, pass)) continue;
-      hn::Store(hn::IfThenElse(pass, d, old), di, dp);
-      StampInt written = value;
-      if (t.planes) {
-        const StampFloat dI = hn::Sub(fi, hn::Set(df, t.planes[0]));
-        const auto at = [&](const float* p, StampFloat dj_term) {
-          return hn::Add(hn::Add(hn::Set(df, p[0]), hn::Mul(hn::Set(df, p[1]), dI)), dj_term);
-        };
-        const StampFloat inv = hn::Div(one, at(t.planes + 2, row_terms[0]));
-        StampInt rgb = hn::Zero(di);
-        for (int c = 0; c < 3; ++c) {
-          const float* pa = t.planes + 5 + 3 * (t.offset + c);
-          StampFloat color = hn::Mul(at(pa, row_terms[1 + c]), inv);
-          if (t.secondary) color = hn::Add(color, hn::Mul(at(pa + 9, row_terms[4 + c]), inv));
-          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
-        }
-        written = rgb;
-      }
-      hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
-      drew[block >> 6] |= std::uint64_t{1} << (block & 63);
-    }
-  }
-  bool any = false;
-  for (int word = 0; word < int(std::size(drew)); ++word)
-    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
-      any = true;
-      const int b = 64 * word + std::countr_zero(bits);
-      out.block_max[b] = BlockMax(out.depth, b);
-    }
-  return any;
-}
-
-// RasterizeLarge for the samples k where drawn[k], into the samples'
-// buffers (sample_index order), by sample stamps (SampleStamp): the same
-// tests of each edge at a stamp's first pixel, in 64 bits, made for all its
-// samples at once (the samples' edge constants are t[k].ec, one sample's
-// plus a difference each), the same depths from each sample's vertex 0.
-bool RasterizeLargeSamples(const LargeTriangle* ts, const bool* drawn_in, const RasterTarget& out) {
-  const StampTag di;
-  const hn::Rebind<float, StampTag> df;
-  const SampleStampShape stamp = SampleStamp();
-  const int sw = stamp.pixels, lanes = sw * stamp.samples;
+  const SampleStampShape sample_stamp = SampleStamp();
+  const int sw = kSamples ? sample_stamp.pixels : stamp.width, rows = kSamples ? 1 : stamp.rows;
+  const int samples = kSamples ? sample_stamp.samples : 1, lanes = static_cast<int>(hn::Lanes(di));
+  // Each lane's pixel in the stamp, and its sample (with several).
+  const StampInt lx = kSamples ? hn::ShiftRightSame(hn::Iota(di, 0), sample_stamp.sample_shift) : LanesOf(stamp).lx;
+  const StampInt ly = kSamples ? hn::Zero(di) : LanesOf(stamp).ly;
+  const auto lane_x = [&](int l) { return kSamples ? l >> sample_stamp.sample_shift : l & (sw - 1); };
+  const auto lane_y = [&](int l) { return kSamples ? 0 : l >> stamp.width_shift; };
+  const auto lane_sample = [&](int l) { return kSamples ? l & (samples - 1) : 0; };
   int f = 0;  // the first drawn sample: what the samples share is read from it
-  while (f < max_raster_samples - 1 && !drawn_in[f]) ++f;
+  if constexpr (kSamples)
+    while (f < max_raster_samples - 1 && !drawn_in[f]) ++f;
   const LargeTriangle& t = ts[f];
+  // The samples' boxes together, and what differs by sample: drawn (-1) or
+  // not, edge constants less t's, vertex 0.
   int i0 = t.i0, i1 = t.i1, j0 = t.j0, j1 = t.j1;
-  HWY_ALIGN std::int32_t on[max_raster_samples], dc32[3][max_raster_samples];
-  HWY_ALIGN float x0s[max_raster_samples], y0s[max_raster_samples];
-  std::int64_t dc[3][max_raster_samples], dmin[3] = {}, dmax[3] = {};
-  for (int k = 0; k < max_raster_samples; ++k) {
-    const bool d = drawn_in[k];
-    on[k] = d ? -1 : 0;
-    x0s[k] = d ? ts[k].x0 : t.x0, y0s[k] = d ? ts[k].y0 : t.y0;
-    if (d)
-      i0 = std::min(i0, ts[k].i0), i1 = std::max(i1, ts[k].i1), j0 = std::min(j0, ts[k].j0),
-      j1 = std::max(j1, ts[k].j1);
-    for (int e = 0; e < 3; ++e) {
-      dc[e][k] = d ? ts[k].ec[e] - t.ec[e] : 0;
-      dmin[e] = std::min(dmin[e], dc[e][k]), dmax[e] = std::max(dmax[e], dc[e][k]);
+  HWY_ALIGN std::int32_t on[max_raster_samples] = {}, dc32[3][max_raster_samples] = {};
+  HWY_ALIGN float x0s[max_raster_samples] = {}, y0s[max_raster_samples] = {};
+  std::int64_t dc[3][max_raster_samples] = {}, dmin[3] = {}, dmax[3] = {};
+  if constexpr (kSamples)
+    for (int k = 0; k < max_raster_samples; ++k) {
+      const bool d = drawn_in[k];
+      on[k] = d ? -1 : 0;
+      x0s[k] = d ? ts[k].x0 : t.x0, y0s[k] = d ? ts[k].y0 : t.y0;
+      if (d)
+        i0 = std::min(i0, ts[k].i0), i1 = std::max(i1, ts[k].i1), j0 = std::min(j0, ts[k].j0),
+        j1 = std::max(j1, ts[k].j1);
+      for (int e = 0; e < 3; ++e) {
+        dc[e][k] = d ? ts[k].ec[e] - t.ec[e] : 0;
+        dmin[e] = std::min(dmin[e], dc[e][k]), dmax[e] = std::max(dmax[e], dc[e][k]);
+      }
     }
-  }
-  const StampInt px = hn::ShiftRightSame(hn::Iota(di, 0), stamp.sample_shift);
-  // Each edge's offsets over a stamp's samples, and their least and largest.
+  // Each edge's offsets over a stamp, and their least and largest (at its corners).
   std::int64_t low[3], high[3];
   bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
   for (int k = 0; k < 3; ++k) {
     const std::int64_t ea = t.ea[k] < 0 ? -t.ea[k] : t.ea[k], eb = t.eb[k] < 0 ? -t.eb[k] : t.eb[k];
     narrow[k] = 3 * (ea + eb) + std::max(-dmin[k], dmax[k]) < (std::int64_t{1} << 30);
     for (int s = 0; s < max_raster_samples; ++s) dc32[k][s] = narrow[k] ? static_cast<std::int32_t>(dc[k][s]) : 0;
-    const std::int64_t across = t.ea[k] * (sw - 1);
-    low[k] = std::min<std::int64_t>(0, across) + dmin[k];
-    high[k] = std::max<std::int64_t>(0, across) + dmax[k];
+    const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
+    low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down) + dmin[k];
+    high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down) + dmax[k];
   }
   const StampFloat z0 = hn::Set(df, t.z0), za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
   const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
                    half = hn::Set(df, 0.5f);
   const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
   const int u0 = i0 - t.tx0, u1 = i1 - t.tx0, v0 = j0 - t.ty0, v1 = j1 - t.ty0;
-  // The blocks this triangle drew in, their largest depths set at the end.
+  // The blocks this triangle drew in, their largest depths set at the end:
+  // until then each block's skip reads its largest depth as it was before.
   std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
-  for (int first = 0; first < max_raster_samples; first += stamp.samples) {
-    const auto drawing = hn::Ne(PerSample(di, on, first), hn::Zero(di));
+  for (int first = 0; first < (kSamples ? max_raster_samples : 1); first += samples) {
+    const auto drawing = kSamples ? hn::Ne(PerSample(di, on, first), hn::Zero(di)) : hn::Eq(lx, lx);
     if (hn::AllFalse(di, drawing)) continue;
     StampInt off[3];
     for (int k = 0; k < 3; ++k)
-      off[k] = narrow[k] ? hn::Add(hn::Mul(px, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
-                                   PerSample(di, dc32[k], first))
+      off[k] = narrow[k] ? hn::Add(hn::Add(hn::Mul(lx, hn::Set(di, static_cast<std::int32_t>(t.ea[k]))),
+                                           hn::Mul(ly, hn::Set(di, static_cast<std::int32_t>(t.eb[k])))),
+                                   kSamples ? PerSample(di, dc32[k], first) : hn::Zero(di))
                          : hn::Zero(di);
-    const StampFloat x0 = PerSample(df, x0s, first), y0 = PerSample(df, y0s, first);
-    for (int v = v0; v <= v1; ++v) {
-      const StampFloat fj = hn::ConvertTo(df, hn::Set(di, v + t.ty0));
+    const StampFloat x0 = kSamples ? PerSample(df, x0s, first) : hn::Set(df, t.x0);
+    const StampFloat y0 = kSamples ? PerSample(df, y0s, first) : hn::Set(df, t.y0);
+    for (int v = v0 & ~(rows - 1); v <= v1; v += rows) {
+      const StampInt jl = hn::Add(hn::Set(di, v), ly);
+      const auto rows_in = hn::And(drawing, hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1))));
+      const StampFloat fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
       const StampFloat zrow = hn::Add(z0, hn::Mul(zb, hn::Sub(fj, y0)));
+      // Gouraud: each plane's term in dj, the same along the row of stamps
+      // (q, then the primary colors, then the secondary).
       StampFloat row_terms[7] = {zero, zero, zero, zero, zero, zero, zero};
       if (t.planes) {
         const StampFloat dJ = hn::Sub(fj, hn::Set(df, t.planes[1]));
@@ -216,16 +106,19 @@ bool RasterizeLargeSamples(const LargeTriangle* ts, const bool* drawn_in, const 
         for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
           row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
       }
-      // The row's stamps that no edge leaves wholly outside for every
-      // sample, as RasterizeLarge bounds them.
+      // The row's stamps that no edge leaves wholly outside (E + high >= 0
+      // for each, for some sample), from the edges' crossings of the row, a
+      // pixel of slack each way for rounding: the stamps outside are not
+      // visited, the test below still decides the rest.
       const std::int64_t j_row = t.ty0 + v;
       int u_first = u0 & ~(sw - 1), u_last = u1;
       for (int k = 0; k < 3; ++k) {
-        const std::int64_t r = t.ec[k] + t.eb[k] * j_row + high[k];
+        const std::int64_t r = t.ec[k] + t.eb[k] * j_row + high[k];  // E + high at the row's i = 0
         if (t.ea[k] == 0) {
-          if (r < 0) u_last = u_first - 1;
+          if (r < 0) u_last = u_first - 1;  // the whole row outside
           continue;
         }
+        // E + high >= 0 where i >= -r / ea (ea > 0), or i <= r / -ea (ea < 0).
         const double i = std::clamp(-double(r) / double(t.ea[k]), -1e7, 1e7) - double(t.tx0);
         if (t.ea[k] > 0)
           u_first = std::max(u_first, (static_cast<int>(std::floor(i)) - 1) & ~(sw - 1));
@@ -236,9 +129,9 @@ bool RasterizeLargeSamples(const LargeTriangle* ts, const bool* drawn_in, const 
         const int block = tile_index(u, v & ~3) >> 4;
         if (out.block_max[block] <= t.zmin) continue;
         const std::int64_t i = t.tx0 + u, j = t.ty0 + v;
-        auto inside = drawing;
+        auto inside = rows_in;
         if (u < u0 || u + sw - 1 > u1) {
-          const StampInt il = hn::Add(hn::Set(di, u), px);
+          const StampInt il = hn::Add(hn::Set(di, u), lx);
           inside = hn::And(inside, hn::And(hn::Gt(il, hn::Set(di, u0 - 1)), hn::Lt(il, hn::Set(di, u1 + 1))));
         }
         bool outside = false;
@@ -246,25 +139,25 @@ bool RasterizeLargeSamples(const LargeTriangle* ts, const bool* drawn_in, const 
           const std::int64_t e = t.ec[k] + t.ea[k] * i + t.eb[k] * j;
           if (e + low[k] >= 0) continue;  // the whole stamp inside this edge
           outside = e + high[k] < 0;
-          if (narrow[k]) {
+          if (narrow[k]) {  // crossed: here |e| is below 2^30, and so is each sum
             inside =
                 hn::And(inside, hn::Gt(hn::Add(hn::Set(di, static_cast<std::int32_t>(e)), off[k]), hn::Set(di, -1)));
             continue;
           }
           std::uint64_t bits = 0;
           for (int l = 0; l < lanes; ++l)
-            bits |=
-                std::uint64_t{e + t.ea[k] * (l >> stamp.sample_shift) + dc[k][first + (l & (stamp.samples - 1))] >= 0}
-                << l;
+            bits |= std::uint64_t{e + t.ea[k] * lane_x(l) + t.eb[k] * lane_y(l) + dc[k][first + lane_sample(l)] >= 0}
+                    << l;
           std::uint8_t bytes[8];
           std::memcpy(bytes, &bits, sizeof bytes);
           inside = hn::And(inside, hn::LoadMaskBits(di, bytes));
         }
         if (outside || hn::AllFalse(di, inside)) continue;
-        const StampFloat fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), px));
+        const StampFloat fi = hn::ConvertTo(df, hn::Add(hn::Set(di, t.tx0 + u), lx));
         const StampFloat z = hn::Add(zrow, hn::Mul(za, hn::Sub(fi, x0)));
         const StampInt d = ConvertInRange(di, hn::Add(hn::Mul(hn::Min(hn::Max(z, zero), one), scale), half));
-        const int at = sample_index(tile_index(u, v), first);
+        // Depths are below 2^24 and compare alike as signed integers.
+        const int at = kSamples ? sample_index(tile_index(u, v), first) : tile_index(u, v);
         std::int32_t* dp = reinterpret_cast<std::int32_t*>(out.depth) + at;
         std::int32_t* ip = reinterpret_cast<std::int32_t*>(out.ids) + at;
         const StampInt old = hn::Load(di, dp);
@@ -292,14 +185,16 @@ bool RasterizeLargeSamples(const LargeTriangle* ts, const bool* drawn_in, const 
       }
     }
   }
-  bool any = false;
-  for (int word = 0; word < int(std::size(drew)); ++word)
-    for (std::uint64_t bits = drew[word]; bits; bits &= bits - 1) {
-      any = true;
-      const int b = 64 * word + std::countr_zero(bits);
-      out.block_max[b] = SamplesBlockMax(out.depth, b);
-    }
-  return any;
+  return SetDrawnBlocks(drew, out, kSamples);
+}
+
+bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
+  const bool drawn = true;
+  return DrawLarge<false>(&t, &drawn, out);
+}
+
+bool RasterizeLargeSamples(const LargeTriangle* ts, const bool* drawn, const RasterTarget& out) {
+  return DrawLarge<true>(ts, drawn, out);
 }
 
 }  // namespace HWY_NAMESPACE
