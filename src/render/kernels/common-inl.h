@@ -168,6 +168,22 @@ HWY_INLINE StampLanes LanesOf(const StampShape& stamp) {
   return {hn::And(iota, hn::Set(di, stamp.width - 1)), hn::ShiftRightSame(iota, stamp.width_shift)};
 }
 
+// A gouraud stamp's packed colors (RGB bytes) at pixel offsets (pi, pj)
+// from vertex 0, from a triangle's perspective-correct color planes (q =
+// 1/w, then rgb / w, then with `planes` 7 the secondary's; value, d/di, d/dj).
+HWY_INLINE StampInt StampColors(const StampFloat plane[7][3], int planes, StampFloat pi, StampFloat pj) {
+  const hn::Rebind<float, StampTag> df;
+  const auto at = [&](const StampFloat* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
+  const StampFloat inv = hn::Div(hn::Set(df, 1.0f), at(plane[0]));
+  StampInt rgb = hn::Zero(StampTag());
+  for (int c = 0; c < 3; ++c) {
+    StampFloat color = hn::Mul(at(plane[1 + c]), inv);
+    if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
+    rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+  }
+  return rgb;
+}
+
 // The largest of 4 x 4 block b's depths (tile_index order), loaded.
 HWY_INLINE std::uint32_t BlockMax(const std::uint32_t* depth, int b) {
   const StampTag di;

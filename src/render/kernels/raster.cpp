@@ -374,15 +374,7 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
                               hn::Set(df, g.fx0[l] - in.colors->shift_x));
         const VF pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + y), ly)),
                               hn::Set(df, g.fy0[l] - in.colors->shift_y));
-        const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
-        const VF inv = hn::Div(one, at(plane[0]));
-        VI rgb = hn::Zero(di);
-        for (int c = 0; c < 3; ++c) {
-          VF color = hn::Mul(at(plane[1 + c]), inv);
-          if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
-          rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
-        }
-        written = rgb;
+        written = StampColors(plane, planes, pi, pj);
       }
       hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
       // The block's largest depth: a stamp of 16 holds the whole block.
@@ -524,17 +516,7 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
         if (gouraud) {
           // Interpolated at the pixel center, as StampTriangle does.
           const VF pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, sample_in[0].tx0 + x), px)), fxk);
-          const auto at_pixel = [&](const VF* f) {
-            return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj));
-          };
-          const VF inv = hn::Div(one, at_pixel(plane[0]));
-          VI rgb = hn::Zero(di);
-          for (int c = 0; c < 3; ++c) {
-            VF color = hn::Mul(at_pixel(plane[1 + c]), inv);
-            if (planes == 7) color = hn::Add(color, hn::Mul(at_pixel(plane[4 + c]), inv));
-            rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
-          }
-          written = rgb;
+          written = StampColors(plane, planes, pi, pj);
         }
         hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
         drew[block >> 6] |= std::uint64_t{1} << (block & 63);
