@@ -109,7 +109,7 @@ constexpr std::size_t max_lanes = HWY_MAX_BYTES / sizeof(float);
 // sample's group (ShiftGroup) sets only the boxes and codes, ec, zc, fx0 and
 // fy0; the rest is read from sample 0's.
 struct RasterGroup {
-  HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large, 3: by samples (one sample only)
+  HWY_ALIGN std::int32_t code[max_lanes];  // 0: draws nothing here, 1: stamps, 2: too large, 3: small box (1 sample)
   HWY_ALIGN std::int32_t x0[max_lanes], x1[max_lanes], y0[max_lanes], y1[max_lanes];  // box in the tile
   HWY_ALIGN std::int32_t zmin[max_lanes];
   HWY_ALIGN std::int32_t ea[3][max_lanes], eb[3][max_lanes], ec[3][max_lanes];  // E_k = ec + ea i + eb j

@@ -292,11 +292,9 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
 }
 
 // Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
-// of the tile) with g's boxes, edge constants and depth offsets, the rest
-// from `shared` (sample 0's group); returns whether a pixel passed the depth
-// test.
-HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& shared,
-                              const RasterGroup& g, std::size_t l, std::uint32_t id) {
+// of the tile); returns whether a pixel passed the depth test.
+HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
+                              std::uint32_t id) {
   const StampTag di;
   const hn::Rebind<float, decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
@@ -307,13 +305,13 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const auto [lx, ly] = LanesOf(stamp);
   VI off[3];
   for (int k = 0; k < 3; ++k)
-    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, shared.ea[k][l])), hn::Mul(ly, hn::Set(di, shared.eb[k][l])));
+    off[k] = hn::Add(hn::Mul(lx, hn::Set(di, g.ea[k][l])), hn::Mul(ly, hn::Set(di, g.eb[k][l])));
   const VF flx = hn::ConvertTo(df, lx), fly = hn::ConvertTo(df, ly);
-  const VF za = hn::Set(df, shared.za[l]), zb = hn::Set(df, shared.zb[l]);
+  const VF za = hn::Set(df, g.za[l]), zb = hn::Set(df, g.zb[l]);
   const VF zoff = hn::Add(hn::Mul(flx, za), hn::Mul(fly, zb));
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
            half = hn::Set(df, 0.5f);
-  const auto zmin = static_cast<std::uint32_t>(shared.zmin[l]);
+  const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
   {
     // Hidden already where every block of the box is nearer than the
     // triangle can be: then none of the work below.
@@ -327,16 +325,16 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
   VF plane[7][3];
   for (int c = 0; c < planes; ++c)
-    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, shared.plane[c][k][l]);
-  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? shared.flat[l] : id));
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
   bool any = false;
   // Edge functions at the stamps' pixels, stepped from stamp to stamp (exact: integers).
   const int x_first = g.x0[l] & ~(sw - 1);
   VI row[3], step_x[3], step_y[3];
   for (int k = 0; k < 3; ++k) {
     const int y_first = g.y0[l] & ~(rows - 1);
-    row[k] = hn::Add(hn::Set(di, g.ec[k][l] + shared.ea[k][l] * x_first + shared.eb[k][l] * y_first), off[k]);
-    step_x[k] = hn::Set(di, shared.ea[k][l] * sw), step_y[k] = hn::Set(di, shared.eb[k][l] * rows);
+    row[k] = hn::Add(hn::Set(di, g.ec[k][l] + g.ea[k][l] * x_first + g.eb[k][l] * y_first), off[k]);
+    step_x[k] = hn::Set(di, g.ea[k][l] * sw), step_y[k] = hn::Set(di, g.eb[k][l] * rows);
   }
   for (int y = g.y0[l] & ~(rows - 1); y <= g.y1[l]; y += rows) {
     VI e[3] = {row[0], row[1], row[2]};
@@ -356,7 +354,7 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
                                   ? zoff
                                   : hn::Add(hn::Mul(hn::ConvertTo(df, hn::Add(lx, hn::Set(di, x - bx))), za),
                                             hn::Mul(hn::ConvertTo(df, hn::Add(ly, hn::Set(di, y - by))), zb));
-      VF z = hn::Add(hn::Set(df, g.zc[l] + shared.za[l] * float(bx) + shared.zb[l] * float(by)), block_offset);
+      VF z = hn::Add(hn::Set(df, g.zc[l] + g.za[l] * float(bx) + g.zb[l] * float(by)), block_offset);
       z = hn::Min(hn::Max(z, zero), one);
       // Depths are below 2^24 and compare alike as signed integers.
       const VI d = ConvertInRange(di, hn::MulAdd(z, scale, half));
@@ -422,23 +420,21 @@ HWY_INLINE void GatherSamples(const RasterInput sample_in[], RasterGroup g[]) {
   hn::StoreInterleaved4(fy[0], fy[1], fy[2], fy[3], df, shared.by_sample_fy);
 }
 
-// Rasterizes lane `l` of the samples' groups g by sample stamps into the
-// samples' buffers, every sample whose group draws here (code 1 or 3) from
-// one walk over their boxes together: each sample's pixels as StampTriangle
-// draws them into a tile of the sample's own, from g[k]'s edge constants,
-// depth offsets and vertex 0 and the rest from g[0]. Returns whether a
-// sample passed the depth test.
-HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& out, const RasterGroup g[],
+// Rasterizes lane `l` by sample stamps into the samples' buffers, every
+// sample whose group draws here (code not 0) from one walk over their boxes
+// together: each sample's pixels as StampTriangle draws them into a tile of
+// the sample's own. g: sample 0's group, with what GatherSamples gathered of
+// every sample's. Returns whether a sample passed the depth test.
+HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& out, const RasterGroup& g,
                              std::size_t l, std::uint32_t id) {
   const StampTag di;
   const hn::Rebind<float, decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
   using VF = hn::Vec<decltype(df)>;
-  const RasterGroup& shared = g[0];
   const SampleStampShape stamp = SampleStamp();
   const int sw = stamp.pixels;
-  const int x0 = shared.all_x0[l], x1 = shared.all_x1[l], y0 = shared.all_y0[l], y1 = shared.all_y1[l];
-  const auto zmin = static_cast<std::uint32_t>(shared.zmin[l]);
+  const int x0 = g.all_x0[l], x1 = g.all_x1[l], y0 = g.all_y0[l], y1 = g.all_y1[l];
+  const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
   {
     // Hidden already where every block of the boxes is nearer than the
     // triangle can be: then none of the work below.
@@ -448,22 +444,22 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
     if (!open) return false;
   }
   // What differs by sample.
-  const std::int32_t* on = shared.by_sample_on + 4 * l;
-  const std::int32_t* ec[3] = {shared.by_sample_ec[0] + 4 * l, shared.by_sample_ec[1] + 4 * l,
-                               shared.by_sample_ec[2] + 4 * l};
-  const float *zc = shared.by_sample_zc + 4 * l, *fx = shared.by_sample_fx + 4 * l, *fy = shared.by_sample_fy + 4 * l;
+  const std::int32_t* on = g.by_sample_on + 4 * l;
+  const std::int32_t* ec[3] = {g.by_sample_ec[0] + 4 * l, g.by_sample_ec[1] + 4 * l,
+                               g.by_sample_ec[2] + 4 * l};
+  const float *zc = g.by_sample_zc + 4 * l, *fx = g.by_sample_fx + 4 * l, *fy = g.by_sample_fy + 4 * l;
   const RasterColors* colors = sample_in[0].colors;
   const bool gouraud = colors && colors->varyings;
   const VI iota = hn::Iota(di, 0);
   const VI px = hn::ShiftRightSame(iota, stamp.sample_shift);  // the lane's pixel in the stamp
-  const VF za = hn::Set(df, shared.za[l]), zb = hn::Set(df, shared.zb[l]);
+  const VF za = hn::Set(df, g.za[l]), zb = hn::Set(df, g.zb[l]);
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
            half = hn::Set(df, 0.5f);
   const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
   VF plane[7][3];
   for (int c = 0; c < planes; ++c)
-    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, shared.plane[c][k][l]);
-  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? shared.flat[l] : id));
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Set(df, g.plane[c][k][l]);
+  const VI value = hn::Set(di, static_cast<std::int32_t>(colors && !gouraud ? g.flat[l] : id));
   // The blocks drawn in, their largest depths set at the end (until then a
   // block's skip reads its largest depth as it was before: never less).
   std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
@@ -474,9 +470,9 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
     // Edge functions at the stamps' samples, stepped from stamp to stamp (exact: integers).
     VI row[3], step_x[3], step_y[3];
     for (int k = 0; k < 3; ++k) {
-      row[k] = hn::Add(hn::Add(PerSample(di, ec[k], first), hn::Mul(px, hn::Set(di, shared.ea[k][l]))),
-                       hn::Set(di, shared.ea[k][l] * x_first + shared.eb[k][l] * y0));
-      step_x[k] = hn::Set(di, shared.ea[k][l] * sw), step_y[k] = hn::Set(di, shared.eb[k][l]);
+      row[k] = hn::Add(hn::Add(PerSample(di, ec[k], first), hn::Mul(px, hn::Set(di, g.ea[k][l]))),
+                       hn::Set(di, g.ea[k][l] * x_first + g.eb[k][l] * y0));
+      step_x[k] = hn::Set(di, g.ea[k][l] * sw), step_y[k] = hn::Set(di, g.eb[k][l]);
     }
     const VF zck = PerSample(df, zc, first);
     VF fxk = zero, fyk = zero;
@@ -500,7 +496,7 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
         const int bx = x & ~3;
         const VF block_offset = hn::Add(hn::Mul(hn::ConvertTo(df, hn::Add(px, hn::Set(di, x - bx))), za), row_offset);
         VF z =
-            hn::Add(hn::Add(hn::Add(zck, hn::Set(df, shared.za[l] * float(bx))), hn::Set(df, shared.zb[l] * float(by))),
+            hn::Add(hn::Add(hn::Add(zck, hn::Set(df, g.za[l] * float(bx))), hn::Set(df, g.zb[l] * float(by))),
                     block_offset);
         z = hn::Min(hn::Max(z, zero), one);
         // Depths are below 2^24 and compare alike as signed integers.
@@ -628,9 +624,9 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       g[0].flat[l] = flat;
       if (count == 1)
         drew = g[0].code[l] == 3 ? DrawSamples(in, samples.target, g[0], l, value)
-                                 : StampTriangle(in, samples.target, g[0], g[0], l, id);
+                                 : StampTriangle(in, samples.target, g[0], l, id);
       else
-        drew = StampSamples(sample_in, samples.target, g, l, id);
+        drew = StampSamples(sample_in, samples.target, g[0], l, id);
       if (!drew) continue;
       if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
       drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l),
