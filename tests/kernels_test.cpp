@@ -258,65 +258,68 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
     }
     for (const bool gouraud : {false, true}) {
       for_each_target([&] {
-      RasterColors colors;
-      colors.varyings = varyings.data();
-      colors.stride = 3;
-      // One pass a sample, over the moved window: what each sample's pixel holds.
-      TestTile passes[4];
-      std::vector<std::vector<RasterDrawn>> pass_drawn(4);
-      for (int k = 0; k < 4; ++k) {
-        const auto screen = screen_at(shift_x[k], shift_y[k]);
-        RasterColors pass_colors = colors;
-        pass_colors.shift_x = float(shift_x[k]) / 256.0f, pass_colors.shift_y = float(shift_y[k]) / 256.0f;
-        const RasterInput in{triangles.data(), screen.data(), n, n, tx0, 128, 64, 64, gouraud ? &pass_colors : nullptr};
+        RasterColors colors;
+        colors.varyings = varyings.data();
+        colors.stride = 3;
+        // One pass a sample, over the moved window: what each sample's pixel holds.
+        TestTile passes[4];
+        std::vector<std::vector<RasterDrawn>> pass_drawn(4);
+        for (int k = 0; k < 4; ++k) {
+          const auto screen = screen_at(shift_x[k], shift_y[k]);
+          RasterColors pass_colors = colors;
+          pass_colors.shift_x = float(shift_x[k]) / 256.0f, pass_colors.shift_y = float(shift_y[k]) / 256.0f;
+          const RasterInput in{
+              triangles.data(), screen.data(), n, n, tx0, 128, 64, 64, gouraud ? &pass_colors : nullptr};
+          std::vector<RasterDrawn> drawn(triangles.size());
+          std::size_t count = 0, total = 0;
+          for (std::size_t at = 0; at < triangles.size();) {
+            const std::size_t stop =
+                rasterize_triangles(in, passes[k].target(), at, triangles.size(), static_cast<std::uint32_t>(total),
+                                    drawn.data() + total, count);
+            total += count;
+            at = stop + 1;  // a triangle left to the caller is skipped here and below alike
+          }
+          drawn.resize(total);
+          pass_drawn[k] = drawn;
+        }
+        // All samples at once.
+        TestSamples at_once;
+        RasterSamples samples;
+        samples.count = 4;
+        samples.target = at_once.target();
+        for (int k = 0; k < 4; ++k) {
+          samples.shift_x[k] = shift_x[k], samples.shift_y[k] = shift_y[k];
+          samples.colors[k] = colors;
+          samples.colors[k].shift_x = float(shift_x[k]) / 256.0f,
+          samples.colors[k].shift_y = float(shift_y[k]) / 256.0f;
+        }
+        const auto screen = screen_at(0, 0);
+        const RasterInput in{triangles.data(), screen.data(), n, n, tx0, 128, 64, 64, gouraud ? &colors : nullptr};
         std::vector<RasterDrawn> drawn(triangles.size());
         std::size_t count = 0, total = 0;
         for (std::size_t at = 0; at < triangles.size();) {
-          const std::size_t stop = rasterize_triangles(in, passes[k].target(), at, triangles.size(),
+          const std::size_t stop = rasterize_triangles(in, samples, at, triangles.size(),
                                                        static_cast<std::uint32_t>(total), drawn.data() + total, count);
           total += count;
-          at = stop + 1;  // a triangle left to the caller is skipped here and below alike
+          at = stop + 1;
         }
-        drawn.resize(total);
-        pass_drawn[k] = drawn;
-      }
-      // All samples at once.
-      TestSamples at_once;
-      RasterSamples samples;
-      samples.count = 4;
-      samples.target = at_once.target();
-      for (int k = 0; k < 4; ++k) {
-        samples.shift_x[k] = shift_x[k], samples.shift_y[k] = shift_y[k];
-        samples.colors[k] = colors;
-        samples.colors[k].shift_x = float(shift_x[k]) / 256.0f, samples.colors[k].shift_y = float(shift_y[k]) / 256.0f;
-      }
-      const auto screen = screen_at(0, 0);
-      const RasterInput in{triangles.data(), screen.data(), n, n, tx0, 128, 64, 64, gouraud ? &colors : nullptr};
-      std::vector<RasterDrawn> drawn(triangles.size());
-      std::size_t count = 0, total = 0;
-      for (std::size_t at = 0; at < triangles.size();) {
-        const std::size_t stop = rasterize_triangles(in, samples, at, triangles.size(),
-                                                     static_cast<std::uint32_t>(total), drawn.data() + total, count);
-        total += count;
-        at = stop + 1;
-      }
-      std::size_t covered = 0;
-      for (int k = 0; k < 4; ++k)
-        for (int p = 0; p < 64 * 64; ++p) {
-          const int q = sample_index(p, k);
-          ASSERT_EQ(at_once.depth[q], passes[k].depth[p]) << "sample " << k << " pixel " << p;
-          if (passes[k].depth[p] == 0xFFFFFFu) continue;
-          ++covered;
-          if (gouraud)
-            ASSERT_EQ(at_once.ids[q], passes[k].ids[p]) << "sample " << k << " pixel " << p;
-          else
-            ASSERT_EQ(drawn[at_once.ids[q]].index, pass_drawn[k][passes[k].ids[p]].index)
-                << "sample " << k << " pixel " << p;
-        }
-      EXPECT_GT(covered, 4u * 2000u);
-      EXPECT_TRUE(at_once.blocks_hold_their_depths());
-    });
-  }
+        std::size_t covered = 0;
+        for (int k = 0; k < 4; ++k)
+          for (int p = 0; p < 64 * 64; ++p) {
+            const int q = sample_index(p, k);
+            ASSERT_EQ(at_once.depth[q], passes[k].depth[p]) << "sample " << k << " pixel " << p;
+            if (passes[k].depth[p] == 0xFFFFFFu) continue;
+            ++covered;
+            if (gouraud)
+              ASSERT_EQ(at_once.ids[q], passes[k].ids[p]) << "sample " << k << " pixel " << p;
+            else
+              ASSERT_EQ(drawn[at_once.ids[q]].index, pass_drawn[k][passes[k].ids[p]].index)
+                  << "sample " << k << " pixel " << p;
+          }
+        EXPECT_GT(covered, 4u * 2000u);
+        EXPECT_TRUE(at_once.blocks_hold_their_depths());
+      });
+    }
   }
   EXPECT_GT(rounded_apart, 50);  // the far tile has such triangles
 }

@@ -254,17 +254,14 @@ class Pipeline {
   static constexpr std::size_t batch_points = tile_size * tile_size + 16;
 
   static constexpr int max_samples = 4;
-  // Multisampling in one pass: the colors a shading layer of a tile wrote
-  // (layer 0's take the resolved means, then go to the image).
+  // Multisampling in one pass: what the rasterizer draws a tile's samples
+  // into, side by side (sample_index order), and the colors each shading
+  // layer wrote (layer 0's take the resolved means, then go to the image).
   struct SampleBuffers {
-    std::uint8_t colors[tile_size * tile_size * 3];  // rows of tile_size pixels, from the tile's first
-  };
-  // What the rasterizer draws a tile's samples into, side by side
-  // (sample_index order).
-  struct SampleTarget {
     alignas(64) std::uint32_t depth[max_samples * tile_size * tile_size];
     alignas(64) std::uint32_t ids[max_samples * tile_size * tile_size];
     std::uint32_t block_max[tile_size * tile_size / 16];  // over each 4 x 4 block's samples
+    std::uint8_t colors[max_samples][tile_size * tile_size * 3];  // rows of tile_size pixels, from the tile's first
   };
 
   struct TileScratch {
@@ -278,8 +275,7 @@ class Pipeline {
     std::vector<std::int32_t> pixels;  // phong: the covered pixels, as interpolate_tile lists them
     std::vector<float> interpolated;   // phong, several materials: their varyings, 6 planes
     bool drew = false;                 // a pixel passed the depth test
-    std::unique_ptr<SampleBuffers[]> samples;  // multisampling in one pass: 4, made on first use
-    std::unique_ptr<SampleTarget> sample_target;  // the same, made with them
+    std::unique_ptr<SampleBuffers> samples;  // multisampling in one pass, made on first use
     // Multisampling: where each sample of each pixel takes its color from
     // (resolve_tile), and the pixels whose samples differ (tile_index), each
     // with its layers' samples and its samples' layers (edge_layout).

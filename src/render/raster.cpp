@@ -21,11 +21,8 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
     samples.target = {s.depth, s.ids, s.block_max};
   } else {
     static_assert(max_samples == max_raster_samples);
-    if (!s.samples) {
-      s.samples = std::make_unique<SampleBuffers[]>(max_samples);
-      s.sample_target = std::make_unique<SampleTarget>();
-    }
-    samples.target = {s.sample_target->depth, s.sample_target->ids, s.sample_target->block_max};
+    if (!s.samples) s.samples = std::make_unique<SampleBuffers>();
+    samples.target = {s.samples->depth, s.samples->ids, s.samples->block_max};
     for (int k = 0; k < tile_samples_; ++k) {
       samples.shift_x[k] = sample_shift_x_[k], samples.shift_y[k] = sample_shift_y_[k];
       samples.colors[k] = raster_colors_;

@@ -165,11 +165,10 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   }
   constexpr std::ptrdiff_t row = tile_size * 3;
   const std::uint8_t bg[3] = {to_byte(scene_.background.r), to_byte(scene_.background.g), to_byte(scene_.background.b)};
-  const SampleBuffers* b = s.samples.get();  // the layers' colors
   static_assert(max_samples == 4);
   // The samples as drawn (sample_index order); sample 0's go to s.depth and
   // s.ids, which layer 0 is shaded from.
-  const std::uint32_t *depth = s.sample_target->depth, *ids = s.sample_target->ids;
+  const std::uint32_t *depth = s.samples->depth, *ids = s.samples->ids;
   // Where each sample of each pixel takes its color from, 3 bits a sample:
   // the first sample j <= k that holds the same triangle (layer j shades the
   // pixels where it is that first), or 4, the background; and the pixels
@@ -184,7 +183,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
   const int edge_count = classes.edges, layers = classes.layers;
   // Layer 0, sample 0 throughout, into the tile's colors (the edges' means
   // are taken there, then the tile goes to the image at once).
-  std::uint8_t* first = s.samples[0].colors;
+  std::uint8_t* first = s.samples->colors[0];
   const std::uint32_t background = std::uint32_t{bg[0]} | std::uint32_t{bg[1]} << 8 | std::uint32_t{bg[2]} << 16;
   if (colors_in_raster_) {
     write_tile_colors(s.ids, s.depth, cleared_depth, background, w, h, first, row);
@@ -200,7 +199,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
           const int p = edges[e], k = (layouts[e] >> (2 * m)) & 3;
           s.depth[p] = depth[sample_index(p, k)], s.ids[p] = ids[sample_index(p, k)];
         }
-      shade_tile(tile, s, s.samples[m].colors, row);
+      shade_tile(tile, s, s.samples->colors[m], row);
     }
   }
   // Where the samples differ: their mean.
@@ -216,7 +215,8 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
       }
     } else {
       const std::ptrdiff_t at = j * row + 3 * i;
-      const std::uint8_t* from[5] = {out, b[1].colors + at, b[2].colors + at, b[3].colors + at, bg};
+      const auto& colors = s.samples->colors;
+      const std::uint8_t* from[5] = {out, colors[1] + at, colors[2] + at, colors[3] + at, bg};
       for (int k = 1; k < max_samples; ++k) {
         const std::uint8_t* c = from[(layouts[e] >> (8 + 3 * (k - 1))) & 7u];
         sum[0] += c[0], sum[1] += c[1], sum[2] += c[2];
@@ -332,7 +332,7 @@ void Pipeline::shade_layers(TileScratch& s, int tx0, int ty0, int edge_count, in
       }
       batch.pixels[q] = static_cast<std::uint16_t>(j * tile_size + i);
     }
-    std::uint8_t* colors = s.samples[static_cast<std::size_t>(m)].colors;
+    std::uint8_t* colors = s.samples->colors[m];
     for (std::size_t b = 0; b < used; ++b) {
       PhongBatch& batch = s.batches[b];
       light_bytes(batch);

@@ -182,8 +182,8 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
     VI e[3];
     for (int k = 0; k < 3; ++k)
-      e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)),
-                     hn::Mul(hn::Load(di, g.eb[k]), y));
+      e[k] =
+          hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)), hn::Mul(hn::Load(di, g.eb[k]), y));
     const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
                                 hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
     cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
@@ -195,7 +195,7 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
     const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
     hn::Store(ConvertInRange(di, depth), di, g.sample_depth[s]);
-    // Its place: pixel tile_index(x, y), or with 4 samples its sample_index.
+    // Its place in the tile: tile_index(x, y).
     const VI place = hn::Add(hn::Add(hn::ShiftLeft<8>(hn::ShiftRight<2>(y)), hn::ShiftLeft<4>(hn::ShiftRight<2>(x))),
                              hn::Add(hn::ShiftLeft<2>(hn::And(y, hn::Set(di, 3))), hn::And(x, hn::Set(di, 3))));
     static_assert(raster_tile_size == 64);
