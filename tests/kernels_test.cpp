@@ -600,7 +600,8 @@ TEST(Kernels, TileInterpolationIsTheScalarDefinitionBitForBit) {
   }
   // Tiles of the ways triangles share pixels: runs along rows, one triangle
   // coming back after another in a row, single pixels, and uncovered pixels
-  // whose stale id is a neighbour's.
+  // whose stale id is a neighbour's. A triangle a pixel (pattern 0) takes the
+  // gathered planes on wide targets, long runs the broadcast ones.
   for (const int pattern : {0, 1, 2, 3}) {
     std::vector<std::uint32_t> depth(pixels), ids(pixels);
     std::uniform_int_distribution<std::uint32_t> any(0, triangles - 1), coin(0, 9);

@@ -21,6 +21,10 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
   const hn::RebindToSigned<decltype(df)> di;
   using VF = hn::Vec<decltype(df)>;
   const int lanes = static_cast<int>(hn::Lanes(df));
+  // Vectors with more runs of triangles than this gather each lane's planes
+  // (on targets with 8 lanes or more): beyond about 3 triangles in 8 pixels,
+  // the gathers cost less than a pass for each triangle.
+  const std::size_t gather_past = lanes >= 8 ? std::size_t(lanes) * 3 / 8 : std::size_t(lanes);
   const auto cleared = hn::Set(di, static_cast<std::int32_t>(formats::cleared_depth));
   const VF one = hn::Set(df, 1.0f);
   const auto* ids = reinterpret_cast<const std::int32_t*>(in.ids);
@@ -37,9 +41,10 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
       const VF fj = hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0 + by), hn::ShiftRight<2>(lane)));
       const auto id = hn::LoadU(di, ids + p);
       // A few triangles share the vector's pixels: each one's planes,
-      // broadcast, for its lanes. Candidates are the covered lanes that start
-      // a run of one triangle along a row; a run of a triangle already done is
-      // skipped. (No mask feeds the next triangle's address: the loop runs ahead.)
+      // broadcast, for its lanes; many: each lane's gathered. Candidates are
+      // the covered lanes that start a run of one triangle along a row; a run
+      // of a triangle already done is skipped. (No mask feeds the next
+      // triangle's address: the loop runs ahead.)
       auto starts = covered;
       if (p > 0) {
         const auto before = hn::Lt(hn::LoadU(di, reinterpret_cast<const std::int32_t*>(in.depth) + p - 1), cleared);
@@ -52,25 +57,38 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
       hn::StoreMaskBits(di, starts, bytes);
       // Per lane, its triangle's planes at the pixel: q, then each attribute / w.
       VF q = one, value[interpolated];
-      for (VF& v : value) v = hn::Zero(df);
-      std::uint32_t done = 0;
-      for (std::uint32_t bits = bytes[0] | std::uint32_t{bytes[1]} << 8; bits; bits &= bits - 1) {
-        const int k = std::countr_zero(bits);
-        if (done >> k & 1u) continue;
-        const std::int32_t t = ids[p + k];
-        const auto mine = hn::And(covered, hn::Eq(id, hn::Set(di, t)));
-        std::uint8_t mine_bytes[8] = {};
-        hn::StoreMaskBits(di, mine, mine_bytes);
-        done |= mine_bytes[0] | std::uint32_t{mine_bytes[1]} << 8;
-        const float* r = in.triangles + static_cast<std::size_t>(t) * in.stride;
-        const VF dI = hn::Sub(fi, hn::Set(df, r[0])), dJ = hn::Sub(fj, hn::Set(df, r[1]));
+      if (hn::CountTrue(di, starts) > gather_past) {
+        // Many triangles here: each lane's planes gathered (uncovered lanes
+        // read triangle 0's), in the same arithmetic.
+        const auto first = hn::Mul(hn::IfThenElseZero(covered, id), hn::Set(di, static_cast<std::int32_t>(in.stride)));
+        const auto at = [&](int o) { return hn::GatherIndex(df, in.triangles, hn::Add(first, hn::Set(di, o))); };
+        const VF dI = hn::Sub(fi, at(0)), dJ = hn::Sub(fj, at(1));
         const auto plane = [&](int o) {
-          return hn::Add(hn::Add(hn::Set(df, r[o]), hn::Mul(hn::Set(df, r[o + 1]), dI)),
-                         hn::Mul(hn::Set(df, r[o + 2]), dJ));
+          return hn::Add(hn::Add(at(o), hn::Mul(at(o + 1), dI)), hn::Mul(at(o + 2), dJ));
         };
-        const auto mine_f = hn::RebindMask(df, mine);
-        q = hn::IfThenElse(mine_f, plane(2), q);
-        for (int a = 0; a < interpolated; ++a) value[a] = hn::IfThenElse(mine_f, plane(5 + 3 * a), value[a]);
+        q = plane(2);
+        for (int a = 0; a < interpolated; ++a) value[a] = plane(5 + 3 * a);
+      } else {
+        for (VF& v : value) v = hn::Zero(df);
+        std::uint32_t done = 0;
+        for (std::uint32_t bits = bytes[0] | std::uint32_t{bytes[1]} << 8; bits; bits &= bits - 1) {
+          const int k = std::countr_zero(bits);
+          if (done >> k & 1u) continue;
+          const std::int32_t t = ids[p + k];
+          const auto mine = hn::And(covered, hn::Eq(id, hn::Set(di, t)));
+          std::uint8_t mine_bytes[8] = {};
+          hn::StoreMaskBits(di, mine, mine_bytes);
+          done |= mine_bytes[0] | std::uint32_t{mine_bytes[1]} << 8;
+          const float* r = in.triangles + static_cast<std::size_t>(t) * in.stride;
+          const VF dI = hn::Sub(fi, hn::Set(df, r[0])), dJ = hn::Sub(fj, hn::Set(df, r[1]));
+          const auto plane = [&](int o) {
+            return hn::Add(hn::Add(hn::Set(df, r[o]), hn::Mul(hn::Set(df, r[o + 1]), dI)),
+                           hn::Mul(hn::Set(df, r[o + 2]), dJ));
+          };
+          const auto mine_f = hn::RebindMask(df, mine);
+          q = hn::IfThenElse(mine_f, plane(2), q);
+          for (int a = 0; a < interpolated; ++a) value[a] = hn::IfThenElse(mine_f, plane(5 + 3 * a), value[a]);
+        }
       }
       const VF inv = hn::Div(one, q);
       const auto covered_f = hn::RebindMask(df, covered);
