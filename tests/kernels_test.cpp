@@ -324,6 +324,84 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
   EXPECT_GT(rounded_apart, 50);  // the far tile has such triangles
 }
 
+// The planes the kernel writes for the deferred pass (RasterInput::planes)
+// are triangle_planes' of each drawing triangle, bit for bit, on every
+// target, at 1 and at 4 samples: triangles of every size the kernel draws,
+// some of their vertices among the clip-generated ones (past vertex_count,
+// found from clip_base), and a triangle left to the caller mid-group.
+TEST(Kernels, RasterizerPlanesAreTrianglePlanes) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> pos(0.0f, 60.0f), size(0.3f, 24.0f), depth(0.4f, 0.6f), any(-2.0f, 2.0f),
+      oow(0.1f, 2.0f);
+  constexpr int stride = 9;
+  std::vector<std::array<float, 4>> vertices;
+  std::vector<BinnedTriangle> triangles;
+  for (std::uint32_t t = 0; t < 200; ++t) {
+    const float x = pos(rng), y = pos(rng), s = t % 4 == 0 ? 1.0f : size(rng);
+    const auto snap = [](float v) { return std::round(v * 256.0f) / 256.0f; };
+    vertices.push_back({snap(64 + x), snap(128 + y), depth(rng), oow(rng)});
+    vertices.push_back({snap(64 + x + s), snap(128 + y + 0.37f * s), depth(rng), oow(rng)});
+    vertices.push_back({snap(64 + x + 0.21f * s), snap(128 + y + s), depth(rng), oow(rng)});
+    triangles.push_back({{3 * t, 3 * t + 1, 3 * t + 2}, 1});
+    if (t == 37) triangles.push_back({{0, 3 * t + 1, 3 * t + 2}, 1});  // vertices far apart: too large
+  }
+  // Vertices from 450 on are the clip-generated ones: the triangles address
+  // them from vertex_count, the arrays hold them from clip_base on, past 5 unused.
+  constexpr std::uint32_t vertex_count = 450, clip_base = vertex_count + 5;
+  std::vector<std::array<float, 4>> held(vertices.begin(), vertices.begin() + vertex_count);
+  held.resize(clip_base, {0, 0, 0.5f, 1});
+  held.insert(held.end(), vertices.begin() + vertex_count, vertices.end());
+  std::vector<float> varyings(held.size() * stride);
+  for (float& f : varyings) f = any(rng);
+  const auto place = [&](std::uint32_t v) { return v < vertex_count ? v : v - vertex_count + clip_base; };
+  const auto screen = screen_of(held);
+  for (const int samples_count : {1, 4}) {
+    SCOPED_TRACE(std::to_string(samples_count) + " samples");
+    for_each_target([&] {
+      TestTile tile;
+      TestSamples at_once;
+      RasterSamples samples;
+      samples.count = samples_count;
+      samples.target = samples_count == 1 ? tile.target() : at_once.target();
+      const std::int32_t shift_x[4] = {32, -96, 96, -32}, shift_y[4] = {96, 32, -32, -96};
+      for (int k = 0; k < samples_count; ++k) samples.shift_x[k] = shift_x[k], samples.shift_y[k] = shift_y[k];
+      if (samples_count == 1) samples.shift_x[0] = samples.shift_y[0] = 0;
+      RasterInput in{triangles.data(), screen.data(),   vertex_count, clip_base, 64, 128, 64, 64,
+                     nullptr,          varyings.data(), stride};
+      constexpr std::size_t record = 5 + 3 * stride;
+      std::vector<float> planes(triangles.size() * record, -1.0f);
+      in.planes = planes.data();
+      std::vector<RasterDrawn> drawn(triangles.size());
+      std::size_t count = 0, total = 0, clipped = 0;
+      for (std::size_t at = 0; at < triangles.size();) {
+        in.planes = planes.data();
+        const std::size_t stop = rasterize_triangles(in, samples, at, triangles.size(),
+                                                     static_cast<std::uint32_t>(total), drawn.data() + total, count);
+        total += count;
+        at = stop + 1;
+      }
+      ASSERT_GT(total, 100u);
+      for (std::size_t id = 0; id < total; ++id) {
+        const RasterDrawn& d = drawn[id];
+        const BinnedTriangle& t = triangles[d.index];
+        float w[3];
+        const float* v[3];
+        for (int k = 0; k < 3; ++k) {
+          w[k] = held[place(t.v[k])][3];
+          v[k] = varyings.data() + std::size_t{place(t.v[k])} * stride;
+          clipped += t.v[k] >= vertex_count;
+        }
+        float expected[record];
+        triangle_planes(d, w, v, stride, expected);
+        for (std::size_t r = 0; r < record; ++r)
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(planes[id * record + r]), std::bit_cast<std::uint32_t>(expected[r]))
+              << "triangle " << d.index << " plane float " << r;
+      }
+      EXPECT_GT(clipped, 30u);
+    });
+  }
+}
+
 // Hidden triangles are skipped without changing a pixel: small triangles of
 // every size the kernel draws, in two layers of depth (each layer's own
 // triangles overlapping at close depths), drawn near layer first (the far

@@ -111,6 +111,10 @@ struct RasterColors {
   bool two_sided = false;
 };
 
+// The most varyings a vertex carries (gouraud, two-sided, with separate
+// specular colors and texture coordinates).
+constexpr int max_varyings = 14;
+
 struct RasterInput {
   const BinnedTriangle* triangles;
   const std::int32_t* screen;  // 4 words a vertex, as in SetupInput
@@ -120,8 +124,9 @@ struct RasterInput {
   int tx0, ty0;                // the tile's first pixel
   int width, height;           // the tile's pixels inside the viewport
   const RasterColors* colors;  // null: write triangle ids
-  // Writing ids: the varyings (`stride` floats a vertex) the planes are made
-  // from, fetched ahead with the vertices; or null.
+  // Writing ids: the varyings (`stride` floats a vertex, at most
+  // max_varyings) the planes are made from, fetched ahead with the vertices;
+  // or null.
   const float* varyings = nullptr;
   int stride = 0;
   // Writing ids: where each triangle that draws gets its planes, 5 + 3 stride

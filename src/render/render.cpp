@@ -5,6 +5,7 @@
 #include "glint/texture.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -56,6 +57,7 @@ Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::W
     layout_.tex = layout_.count;
     layout_.count += 2;
   }
+  assert(layout_.count <= max_varyings);
   face_stride_ = (textured_ ? 6 : 3) * (two_sided ? 2 : 1);
   plane_stride_ = plane_p + 3 * static_cast<std::size_t>(layout_.count);
   kernel_lights_ = make_kernel_lights(lights_);

@@ -276,19 +276,41 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
   return any;
 }
 
-// The planes of lane l, a triangle that drew, to out (see RasterInput::planes).
-HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const BinnedTriangle& t, std::size_t l,
-                            float* out) {
-  const RasterDrawn d{0, g.fx0[l], g.fy0[l], g.a1[l], g.b1[l], g.a2[l], g.b2[l]};
-  const float oow[3] = {g.w[0][l], g.w[1][l], g.w[2][l]};
-  const float* v[3] = {in.varyings, in.varyings, in.varyings};
-  if (in.stride)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t i = t.v[k];
-      v[k] += static_cast<std::size_t>(i < in.vertex_count ? i : i - in.vertex_count + in.clip_base) *
-              static_cast<std::size_t>(in.stride);
+// The planes of the group's lanes that drew (bit l of `drew`, lane l's id
+// ids[l]) to in.planes: computed across the group at once, in
+// triangle_planes' arithmetic, then each drawn lane's copied out.
+HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const BinnedTriangle* tris, std::uint64_t drew,
+                            const std::uint32_t* ids) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  const int count = in.stride;
+  const std::size_t record = 5 + 3 * static_cast<std::size_t>(count);
+  HWY_ALIGN float planes[5 + 3 * max_varyings][max_lanes];
+  const PlaneCoefficients p{hn::Load(df, g.a1), hn::Load(df, g.b1), hn::Load(df, g.a2), hn::Load(df, g.b2)};
+  const V w[3] = {hn::Load(df, g.w[0]), hn::Load(df, g.w[1]), hn::Load(df, g.w[2])};
+  hn::Store(hn::Load(df, g.fx0), df, planes[0]), hn::Store(hn::Load(df, g.fy0), df, planes[1]);
+  StorePlane(df, p, w[0], w[1], w[2], planes[2], max_lanes);
+  if (count > 0) {
+    // Each vertex's first varying, as a float index (below 2^31, as the
+    // vertices' colors in SetupGroup).
+    hn::Vec<decltype(di)> v[3], info;
+    hn::LoadInterleaved4(di, reinterpret_cast<const std::int32_t*>(tris), v[0], v[1], v[2], info);
+    const auto vertex_count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
+    const auto delta =
+        hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
+    for (auto& vk : v)
+      vk = hn::Mul(hn::IfThenElse(hn::Lt(vk, vertex_count), vk, hn::Add(vk, delta)), hn::Set(di, count));
+    for (int a = 0; a < count; ++a) {
+      V f[3];
+      for (int k = 0; k < 3; ++k) f[k] = hn::Mul(hn::GatherIndex(df, in.varyings, hn::Add(v[k], hn::Set(di, a))), w[k]);
+      StorePlane(df, p, f[0], f[1], f[2], planes[5 + 3 * a], max_lanes);
     }
-  triangle_planes(d, oow, v, in.stride, out);
+  }
+  for (; drew; drew &= drew - 1) {
+    const auto l = static_cast<std::size_t>(std::countr_zero(drew));
+    float* out = in.planes + std::size_t{ids[l]} * record;
+    for (std::size_t r = 0; r < record; ++r) out[r] = planes[r][l];
+  }
 }
 
 // Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
@@ -604,10 +626,15 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       ShiftGroup(sample_in[s], g[0], samples.shift_x[s] - samples.shift_x[0], samples.shift_y[s] - samples.shift_y[0],
                  g[s]);
     if (count > 1) GatherSamples(sample_in, g);
+    std::uint64_t drew_lanes = 0;  // and each one's id
+    HWY_ALIGN std::uint32_t lane_ids[max_lanes];
     for (std::uint64_t visit = LanesToVisit(g[0], count > 1, samples.target, m); visit; visit &= visit - 1) {
       const auto l = static_cast<std::size_t>(std::countr_zero(visit));
       // Too large in one sample is too large in all: the box's span is the same.
-      if (g[0].code[l] == 2) return first + l;
+      if (g[0].code[l] == 2) {
+        if (in.planes && drew_lanes) WritePlanes(in, g[0], tris, drew_lanes, lane_ids);
+        return first + l;
+      }
       std::uint32_t flat = 0;
       if (colors && !colors->varyings) {
         const BinnedTriangle& t = tris[l];
@@ -628,7 +655,8 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       else
         drew = StampSamples(sample_in, samples.target, g[0], l, id);
       if (!drew) continue;
-      if (in.planes) WritePlanes(in, g[0], tris[l], l, in.planes + std::size_t{id} * (5 + 3 * std::size_t(in.stride)));
+      drew_lanes |= std::uint64_t{1} << l;
+      lane_ids[l] = id;
       drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l),
                               g[0].fx0[l],
                               g[0].fy0[l],
@@ -637,6 +665,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
                               g[0].a2[l],
                               g[0].b2[l]};
     }
+    if (in.planes && drew_lanes) WritePlanes(in, g[0], tris, drew_lanes, lane_ids);
   }
   return end;
 }
