@@ -78,18 +78,31 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
       const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
       const VD X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
       const VD Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
-      auto covered = hn::Ne(zero, zero);
-      for (int s = 0; s < 4; ++s) {
-        const VD i = (s & 1) ? hn::Add(i_lo, one) : i_lo, j = (s & 2) ? hn::Add(j_lo, one) : j_lo;
-        auto inside = hn::And(hn::Le(i, i_hi), hn::Le(j, j_hi));
-        const VD px = hn::Mul(i, subpixel), py = hn::Mul(j, subpixel);
+      // Each edge function at the box's first sample, less 1 where the
+      // edge is not the triangle's own (the fill rule): inside where all
+      // three are >= 0. The others one sample right (-dy 256) or up (dx 256).
+      // Integers below 2^53 throughout: exact.
+      const VD px = hn::Mul(i_lo, subpixel), py = hn::Mul(j_lo, subpixel);
+      VD e[3], right[3], up[3];
+      for (int k = 0; k < 3; ++k) {
+        const int a = k, b = (k + 1) % 3;
+        const VD dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+        const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
+        e[k] = hn::Sub(hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a]))),
+                       hn::IfThenZeroElse(owns_edge, one));
+        right[k] = hn::Mul(hn::Neg(dy), subpixel), up[k] = hn::Mul(dx, subpixel);
+      }
+      const auto second_i = hn::Lt(i_lo, i_hi), second_j = hn::Lt(j_lo, j_hi);
+      auto covered = hn::Ge(hn::Min(e[0], hn::Min(e[1], e[2])), zero);
+      for (int s = 1; s < 4; ++s) {
+        VD at[3];
         for (int k = 0; k < 3; ++k) {
-          const int a = k, b = (k + 1) % 3;
-          const VD dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
-          const VD e = hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a])));
-          const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
-          inside = hn::And(inside, hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), owns_edge)));
+          at[k] = (s & 1) ? hn::Add(e[k], right[k]) : e[k];
+          if (s & 2) at[k] = hn::Add(at[k], up[k]);
         }
+        auto inside = hn::Ge(hn::Min(at[0], hn::Min(at[1], at[2])), zero);
+        if (s & 1) inside = hn::And(inside, second_i);
+        if (s & 2) inside = hn::And(inside, second_j);
         covered = hn::Or(covered, inside);
       }
       drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
