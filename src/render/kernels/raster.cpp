@@ -584,6 +584,41 @@ HWY_INLINE std::uint64_t LanesToVisit(const RasterGroup& g, bool samples, const 
   return m < 64 ? bits & ((std::uint64_t{1} << m) - 1) : bits;
 }
 
+// Fetches the vertices of the m triangles at tris (at most a group), and
+// their varyings or colors; a whole group's addresses made in SIMD.
+HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tris, std::size_t m) {
+  const hn::RebindToSigned<D> di;
+  const std::size_t lanes = hn::Lanes(di);
+  const RasterColors* colors = in.colors;
+  const float* varyings = colors && colors->varyings ? colors->varyings : in.varyings;
+  const int stride = colors && colors->varyings ? colors->stride : in.stride;
+  if (m < lanes) {
+    for (std::size_t k = 0; k < m; ++k)
+      for (const std::uint32_t v : tris[k].v) {
+        const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
+        hwy::Prefetch(in.screen + 4 * vertex);
+        if (varyings) hwy::Prefetch(varyings + vertex * static_cast<std::size_t>(stride));
+      }
+    return;
+  }
+  hn::Vec<decltype(di)> v[3], info;
+  hn::LoadInterleaved4(di, reinterpret_cast<const std::int32_t*>(tris), v[0], v[1], v[2], info);
+  const auto count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
+  const auto delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
+  // Word offsets: below 2^31 (see gather_clip_vertices).
+  HWY_ALIGN std::int32_t screen[3][max_lanes], first[3][max_lanes];
+  for (int k = 0; k < 3; ++k) {
+    const auto vertex = hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta));
+    hn::Store(hn::ShiftLeft<2>(vertex), di, screen[k]);
+    if (varyings) hn::Store(hn::Mul(vertex, hn::Set(di, stride)), di, first[k]);
+  }
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t l = 0; l < lanes; ++l) {
+      hwy::Prefetch(in.screen + screen[k][l]);
+      if (varyings) hwy::Prefetch(varyings + first[k][l]);
+    }
+}
+
 std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
                              std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
@@ -611,13 +646,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       tris = tail;
     }
     // The vertices are scattered: fetch the next group's while this one draws.
-    for (std::size_t k = first + lanes; k < std::min(end, first + 2 * lanes); ++k)
-      for (const std::uint32_t v : in.triangles[k].v) {
-        const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
-        hwy::Prefetch(in.screen + 4 * vertex);
-        if (colors && colors->varyings) hwy::Prefetch(colors->varyings + vertex * colors->stride);
-        if (in.varyings) hwy::Prefetch(in.varyings + vertex * in.stride);
-      }
+    if (first + lanes < end) PrefetchVertices(in, in.triangles + first + lanes, std::min(lanes, end - first - lanes));
     // Multisampling draws every triangle by sample stamps, small boxes too:
     // StampSamples draws all 4 samples at once, where SmallBoxes and
     // DrawSamples would draw each sample in turn.
