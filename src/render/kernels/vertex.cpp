@@ -112,8 +112,27 @@ void TransformVertices(const VertexInput& in, const VertexOutput& out) {
       }
     }
     if (out.eye_and_normal) {
-      for (int c = 0; c < 6; ++c) hn::Store(values[c], d, soa[c]);
       float* o = out.eye_and_normal + 6 * first;
+#if HWY_TARGET != HWY_SCALAR
+      if (m == lanes) {
+        // Each vertex's 6 floats as three pairs, (x, y), (z, nx), (ny, nz), a
+        // 64-bit lane each, stored interleaved: half a vector of vertices at a time.
+        const hn::Repartition<std::uint64_t, D> du64;
+        const hn::Half<hn::RebindToUnsigned<D>> du32;
+        const auto pair = [&](int c, auto half) {
+          const auto bits = [&](const V& v) { return half(hn::BitCast(hn::RebindToUnsigned<D>(), v)); };
+          return hn::Or(hn::PromoteTo(du64, bits(values[c])),
+                        hn::ShiftLeft<32>(hn::PromoteTo(du64, bits(values[c + 1]))));
+        };
+        const auto lower = [&](auto v) { return hn::LowerHalf(du32, v); };
+        const auto upper = [&](auto v) { return hn::UpperHalf(du32, v); };
+        auto* words = reinterpret_cast<std::uint64_t*>(o);
+        hn::StoreInterleaved3(pair(0, lower), pair(2, lower), pair(4, lower), du64, words);
+        hn::StoreInterleaved3(pair(0, upper), pair(2, upper), pair(4, upper), du64, words + 3 * (lanes / 2));
+        continue;
+      }
+#endif
+      for (int c = 0; c < 6; ++c) hn::Store(values[c], d, soa[c]);
       for (std::size_t i = 0; i < m; ++i, o += 6)
         for (int c = 0; c < 6; ++c) o[c] = soa[c][i];
     }
