@@ -148,7 +148,10 @@ bool Pipeline::setup_run(Chunk& chunk, std::uint32_t object, std::uint32_t slot,
     }
     for (std::size_t k = 0; k < kept; ++k) {
       if (tile[k] >= 0) {
-        chunk.bins[static_cast<std::size_t>(tile[k])].push_back(triangles[k]);
+        auto& bin = chunk.bins[static_cast<std::size_t>(tile[k])];
+        bin.push_back(triangles[k]);
+        // The bin's lines a few records on, for writing (they are seldom in the caches).
+        __builtin_prefetch(bin.data() + bin.size() + 8, 1);
       } else if (tile[k] == several_tiles) {
         bin(chunk, triangles[k], i_lo[k], i_hi[k], j_lo[k], j_hi[k]);
       } else {
