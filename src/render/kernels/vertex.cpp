@@ -119,8 +119,8 @@ void TransformVertices(const VertexInput& in, const VertexOutput& out) {
         // 64-bit lane each, stored interleaved: half a vector of vertices at a time.
         const hn::Repartition<std::uint64_t, D> du64;
         const hn::Half<hn::RebindToUnsigned<D>> du32;
-        const auto pair = [&](int c, auto half) {
-          const auto bits = [&](const V& v) { return half(hn::BitCast(hn::RebindToUnsigned<D>(), v)); };
+        const auto pair = [&](int c, auto take) {
+          const auto bits = [&](const V& v) { return take(hn::BitCast(hn::RebindToUnsigned<D>(), v)); };
           return hn::Or(hn::PromoteTo(du64, bits(values[c])),
                         hn::ShiftLeft<32>(hn::PromoteTo(du64, bits(values[c + 1]))));
         };
