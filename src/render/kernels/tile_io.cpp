@@ -59,12 +59,32 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
       VF q = one, value[interpolated];
       if (hn::CountTrue(di, starts) > gather_past) {
         // Many triangles here: each lane's planes gathered (uncovered lanes
-        // read triangle 0's), in the same arithmetic.
+        // read triangle 0's), in the same arithmetic; two floats a 64-bit
+        // lane (half the lanes to gather), the last one alone.
         const auto first = hn::Mul(hn::IfThenElseZero(covered, id), hn::Set(di, static_cast<std::int32_t>(in.stride)));
         const auto at = [&](int o) { return hn::GatherIndex(df, in.triangles, hn::Add(first, hn::Set(di, o))); };
-        const VF dI = hn::Sub(fi, at(0)), dJ = hn::Sub(fj, at(1));
+        HWY_ALIGN float planes[5 + 3 * interpolated][16];
+#if HWY_TARGET != HWY_SCALAR
+        const hn::Repartition<std::int64_t, decltype(df)> dl;
+        const hn::Half<decltype(di)> dh;
+        const auto bytes_of = [&](auto half) { return hn::ShiftLeft<2>(hn::PromoteTo(dl, half)); };
+        const auto lo = bytes_of(hn::LowerHalf(dh, first)), hi = bytes_of(hn::UpperHalf(dh, first));
+        const auto* words = reinterpret_cast<const std::int64_t*>(in.triangles);
+        for (int o = 0; o + 1 < 5 + 3 * interpolated; o += 2) {
+          const auto offset = hn::Set(dl, 4 * o);
+          const VF a = hn::BitCast(df, hn::GatherOffset(dl, words, hn::Add(lo, offset)));
+          const VF b = hn::BitCast(df, hn::GatherOffset(dl, words, hn::Add(hi, offset)));
+          hn::Store(hn::ConcatEven(df, b, a), df, planes[o]);
+          hn::Store(hn::ConcatOdd(df, b, a), df, planes[o + 1]);
+        }
+#else
+        for (int o = 0; o + 1 < 5 + 3 * interpolated; ++o) hn::Store(at(o), df, planes[o]);
+#endif
+        hn::Store(at(4 + 3 * interpolated), df, planes[4 + 3 * interpolated]);
+        const auto plane_of = [&](int o) { return hn::Load(df, planes[o]); };
+        const VF dI = hn::Sub(fi, plane_of(0)), dJ = hn::Sub(fj, plane_of(1));
         const auto plane = [&](int o) {
-          return hn::Add(hn::Add(at(o), hn::Mul(at(o + 1), dI)), hn::Mul(at(o + 2), dJ));
+          return hn::Add(hn::Add(plane_of(o), hn::Mul(plane_of(o + 1), dI)), hn::Mul(plane_of(o + 2), dJ));
         };
         q = plane(2);
         for (int a = 0; a < interpolated; ++a) value[a] = plane(5 + 3 * a);
