@@ -103,6 +103,45 @@ HWY_INLINE void StorePlane(D d, const PlaneCoefficients& p, V f0, V f1, V f2, fl
   hn::Store(hn::Add(hn::Mul(p.b1, d1), hn::Mul(p.b2, d2)), d, out + 2 * stride);
 }
 
+// Gathering floats two at a time: each lane's float index (below 2^31) as
+// the byte offsets of 64-bit lanes, in two halves (one lane on the scalar
+// target), and the floats at index + o and index + o + 1 from one 64-bit
+// gather a half (half the lanes of two 32-bit gathers).
+template <class DF>
+struct PairIndex {
+#if HWY_TARGET == HWY_SCALAR
+  hn::Vec<hn::RebindToSigned<DF>> index;
+#else
+  hn::Vec<hn::Repartition<std::int64_t, DF>> lo, hi;
+#endif
+};
+template <class DF, class VI>
+HWY_INLINE PairIndex<DF> PairIndexOf(DF /*df*/, VI index) {
+#if HWY_TARGET == HWY_SCALAR
+  return {index};
+#else
+  const hn::Repartition<std::int64_t, DF> dl;
+  const hn::Half<hn::RebindToSigned<DF>> dh;
+  return {hn::ShiftLeft<2>(hn::PromoteTo(dl, hn::LowerHalf(dh, index))),
+          hn::ShiftLeft<2>(hn::PromoteTo(dl, hn::UpperHalf(dh, index)))};
+#endif
+}
+template <class DF, class VF = hn::Vec<DF>>
+HWY_INLINE void GatherPair(DF df, const float* base, const PairIndex<DF>& at, int o, VF& first, VF& second) {
+#if HWY_TARGET == HWY_SCALAR
+  const hn::RebindToSigned<DF> di;
+  first = hn::GatherIndex(df, base, hn::Add(at.index, hn::Set(di, o)));
+  second = hn::GatherIndex(df, base, hn::Add(at.index, hn::Set(di, o + 1)));
+#else
+  const hn::Repartition<std::int64_t, DF> dl;
+  const auto* words = reinterpret_cast<const std::int64_t*>(base);
+  const auto offset = hn::Set(dl, std::int64_t{4} * o);
+  const VF lo = hn::BitCast(df, hn::GatherOffset(dl, words, hn::Add(at.lo, offset)));
+  const VF hi = hn::BitCast(df, hn::GatherOffset(dl, words, hn::Add(at.hi, offset)));
+  first = hn::ConcatEven(df, hi, lo), second = hn::ConcatOdd(df, hi, lo);
+#endif
+}
+
 constexpr std::size_t max_lanes = HWY_MAX_BYTES / sizeof(float);
 
 // What setup found for each triangle of a group, one lane each. Another

@@ -64,22 +64,12 @@ std::size_t InterpolateTile(const InterpolateInput& in, float* const out[], std:
         const auto first = hn::Mul(hn::IfThenElseZero(covered, id), hn::Set(di, static_cast<std::int32_t>(in.stride)));
         const auto at = [&](int o) { return hn::GatherIndex(df, in.triangles, hn::Add(first, hn::Set(di, o))); };
         HWY_ALIGN float planes[5 + 3 * interpolated][16];
-#if HWY_TARGET != HWY_SCALAR
-        const hn::Repartition<std::int64_t, decltype(df)> dl;
-        const hn::Half<decltype(di)> dh;
-        const auto bytes_of = [&](auto half) { return hn::ShiftLeft<2>(hn::PromoteTo(dl, half)); };
-        const auto lo = bytes_of(hn::LowerHalf(dh, first)), hi = bytes_of(hn::UpperHalf(dh, first));
-        const auto* words = reinterpret_cast<const std::int64_t*>(in.triangles);
+        const auto pairs = PairIndexOf(df, first);
         for (int o = 0; o + 1 < 5 + 3 * interpolated; o += 2) {
-          const auto offset = hn::Set(dl, 4 * o);
-          const VF a = hn::BitCast(df, hn::GatherOffset(dl, words, hn::Add(lo, offset)));
-          const VF b = hn::BitCast(df, hn::GatherOffset(dl, words, hn::Add(hi, offset)));
-          hn::Store(hn::ConcatEven(df, b, a), df, planes[o]);
-          hn::Store(hn::ConcatOdd(df, b, a), df, planes[o + 1]);
+          VF even, odd;
+          GatherPair(df, in.triangles, pairs, o, even, odd);
+          hn::Store(even, df, planes[o]), hn::Store(odd, df, planes[o + 1]);
         }
-#else
-        for (int o = 0; o + 1 < 5 + 3 * interpolated; ++o) hn::Store(at(o), df, planes[o]);
-#endif
         hn::Store(at(4 + 3 * interpolated), df, planes[4 + 3 * interpolated]);
         const auto plane_of = [&](int o) { return hn::Load(df, planes[o]); };
         const VF dI = hn::Sub(fi, plane_of(0)), dJ = hn::Sub(fj, plane_of(1));
