@@ -34,6 +34,9 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
   std::fill_n(samples.target.block_max, tile_size * tile_size / 16, cleared_depth);
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
+  // Each bin's first records, fetched before the first bin is drawn.
+  for (const Chunk& chunk : w_.chunks)
+    if (const auto& bin = chunk.bins[static_cast<std::size_t>(tile)]; !bin.empty()) __builtin_prefetch(bin.data());
   for (const Chunk& chunk : w_.chunks) {
     const auto& bin = chunk.bins[static_cast<std::size_t>(tile)];
     if (!batched_raster_) {

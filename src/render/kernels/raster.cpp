@@ -637,6 +637,10 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
   // The first triangle too large for the kernel (a bin of large triangles
   // comes here once for each): told before any group is set up.
   if (begin < end && TooLarge(in, in.triangles[begin])) return begin;
+  // The bin's records, streamed from memory: the first four groups' now, then
+  // each group's four groups ahead.
+  constexpr std::size_t per_line = 64 / sizeof(BinnedTriangle);
+  for (std::size_t k = begin; k < std::min(end, begin + 4 * lanes); k += per_line) hwy::Prefetch(in.triangles + k);
   for (std::size_t first = begin; first < end; first += lanes) {
     const std::size_t m = std::min(lanes, end - first);
     const BinnedTriangle* tris = in.triangles + first;
@@ -645,7 +649,10 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
       std::fill(tail + m, tail + lanes, tris[m - 1]);
       tris = tail;
     }
-    // The vertices are scattered: fetch the next group's while this one draws.
+    // The records four groups on, and the vertices of the next group
+    // (scattered), fetched while this one draws.
+    for (std::size_t k = first + 4 * lanes; k < std::min(end, first + 5 * lanes); k += per_line)
+      hwy::Prefetch(in.triangles + k);
     if (first + lanes < end) PrefetchVertices(in, in.triangles + first + lanes, std::min(lanes, end - first - lanes));
     // Multisampling draws every triangle by sample stamps, small boxes too:
     // StampSamples draws all 4 samples at once, where SmallBoxes and
