@@ -13,24 +13,31 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
-// One vector of points.
-HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMaterial& m, IlluminationModel model,
-                            const LightModel& lm, const float* px, const float* py, const float* pz, const float* nx,
-                            const float* ny, const float* nz, const float* const colors[3], bool color_ambient,
-                            bool color_diffuse, bool negate, bool normalize, bool clamp, float* r, float* g, float* b,
-                            float* sr, float* sg, float* sb) {
+// The products of the material's colors and a light's (or the global
+// ambient), made once for all the points (in float, as for each point).
+struct LightProducts {
+  float ambient[3], diffuse[3], specular[3];
+};
+
+// One vector of points; `products` holds each light's, then the global ambient's.
+HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const LightProducts* products, const KernelMaterial& m,
+                            IlluminationModel model, const LightModel& lm, const float* px, const float* py,
+                            const float* pz, const float* nx, const float* ny, const float* nz,
+                            const float* const colors[3], bool color_ambient, bool color_diffuse, bool negate,
+                            bool normalize, bool clamp, float* r, float* g, float* b, float* sr, float* sg, float* sb) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
-  // The material's ambient or diffuse color c times a light's color x: the
-  // product per point where the points carry their colors.
+  // The material's ambient or diffuse color c times a light's color x (made
+  // beforehand: product); per point where the points carry their colors.
   V C[3] = {zero, zero, zero};
   if (color_ambient || color_diffuse)
     for (int k = 0; k < 3; ++k) C[k] = hn::LoadU(d, colors[k]);
-  const auto ambient = [&](int k, float x) {
-    return color_ambient ? hn::Mul(C[k], hn::Set(d, x)) : hn::Set(d, m.ambient[k] * x);
+  const auto ambient = [&](int k, float x, float product) {
+    return color_ambient ? hn::Mul(C[k], hn::Set(d, x)) : hn::Set(d, product);
   };
-  const auto diffuse_of = [&](int k, float x) {
-    return color_diffuse ? hn::Mul(C[k], hn::Set(d, x)) : hn::Set(d, m.diffuse[k] * x);
+  const auto diffuse_of = [&](int k, float x, float product) {
+    return color_diffuse ? hn::Mul(C[k], hn::Set(d, x)) : hn::Set(d, product);
   };
+  const LightProducts& global = products[lights.size()];
   const V Px = hn::LoadU(d, px), Py = hn::LoadU(d, py), Pz = hn::LoadU(d, pz);
   V Nx = hn::LoadU(d, nx), Ny = hn::LoadU(d, ny), Nz = hn::LoadU(d, nz);
   if (normalize) {
@@ -45,9 +52,9 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
   V R = hn::Set(d, m.emission[0]), G = hn::Set(d, m.emission[1]), B = hn::Set(d, m.emission[2]);
   V SR = zero, SG = zero, SB = zero;
   if (model != IlluminationModel::emissive) {
-    R = hn::Add(R, ambient(0, lm.ambient.r));
-    G = hn::Add(G, ambient(1, lm.ambient.g));
-    B = hn::Add(B, ambient(2, lm.ambient.b));
+    R = hn::Add(R, ambient(0, lm.ambient.r, global.ambient[0]));
+    G = hn::Add(G, ambient(1, lm.ambient.g, global.ambient[1]));
+    B = hn::Add(B, ambient(2, lm.ambient.b, global.ambient[2]));
     // V: (0,0,1), or from the point towards the eye.
     V Vx = zero, Vy = zero, Vz = one;
     if (lm.local_viewer) {
@@ -57,7 +64,9 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
       Vx = hn::Mul(Px, inv), Vy = hn::Mul(Py, inv), Vz = hn::IfThenElse(ok, hn::Mul(Pz, inv), one);
     }
     const bool specular = model == IlluminationModel::blinn_phong || model == IlluminationModel::phong;
-    for (const KernelLight& l : lights) {
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      const KernelLight& l = lights[i];
+      const LightProducts& lp = products[i];
       V Lx, Ly, Lz, scale = one;
       if (l.directional) {
         Lx = hn::Set(d, l.x), Ly = hn::Set(d, l.y), Lz = hn::Set(d, l.z);
@@ -82,16 +91,16 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
           scale = hn::IfThenElseZero(inside, hn::Mul(scale, f));
         }
       }
-      R = hn::MulAdd(scale, ambient(0, l.ambient[0]), R);
-      G = hn::MulAdd(scale, ambient(1, l.ambient[1]), G);
-      B = hn::MulAdd(scale, ambient(2, l.ambient[2]), B);
+      R = hn::MulAdd(scale, ambient(0, l.ambient[0], lp.ambient[0]), R);
+      G = hn::MulAdd(scale, ambient(1, l.ambient[1], lp.ambient[1]), G);
+      B = hn::MulAdd(scale, ambient(2, l.ambient[2], lp.ambient[2]), B);
       if (model == IlluminationModel::ambient) continue;
       const V ndl = hn::MulAdd(Nx, Lx, hn::MulAdd(Ny, Ly, hn::Mul(Nz, Lz)));
       const auto lit = hn::Gt(ndl, zero);  // B
       const V diffuse = hn::Mul(scale, hn::IfThenElseZero(lit, ndl));
-      R = hn::MulAdd(diffuse, diffuse_of(0, l.diffuse[0]), R);
-      G = hn::MulAdd(diffuse, diffuse_of(1, l.diffuse[1]), G);
-      B = hn::MulAdd(diffuse, diffuse_of(2, l.diffuse[2]), B);
+      R = hn::MulAdd(diffuse, diffuse_of(0, l.diffuse[0], lp.diffuse[0]), R);
+      G = hn::MulAdd(diffuse, diffuse_of(1, l.diffuse[1], lp.diffuse[1]), G);
+      B = hn::MulAdd(diffuse, diffuse_of(2, l.diffuse[2], lp.diffuse[2]), B);
       if (!specular) continue;
       V cosine;
       if (model == IlluminationModel::phong) {
@@ -114,9 +123,9 @@ HWY_INLINE void ShadeVector(D d, const KernelLights& lights, const KernelMateria
       }
       const V f = m.shininess == 0.0f ? one : Power(d, hn::Max(cosine, zero), m.shininess);
       const V s = hn::Mul(scale, hn::IfThenElseZero(lit, f));
-      SR = hn::MulAdd(s, hn::Set(d, m.specular[0] * l.specular[0]), SR);
-      SG = hn::MulAdd(s, hn::Set(d, m.specular[1] * l.specular[1]), SG);
-      SB = hn::MulAdd(s, hn::Set(d, m.specular[2] * l.specular[2]), SB);
+      SR = hn::MulAdd(s, hn::Set(d, lp.specular[0]), SR);
+      SG = hn::MulAdd(s, hn::Set(d, lp.specular[1]), SG);
+      SB = hn::MulAdd(s, hn::Set(d, lp.specular[2]), SB);
     }
   }
   // Unclamped (clamp false) for renders before clamping; sums are then left to the caller.
@@ -162,12 +171,23 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   const std::size_t lanes = hn::Lanes(d), n = in.n;
   float *r = out, *g = r + n, *b = g + n, *sr = b + n, *sg = sr + n, *sb = sg + n;
   const bool ca = in.colors[0] && in.color_ambient, cd = in.colors[0] && in.color_diffuse;
+  LightProducts few[9];
+  std::vector<LightProducts> many;
+  LightProducts* products = few;
+  if (lights.size() + 1 > std::size(few)) many.resize(lights.size() + 1), products = many.data();
+  for (std::size_t l = 0; l < lights.size(); ++l)
+    for (int k = 0; k < 3; ++k)
+      products[l].ambient[k] = m.ambient[k] * lights[l].ambient[k],
+      products[l].diffuse[k] = m.diffuse[k] * lights[l].diffuse[k],
+      products[l].specular[k] = m.specular[k] * lights[l].specular[k];
+  const float global[3] = {lm.ambient.r, lm.ambient.g, lm.ambient.b};
+  for (int k = 0; k < 3; ++k) products[lights.size()].ambient[k] = m.ambient[k] * global[k];
   std::size_t i = 0;
   for (; i + lanes <= n; i += lanes) {
     const float* const colors[3] = {ca || cd ? in.colors[0] + i : nullptr, ca || cd ? in.colors[1] + i : nullptr,
                                     ca || cd ? in.colors[2] + i : nullptr};
-    ShadeVector(d, lights, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i, colors, ca,
-                cd, in.negate, in.normalize, in.clamp, r + i, g + i, b + i, sr + i, sg + i, sb + i);
+    ShadeVector(d, lights, products, m, model, lm, in.px + i, in.py + i, in.pz + i, in.nx + i, in.ny + i, in.nz + i,
+                colors, ca, cd, in.negate, in.normalize, in.clamp, r + i, g + i, b + i, sr + i, sg + i, sb + i);
   }
   if (i == n) {
     Pack(in, out);
@@ -181,8 +201,8 @@ void ShadePoints(const KernelLights& lights, const KernelMaterial& m, Illuminati
   if (ca || cd)
     for (int k = 0; k < 3; ++k) std::copy(in.colors[k] + i, in.colors[k] + n, buf[12 + k]);
   const float* const colors[3] = {buf[12], buf[13], buf[14]};
-  ShadeVector(d, lights, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], colors, ca, cd, in.negate,
-              in.normalize, in.clamp, buf[6], buf[7], buf[8], buf[9], buf[10], buf[11]);
+  ShadeVector(d, lights, products, m, model, lm, buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], colors, ca, cd,
+              in.negate, in.normalize, in.clamp, buf[6], buf[7], buf[8], buf[9], buf[10], buf[11]);
   float* dst[6] = {r, g, b, sr, sg, sb};
   for (int k = 0; k < 6; ++k) std::copy(buf[6 + k], buf[6 + k] + (n - i), dst[k] + i);
   Pack(in, out);
