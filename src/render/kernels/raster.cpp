@@ -334,9 +334,11 @@ HWY_INLINE bool StampTriangle(const RasterInput& in, const RasterTarget& out, co
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
            half = hn::Set(df, 0.5f);
   const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
-  {
+  if ((g.x1[l] >> 2) - (g.x0[l] >> 2) > 1 || (g.y1[l] >> 2) - (g.y0[l] >> 2) > 1) {
     // Hidden already where every block of the box is nearer than the
-    // triangle can be: then none of the work below.
+    // triangle can be: then none of the work below. (A box in at most 2 x 2
+    // blocks was looked at with its group, LanesToVisit; each stamp below
+    // looks at its block again.)
     bool open = false;
     for (int by = g.y0[l] >> 2; by <= g.y1[l] >> 2 && !open; ++by)
       for (int bx = g.x0[l] >> 2; bx <= g.x1[l] >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
