@@ -459,9 +459,11 @@ HWY_INLINE bool StampSamples(const RasterInput sample_in[], const RasterTarget& 
   const int sw = stamp.pixels;
   const int x0 = g.all_x0[l], x1 = g.all_x1[l], y0 = g.all_y0[l], y1 = g.all_y1[l];
   const auto zmin = static_cast<std::uint32_t>(g.zmin[l]);
-  {
+  if ((x1 >> 2) - (x0 >> 2) > 1 || (y1 >> 2) - (y0 >> 2) > 1) {
     // Hidden already where every block of the boxes is nearer than the
-    // triangle can be: then none of the work below.
+    // triangle can be: then none of the work below. (Boxes in at most 2 x 2
+    // blocks were looked at with their group, LanesToVisit; each stamp below
+    // looks at its block again.)
     bool open = false;
     for (int by = y0 >> 2; by <= y1 >> 2 && !open; ++by)
       for (int bx = x0 >> 2; bx <= x1 >> 2 && !open; ++bx) open = out.block_max[by * 16 + bx] > zmin;
