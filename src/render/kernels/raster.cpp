@@ -300,10 +300,21 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
         hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
     for (auto& vk : v)
       vk = hn::Mul(hn::IfThenElse(hn::Lt(vk, vertex_count), vk, hn::Add(vk, delta)), hn::Set(di, count));
-    for (int a = 0; a < count; ++a) {
-      V f[3];
-      for (int k = 0; k < 3; ++k) f[k] = hn::Mul(hn::GatherIndex(df, in.varyings, hn::Add(v[k], hn::Set(di, a))), w[k]);
+    // Two varyings at a time (the last alone where they are odd).
+    const PairIndex<D> pairs[3] = {PairIndexOf(D(), v[0]), PairIndexOf(D(), v[1]), PairIndexOf(D(), v[2])};
+    for (int a = 0; a < count; a += 2) {
+      const bool two = a + 1 < count;
+      V f[3], next[3];
+      for (int k = 0; k < 3; ++k) {
+        if (two)
+          GatherPair(df, in.varyings, pairs[k], a, f[k], next[k]);
+        else
+          f[k] = hn::GatherIndex(df, in.varyings, hn::Add(v[k], hn::Set(di, a)));
+        f[k] = hn::Mul(f[k], w[k]);
+        if (two) next[k] = hn::Mul(next[k], w[k]);
+      }
       StorePlane(df, p, f[0], f[1], f[2], planes[5 + 3 * a], max_lanes);
+      if (two) StorePlane(df, p, next[0], next[1], next[2], planes[5 + 3 * (a + 1)], max_lanes);
     }
   }
   for (; drew; drew &= drew - 1) {
