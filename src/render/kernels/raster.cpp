@@ -47,6 +47,32 @@ HWY_INLINE bool TooLarge(const RasterInput& in, const BinnedTriangle& t) {
   return span(x) > limit || span(y) > limit;
 }
 
+// The planes (StorePlane) of `count` varyings a vertex, gathered from base +
+// first[k] (each lane's float index of vertex k's first) and multiplied by
+// the vertex's 1/w: varying c's three rows from out + 3 c max_lanes. Two at a
+// time (GatherPair), the last alone where they are odd.
+template <class VI>
+HWY_INLINE void StoreVaryingPlanes(const PlaneCoefficients& p, const float* base, const VI first[3], const V w[3],
+                                   int count, float* out) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  const PairIndex<D> pairs[3] = {PairIndexOf(df, first[0]), PairIndexOf(df, first[1]), PairIndexOf(df, first[2])};
+  for (int a = 0; a < count; a += 2) {
+    const bool two = a + 1 < count;
+    V f[3], next[3];
+    for (int k = 0; k < 3; ++k) {
+      if (two)
+        GatherPair(df, base, pairs[k], a, f[k], next[k]);
+      else
+        f[k] = hn::GatherIndex(df, base, hn::Add(first[k], hn::Set(di, a)));
+      f[k] = hn::Mul(f[k], w[k]);
+      if (two) next[k] = hn::Mul(next[k], w[k]);
+    }
+    StorePlane(df, p, f[0], f[1], f[2], out + 3 * a * max_lanes, max_lanes);
+    if (two) StorePlane(df, p, next[0], next[1], next[2], out + 3 * (a + 1) * max_lanes, max_lanes);
+  }
+}
+
 // Sets up one group of lanes triangles (past m, copies of the last).
 HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g, bool small_boxes) {
   const D df;
@@ -145,12 +171,7 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     const VI offset = hn::IfThenZeroElse(hn::Eq(front, hn::Set(di, 1)), hn::Set(di, colors->back));
     VI first[3];
     for (int k = 0; k < 3; ++k) first[k] = hn::Add(hn::Mul(v[k], hn::Set(di, colors->stride)), offset);
-    for (int c = 0; c < planes; ++c) {
-      V f[3];
-      for (int k = 0; k < 3; ++k)
-        f[k] = hn::Mul(hn::GatherIndex(df, colors->varyings, hn::Add(first[k], hn::Set(di, c))), W[k]);
-      StorePlane(df, p, f[0], f[1], f[2], g.plane[1 + c][0], max_lanes);
-    }
+    StoreVaryingPlanes(p, colors->varyings, first, W, planes, g.plane[1][0]);
   }
 
   if (small_boxes) SmallBoxes(in, g);
@@ -300,22 +321,7 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
         hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
     for (auto& vk : v)
       vk = hn::Mul(hn::IfThenElse(hn::Lt(vk, vertex_count), vk, hn::Add(vk, delta)), hn::Set(di, count));
-    // Two varyings at a time (the last alone where they are odd).
-    const PairIndex<D> pairs[3] = {PairIndexOf(D(), v[0]), PairIndexOf(D(), v[1]), PairIndexOf(D(), v[2])};
-    for (int a = 0; a < count; a += 2) {
-      const bool two = a + 1 < count;
-      V f[3], next[3];
-      for (int k = 0; k < 3; ++k) {
-        if (two)
-          GatherPair(df, in.varyings, pairs[k], a, f[k], next[k]);
-        else
-          f[k] = hn::GatherIndex(df, in.varyings, hn::Add(v[k], hn::Set(di, a)));
-        f[k] = hn::Mul(f[k], w[k]);
-        if (two) next[k] = hn::Mul(next[k], w[k]);
-      }
-      StorePlane(df, p, f[0], f[1], f[2], planes[5 + 3 * a], max_lanes);
-      if (two) StorePlane(df, p, next[0], next[1], next[2], planes[5 + 3 * (a + 1)], max_lanes);
-    }
+    StoreVaryingPlanes(p, in.varyings, v, w, count, planes[5]);
   }
   for (; drew; drew &= drew - 1) {
     const auto l = static_cast<std::size_t>(std::countr_zero(drew));
