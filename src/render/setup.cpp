@@ -151,7 +151,8 @@ bool Pipeline::setup_run(Chunk& chunk, std::uint32_t object, std::uint32_t slot,
         auto& bin = chunk.bins[static_cast<std::size_t>(tile[k])];
         bin.push_back(triangles[k]);
         // The bin's lines a few records on, for writing (they are seldom in the caches).
-        __builtin_prefetch(bin.data() + bin.size() + 8, 1);
+        __builtin_prefetch(
+            reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(bin.data() + bin.size()) + 128), 1);
       } else if (tile[k] == several_tiles) {
         bin(chunk, triangles[k], i_lo[k], i_hi[k], j_lo[k], j_hi[k]);
       } else {
