@@ -101,6 +101,20 @@ TEST(Kernels, ShadePointsMatchesTheScalarDefinition) {
               ASSERT_NEAR(out[(3 + ch) * n + i], c.secondary[ch], 3e-5f);
             }
           }
+          // The image's bytes too: each point's primary + secondary as
+          // to_byte rounds it, from the same planes.
+          std::vector<std::uint32_t> packed(n, 0xDEADBEEFu);
+          KernelInput bytes_in = in;
+          bytes_in.packed = packed.data();
+          std::vector<float> again(6 * n);
+          shade_points(kernel_lights, make_kernel_material(mat), model, lm, bytes_in, again.data());
+          ASSERT_EQ(again, out);
+          for (std::size_t i = 0; i < n; ++i) {
+            std::uint32_t expected = 0;
+            for (int ch = 0; ch < 3; ++ch)
+              expected |= std::uint32_t{to_byte(out[ch * n + i] + out[(3 + ch) * n + i])} << (8 * ch);
+            ASSERT_EQ(packed[i], expected) << "model " << int(model) << " options " << options << " point " << i;
+          }
         }
       }
   });
