@@ -563,7 +563,9 @@ TEST(Kernels, SetupDecidesAsTheFillRuleDoes) {
   };
   std::uniform_int_distribution<std::int32_t> anywhere(-10 * 256, 50 * 256), near(-600, 600), pick(0, 99);
   for (int t = 0; t < 20000; ++t) {
-    const int kind = pick(rng);
+    // The first 8000 all near one another: whole vectors of them take the
+    // 32-bit path, the others the double one.
+    const int kind = t < 8000 ? pick(rng) % 70 : pick(rng);
     const std::int32_t cx = anywhere(rng), cy = anywhere(rng);
     const int spread = kind < 70 ? 1 : 20;
     std::uint32_t v[3];

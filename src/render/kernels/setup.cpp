@@ -13,6 +13,124 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
+#if HWY_TARGET != HWY_SCALAR
+// Setup of a whole vector of 32-bit lanes of triangles from t, in 32-bit
+// integers, where every one is small: coordinates below 2^24 and a box at
+// most 2^13 (32 pixels) a side, so that every product and sum below is
+// below 2^31 and each triangle gets what the double path below gives it.
+// Returns 1 when done, 0 (nothing written) where some triangle is not
+// small, -1 at an index past the vertices (out.past set).
+HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput& out, std::size_t& kept) {
+  const hn::ScalableTag<std::int32_t> di;
+  using VI = hn::Vec<decltype(di)>;
+  const hn::RebindToUnsigned<decltype(di)> du;
+  const hn::Repartition<std::int64_t, decltype(di)> dl;
+  const hn::Half<decltype(di)> dh;
+  const VI zero = hn::Zero(di), one = hn::Set(di, 1), two = hn::Set(di, 2);
+  VI v[3];
+  hn::LoadInterleaved3(di, reinterpret_cast<const std::int32_t*>(in.indices) + 3 * t, v[0], v[1], v[2]);
+  // Indices are read as signed: those of 2^31 and more are negative.
+  const VI last_vertex = hn::Set(di, static_cast<std::int32_t>(in.vertices) - 1);
+  const auto outside = [&](VI i) { return hn::Or(hn::Lt(i, zero), hn::Gt(i, last_vertex)); };
+  const auto past = hn::Or(outside(v[0]), hn::Or(outside(v[1]), outside(v[2])));
+  if (!hn::AllFalse(di, past)) {
+    *out.past = t + static_cast<std::size_t>(hn::FindFirstTrue(di, past));
+    return -1;
+  }
+  const auto* screen_xy = reinterpret_cast<const std::int64_t*>(in.screen);
+  const VI base = hn::Set(di, static_cast<std::int32_t>(in.base));
+  // Below 2^24 in magnitude: x + 2^24 - 1 in [0, 2^25 - 2] (the outside marker is not).
+  const auto in_range = [&](VI c) {
+    return hn::Lt(hn::BitCast(du, hn::Add(c, hn::Set(di, (1 << 24) - 1))), hn::Set(du, (1u << 25) - 1));
+  };
+  VI x[3], y[3];
+  auto small = hn::Eq(zero, zero);
+  for (int k = 0; k < 3; ++k) {
+    v[k] = hn::Add(v[k], base);
+    // x and y in one 64-bit lane: y << 32 | x.
+    const auto pair = [&](auto half) {
+      return hn::BitCast(di, hn::GatherIndex(dl, screen_xy, hn::ShiftLeft<1>(hn::PromoteTo(dl, half))));
+    };
+    const VI lo = pair(hn::LowerHalf(dh, v[k])), hi = pair(hn::UpperHalf(dh, v[k]));
+    x[k] = hn::ConcatEven(di, hi, lo), y[k] = hn::ConcatOdd(di, hi, lo);
+    small = hn::And(small, hn::RebindMask(di, hn::And(in_range(x[k]), in_range(y[k]))));
+  }
+  const VI min_x = hn::Min(x[0], hn::Min(x[1], x[2])), max_x = hn::Max(x[0], hn::Max(x[1], x[2]));
+  const VI min_y = hn::Min(y[0], hn::Min(y[1], y[2])), max_y = hn::Max(y[0], hn::Max(y[1], y[2]));
+  const VI span = hn::Set(di, 1 << 13);
+  small = hn::And(small,
+                  hn::And(hn::Not(hn::Gt(hn::Sub(max_x, min_x), span)), hn::Not(hn::Gt(hn::Sub(max_y, min_y), span))));
+  if (!hn::AllTrue(di, small)) return 0;
+  const VI area =
+      hn::Sub(hn::Mul(hn::Sub(x[1], x[0]), hn::Sub(y[2], y[0])), hn::Mul(hn::Sub(x[2], x[0]), hn::Sub(y[1], y[0])));
+  // ceil(a / 256) = (a + 255) >> 8 and floor(a / 256) = a >> 8, arithmetic shifts.
+  const VI margin = hn::Set(di, in.margin), round_up = hn::Set(di, formats::subpixel_units - 1);
+  const VI i_lo = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(min_x, margin), round_up)), zero);
+  const VI i_hi = hn::Min(hn::ShiftRight<8>(hn::Add(max_x, margin)), hn::Set(di, in.width - 1));
+  const VI j_lo = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(min_y, margin), round_up)), zero);
+  const VI j_hi = hn::Min(hn::ShiftRight<8>(hn::Add(max_y, margin)), hn::Set(di, in.height - 1));
+  auto drawn = hn::And(hn::Ne(area, zero), hn::And(hn::Not(hn::Gt(i_lo, i_hi)), hn::Not(hn::Gt(j_lo, j_hi))));
+  // A box of at most 2 x 2 samples: drawn only where a sample is inside, as
+  // the double path decides it.
+  const auto tiny = hn::And(hn::Not(hn::Gt(hn::Sub(i_hi, i_lo), one)), hn::Not(hn::Gt(hn::Sub(j_hi, j_lo), one)));
+  if (in.margin == 0 && !hn::AllFalse(di, hn::And(drawn, tiny))) {
+    const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
+    const VI X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
+    const VI Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
+    const VI px = hn::ShiftLeft<8>(i_lo), py = hn::ShiftLeft<8>(j_lo);
+    VI e[3], right[3], up[3];
+    for (int k = 0; k < 3; ++k) {
+      const int a = k, b = (k + 1) % 3;
+      const VI dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+      const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
+      e[k] = hn::Sub(hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a]))),
+                     hn::IfThenZeroElse(owns_edge, one));
+      right[k] = hn::ShiftLeft<8>(hn::Neg(dy)), up[k] = hn::ShiftLeft<8>(dx);
+    }
+    const auto second_i = hn::Lt(i_lo, i_hi), second_j = hn::Lt(j_lo, j_hi);
+    const VI none = hn::Set(di, -1);
+    auto covered = hn::Gt(hn::Min(e[0], hn::Min(e[1], e[2])), none);
+    for (int s = 1; s < 4; ++s) {
+      VI at[3];
+      for (int k = 0; k < 3; ++k) {
+        at[k] = (s & 1) ? hn::Add(e[k], right[k]) : e[k];
+        if (s & 2) at[k] = hn::Add(at[k], up[k]);
+      }
+      auto inside = hn::Gt(hn::Min(at[0], hn::Min(at[1], at[2])), none);
+      if (s & 1) inside = hn::And(inside, second_i);
+      if (s & 2) inside = hn::And(inside, second_j);
+      covered = hn::Or(covered, inside);
+    }
+    drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
+  }
+  // 0 culled, 1 front, 2 back.
+  const VI code = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, two));
+  const auto keep = hn::Ne(code, zero);
+  if (hn::AllFalse(di, keep)) return 1;
+  const auto back = hn::Eq(code, two);
+  const VI offset = hn::Add(hn::Iota(di, 0), hn::Set(di, static_cast<std::int32_t>(t)));
+  const VI info = hn::Or(hn::Add(hn::Set(di, static_cast<std::int32_t>(in.first_info)),
+                                 hn::Mul(offset, hn::Set(di, static_cast<std::int32_t>(in.info_step)))),
+                         hn::IfThenElseZero(hn::Eq(code, one), one));
+  const VI v1 = hn::IfThenElse(back, v[2], v[1]), v2 = hn::IfThenElse(back, v[1], v[2]);
+  const VI tx = hn::ShiftRight<raster_tile_shift>(i_lo), ty = hn::ShiftRight<raster_tile_shift>(j_lo);
+  const auto one_tile =
+      hn::And(hn::Eq(tx, hn::ShiftRight<raster_tile_shift>(i_hi)), hn::Eq(ty, hn::ShiftRight<raster_tile_shift>(j_hi)));
+  const VI tile =
+      hn::IfThenElse(one_tile, hn::Add(hn::Mul(ty, hn::Set(di, in.tiles_x)), tx), hn::Set(di, several_tiles));
+  auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
+  hn::StoreInterleaved4(hn::Compress(v[0], keep), hn::Compress(v1, keep), hn::Compress(v2, keep),
+                        hn::Compress(info, keep), di, records + 4 * kept);
+  hn::StoreU(hn::Compress(tile, keep), di, out.tile + kept);
+  hn::StoreU(hn::Compress(i_lo, keep), di, out.i_lo + kept);
+  hn::StoreU(hn::Compress(i_hi, keep), di, out.i_hi + kept);
+  hn::StoreU(hn::Compress(j_lo, keep), di, out.j_lo + kept);
+  hn::StoreU(hn::Compress(j_hi, keep), di, out.j_hi + kept);
+  kept += hn::CountTrue(di, keep);
+  return 1;
+}
+#endif
+
 // Triangle setup, a vector of triangles at once, in double: snapped
 // coordinates below 2^24 make every product and difference below exact.
 std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
@@ -35,11 +153,31 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
   auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
   std::size_t kept = 0, t = 0;
+#if HWY_TARGET != HWY_SCALAR
+  // Where a whole vector of 32-bit lanes is small, in 32-bit integers (twice
+  // the lanes); then this path for the vectors of doubles it holds.
+  const std::size_t wide = hn::Lanes(hn::ScalableTag<std::int32_t>());
+  std::size_t doubles = 0;  // triangles left to this path before the next try
+#endif
   for (; t + lanes <= n; t += lanes) {
     // Vertices are scattered: fetch those of a few vectors ahead.
     constexpr std::size_t ahead = 16;
     for (std::size_t k = 3 * (t + ahead); k < 3 * std::min(n, t + ahead + lanes); ++k)
       hwy::Prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
+#if HWY_TARGET != HWY_SCALAR
+    if (doubles == 0 && t + wide <= n) {
+      for (std::size_t k = 3 * (t + ahead + lanes); k < 3 * std::min(n, t + ahead + wide); ++k)
+        hwy::Prefetch(in.screen + 4 * (std::size_t{in.base} + in.indices[k]));
+      const int small = SetupSmall(in, t, out, kept);
+      if (small < 0) return kept;
+      if (small > 0) {
+        t += wide - lanes;  // and lanes more by the loop
+        continue;
+      }
+      doubles = wide;
+    }
+    if (doubles) doubles -= lanes;
+#endif
     VI v[3];
     hn::LoadInterleaved3(di, indices + 3 * t, v[0], v[1], v[2]);
     const auto past = hn::Or(hn::Or(hn::Lt(v[0], zero_i), hn::Gt(v[0], last_vertex)),
