@@ -13,6 +13,42 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
+// Whether a sample of a box of at most 2 x 2 samples (i_lo..i_hi by
+// j_lo..j_hi) is inside the counter-clockwise triangle X, Y by the
+// rasterizer's edge functions and fill rule: each edge function at the box's
+// first sample, less 1 where the edge is not the triangle's own (inside
+// where all three are >= 0), then one sample right (-dy 256) or up (dx 256).
+// Integers throughout: exact in double below 2^53 and in 32 bits where the
+// caller keeps them below 2^31.
+template <class DT, class VT = hn::Vec<DT>>
+HWY_INLINE auto TinyCovered(DT d, const VT X[3], const VT Y[3], VT i_lo, VT i_hi, VT j_lo, VT j_hi) {
+  const VT zero = hn::Zero(d), one = hn::Set(d, 1), step = hn::Set(d, formats::subpixel_units);
+  const VT px = hn::Mul(i_lo, step), py = hn::Mul(j_lo, step);
+  VT e[3], right[3], up[3];
+  for (int k = 0; k < 3; ++k) {
+    const int a = k, b = (k + 1) % 3;
+    const VT dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
+    const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
+    e[k] = hn::Sub(hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a]))),
+                   hn::IfThenZeroElse(owns_edge, one));
+    right[k] = hn::Mul(hn::Neg(dy), step), up[k] = hn::Mul(dx, step);
+  }
+  const auto second_i = hn::Lt(i_lo, i_hi), second_j = hn::Lt(j_lo, j_hi);
+  auto covered = hn::Not(hn::Lt(hn::Min(e[0], hn::Min(e[1], e[2])), zero));
+  for (int s = 1; s < 4; ++s) {
+    VT at[3];
+    for (int k = 0; k < 3; ++k) {
+      at[k] = (s & 1) ? hn::Add(e[k], right[k]) : e[k];
+      if (s & 2) at[k] = hn::Add(at[k], up[k]);
+    }
+    auto inside = hn::Not(hn::Lt(hn::Min(at[0], hn::Min(at[1], at[2])), zero));
+    if (s & 1) inside = hn::And(inside, second_i);
+    if (s & 2) inside = hn::And(inside, second_j);
+    covered = hn::Or(covered, inside);
+  }
+  return covered;
+}
+
 #if HWY_TARGET != HWY_SCALAR
 // Setup of a whole vector of 32-bit lanes of triangles from t, in 32-bit
 // integers, where every one is small: coordinates below 2^24 and a box at
@@ -77,30 +113,7 @@ HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput
     const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
     const VI X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
     const VI Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
-    const VI px = hn::ShiftLeft<8>(i_lo), py = hn::ShiftLeft<8>(j_lo);
-    VI e[3], right[3], up[3];
-    for (int k = 0; k < 3; ++k) {
-      const int a = k, b = (k + 1) % 3;
-      const VI dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
-      const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
-      e[k] = hn::Sub(hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a]))),
-                     hn::IfThenZeroElse(owns_edge, one));
-      right[k] = hn::ShiftLeft<8>(hn::Neg(dy)), up[k] = hn::ShiftLeft<8>(dx);
-    }
-    const auto second_i = hn::Lt(i_lo, i_hi), second_j = hn::Lt(j_lo, j_hi);
-    const VI none = hn::Set(di, -1);
-    auto covered = hn::Gt(hn::Min(e[0], hn::Min(e[1], e[2])), none);
-    for (int s = 1; s < 4; ++s) {
-      VI at[3];
-      for (int k = 0; k < 3; ++k) {
-        at[k] = (s & 1) ? hn::Add(e[k], right[k]) : e[k];
-        if (s & 2) at[k] = hn::Add(at[k], up[k]);
-      }
-      auto inside = hn::Gt(hn::Min(at[0], hn::Min(at[1], at[2])), none);
-      if (s & 1) inside = hn::And(inside, second_i);
-      if (s & 2) inside = hn::And(inside, second_j);
-      covered = hn::Or(covered, inside);
-    }
+    const auto covered = TinyCovered(di, X, Y, i_lo, i_hi, j_lo, j_hi);
     drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
   }
   // 0 culled, 1 front, 2 back.
@@ -139,8 +152,7 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   using VD = hn::Vec<decltype(dd)>;
   using VI = hn::Vec<decltype(di)>;
   const std::size_t lanes = hn::Lanes(dd);
-  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0),
-           subpixel = hn::Set(dd, static_cast<double>(formats::subpixel_units));
+  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0);
   const VD inv_subpixel = hn::Set(dd, 1.0 / formats::subpixel_units), limit = hn::Set(dd, 16777216.0);
   const VD last_i = hn::Set(dd, in.width - 1.0), last_j = hn::Set(dd, in.height - 1.0);
   const VD margin = hn::Set(dd, static_cast<double>(in.margin));
@@ -216,33 +228,7 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
       const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
       const VD X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
       const VD Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
-      // Each edge function at the box's first sample, less 1 where the
-      // edge is not the triangle's own (the fill rule): inside where all
-      // three are >= 0. The others one sample right (-dy 256) or up (dx 256).
-      // Integers below 2^53 throughout: exact.
-      const VD px = hn::Mul(i_lo, subpixel), py = hn::Mul(j_lo, subpixel);
-      VD e[3], right[3], up[3];
-      for (int k = 0; k < 3; ++k) {
-        const int a = k, b = (k + 1) % 3;
-        const VD dx = hn::Sub(X[b], X[a]), dy = hn::Sub(Y[b], Y[a]);
-        const auto owns_edge = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Gt(dx, zero)));
-        e[k] = hn::Sub(hn::Sub(hn::Mul(dx, hn::Sub(py, Y[a])), hn::Mul(dy, hn::Sub(px, X[a]))),
-                       hn::IfThenZeroElse(owns_edge, one));
-        right[k] = hn::Mul(hn::Neg(dy), subpixel), up[k] = hn::Mul(dx, subpixel);
-      }
-      const auto second_i = hn::Lt(i_lo, i_hi), second_j = hn::Lt(j_lo, j_hi);
-      auto covered = hn::Ge(hn::Min(e[0], hn::Min(e[1], e[2])), zero);
-      for (int s = 1; s < 4; ++s) {
-        VD at[3];
-        for (int k = 0; k < 3; ++k) {
-          at[k] = (s & 1) ? hn::Add(e[k], right[k]) : e[k];
-          if (s & 2) at[k] = hn::Add(at[k], up[k]);
-        }
-        auto inside = hn::Ge(hn::Min(at[0], hn::Min(at[1], at[2])), zero);
-        if (s & 1) inside = hn::And(inside, second_i);
-        if (s & 2) inside = hn::And(inside, second_j);
-        covered = hn::Or(covered, inside);
-      }
+      const auto covered = TinyCovered(dd, X, Y, i_lo, i_hi, j_lo, j_hi);
       drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
     }
     // 0 culled, 1 front, 2 back, 3 undecided.
