@@ -14,15 +14,18 @@ namespace glint {
 namespace HWY_NAMESPACE {
 
 // Whether a sample of a box of at most 2 x 2 samples (i_lo..i_hi by
-// j_lo..j_hi) is inside the counter-clockwise triangle X, Y by the
-// rasterizer's edge functions and fill rule: each edge function at the box's
+// j_lo..j_hi) is inside triangle x, y (of the signed area given), taken
+// counter-clockwise, by the rasterizer's edge functions and fill rule: each edge function at the box's
 // first sample, less 1 where the edge is not the triangle's own (inside
 // where all three are >= 0), then one sample right (-dy 256) or up (dx 256).
 // Integers throughout: exact in double below 2^53 and in 32 bits where the
 // caller keeps them below 2^31.
 template <class DT, class VT = hn::Vec<DT>>
-HWY_INLINE auto TinyCovered(DT d, const VT X[3], const VT Y[3], VT i_lo, VT i_hi, VT j_lo, VT j_hi) {
+HWY_INLINE auto TinyCovered(DT d, const VT x[3], const VT y[3], VT area, VT i_lo, VT i_hi, VT j_lo, VT j_hi) {
   const VT zero = hn::Zero(d), one = hn::Set(d, 1), step = hn::Set(d, formats::subpixel_units);
+  const auto cw = hn::Lt(area, zero);
+  const VT X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
+  const VT Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
   const VT px = hn::Mul(i_lo, step), py = hn::Mul(j_lo, step);
   VT e[3], right[3], up[3];
   for (int k = 0; k < 3; ++k) {
@@ -47,6 +50,20 @@ HWY_INLINE auto TinyCovered(DT d, const VT X[3], const VT Y[3], VT i_lo, VT i_hi
     covered = hn::Or(covered, inside);
   }
   return covered;
+}
+
+// Appends the kept lanes' records (vertices, info), tiles and boxes to out at kept.
+template <class DI, class VI = hn::Vec<DI>, class M>
+HWY_INLINE void StoreKept(DI di, M keep, const VI v[3], VI info, VI tile, VI i_lo, VI i_hi, VI j_lo, VI j_hi,
+                          const SetupOutput& out, std::size_t& kept) {
+  hn::StoreInterleaved4(hn::Compress(v[0], keep), hn::Compress(v[1], keep), hn::Compress(v[2], keep),
+                        hn::Compress(info, keep), di, reinterpret_cast<std::int32_t*>(out.triangles) + 4 * kept);
+  hn::StoreU(hn::Compress(tile, keep), di, out.tile + kept);
+  hn::StoreU(hn::Compress(i_lo, keep), di, out.i_lo + kept);
+  hn::StoreU(hn::Compress(i_hi, keep), di, out.i_hi + kept);
+  hn::StoreU(hn::Compress(j_lo, keep), di, out.j_lo + kept);
+  hn::StoreU(hn::Compress(j_hi, keep), di, out.j_hi + kept);
+  kept += hn::CountTrue(di, keep);
 }
 
 #if HWY_TARGET != HWY_SCALAR
@@ -110,11 +127,7 @@ HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput
   // the double path decides it.
   const auto tiny = hn::And(hn::Not(hn::Gt(hn::Sub(i_hi, i_lo), one)), hn::Not(hn::Gt(hn::Sub(j_hi, j_lo), one)));
   if (in.margin == 0 && !hn::AllFalse(di, hn::And(drawn, tiny))) {
-    const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
-    const VI X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
-    const VI Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
-    const auto covered = TinyCovered(di, X, Y, i_lo, i_hi, j_lo, j_hi);
-    drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
+    drawn = hn::And(drawn, hn::Or(hn::Not(tiny), TinyCovered(di, x, y, area, i_lo, i_hi, j_lo, j_hi)));
   }
   // 0 culled, 1 front, 2 back.
   const VI code = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, two));
@@ -131,15 +144,8 @@ HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput
       hn::And(hn::Eq(tx, hn::ShiftRight<raster_tile_shift>(i_hi)), hn::Eq(ty, hn::ShiftRight<raster_tile_shift>(j_hi)));
   const VI tile =
       hn::IfThenElse(one_tile, hn::Add(hn::Mul(ty, hn::Set(di, in.tiles_x)), tx), hn::Set(di, several_tiles));
-  auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
-  hn::StoreInterleaved4(hn::Compress(v[0], keep), hn::Compress(v1, keep), hn::Compress(v2, keep),
-                        hn::Compress(info, keep), di, records + 4 * kept);
-  hn::StoreU(hn::Compress(tile, keep), di, out.tile + kept);
-  hn::StoreU(hn::Compress(i_lo, keep), di, out.i_lo + kept);
-  hn::StoreU(hn::Compress(i_hi, keep), di, out.i_hi + kept);
-  hn::StoreU(hn::Compress(j_lo, keep), di, out.j_lo + kept);
-  hn::StoreU(hn::Compress(j_hi, keep), di, out.j_hi + kept);
-  kept += hn::CountTrue(di, keep);
+  const VI ccw[3] = {v[0], v1, v2};
+  StoreKept(di, keep, ccw, info, tile, i_lo, i_hi, j_lo, j_hi, out, kept);
   return 1;
 }
 #endif
@@ -163,7 +169,6 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
   const VI last_vertex = hn::Set(di, static_cast<std::int32_t>(in.vertices) - 1);
   const auto* screen_xy = reinterpret_cast<const std::int64_t*>(in.screen);
   const auto* indices = reinterpret_cast<const std::int32_t*>(in.indices);
-  auto* records = reinterpret_cast<std::int32_t*>(out.triangles);
   std::size_t kept = 0, t = 0;
 #if HWY_TARGET != HWY_SCALAR
   // Where a whole vector of 32-bit lanes is small, in 32-bit integers (twice
@@ -225,11 +230,7 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
     // the rasterizer's edge functions and fill rule.
     const auto tiny = hn::And(hn::Le(hn::Sub(i_hi, i_lo), one), hn::Le(hn::Sub(j_hi, j_lo), one));
     if (in.margin == 0 && !hn::AllFalse(dd, hn::And(drawn, tiny))) {
-      const auto cw = hn::Lt(area, zero);  // taken counter-clockwise
-      const VD X[3] = {x[0], hn::IfThenElse(cw, x[2], x[1]), hn::IfThenElse(cw, x[1], x[2])};
-      const VD Y[3] = {y[0], hn::IfThenElse(cw, y[2], y[1]), hn::IfThenElse(cw, y[1], y[2])};
-      const auto covered = TinyCovered(dd, X, Y, i_lo, i_hi, j_lo, j_hi);
-      drawn = hn::And(drawn, hn::Or(hn::Not(tiny), covered));
+      drawn = hn::And(drawn, hn::Or(hn::Not(tiny), TinyCovered(dd, x, y, area, i_lo, i_hi, j_lo, j_hi)));
     }
     // 0 culled, 1 front, 2 back, 3 undecided.
     VD code_d = hn::IfThenElseZero(drawn, hn::IfThenElse(hn::Gt(area, zero), one, hn::Set(dd, 2.0)));
@@ -251,14 +252,8 @@ std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutpu
                                   hn::Eq(ty, hn::ShiftRight<raster_tile_shift>(hi_j)));
     VI tile = hn::IfThenElse(one_tile, hn::Add(hn::Mul(ty, hn::Set(di, in.tiles_x)), tx), hn::Set(di, several_tiles));
     tile = hn::IfThenElse(open, hn::Set(di, undecided), tile);
-    hn::StoreInterleaved4(hn::Compress(v[0], keep), hn::Compress(v1, keep), hn::Compress(v2, keep),
-                          hn::Compress(hn::IfThenElse(open, offset, info), keep), di, records + 4 * kept);
-    hn::StoreU(hn::Compress(tile, keep), di, out.tile + kept);
-    hn::StoreU(hn::Compress(lo_i, keep), di, out.i_lo + kept);
-    hn::StoreU(hn::Compress(hi_i, keep), di, out.i_hi + kept);
-    hn::StoreU(hn::Compress(lo_j, keep), di, out.j_lo + kept);
-    hn::StoreU(hn::Compress(hi_j, keep), di, out.j_hi + kept);
-    kept += hn::CountTrue(di, keep);
+    const VI ccw[3] = {v[0], v1, v2};
+    StoreKept(di, keep, ccw, hn::IfThenElse(open, offset, info), tile, lo_i, hi_i, lo_j, hi_j, out, kept);
   }
   for (; t < n; ++t, ++kept) {  // the rest, to the scalar path
     if (std::max({in.indices[3 * t], in.indices[3 * t + 1], in.indices[3 * t + 2]}) >= in.vertices) {
