@@ -15,9 +15,10 @@ namespace HWY_NAMESPACE {
 
 // Whether a sample of a box of at most 2 x 2 samples (i_lo..i_hi by
 // j_lo..j_hi) is inside triangle x, y (of the signed area given), taken
-// counter-clockwise, by the rasterizer's edge functions and fill rule: each edge function at the box's
-// first sample, less 1 where the edge is not the triangle's own (inside
-// where all three are >= 0), then one sample right (-dy 256) or up (dx 256).
+// counter-clockwise, by the rasterizer's edge functions and fill rule: each
+// edge function at the box's first sample, less 1 where the edge is not the
+// triangle's own (inside where all three are >= 0), then one sample right
+// (-dy 256) or up (dx 256).
 // Integers throughout: exact in double below 2^53 and in 32 bits where the
 // caller keeps them below 2^31.
 template <class DT, class VT = hn::Vec<DT>>
@@ -150,8 +151,9 @@ HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput
 }
 #endif
 
-// Triangle setup, a vector of triangles at once, in double: snapped
-// coordinates below 2^24 make every product and difference below exact.
+// Triangle setup, a vector of triangles at once, in double (snapped
+// coordinates below 2^24 make every product and difference below exact),
+// or where a whole vector of 32-bit lanes is small, SetupSmall.
 std::size_t SetupTriangles(const SetupInput& in, std::size_t n, const SetupOutput& out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<std::int32_t, decltype(dd)> di;
