@@ -198,15 +198,28 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
   const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   VI cover = hn::Zero(di);
+  // The edge functions at the box's first sample, then stepped along its
+  // rows (wrapping 32-bit sums, the same as the products).
+  VI ea[3], eb[3], row_e[3];
+  for (int k = 0; k < 3; ++k) {
+    ea[k] = hn::Load(di, g.ea[k]), eb[k] = hn::Load(di, g.eb[k]);
+    row_e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(ea[k], x0)), hn::Mul(eb[k], y0));
+  }
+  VI e[3] = {row_e[0], row_e[1], row_e[2]};
   for (int s = 0; s < sample_side * sample_side; ++s) {
+    if (s % sample_side == 0) {
+      if (s > 0)
+        for (int k = 0; k < 3; ++k) row_e[k] = hn::Add(row_e[k], eb[k]);
+      for (int k = 0; k < 3; ++k) e[k] = row_e[k];
+    } else {
+      for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], ea[k]);
+    }
     if (s % sample_side >= columns || s / sample_side >= rows) continue;
     const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
-    VI e[3];
-    for (int k = 0; k < 3; ++k)
-      e[k] =
-          hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(hn::Load(di, g.ea[k]), x)), hn::Mul(hn::Load(di, g.eb[k]), y));
     const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
                                 hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
+    // Only a small box's samples inside are drawn (DrawSamples).
+    if (hn::AllFalse(di, hn::And(inside, tiny))) continue;
     cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
     // The 4 x 4 block's origin and the sample's place in it (as the stamps
     // take depth, on every target alike).
