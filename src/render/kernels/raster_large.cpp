@@ -64,12 +64,14 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
     }
   // Each edge's offsets over a stamp, and their least and largest (at its corners).
   std::int64_t low[3], high[3];
+  double inverse_ea[3];  // for the rows' crossings, which have a pixel of slack
   bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
   for (int k = 0; k < 3; ++k) {
     const std::int64_t ea = t.ea[k] < 0 ? -t.ea[k] : t.ea[k], eb = t.eb[k] < 0 ? -t.eb[k] : t.eb[k];
     narrow[k] = 3 * (ea + eb) + std::max(-dmin[k], dmax[k]) < (std::int64_t{1} << 30);
     for (int s = 0; s < max_raster_samples; ++s) dc32[k][s] = narrow[k] ? static_cast<std::int32_t>(dc[k][s]) : 0;
     const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
+    inverse_ea[k] = t.ea[k] != 0 ? 1.0 / double(t.ea[k]) : 0.0;
     low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down) + dmin[k];
     high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down) + dmax[k];
   }
@@ -78,9 +80,10 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
                    half = hn::Set(df, 0.5f);
   const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
   const int u0 = i0 - t.tx0, u1 = i1 - t.tx0, v0 = j0 - t.ty0, v1 = j1 - t.ty0;
-  // The blocks this triangle drew in, their largest depths set at the end:
-  // until then each block's skip reads its largest depth as it was before.
+  // Multisampling: the blocks this triangle drew in, their largest depths
+  // (over the samples) set at the end. One sample sets each as it draws.
   std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
+  bool any = false;
   for (int first = 0; first < (kSamples ? max_raster_samples : 1); first += samples) {
     const auto drawing = kSamples ? hn::Ne(PerSample(di, on, first), hn::Zero(di)) : hn::Eq(lx, lx);
     if (hn::AllFalse(di, drawing)) continue;
@@ -110,20 +113,29 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
       // for each, for some sample), from the edges' crossings of the row, a
       // pixel of slack each way for rounding: the stamps outside are not
       // visited, the test below still decides the rest.
+      // And the stamps wholly inside every edge (E + low >= 0 for each, for
+      // every sample), a pixel of slack inward: there the test below would
+      // find every edge passed at once, and is skipped.
       const std::int64_t j_row = t.ty0 + v;
-      int u_first = u0 & ~(sw - 1), u_last = u1;
+      int u_first = u0 & ~(sw - 1), u_last = u1, inner_first = u_first, inner_last = u_last;
       for (int k = 0; k < 3; ++k) {
         const std::int64_t r = t.ec[k] + t.eb[k] * j_row + high[k];  // E + high at the row's i = 0
         if (t.ea[k] == 0) {
           if (r < 0) u_last = u_first - 1;  // the whole row outside
+          if (r - high[k] + low[k] < 0) inner_last = inner_first - 1;
           continue;
         }
-        // E + high >= 0 where i >= -r / ea (ea > 0), or i <= r / -ea (ea < 0).
-        const double i = std::clamp(-double(r) / double(t.ea[k]), -1e7, 1e7) - double(t.tx0);
-        if (t.ea[k] > 0)
+        // E + high >= 0 where i >= -r / ea (ea > 0), or i <= r / -ea (ea < 0);
+        // E + low >= 0 likewise, from r less high - low.
+        const double i = std::clamp(-double(r) * inverse_ea[k], -1e7, 1e7) - double(t.tx0);
+        const double inner = std::clamp(-double(r - high[k] + low[k]) * inverse_ea[k], -1e7, 1e7) - double(t.tx0);
+        if (t.ea[k] > 0) {
           u_first = std::max(u_first, (static_cast<int>(std::floor(i)) - 1) & ~(sw - 1));
-        else
+          inner_first = std::max(inner_first, static_cast<int>(std::ceil(inner)) + 1);
+        } else {
           u_last = std::min(u_last, static_cast<int>(std::ceil(i)) + 1);
+          inner_last = std::min(inner_last, static_cast<int>(std::floor(inner)) - 1);
+        }
       }
       for (int u = u_first; u <= u_last; u += sw) {
         const int block = tile_index(u, v & ~3) >> 4;
@@ -135,7 +147,8 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
           inside = hn::And(inside, hn::And(hn::Gt(il, hn::Set(di, u0 - 1)), hn::Lt(il, hn::Set(di, u1 + 1))));
         }
         bool outside = false;
-        for (int k = 0; k < 3 && !outside; ++k) {
+        const bool inner = u >= inner_first && u <= inner_last;
+        for (int k = 0; k < 3 && !outside && !inner; ++k) {
           const std::int64_t e = t.ec[k] + t.ea[k] * i + t.eb[k] * j;
           if (e + low[k] >= 0) continue;  // the whole stamp inside this edge
           outside = e + high[k] < 0;
@@ -163,7 +176,8 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
         const StampInt old = hn::Load(di, dp);
         const auto pass = hn::And(inside, hn::Lt(d, old));  // GL_LESS
         if (hn::AllFalse(di, pass)) continue;
-        hn::Store(hn::IfThenElse(pass, d, old), di, dp);
+        const StampInt now = hn::IfThenElse(pass, d, old);
+        hn::Store(now, di, dp);
         StampInt written = value;
         if (t.planes) {
           const StampFloat dI = hn::Sub(fi, hn::Set(df, t.planes[0]));
@@ -181,11 +195,20 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
           written = rgb;
         }
         hn::Store(hn::IfThenElse(pass, written, hn::Load(di, ip)), di, ip);
-        drew[block >> 6] |= std::uint64_t{1} << (block & 63);
+        if constexpr (kSamples) {
+          drew[block >> 6] |= std::uint64_t{1} << (block & 63);
+        } else {
+          // The block's largest depth now: a stamp of 16 holds the whole
+          // block, else it is read. (A later stamp of the block skipped by
+          // it could not pass: every depth of the block is then nearer.)
+          out.block_max[block] = lanes == 16 ? static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, now)))
+                                             : BlockMax(out.depth, block);
+          any = true;
+        }
       }
     }
   }
-  return SetDrawnBlocks(drew, out, kSamples);
+  return kSamples ? SetDrawnBlocks(drew, out, kSamples) : any;
 }
 
 bool RasterizeLarge(const LargeTriangle& t, const RasterTarget& out) {
