@@ -343,11 +343,11 @@ TEST(Kernels, RasterizerSamplesAreEachSamplesPass) {
 // target, at 1 and at 4 samples: triangles of every size the kernel draws,
 // some of their vertices among the clip-generated ones (past vertex_count,
 // found from clip_base), and a triangle left to the caller mid-group.
-TEST(Kernels, RasterizerPlanesAreTrianglePlanes) {
+template <int stride>
+void CheckPlanesAreTrianglePlanes() {
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> pos(0.0f, 60.0f), size(0.3f, 24.0f), depth(0.4f, 0.6f), any(-2.0f, 2.0f),
       oow(0.1f, 2.0f);
-  constexpr int stride = 9;
   std::vector<std::array<float, 4>> vertices;
   std::vector<BinnedTriangle> triangles;
   for (std::uint32_t t = 0; t < 200; ++t) {
@@ -414,6 +414,11 @@ TEST(Kernels, RasterizerPlanesAreTrianglePlanes) {
       EXPECT_GT(clipped, 30u);
     });
   }
+}
+
+TEST(Kernels, RasterizerPlanesAreTrianglePlanes) {
+  CheckPlanesAreTrianglePlanes<9>();  // records of 32 floats
+  CheckPlanesAreTrianglePlanes<6>();  // 23, as phong's: a part of the record copied float by float
 }
 
 // Hidden triangles are skipped without changing a pixel: small triangles of

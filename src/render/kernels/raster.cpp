@@ -310,6 +310,41 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
   return any;
 }
 
+// Column l of rows[0 .. count) (a float a row, max_lanes a row) to
+// out(l), for each lane l in `lanes`: the rows by fours transposed in
+// registers first (each lane's four then a 128-bit block), the rest one by one.
+template <class Out>
+HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count, std::uint64_t lanes, const Out& out) {
+  std::size_t by_four = 0;
+#if HWY_TARGET != HWY_SCALAR
+  const D df;
+  const hn::Repartition<std::uint64_t, D> du;
+  // Lane l's four rows from r in chunks[r / 4][l % 4][4 (l / 4) ...].
+  HWY_ALIGN float chunks[(5 + 3 * max_varyings) / 4][4][max_lanes];
+  for (; by_four + 4 <= count; by_four += 4) {
+    const V r0 = hn::Load(df, rows[by_four]), r1 = hn::Load(df, rows[by_four + 1]);
+    const V r2 = hn::Load(df, rows[by_four + 2]), r3 = hn::Load(df, rows[by_four + 3]);
+    const auto a = hn::BitCast(du, hn::InterleaveLower(df, r0, r1)),
+               b = hn::BitCast(du, hn::InterleaveUpper(df, r0, r1));
+    const auto c = hn::BitCast(du, hn::InterleaveLower(df, r2, r3)),
+               e = hn::BitCast(du, hn::InterleaveUpper(df, r2, r3));
+    float(*to)[max_lanes] = chunks[by_four / 4];
+    hn::Store(hn::BitCast(df, hn::InterleaveLower(du, a, c)), df, to[0]);
+    hn::Store(hn::BitCast(df, hn::InterleaveUpper(du, a, c)), df, to[1]);
+    hn::Store(hn::BitCast(df, hn::InterleaveLower(du, b, e)), df, to[2]);
+    hn::Store(hn::BitCast(df, hn::InterleaveUpper(du, b, e)), df, to[3]);
+  }
+#endif
+  for (; lanes; lanes &= lanes - 1) {
+    const auto l = static_cast<std::size_t>(std::countr_zero(lanes));
+    float* to = out(l);
+#if HWY_TARGET != HWY_SCALAR
+    for (std::size_t r = 0; r < by_four; r += 4) std::memcpy(to + r, &chunks[r / 4][l % 4][4 * (l / 4)], 16);
+#endif
+    for (std::size_t r = by_four; r < count; ++r) to[r] = rows[r][l];
+  }
+}
+
 // The planes of the group's lanes that drew (bit l of `drew`, lane l's id
 // ids[l]) to in.planes: computed across the group at once, in
 // triangle_planes' arithmetic, then each drawn lane's copied out.
@@ -336,11 +371,7 @@ HWY_INLINE void WritePlanes(const RasterInput& in, const RasterGroup& g, const B
       vk = hn::Mul(hn::IfThenElse(hn::Lt(vk, vertex_count), vk, hn::Add(vk, delta)), hn::Set(di, count));
     StoreVaryingPlanes(p, in.varyings, v, w, count, planes[5]);
   }
-  for (; drew; drew &= drew - 1) {
-    const auto l = static_cast<std::size_t>(std::countr_zero(drew));
-    float* out = in.planes + std::size_t{ids[l]} * record;
-    for (std::size_t r = 0; r < record; ++r) out[r] = planes[r][l];
-  }
+  CopyOutColumns(planes, record, drew, [&](std::size_t l) { return in.planes + std::size_t{ids[l]} * record; });
 }
 
 // Rasterizes lane `l` of a group by stamps of up to 4 x 4 pixels (one block
