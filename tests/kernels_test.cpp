@@ -1012,6 +1012,19 @@ TEST(Kernels, StreamedRowsAreCopies) {
       }
 }
 
+// Words filled: exactly the n asked for, from any start, on every target.
+TEST(Kernels, FilledWordsAreExactlyThoseAsked) {
+  for (const std::size_t n : {std::size_t{4096}, std::size_t{256}, std::size_t{37}, std::size_t{5}, std::size_t{0}})
+    for (const std::size_t start : {std::size_t{0}, std::size_t{3}})
+      for_each_target([&] {
+        std::vector<std::uint32_t> words(n + 40, 7u);
+        fill_words(words.data() + start, n, 0xFFFFFFu);
+        for (std::size_t i = 0; i < words.size(); ++i)
+          ASSERT_EQ(words[i], i >= start && i < start + n ? 0xFFFFFFu : 7u)
+              << n << " words from " << start << ": " << i;
+      });
+}
+
 // Multisampling's first look at a tile: each pixel's sources and its edge
 // list (and sample 0's buffers copied out), from the SIMD kernel as from its
 // scalar definition, on every target, for whole and partial tiles; the

@@ -310,6 +310,10 @@ void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, 
 void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
                  std::ptrdiff_t to_step);
 
+// n words of value from to on, in whole vectors (a tile's buffers cleared;
+// the rest of the library is built for the baseline CPU).
+void fill_words(std::uint32_t* to, std::size_t n, std::uint32_t value);
+
 // Multisampling's resolve, the first look at a tile's 4 samples a pixel
 // (depth and id or color each, the samples' buffers in sample_index order; a
 // sample is drawn where its depth is below `cleared`), which also copies

@@ -30,8 +30,8 @@ bool Pipeline::rasterize_tile(int tile, TileScratch& s) const {
       samples.colors[k].shift_y = float(sample_shift_y_[k]) / subpixel_one;
     }
   }
-  std::fill_n(samples.target.depth, samples.count * tile_size * tile_size, cleared_depth);
-  std::fill_n(samples.target.block_max, tile_size * tile_size / 16, cleared_depth);
+  fill_words(samples.target.depth, std::size_t(samples.count) * tile_size * tile_size, cleared_depth);
+  fill_words(samples.target.block_max, tile_size * tile_size / 16, cleared_depth);
   const int tx0 = (tile % tiles_x_) * tile_size, ty0 = (tile / tiles_x_) * tile_size;
   const int tx1 = std::min(tx0 + tile_size, width_) - 1, ty1 = std::min(ty0 + tile_size, height_) - 1;
   // Each bin's first records, fetched before the first bin is drawn.

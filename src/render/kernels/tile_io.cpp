@@ -121,6 +121,15 @@ HWY_INLINE void StreamRow(const std::uint8_t* line, int bytes, std::uint8_t* out
   std::memcpy(out + b, line + b, static_cast<std::size_t>(bytes - b));
 }
 
+void FillWords(std::uint32_t* to, std::size_t n, std::uint32_t value) {
+  const hn::ScalableTag<std::uint32_t> d;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto v = hn::Set(d, value);
+  std::size_t i = 0;
+  for (; i + lanes <= n; i += lanes) hn::StoreU(v, d, to + i);
+  for (; i < n; ++i) to[i] = value;
+}
+
 void StreamRows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
                 std::ptrdiff_t to_step) {
   for (int j = 0; j < h; ++j) StreamRow(from + j * from_step, bytes, to + j * to_step);
@@ -233,6 +242,7 @@ namespace glint {
 
 HWY_EXPORT(InterpolateTile);
 HWY_EXPORT(WriteTileColors);
+HWY_EXPORT(FillWords);
 HWY_EXPORT(StreamRows);
 HWY_EXPORT(ClassifySamples);
 
@@ -249,6 +259,10 @@ void write_tile_colors(const std::uint32_t* colors, const std::uint32_t* depth, 
 void stream_rows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, int h, std::uint8_t* to,
                  std::ptrdiff_t to_step) {
   HWY_DYNAMIC_DISPATCH(StreamRows)(from, from_step, bytes, h, to, to_step);
+}
+
+void fill_words(std::uint32_t* to, std::size_t n, std::uint32_t value) {
+  HWY_DYNAMIC_DISPATCH(FillWords)(to, n, value);
 }
 
 SampleClasses classify_samples(const SampleBuffersIn& in, std::uint32_t cleared, int w, int h,
