@@ -193,7 +193,7 @@ void Pipeline::resolve_tile(int tile, TileScratch& s, bool drawn, Image& image) 
     const bool sparse = shading_ == Shading::phong && phong_in_bytes();
     if (sparse && layers > 1) shade_layers(s, tx0, ty0, edge_count, layers, ids);
     for (int m = 1; m < (sparse ? 1 : layers); ++m) {
-      std::fill(std::begin(s.depth), std::end(s.depth), cleared_depth);
+      fill_words(s.depth, std::size(s.depth), cleared_depth);
       for (int e = 0; e < edge_count; ++e)
         if (int(layouts[e] & 3u) >= m) {
           const int p = edges[e], k = (layouts[e] >> (2 * m)) & 3;

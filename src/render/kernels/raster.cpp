@@ -311,10 +311,12 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 }
 
 // Column l of rows[0 .. count) (a float a row, max_lanes a row) to
-// out(l), for each lane l in `lanes`: the rows by fours transposed in
-// registers first (each lane's four then a 128-bit block), the rest one by one.
+// out(l), for each lane l whose bit is set in `columns`: the rows by fours
+// transposed in registers first (each lane's four then a 128-bit block), the
+// rest one by one.
 template <class Out>
-HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count, std::uint64_t lanes, const Out& out) {
+HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count, std::uint64_t columns,
+                               const Out& out) {
   std::size_t by_four = 0;
 #if HWY_TARGET != HWY_SCALAR
   const D df;
@@ -335,8 +337,8 @@ HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count
     hn::Store(hn::BitCast(df, hn::InterleaveUpper(du, b, e)), df, to[3]);
   }
 #endif
-  for (; lanes; lanes &= lanes - 1) {
-    const auto l = static_cast<std::size_t>(std::countr_zero(lanes));
+  for (; columns; columns &= columns - 1) {
+    const auto l = static_cast<std::size_t>(std::countr_zero(columns));
     float* to = out(l);
 #if HWY_TARGET != HWY_SCALAR
     for (std::size_t r = 0; r < by_four; r += 4) std::memcpy(to + r, &chunks[r / 4][l % 4][4 * (l / 4)], 16);
