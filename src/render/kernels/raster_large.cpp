@@ -8,13 +8,68 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
-#include <cmath>
 
 #include "render/kernels/common-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
+
+// Each row of stamps' run (rows v_first, v_first + rows, ... of the tile,
+// `count` of them): from each edge's crossings of the row, its stamps that
+// no edge leaves wholly outside (E + high >= 0 for each, for some sample),
+// with a pixel of slack each way, and those wholly inside every edge (E +
+// low >= 0 for each, for every sample), with a pixel of slack inward. The
+// crossings are made in floats, the rows side by side, from each row's E at
+// the tile's first column (exact, in 64 bits): their error is far below the
+// slack where they fall near the tile, and leaves the far ones far. A row
+// that no stamp reaches has its run's last before its first.
+struct RowRuns {
+  static constexpr int max_rows = raster_tile_size + 16;
+  HWY_ALIGN std::int32_t first[max_rows], last[max_rows], inner_first[max_rows], inner_last[max_rows];
+};
+HWY_INLINE void SetRowRuns(const LargeTriangle& t, const std::int64_t low[3], const std::int64_t high[3], int u0,
+                           int u1, int v_first, int rows, int count, int sw, RowRuns& runs) {
+  const hn::CappedTag<float, 16> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  using VI = hn::Vec<decltype(di)>;
+  const int lanes = static_cast<int>(hn::Lanes(df));
+  const int padded = (count + lanes - 1) / lanes * lanes;
+  HWY_ALIGN float outer[3][RowRuns::max_rows], inner[3][RowRuns::max_rows];
+  for (int k = 0; k < 3; ++k) {
+    std::int64_t e = t.ec[k] + t.ea[k] * t.tx0 + t.eb[k] * (t.ty0 + v_first);  // E at the row's u = 0
+    const std::int64_t step = t.eb[k] * rows;
+    for (int n = 0; n < padded; ++n, e += step)
+      outer[k][n] = static_cast<float>(e + high[k]), inner[k][n] = static_cast<float>(e + low[k]);
+  }
+  const VI none = hn::Set(di, -(1 << 20)), one = hn::Set(di, 1);
+  const auto far = hn::Set(df, 1e7f);
+  for (int n = 0; n < padded; n += lanes) {
+    VI first = hn::Set(di, u0 & ~(sw - 1)), last = hn::Set(di, u1), in_first = first, in_last = last;
+    for (int k = 0; k < 3; ++k) {
+      const auto o = hn::Load(df, outer[k] + n), i = hn::Load(df, inner[k] + n);
+      if (t.ea[k] == 0) {  // the same along the row: all or nothing
+        last = hn::IfThenElse(hn::RebindMask(di, hn::Lt(o, hn::Zero(df))), none, last);
+        in_last = hn::IfThenElse(hn::RebindMask(di, hn::Lt(i, hn::Zero(df))), none, in_last);
+        continue;
+      }
+      // E + high >= 0 where u >= -(E + high) / ea (ea > 0), or u <= (E + high) / -ea
+      // (ea < 0); E + low >= 0 likewise.
+      const auto scale = hn::Set(df, static_cast<float>(-1.0 / static_cast<double>(t.ea[k])));
+      const auto uo = hn::Min(hn::Max(hn::Mul(o, scale), hn::Neg(far)), far);
+      const auto ui = hn::Min(hn::Max(hn::Mul(i, scale), hn::Neg(far)), far);
+      if (t.ea[k] > 0) {
+        first = hn::Max(first, hn::And(hn::Sub(hn::ConvertTo(di, hn::Floor(uo)), one), hn::Set(di, ~(sw - 1))));
+        in_first = hn::Max(in_first, hn::Add(hn::ConvertTo(di, hn::Ceil(ui)), one));
+      } else {
+        last = hn::Min(last, hn::Add(hn::ConvertTo(di, hn::Ceil(uo)), one));
+        in_last = hn::Min(in_last, hn::Sub(hn::ConvertTo(di, hn::Floor(ui)), one));
+      }
+    }
+    hn::Store(first, di, runs.first + n), hn::Store(last, di, runs.last + n);
+    hn::Store(in_first, di, runs.inner_first + n), hn::Store(in_last, di, runs.inner_last + n);
+  }
+}
 
 // rasterize_large_scalar, a stamp at a time: each edge's value at the
 // stamp's first pixel in 64 bits decides whether the stamp is inside it,
@@ -64,14 +119,12 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
     }
   // Each edge's offsets over a stamp, and their least and largest (at its corners).
   std::int64_t low[3], high[3];
-  double inverse_ea[3];  // for the rows' crossings, which have a pixel of slack
   bool narrow[3];  // the offsets and a crossed stamp's values fit 32 bits
   for (int k = 0; k < 3; ++k) {
     const std::int64_t ea = t.ea[k] < 0 ? -t.ea[k] : t.ea[k], eb = t.eb[k] < 0 ? -t.eb[k] : t.eb[k];
     narrow[k] = 3 * (ea + eb) + std::max(-dmin[k], dmax[k]) < (std::int64_t{1} << 30);
     for (int s = 0; s < max_raster_samples; ++s) dc32[k][s] = narrow[k] ? static_cast<std::int32_t>(dc[k][s]) : 0;
     const std::int64_t across = t.ea[k] * (sw - 1), down = t.eb[k] * (rows - 1);
-    inverse_ea[k] = t.ea[k] != 0 ? 1.0 / double(t.ea[k]) : 0.0;
     low[k] = std::min<std::int64_t>(0, across) + std::min<std::int64_t>(0, down) + dmin[k];
     high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down) + dmax[k];
   }
@@ -84,6 +137,9 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
   // (over the samples) set at the end. One sample sets each as it draws.
   std::uint64_t drew[raster_tile_size * raster_tile_size / 16 / 64] = {};
   bool any = false;
+  const int v_first = v0 & ~(rows - 1);
+  RowRuns runs;
+  SetRowRuns(t, low, high, u0, u1, v_first, rows, (v1 - v_first) / rows + 1, sw, runs);
   for (int first = 0; first < (kSamples ? max_raster_samples : 1); first += samples) {
     const auto drawing = kSamples ? hn::Ne(PerSample(di, on, first), hn::Zero(di)) : hn::Eq(lx, lx);
     if (hn::AllFalse(di, drawing)) continue;
@@ -95,7 +151,7 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
                          : hn::Zero(di);
     const StampFloat x0 = kSamples ? PerSample(df, x0s, first) : hn::Set(df, t.x0);
     const StampFloat y0 = kSamples ? PerSample(df, y0s, first) : hn::Set(df, t.y0);
-    for (int v = v0 & ~(rows - 1); v <= v1; v += rows) {
+    for (int v = v_first; v <= v1; v += rows) {
       const StampInt jl = hn::Add(hn::Set(di, v), ly);
       const auto rows_in = hn::And(drawing, hn::And(hn::Gt(jl, hn::Set(di, v0 - 1)), hn::Lt(jl, hn::Set(di, v1 + 1))));
       const StampFloat fj = hn::ConvertTo(df, hn::Add(jl, hn::Set(di, t.ty0)));
@@ -109,34 +165,11 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
         for (int c = 0; c < (t.secondary ? 6 : 3); ++c)
           row_terms[1 + c] = hn::Mul(hn::Set(df, t.planes[5 + 3 * (t.offset + c) + 2]), dJ);
       }
-      // The row's stamps that no edge leaves wholly outside (E + high >= 0
-      // for each, for some sample), from the edges' crossings of the row, a
-      // pixel of slack each way for rounding: the stamps outside are not
-      // visited, the test below still decides the rest.
-      // And the stamps wholly inside every edge (E + low >= 0 for each, for
-      // every sample), a pixel of slack inward: there the test below would
-      // find every edge passed at once, and is skipped.
-      const std::int64_t j_row = t.ty0 + v;
-      int u_first = u0 & ~(sw - 1), u_last = u1, inner_first = u_first, inner_last = u_last;
-      for (int k = 0; k < 3; ++k) {
-        const std::int64_t r = t.ec[k] + t.eb[k] * j_row + high[k];  // E + high at the row's i = 0
-        if (t.ea[k] == 0) {
-          if (r < 0) u_last = u_first - 1;  // the whole row outside
-          if (r - high[k] + low[k] < 0) inner_last = inner_first - 1;
-          continue;
-        }
-        // E + high >= 0 where i >= -r / ea (ea > 0), or i <= r / -ea (ea < 0);
-        // E + low >= 0 likewise, from r less high - low.
-        const double i = std::clamp(-double(r) * inverse_ea[k], -1e7, 1e7) - double(t.tx0);
-        const double inner = std::clamp(-double(r - high[k] + low[k]) * inverse_ea[k], -1e7, 1e7) - double(t.tx0);
-        if (t.ea[k] > 0) {
-          u_first = std::max(u_first, (static_cast<int>(std::floor(i)) - 1) & ~(sw - 1));
-          inner_first = std::max(inner_first, static_cast<int>(std::ceil(inner)) + 1);
-        } else {
-          u_last = std::min(u_last, static_cast<int>(std::ceil(i)) + 1);
-          inner_last = std::min(inner_last, static_cast<int>(std::floor(inner)) - 1);
-        }
-      }
+      // The stamps outside the row's run are not visited, the test below
+      // decides the rest; inside its inner run that test is skipped.
+      const int n = (v - v_first) / rows;
+      const int u_first = runs.first[n], u_last = runs.last[n], inner_first = runs.inner_first[n],
+                inner_last = runs.inner_last[n];
       for (int u = u_first; u <= u_last; u += sw) {
         const int block = tile_index(u, v & ~3) >> 4;
         if (out.block_max[block] <= t.zmin) continue;
