@@ -8,6 +8,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/kernels/common-inl.h"
 
@@ -129,6 +130,13 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
     high[k] = std::max<std::int64_t>(0, across) + std::max<std::int64_t>(0, down) + dmax[k];
   }
   const StampFloat z0 = hn::Set(df, t.z0), za = hn::Set(df, t.za), zb = hn::Set(df, t.zb);
+  // A stamp's depths rise or fall along its rows and columns as the planes
+  // do (each step below is monotonic), so where every lane of a 4 x 4 stamp
+  // passes, the block's largest depth is its lane at the corner where za and
+  // zb lead: where no product or sum can overflow to make NaNs.
+  const bool by_corner = !kSamples && lanes == 16 && std::fabs(t.za) < 1e20f && std::fabs(t.zb) < 1e20f &&
+                         std::fabs(t.z0) < 1e12f && std::fabs(t.x0) < 1e12f && std::fabs(t.y0) < 1e12f;
+  const StampInt corner = hn::Set(di, (t.zb >= 0.0f ? 12 : 0) + (t.za >= 0.0f ? 3 : 0));
   const StampFloat zero = hn::Zero(df), one = hn::Set(df, 1.0f), scale = hn::Set(df, formats::depth_scale),
                    half = hn::Set(df, 0.5f);
   const StampInt value = hn::Set(di, static_cast<std::int32_t>(t.value));
@@ -234,8 +242,12 @@ HWY_INLINE bool DrawLarge(const LargeTriangle* ts, const bool* drawn_in, const R
           // The block's largest depth now: a stamp of 16 holds the whole
           // block, else it is read. (A later stamp of the block skipped by
           // it could not pass: every depth of the block is then nearer.)
-          out.block_max[block] = lanes == 16 ? static_cast<std::uint32_t>(hn::GetLane(hn::MaxOfLanes(di, now)))
-                                             : BlockMax(out.depth, block);
+          out.block_max[block] =
+              lanes < 16
+                  ? BlockMax(out.depth, block)
+                  : static_cast<std::uint32_t>(hn::GetLane(by_corner && hn::AllTrue(di, pass)
+                                                               ? hn::TableLookupLanes(d, hn::IndicesFromVec(di, corner))
+                                                               : hn::MaxOfLanes(di, now)));
           any = true;
         }
       }
