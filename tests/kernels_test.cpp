@@ -120,6 +120,48 @@ TEST(Kernels, ShadePointsMatchesTheScalarDefinition) {
   });
 }
 
+// The image's bytes on every target are to_byte's, at the floats nearest
+// each level's boundary (where a fused multiply-add would round otherwise if
+// it ever did) and beyond [0, 1].
+TEST(Kernels, PackedBytesAreToByteAtEveryLevelsBoundary) {
+  std::vector<float> values = {std::numeric_limits<float>::quiet_NaN(),
+                               -std::numeric_limits<float>::infinity(),
+                               std::numeric_limits<float>::infinity(),
+                               -1.0f,
+                               -0.0f,
+                               0.0f,
+                               1.0f,
+                               1.5f,
+                               1e30f,
+                               std::numeric_limits<float>::denorm_min()};
+  for (int k = 0; k < 255; ++k) {
+    const float boundary = (static_cast<float>(k) + 0.5f) / 255.0f;
+    float below = boundary, above = boundary;
+    for (int s = 0; s < 48; ++s) {
+      values.push_back(below), values.push_back(above);
+      below = std::nextafter(below, 0.0f), above = std::nextafter(above, 1.0f);
+    }
+  }
+  constexpr std::size_t n = 19;  // a vector or more, and a tail
+  const std::vector<float> zeros(n, 0.0f), up(n, 1.0f);
+  int checked = 0;
+  for_each_target([&] {
+    for (const float v : values) {
+      KernelMaterial m = make_kernel_material(Material{});
+      m.emission[0] = m.emission[1] = m.emission[2] = v;
+      std::vector<std::uint32_t> packed(n, 0xDEADBEEFu);
+      KernelInput in{zeros.data(), zeros.data(), zeros.data(), zeros.data(), zeros.data(), up.data(), n, false, true};
+      in.packed = packed.data();
+      std::vector<float> out(6 * n);
+      shade_points({}, m, IlluminationModel::emissive, LightModel{}, in, out.data());
+      const std::uint32_t expected = std::uint32_t{to_byte(v)} * 0x010101u;
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(packed[i], expected) << "value " << v << " point " << i;
+      ++checked;
+    }
+  });
+  EXPECT_GE(checked, static_cast<int>(values.size()));
+}
+
 // A tile's buffers, cleared.
 struct TestTile {
   alignas(64) std::uint32_t depth[64 * 64], ids[64 * 64], block_max[256];

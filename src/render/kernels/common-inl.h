@@ -85,11 +85,13 @@ HWY_INLINE hn::Vec<DI> ConvertInRange(DI di, VF v) {
 #endif
 
 // round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes (Clamp01
-// takes NaN to 0: Max returns its second operand where either is NaN).
+// takes NaN to 0: Max returns its second operand where either is NaN). Fused
+// or not, c * 255 + 0.5 truncates alike for every float in [0, 1] (checked
+// for each one), so that the fused one targets have is the scalar to_byte.
 template <class DF, class VF>
 HWY_INLINE auto ToByte(DF df, VF c) {
   const hn::RebindToSigned<DF> di;
-  return ConvertInRange(di, hn::Add(hn::Mul(Clamp01(df, c), hn::Set(df, 255.0f)), hn::Set(df, 0.5f)));
+  return ConvertInRange(di, hn::MulAdd(Clamp01(df, c), hn::Set(df, 255.0f), hn::Set(df, 0.5f)));
 }
 
 // The plane through f0, f1, f2 at the vertices: f0 + lambda_1 (f1 - f0) + lambda_2 (f2 - f0).
