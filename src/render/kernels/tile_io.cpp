@@ -159,6 +159,42 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
     return hn::TableLookupBytes(hn::BitCast(d8, rgb), table);
   };
   if (stream && w == raster_tile_size) {
+#if HWY_TARGET <= HWY_AVX3
+    // Four rows at a time (a row of blocks), 16 pixels of each from four
+    // blocks: the blocks' colors chosen whole, their 128-bit rows transposed
+    // to the pixels' rows, each row's 16 pixels packed to 48 bytes (bytes
+    // within each 128-bit row, then words across them) in one store that
+    // runs 16 bytes past them; then the rows streamed.
+    const hn::Full512<std::uint32_t> dw;
+    const hn::Full512<std::uint8_t> db;
+    const auto bg_w = hn::Set(dw, background), empty_w = hn::Set(dw, cleared);
+    const auto table_w = hn::LoadDup128(db, pack);
+    alignas(64) static constexpr std::uint32_t words[16] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 15, 15, 15, 15};
+    const auto gather = hn::SetTableIndices(dw, words);
+    HWY_ALIGN std::uint8_t lines[4][3 * raster_tile_size + 16];
+    for (int j0 = 0; j0 < h; j0 += 4) {
+      for (int i = 0; i < w; i += 16) {
+        __m512i block[4];
+        for (int b = 0; b < 4; ++b) {
+          const int p = tile_index(i + 4 * b, j0);
+          block[b] = hn::IfThenElse(hn::Eq(hn::LoadU(dw, depth + p), empty_w), bg_w, hn::LoadU(dw, colors + p)).raw;
+        }
+        const __m512i low01 = _mm512_shuffle_i32x4(block[0], block[1], 0x44);   // rows 0, 1 of blocks 0, 1
+        const __m512i high01 = _mm512_shuffle_i32x4(block[0], block[1], 0xEE);  // rows 2, 3
+        const __m512i low23 = _mm512_shuffle_i32x4(block[2], block[3], 0x44);
+        const __m512i high23 = _mm512_shuffle_i32x4(block[2], block[3], 0xEE);
+        const __m512i row[4] = {_mm512_shuffle_i32x4(low01, low23, 0x88), _mm512_shuffle_i32x4(low01, low23, 0xDD),
+                                _mm512_shuffle_i32x4(high01, high23, 0x88), _mm512_shuffle_i32x4(high01, high23, 0xDD)};
+        for (int r = 0; r < 4; ++r) {
+          const auto bytes = hn::TableLookupBytes(hn::BitCast(db, hn::Vec512<std::uint32_t>{row[r]}), table_w);
+          hn::StoreU(hn::BitCast(db, hn::TableLookupLanes(hn::BitCast(dw, bytes), gather)), db, lines[r] + 3 * i);
+        }
+      }
+      for (int r = 0; r < 4 && j0 + r < h; ++r) StreamRow(lines[r], 3 * w, rows + (j0 + r) * row_step);
+    }
+    hwy::FlushStream();
+    return;
+#endif
     // Each row assembled (its last store 4 bytes past it), then streamed; a
     // loop of its own: the row's end through a buffer as below costs a
     // quarter more.
