@@ -453,6 +453,8 @@ void CheckPlanesAreTrianglePlanes() {
           ASSERT_EQ(std::bit_cast<std::uint32_t>(planes[id * record + r]), std::bit_cast<std::uint32_t>(expected[r]))
               << "triangle " << d.index << " plane float " << r;
       }
+      // Nothing past the last record.
+      for (std::size_t f = total * record; f < planes.size(); ++f) ASSERT_EQ(planes[f], -1.0f) << "float " << f;
       EXPECT_GT(clipped, 30u);
     });
   }
@@ -461,6 +463,7 @@ void CheckPlanesAreTrianglePlanes() {
 TEST(Kernels, RasterizerPlanesAreTrianglePlanes) {
   CheckPlanesAreTrianglePlanes<9>();  // records of 32 floats
   CheckPlanesAreTrianglePlanes<6>();  // 23, as phong's: a part of the record copied float by float
+                                      // (by a masked store on AVX-512 targets)
 }
 
 // Hidden triangles are skipped without changing a pixel: small triangles of

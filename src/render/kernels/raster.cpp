@@ -317,6 +317,48 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 template <class Out>
 HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count, std::uint64_t columns,
                                const Out& out) {
+#if HWY_TARGET <= HWY_AVX3
+  // Sixteen lanes: the rows by eights (the last eight padded with row 0),
+  // each eight transposed in registers to each lane's eight floats (lanes l
+  // and l + 4 in one vector), then each lane's 32 bytes stored, the last
+  // ones' masked to the rows there are.
+  HWY_ALIGN float eights[(5 + 3 * max_varyings + 7) / 8][8][16];
+  const std::size_t groups = (count + 7) / 8;
+  alignas(64) static constexpr std::int32_t low_lanes[16] = {0, 1, 2, 3, 16, 17, 18, 19, 4, 5, 6, 7, 20, 21, 22, 23};
+  alignas(64) static constexpr std::int32_t high_lanes[16] = {8,  9,  10, 11, 24, 25, 26, 27,
+                                                              12, 13, 14, 15, 28, 29, 30, 31};
+  const __m512i low = _mm512_load_si512(low_lanes), high = _mm512_load_si512(high_lanes);
+  for (std::size_t g = 0; g < groups; ++g) {
+    __m512 r[8];
+    for (std::size_t k = 0; k < 8; ++k) r[k] = _mm512_load_ps(rows[8 * g + k < count ? 8 * g + k : 0]);
+    __m512 t[8], u[8];
+    for (int k = 0; k < 8; k += 2)
+      t[k] = _mm512_unpacklo_ps(r[k], r[k + 1]), t[k + 1] = _mm512_unpackhi_ps(r[k], r[k + 1]);
+    // u[q] (rows 0-3) and u[4 + q] (rows 4-7): lane 4 b + q in 128-bit block b.
+    for (int h = 0; h < 8; h += 4) {
+      u[h / 4 * 4 + 0] = _mm512_shuffle_ps(t[h], t[h + 2], 0x44),
+                    u[h / 4 * 4 + 1] = _mm512_shuffle_ps(t[h], t[h + 2], 0xEE);
+      u[h / 4 * 4 + 2] = _mm512_shuffle_ps(t[h + 1], t[h + 3], 0x44);
+      u[h / 4 * 4 + 3] = _mm512_shuffle_ps(t[h + 1], t[h + 3], 0xEE);
+    }
+    // eights[g][2 q + m / 2][8 (m % 2) ...]: lane 4 m + q's eight rows.
+    for (int q = 0; q < 4; ++q) {
+      _mm512_store_ps(eights[g][2 * q], _mm512_permutex2var_ps(u[q], low, u[4 + q]));
+      _mm512_store_ps(eights[g][2 * q + 1], _mm512_permutex2var_ps(u[q], high, u[4 + q]));
+    }
+  }
+  const hn::CappedTag<float, 8> d8;
+  const auto last = hn::FirstN(d8, count - 8 * (groups - 1));
+  for (; columns; columns &= columns - 1) {
+    const auto l = static_cast<std::size_t>(std::countr_zero(columns));
+    float* to = out(l);
+    const std::size_t q = l % 4, m = l / 4, at = 8 * (m % 2);
+    for (std::size_t g = 0; g + 1 < groups; ++g)
+      hn::StoreU(hn::Load(d8, &eights[g][2 * q + m / 2][at]), d8, to + 8 * g);
+    hn::BlendedStore(hn::Load(d8, &eights[groups - 1][2 * q + m / 2][at]), last, d8, to + 8 * (groups - 1));
+  }
+  return;
+#endif
   std::size_t by_four = 0;
 #if HWY_TARGET != HWY_SCALAR
   const D df;
