@@ -693,21 +693,17 @@ HWY_INLINE std::uint64_t LanesToVisit(const RasterGroup& g, bool samples, const 
   return m < 64 ? bits & ((std::uint64_t{1} << m) - 1) : bits;
 }
 
-// Fetches the vertices of the m triangles at tris (at most a group), and
-// their varyings or colors; a whole group's addresses made in SIMD.
+// Fetches the vertices' screen positions of the m triangles at tris (at
+// most a group); a whole group's addresses made in SIMD. (Their varyings or
+// colors, fetched too before, cost more in prefetches than their gathers
+// waited: replays 1-2% faster without.)
 HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tris, std::size_t m) {
   const hn::RebindToSigned<D> di;
   const std::size_t lanes = hn::Lanes(di);
-  const RasterColors* colors = in.colors;
-  const float* varyings = colors && colors->varyings ? colors->varyings : in.varyings;
-  const int stride = colors && colors->varyings ? colors->stride : in.stride;
   if (m < lanes) {
     for (std::size_t k = 0; k < m; ++k)
-      for (const std::uint32_t v : tris[k].v) {
-        const std::size_t vertex = v < in.vertex_count ? v : v - in.vertex_count + in.clip_base;
-        hwy::Prefetch(in.screen + 4 * vertex);
-        if (varyings) hwy::Prefetch(varyings + vertex * static_cast<std::size_t>(stride));
-      }
+      for (const std::uint32_t v : tris[k].v)
+        hwy::Prefetch(in.screen + 4 * (v < in.vertex_count ? v : v - in.vertex_count + in.clip_base));
     return;
   }
   hn::Vec<decltype(di)> v[3], info;
@@ -715,17 +711,11 @@ HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tr
   const auto count = hn::Set(di, static_cast<std::int32_t>(in.vertex_count));
   const auto delta = hn::Set(di, static_cast<std::int32_t>(in.clip_base) - static_cast<std::int32_t>(in.vertex_count));
   // Word offsets: below 2^31 (see gather_clip_vertices).
-  HWY_ALIGN std::int32_t screen[3][max_lanes], first[3][max_lanes];
-  for (int k = 0; k < 3; ++k) {
-    const auto vertex = hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta));
-    hn::Store(hn::ShiftLeft<2>(vertex), di, screen[k]);
-    if (varyings) hn::Store(hn::Mul(vertex, hn::Set(di, stride)), di, first[k]);
-  }
+  HWY_ALIGN std::int32_t screen[3][max_lanes];
   for (int k = 0; k < 3; ++k)
-    for (std::size_t l = 0; l < lanes; ++l) {
-      hwy::Prefetch(in.screen + screen[k][l]);
-      if (varyings) hwy::Prefetch(varyings + first[k][l]);
-    }
+    hn::Store(hn::ShiftLeft<2>(hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta))), di, screen[k]);
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.screen + screen[k][l]);
 }
 
 std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
