@@ -320,8 +320,8 @@ HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count
 #if HWY_TARGET <= HWY_AVX3
   // Sixteen lanes: the rows by eights (the last eight padded with row 0),
   // each eight transposed in registers to each lane's eight floats (lanes l
-  // and l + 4 in one vector), then each lane's 32 bytes stored, the last
-  // ones' masked to the rows there are.
+  // and l + 4 in one vector), then each lane's eights stored whole, the
+  // last one's store masked to the rows there are.
   HWY_ALIGN float eights[(5 + 3 * max_varyings + 7) / 8][8][16];
   const std::size_t groups = (count + 7) / 8;
   alignas(64) static constexpr std::int32_t low_lanes[16] = {0, 1, 2, 3, 16, 17, 18, 19, 4, 5, 6, 7, 20, 21, 22, 23};
@@ -336,10 +336,10 @@ HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count
       t[k] = _mm512_unpacklo_ps(r[k], r[k + 1]), t[k + 1] = _mm512_unpackhi_ps(r[k], r[k + 1]);
     // u[q] (rows 0-3) and u[4 + q] (rows 4-7): lane 4 b + q in 128-bit block b.
     for (int h = 0; h < 8; h += 4) {
-      u[h / 4 * 4 + 0] = _mm512_shuffle_ps(t[h], t[h + 2], 0x44),
-                    u[h / 4 * 4 + 1] = _mm512_shuffle_ps(t[h], t[h + 2], 0xEE);
-      u[h / 4 * 4 + 2] = _mm512_shuffle_ps(t[h + 1], t[h + 3], 0x44);
-      u[h / 4 * 4 + 3] = _mm512_shuffle_ps(t[h + 1], t[h + 3], 0xEE);
+      u[h] = _mm512_shuffle_ps(t[h], t[h + 2], 0x44);
+      u[h + 1] = _mm512_shuffle_ps(t[h], t[h + 2], 0xEE);
+      u[h + 2] = _mm512_shuffle_ps(t[h + 1], t[h + 3], 0x44);
+      u[h + 3] = _mm512_shuffle_ps(t[h + 1], t[h + 3], 0xEE);
     }
     // eights[g][2 q + m / 2][8 (m % 2) ...]: lane 4 m + q's eight rows.
     for (int q = 0; q < 4; ++q) {
