@@ -87,7 +87,7 @@ HWY_INLINE hn::Vec<DI> ConvertInRange(DI di, VF v) {
 // round(clamp(c, 0, 1) * 255), NaN giving 0, as the image's bytes (Clamp01
 // takes NaN to 0: Max returns its second operand where either is NaN). Fused
 // or not, c * 255 + 0.5 truncates alike for every float in [0, 1] (checked
-// for each one), so that the fused one targets have is the scalar to_byte.
+// for each one): targets with a fused multiply-add give to_byte's bytes too.
 template <class DF, class VF>
 HWY_INLINE auto ToByte(DF df, VF c) {
   const hn::RebindToSigned<DF> di;

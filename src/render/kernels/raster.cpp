@@ -311,9 +311,9 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 }
 
 // Column l of rows[0 .. count) (a float a row, max_lanes a row) to
-// out(l), for each lane l whose bit is set in `columns`: the rows by fours
-// transposed in registers first (each lane's four then a 128-bit block), the
-// rest one by one.
+// out(l), for each lane l whose bit is set in `columns`: the rows
+// transposed in registers first, by eights on AVX-512 (below), elsewhere by
+// fours (each lane's four then a 128-bit block) and the rest one by one.
 template <class Out>
 HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count, std::uint64_t columns,
                                const Out& out) {
@@ -357,8 +357,7 @@ HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count
       hn::StoreU(hn::Load(d8, &eights[g][2 * q + m / 2][at]), d8, to + 8 * g);
     hn::BlendedStore(hn::Load(d8, &eights[groups - 1][2 * q + m / 2][at]), last, d8, to + 8 * (groups - 1));
   }
-  return;
-#endif
+#else
   std::size_t by_four = 0;
 #if HWY_TARGET != HWY_SCALAR
   const D df;
@@ -387,6 +386,7 @@ HWY_INLINE void CopyOutColumns(const float (*rows)[max_lanes], std::size_t count
 #endif
     for (std::size_t r = by_four; r < count; ++r) to[r] = rows[r][l];
   }
+#endif
 }
 
 // The planes of the group's lanes that drew (bit l of `drew`, lane l's id

@@ -139,7 +139,8 @@ void StreamRows(const std::uint8_t* from, std::ptrdiff_t from_step, int bytes, i
 // write_tile_colors_scalar, four pixels (one row of a 4 x 4 block) at a
 // time: their bytes packed to 12 in a 16-byte store, the next store
 // overwriting the 4 past them; near a row's end, through a buffer. With
-// `stream`, whole rows of a tile are assembled, then streamed.
+// `stream`, whole rows of a tile are assembled (on AVX-512 four at a time,
+// 16 pixels a store), then streamed.
 void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, std::uint32_t cleared,
                      std::uint32_t background, int w, int h, std::uint8_t* rows, std::ptrdiff_t row_step,
                      bool stream) {
@@ -192,9 +193,7 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
       }
       for (int r = 0; r < 4 && j0 + r < h; ++r) StreamRow(lines[r], 3 * w, rows + (j0 + r) * row_step);
     }
-    hwy::FlushStream();
-    return;
-#endif
+#else
     // Each row assembled (its last store 4 bytes past it), then streamed; a
     // loop of its own: the row's end through a buffer as below costs a
     // quarter more.
@@ -203,6 +202,7 @@ void WriteTileColors(const std::uint32_t* colors, const std::uint32_t* depth, st
       for (int i = 0; i < w; i += 4) hn::StoreU(packed(i, j), d8, line + 3 * i);
       StreamRow(line, 3 * w, rows + j * row_step);
     }
+#endif
     hwy::FlushStream();
     return;
   }
