@@ -16,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
 #include <random>
 
 namespace glint {
@@ -531,6 +532,78 @@ TEST(Kernels, RasterizerSkipsOnlyHiddenTriangles) {
       });
       EXPECT_GT(far_won, 100 * count);           // some of the far layer shows
       EXPECT_LT(drawn_hiding + 200, drawn_seen);  // and much of it was hidden
+    });
+  }
+}
+
+// Small triangles piled on a few pixels (many of a group meeting in one
+// pixel, some at equal depths, some drawn twice in other colors) drawn
+// together as one triangle after another would be: the same depths, the
+// same winner in every pixel (the first at the nearest depth) and the same
+// triangles recorded as drawn, writing ids, gouraud colors or flat colors,
+// on every target. Boxes of up to 4 x 4 pixels are drawn sample by sample
+// across the group.
+TEST(Kernels, RasterizerDrawsSmallTrianglesInTheirOrder) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> pos(0.0f, 10.0f), wide(0.0f, 60.0f), size(0.3f, 4.4f), unit(0.0f, 1.0f);
+  const float levels[3] = {0.3f, 0.35f, 0.4f};
+  std::vector<std::array<float, 4>> vertices;
+  std::vector<BinnedTriangle> triangles;
+  std::vector<float> varyings, faces;
+  for (std::uint32_t t = 0; t < 900; ++t) {
+    const auto snap = [](float v) { return std::round(v * 256.0f) / 256.0f; };
+    if (t % 7 == 6) {  // the triangle before again, in other colors
+      const auto& before = triangles.back();
+      for (int k = 0; k < 3; ++k) vertices.push_back(vertices[before.v[k]]);
+    } else {
+      const float x = t % 5 == 0 ? wide(rng) : pos(rng), y = t % 5 == 0 ? wide(rng) : pos(rng), s = size(rng);
+      const bool level = t % 2 == 0;  // one depth throughout, shared with other triangles
+      const float z = levels[rng() % 3];
+      const auto depth = [&] { return level ? z : 0.3f + 0.1f * unit(rng); };
+      vertices.push_back({snap(64 + x), snap(128 + y), depth(), 1.0f});
+      vertices.push_back({snap(64 + x + s), snap(128 + y + 0.37f * s), depth(), 1.0f / (1.0f + unit(rng))});
+      vertices.push_back({snap(64 + x + 0.21f * s), snap(128 + y + s), depth(), 1.0f});
+    }
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) varyings.push_back(unit(rng));
+    for (int c = 0; c < 3; ++c) faces.push_back(unit(rng));
+    triangles.push_back({{3 * t, 3 * t + 1, 3 * t + 2}, t << 1 | 1});
+  }
+  const auto screen = screen_of(vertices);
+  const auto n = static_cast<std::uint32_t>(vertices.size());
+  RasterColors gouraud, flat;
+  gouraud.varyings = varyings.data(), gouraud.stride = 3;
+  flat.faces = faces.data();
+  for (const RasterColors* colors : std::initializer_list<const RasterColors*>{nullptr, &gouraud, &flat}) {
+    SCOPED_TRACE(colors == nullptr ? "ids" : colors == &gouraud ? "gouraud" : "flat");
+    for_each_target([&] {
+      const RasterInput in{triangles.data(), screen.data(), n, n, 64, 128, 64, 64, colors};
+      // By groups as the pipeline draws them, and one triangle at a time.
+      const auto draw = [&](std::size_t most) {
+        auto tile = std::make_unique<TestTile>();
+        std::vector<RasterDrawn> drawn(triangles.size());
+        std::vector<std::uint32_t> indices;
+        std::size_t total = 0;
+        for (std::size_t k = 0; k < triangles.size();) {
+          std::size_t count = 0;
+          const std::size_t end = std::min(triangles.size(), k + most);
+          const std::size_t stop = rasterize_triangles(in, tile->target(), k, end, static_cast<std::uint32_t>(total),
+                                                       drawn.data() + total, count);
+          EXPECT_EQ(stop, end);  // none spans 64 pixels
+          total += count;
+          k = end;
+        }
+        for (std::size_t d = 0; d < total; ++d) indices.push_back(drawn[d].index);
+        return std::tuple{std::vector<std::uint32_t>(std::begin(tile->depth), std::end(tile->depth)),
+                          std::vector<std::uint32_t>(std::begin(tile->ids), std::end(tile->ids)), indices};
+      };
+      const auto [depth, ids, drawn] = draw(triangles.size());
+      const auto [one_depth, one_ids, one_drawn] = draw(1);
+      EXPECT_EQ(depth, one_depth);
+      EXPECT_EQ(ids, one_ids);
+      EXPECT_EQ(drawn, one_drawn);
+      EXPECT_GT(std::count_if(depth.begin(), depth.end(), [](std::uint32_t z) { return z < 0xFFFFFFu; }), 150);
+      EXPECT_GT(drawn.size(), 200u);
     });
   }
 }

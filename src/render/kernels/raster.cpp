@@ -177,18 +177,18 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   if (small_boxes) SmallBoxes(in, g);
 }
 
-// Small boxes: each sample's coverage, depth and color here, across the
-// group, computed as a stamp would compute them.
+// Small boxes: each sample's coverage across the group; then the covered
+// samples listed lane by lane, and their depths, places and colors made a
+// vector of samples at a time (only for the samples there are, however
+// ragged the boxes), computed as a stamp would compute them.
 HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
   const VI x0 = hn::Load(di, g.x0), x1 = hn::Load(di, g.x1), y0 = hn::Load(di, g.y0), y1 = hn::Load(di, g.y1);
-  const V fx0 = hn::Load(df, g.fx0), fy0 = hn::Load(df, g.fy0);
-  const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
   const RasterColors* colors = in.colors;
   const bool gouraud = colors && colors->varyings;
-  const int planes = gouraud ? (colors->secondary ? 6 : 3) : 0;
+  const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
   const VI one_i = hn::Set(di, 1), side = hn::Set(di, sample_side);
   const VI wide = hn::Sub(x1, x0), tall = hn::Sub(y1, y0);
   const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i), hn::And(hn::Lt(wide, side), hn::Lt(tall, side)));
@@ -196,7 +196,6 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
   // The samples some lane needs: columns and rows up to the widest and tallest box.
   const int columns = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, wide)));
   const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
-  const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   VI cover = hn::Zero(di);
   // The edge functions at the box's first sample, then stepped along its
   // rows (wrapping 32-bit sums, the same as the products).
@@ -205,57 +204,90 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     ea[k] = hn::Load(di, g.ea[k]), eb[k] = hn::Load(di, g.eb[k]);
     row_e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(ea[k], x0)), hn::Mul(eb[k], y0));
   }
-  VI e[3] = {row_e[0], row_e[1], row_e[2]};
-  for (int s = 0; s < sample_side * sample_side; ++s) {
-    if (s % sample_side == 0) {
-      if (s > 0)
-        for (int k = 0; k < 3; ++k) row_e[k] = hn::Add(row_e[k], eb[k]);
-      for (int k = 0; k < 3; ++k) e[k] = row_e[k];
-    } else {
+  for (int r = 0; r < rows; ++r) {
+    VI e[3] = {row_e[0], row_e[1], row_e[2]};
+    const auto in_rows = hn::Not(hn::Gt(hn::Add(y0, hn::Set(di, r)), y1));
+    for (int c = 0; c < columns; ++c) {
+      const auto inside = hn::And(hn::And(hn::Not(hn::Gt(hn::Add(x0, hn::Set(di, c)), x1)), in_rows),
+                                  hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
+      cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << (r * sample_side + c))));
       for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], ea[k]);
     }
-    if (s % sample_side >= columns || s / sample_side >= rows) continue;
-    const VI x = hn::Add(x0, hn::Set(di, s % sample_side)), y = hn::Add(y0, hn::Set(di, s / sample_side));
-    const auto inside = hn::And(hn::And(hn::Not(hn::Gt(x, x1)), hn::Not(hn::Gt(y, y1))),
-                                hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
-    // Only a small box's samples inside are drawn (DrawSamples).
-    if (hn::AllFalse(di, hn::And(inside, tiny))) continue;
-    cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << s)));
+    for (int k = 0; k < 3; ++k) row_e[k] = hn::Add(row_e[k], eb[k]);
+  }
+  cover = hn::IfThenElseZero(tiny, cover);
+  hn::Store(cover, di, g.cover);
+  // A small box that covers no sample draws nothing.
+  const VI small = hn::IfThenZeroElse(hn::Eq(cover, hn::Zero(di)), hn::Set(di, 3));
+  hn::Store(hn::IfThenElse(tiny, small, hn::Load(di, g.code)), di, g.code);
+  // The covered samples, lane by lane: lane << 4 | sample.
+  const std::size_t lanes = hn::Lanes(di);
+  static_assert(sample_side == 4);
+  const VI iota = hn::Iota(di, 0);
+  std::size_t n = 0;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    g.first_sample[l] = static_cast<std::int32_t>(n);
+    const auto bits = static_cast<std::uint32_t>(g.cover[l]);
+    if (!bits) continue;
+    for (std::size_t c = 0; c < 16; c += lanes) {
+      const std::uint64_t chunk = bits >> c;
+      std::uint8_t bytes[8];
+      std::memcpy(bytes, &chunk, sizeof bytes);
+      const VI code = hn::Or(hn::Set(di, static_cast<std::int32_t>(l << 4 | c)), iota);
+      n += hn::CompressBitsStore(code, bytes, di, g.sample_lane + n);
+    }
+  }
+  g.first_sample[lanes] = static_cast<std::int32_t>(n);
+  hn::StoreU(hn::Zero(di), di, g.sample_lane + n);
+  // Each covered sample's depth, place and color, a vector of them at a time,
+  // each from its lane's values.
+  const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
+  V plane[7][3];
+  for (int c = 0; c < planes; ++c)
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Load(df, g.plane[c][k]);
+  V fx = hn::Zero(df), fy = hn::Zero(df);
+  if (gouraud)
+    fx = hn::Sub(hn::Load(df, g.fx0), hn::Set(df, colors->shift_x)),
+    fy = hn::Sub(hn::Load(df, g.fy0), hn::Set(df, colors->shift_y));
+  const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  for (std::size_t i = 0; i < n; i += lanes) {
+    const VI code = hn::Load(di, g.sample_lane + i);
+    const VI lane_of = hn::ShiftRight<4>(code);
+    const auto li = hn::IndicesFromVec(di, lane_of);
+    const auto lf = hn::IndicesFromVec(df, lane_of);
+    const auto of = [&](V v) { return hn::TableLookupLanes(v, lf); };
+    const VI x = hn::Add(hn::TableLookupLanes(x0, li), hn::And(code, hn::Set(di, sample_side - 1)));
+    const VI y = hn::Add(hn::TableLookupLanes(y0, li), hn::And(hn::ShiftRight<2>(code), hn::Set(di, sample_side - 1)));
     // The 4 x 4 block's origin and the sample's place in it (as the stamps
     // take depth, on every target alike).
+    const V sza = of(za), szb = of(zb);
     const VI sx = hn::And(x, hn::Set(di, ~3)), sy = hn::And(y, hn::Set(di, ~3));
     const V lx = hn::ConvertTo(df, hn::Sub(x, sx)), ly = hn::ConvertTo(df, hn::Sub(y, sy));
-    const V z_origin = hn::Add(hn::Add(zc, hn::Mul(za, hn::ConvertTo(df, sx))), hn::Mul(zb, hn::ConvertTo(df, sy)));
-    const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, za), hn::Mul(ly, zb)));
+    const V z_origin =
+        hn::Add(hn::Add(of(zc), hn::Mul(sza, hn::ConvertTo(df, sx))), hn::Mul(szb, hn::ConvertTo(df, sy)));
+    const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, sza), hn::Mul(ly, szb)));
     const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
-    hn::Store(ConvertInRange(di, depth), di, g.sample_depth[s]);
+    hn::Store(ConvertInRange(di, depth), di, g.sample_depth + i);
     // Its place in the tile: tile_index(x, y).
     const VI place = hn::Add(hn::Add(hn::ShiftLeft<8>(hn::ShiftRight<2>(y)), hn::ShiftLeft<4>(hn::ShiftRight<2>(x))),
                              hn::Add(hn::ShiftLeft<2>(hn::And(y, hn::Set(di, 3))), hn::And(x, hn::Set(di, 3))));
     static_assert(raster_tile_size == 64);
-    hn::Store(place, di, g.sample_at[s]);
+    hn::Store(place, di, g.sample_at + i);
     if (!gouraud) continue;
-    const V pi =
-        hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), hn::Sub(fx0, hn::Set(df, colors->shift_x)));
-    const V pj =
-        hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), hn::Sub(fy0, hn::Set(df, colors->shift_y)));
+    const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), of(fx));
+    const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), of(fy));
     const auto at = [&](int c) {
-      return hn::Add(hn::Add(hn::Load(df, g.plane[c][0]), hn::Mul(hn::Load(df, g.plane[c][1]), pi)),
-                     hn::Mul(hn::Load(df, g.plane[c][2]), pj));
+      return hn::Add(hn::Add(of(plane[c][0]), hn::Mul(of(plane[c][1]), pi)), hn::Mul(of(plane[c][2]), pj));
     };
     const V inv = hn::Div(one, at(0));
     VI rgb = hn::Zero(di);
     for (int c = 0; c < 3; ++c) {
       V color = hn::Mul(at(1 + c), inv);
-      if (planes == 6) color = hn::Add(color, hn::Mul(at(4 + c), inv));
+      if (planes == 7) color = hn::Add(color, hn::Mul(at(4 + c), inv));
       rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
     }
-    hn::Store(rgb, di, g.sample_color[s]);
+    hn::Store(rgb, di, g.sample_color + i);
   }
-  hn::Store(cover, di, g.cover);
-  // A small box that covers no sample draws nothing.
-  const VI small = hn::IfThenZeroElse(hn::Eq(cover, hn::Zero(di)), hn::Set(di, 3));
-  hn::Store(hn::IfThenElse(tiny, small, hn::Load(di, g.code)), di, g.code);
 }
 
 // Another sample's group from g, set up for the window moved by (dx, dy)
@@ -297,17 +329,96 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
                             std::uint32_t value) {
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
-  for (auto bits = static_cast<std::uint32_t>(g.cover[l]); bits; bits &= bits - 1) {
-    const int s = std::countr_zero(bits);
-    const int p = g.sample_at[s][l];
-    const auto depth = static_cast<std::uint32_t>(g.sample_depth[s][l]);
+  for (int i = g.first_sample[l]; i < g.first_sample[l + 1]; ++i) {
+    const int p = g.sample_at[i];
+    const auto depth = static_cast<std::uint32_t>(g.sample_depth[i]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
-      out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[s][l]) : value;
+      out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[i]) : value;
       any = true;
     }
   }
   return any;
+}
+
+// Draws the small boxes of the lanes in `run` (bits, in lane order; code
+// 3), as DrawSamples would lane after lane: lane l writes value[l] (gouraud:
+// its samples' colors), or with `numbered` the next id (next_id on) for
+// each lane that draws, as the lane loop numbers them. Returns the lanes
+// that drew.
+HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const RasterGroup& g,
+                                      std::uint64_t run, const std::uint32_t* value, bool numbered,
+                                      std::uint32_t next_id) {
+  const bool gouraud = in.colors && in.colors->varyings;
+  std::uint64_t drew = 0;
+#if HWY_TARGET <= HWY_AVX3
+  // Where the lanes' samples are all in different pixels, a vector of
+  // samples at a time: their order does not matter there. Each sample's
+  // index written at its pixel in `owner`, then read back: a sample that
+  // finds another's shares its pixel, and the lanes are drawn in turn.
+  static_assert(max_lanes == 16);
+  HWY_ALIGN std::int32_t owner[raster_tile_size * raster_tile_size];
+  const __m512i iota = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  // The run's samples (run is not empty: its lanes are below max_lanes).
+  const int from = g.first_sample[std::countr_zero(run) % max_lanes];
+  const int to = g.first_sample[std::min(std::bit_width(run), std::uint64_t{max_lanes})];
+  for (int i = from; i < to; i += 16) {
+    const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
+    const __mmask16 valid = _mm512_cmplt_epi32_mask(index, _mm512_set1_epi32(to));
+    _mm512_mask_i32scatter_epi32(owner, valid, _mm512_loadu_si512(g.sample_at + i), index, 4);
+  }
+  __mmask16 shared = 0;
+  for (int i = from; i < to; i += 16) {
+    const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
+    const __mmask16 valid = _mm512_cmplt_epi32_mask(index, _mm512_set1_epi32(to));
+    const __m512i found = _mm512_mask_i32gather_epi32(index, valid, _mm512_loadu_si512(g.sample_at + i), owner, 4);
+    shared |= _mm512_mask_cmpneq_epi32_mask(valid, found, index);
+  }
+  if (!shared) {
+    // The depth test, its depths written, and the lanes that drew.
+    __mmask16 pass[17];
+    __m512i lanes_drew = _mm512_setzero_si512();
+    for (int i = from, v = 0; i < to; i += 16, ++v) {
+      const __m512i place = _mm512_loadu_si512(g.sample_at + i);
+      const __m512i depth = _mm512_loadu_si512(g.sample_depth + i);
+      const __mmask16 valid =
+          _mm512_cmplt_epi32_mask(_mm512_add_epi32(iota, _mm512_set1_epi32(i)), _mm512_set1_epi32(to));
+      const __m512i old = _mm512_mask_i32gather_epi32(depth, valid, place, out.depth, 4);
+      pass[v] = _mm512_mask_cmplt_epu32_mask(valid, depth, old);  // GL_LESS
+      _mm512_mask_i32scatter_epi32(out.depth, pass[v], place, depth, 4);
+      const __m512i lane = _mm512_srli_epi32(_mm512_loadu_si512(g.sample_lane + i), 4);
+      lanes_drew = _mm512_or_si512(lanes_drew, _mm512_maskz_sllv_epi32(pass[v], _mm512_set1_epi32(1), lane));
+    }
+    const auto part_drew = static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm512_reduce_or_epi32(lanes_drew)));
+    drew |= part_drew;
+    // What each lane writes, then written where its samples passed.
+    HWY_ALIGN std::uint32_t lane_value[16] = {};
+    if (numbered) {
+      for (std::uint64_t bits = part_drew; bits; bits &= bits - 1) lane_value[std::countr_zero(bits)] = next_id++;
+    } else {
+      std::memcpy(lane_value, value, sizeof lane_value);
+    }
+    const __m512i values = _mm512_load_si512(lane_value);
+    for (int i = from, v = 0; i < to; i += 16, ++v) {
+      if (!pass[v]) continue;
+      const __m512i place = _mm512_loadu_si512(g.sample_at + i);
+      const __m512i written =
+          gouraud ? _mm512_loadu_si512(g.sample_color + i)
+                  : _mm512_permutexvar_epi32(_mm512_srli_epi32(_mm512_loadu_si512(g.sample_lane + i), 4), values);
+      _mm512_mask_i32scatter_epi32(out.ids, pass[v], place, written, 4);
+    }
+    return drew;
+  }
+#endif
+  for (; run; run &= run - 1) {
+    const auto l = static_cast<std::size_t>(std::countr_zero(run));
+    if (DrawSamples(in, out, g, l, numbered ? next_id : value[l])) {
+      drew |= std::uint64_t{1} << l;
+      if (numbered) ++next_id;
+    }
+  }
+  (void)gouraud;
+  return drew;
 }
 
 // Column l of rows[0 .. count) (a float a row, max_lanes a row) to
@@ -718,6 +829,18 @@ HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tr
     for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.screen + screen[k][l]);
 }
 
+// Flat shading's packed color of triangle t (its face's color for its side).
+HWY_INLINE std::uint32_t FlatColor(const RasterColors& colors, const BinnedTriangle& t) {
+  const bool back = colors.two_sided && !t.front();
+  const float* f = colors.faces + std::size_t{t.source()} * (colors.two_sided ? 6 : 3) + (back ? 3 : 0);
+  std::uint32_t flat = 0;
+  for (int c = 0; c < 3; ++c) {
+    const float clamped = f[c] > 0.0f ? (f[c] < 1.0f ? f[c] : 1.0f) : 0.0f;
+    flat |= static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f)) << (8 * c);
+  }
+  return flat;
+}
+
 std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples, std::size_t begin, std::size_t end,
                              std::uint32_t first_id, RasterDrawn* drawn, std::size_t& drawn_count) {
   const D df;
@@ -763,42 +886,53 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
     if (count > 1) GatherSamples(sample_in, g);
     std::uint64_t drew_lanes = 0;  // and each one's id
     HWY_ALIGN std::uint32_t lane_ids[max_lanes];
-    for (std::uint64_t visit = LanesToVisit(g[0], count > 1, samples.target, m); visit; visit &= visit - 1) {
+    std::uint64_t small = 0;  // lanes drawn by DrawSmallRun
+    if (count == 1) {
+      const hn::RebindToSigned<D> di;
+      std::uint8_t bytes[8] = {};
+      hn::StoreMaskBits(di, hn::Eq(hn::Load(di, g[0].code), hn::Set(di, 3)), bytes);
+      std::memcpy(&small, bytes, sizeof small);
+    }
+    for (std::uint64_t visit = LanesToVisit(g[0], count > 1, samples.target, m); visit;) {
       const auto l = static_cast<std::size_t>(std::countr_zero(visit));
       // Too large in one sample is too large in all: the box's span is the same.
       if (g[0].code[l] == 2) {
         if (in.planes && drew_lanes) WritePlanes(in, g[0], tris, drew_lanes, lane_ids);
         return first + l;
       }
-      std::uint32_t flat = 0;
-      if (colors && !colors->varyings) {
-        const BinnedTriangle& t = tris[l];
-        const bool back = colors->two_sided && !t.front();
-        const float* f = colors->faces + std::size_t{t.source()} * (colors->two_sided ? 6 : 3) + (back ? 3 : 0);
-        for (int c = 0; c < 3; ++c) {
-          const float clamped = f[c] > 0.0f ? (f[c] < 1.0f ? f[c] : 1.0f) : 0.0f;
-          flat |= static_cast<std::uint32_t>(static_cast<int>(clamped * 255.0f + 0.5f)) << (8 * c);
+      std::uint64_t lanes_drew = 0;
+      if (small >> l & 1) {
+        // The small boxes from l up to the next lane that is drawn otherwise.
+        const std::uint64_t others = visit & ~small;
+        const std::uint64_t run = visit & small & (others ? (others & -others) - 1 : ~std::uint64_t{0});
+        HWY_ALIGN std::uint32_t value[max_lanes];
+        for (std::uint64_t bits = run; bits; bits &= bits - 1) {
+          const int k = std::countr_zero(bits);
+          value[k] = colors && !colors->varyings ? FlatColor(*colors, tris[k]) : 0;
         }
+        lanes_drew = DrawSmallRun(in, samples.target, g[0], run, value, !colors,
+                                  first_id + static_cast<std::uint32_t>(drawn_count));
+        visit &= ~run;
+      } else {
+        visit &= visit - 1;
+        const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
+        g[0].flat[l] = colors && !colors->varyings ? FlatColor(*colors, tris[l]) : 0;
+        if (count == 1 ? StampTriangle(in, samples.target, g[0], l, id)
+                       : StampSamples(sample_in, samples.target, g[0], l, id))
+          lanes_drew = std::uint64_t{1} << l;
       }
-      const auto id = first_id + static_cast<std::uint32_t>(drawn_count);
-      const std::uint32_t value = colors && !colors->varyings ? flat : id;
-      bool drew = false;
-      g[0].flat[l] = flat;
-      if (count == 1)
-        drew = g[0].code[l] == 3 ? DrawSamples(in, samples.target, g[0], l, value)
-                                 : StampTriangle(in, samples.target, g[0], l, id);
-      else
-        drew = StampSamples(sample_in, samples.target, g[0], l, id);
-      if (!drew) continue;
-      drew_lanes |= std::uint64_t{1} << l;
-      lane_ids[l] = id;
-      drawn[drawn_count++] = {static_cast<std::uint32_t>(first + l),
-                              g[0].fx0[l],
-                              g[0].fy0[l],
-                              g[0].a1[l],
-                              g[0].b1[l],
-                              g[0].a2[l],
-                              g[0].b2[l]};
+      for (; lanes_drew; lanes_drew &= lanes_drew - 1) {
+        const auto k = static_cast<std::size_t>(std::countr_zero(lanes_drew));
+        drew_lanes |= std::uint64_t{1} << k;
+        lane_ids[k] = first_id + static_cast<std::uint32_t>(drawn_count);
+        drawn[drawn_count++] = {static_cast<std::uint32_t>(first + k),
+                                g[0].fx0[k],
+                                g[0].fy0[k],
+                                g[0].a1[k],
+                                g[0].b1[k],
+                                g[0].a2[k],
+                                g[0].b2[k]};
+      }
     }
     if (in.planes && drew_lanes) WritePlanes(in, g[0], tris, drew_lanes, lane_ids);
   }
