@@ -541,11 +541,11 @@ TEST(Kernels, RasterizerSkipsOnlyHiddenTriangles) {
 // together as one triangle after another would be: the same depths, the
 // same winner in every pixel (the first at the nearest depth) and the same
 // triangles recorded as drawn, writing ids, gouraud colors or flat colors,
-// on every target. Boxes of up to 4 x 4 pixels are drawn sample by sample
+// on every target. Boxes of up to 8 x 8 pixels are drawn sample by sample
 // across the group.
 TEST(Kernels, RasterizerDrawsSmallTrianglesInTheirOrder) {
   std::mt19937 rng(23);
-  std::uniform_real_distribution<float> pos(0.0f, 10.0f), wide(0.0f, 60.0f), size(0.3f, 4.4f), unit(0.0f, 1.0f);
+  std::uniform_real_distribution<float> pos(0.0f, 10.0f), wide(0.0f, 56.0f), size(0.3f, 7.6f), unit(0.0f, 1.0f);
   const float levels[3] = {0.3f, 0.35f, 0.4f};
   std::vector<std::array<float, 4>> vertices;
   std::vector<BinnedTriangle> triangles;

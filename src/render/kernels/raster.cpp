@@ -13,7 +13,7 @@ HWY_BEFORE_NAMESPACE();
 namespace glint {
 namespace HWY_NAMESPACE {
 
-HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g);
+HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b);
 
 // The box's samples in the tile (ceil and floor of the vertices' box / 256,
 // inside the tile) and the lanes' codes: too large, drawing nothing, or stamps.
@@ -74,7 +74,8 @@ HWY_INLINE void StoreVaryingPlanes(const PlaneCoefficients& p, const float* base
 }
 
 // Sets up one group of lanes triangles (past m, copies of the last).
-HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g, bool small_boxes) {
+// small_boxes: where the small boxes' samples go (SmallBoxes), or null.
+HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, RasterGroup& g, BoxSamples* small_boxes) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -174,14 +175,14 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     StoreVaryingPlanes(p, colors->varyings, first, W, planes, g.plane[1][0]);
   }
 
-  if (small_boxes) SmallBoxes(in, g);
+  if (small_boxes) SmallBoxes(in, g, *small_boxes);
 }
 
 // Small boxes: each sample's coverage across the group; then the covered
 // samples listed lane by lane, and their depths, places and colors made a
 // vector of samples at a time (only for the samples there are, however
 // ragged the boxes), computed as a stamp would compute them.
-HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
+HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b) {
   const D df;
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
@@ -196,7 +197,10 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
   // The samples some lane needs: columns and rows up to the widest and tallest box.
   const int columns = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, wide)));
   const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
-  VI cover = hn::Zero(di);
+  // Sample s at (x0 + s % 2^shift, y0 + s >> shift): boxes of at most 4
+  // columns take 4 bits a row, so that 4 rows fit in one vector's chunk.
+  const int shift = columns <= 4 ? 2 : 3;
+  VI low = hn::Zero(di), high = hn::Zero(di);  // the covers' bits 0-31 and 32-63
   // The edge functions at the box's first sample, then stepped along its
   // rows (wrapping 32-bit sums, the same as the products).
   VI ea[3], eb[3], row_e[3];
@@ -204,41 +208,52 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     ea[k] = hn::Load(di, g.ea[k]), eb[k] = hn::Load(di, g.eb[k]);
     row_e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(ea[k], x0)), hn::Mul(eb[k], y0));
   }
+  static_assert(sample_side == 8);
   for (int r = 0; r < rows; ++r) {
     VI e[3] = {row_e[0], row_e[1], row_e[2]};
     const auto in_rows = hn::Not(hn::Gt(hn::Add(y0, hn::Set(di, r)), y1));
     for (int c = 0; c < columns; ++c) {
       const auto inside = hn::And(hn::And(hn::Not(hn::Gt(hn::Add(x0, hn::Set(di, c)), x1)), in_rows),
                                   hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
-      cover = hn::Or(cover, hn::IfThenElseZero(inside, hn::Set(di, 1 << (r * sample_side + c))));
+      const VI bit = hn::IfThenElseZero(inside, hn::Set(di, 1 << (((r << shift) + c) % 32)));
+      if ((r << shift) < 32)
+        low = hn::Or(low, bit);
+      else
+        high = hn::Or(high, bit);
       for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], ea[k]);
     }
     for (int k = 0; k < 3; ++k) row_e[k] = hn::Add(row_e[k], eb[k]);
   }
-  cover = hn::IfThenElseZero(tiny, cover);
-  hn::Store(cover, di, g.cover);
+  low = hn::IfThenElseZero(tiny, low), high = hn::IfThenElseZero(tiny, high);
+  // Each lane's 64 bits: its low and high halves side by side.
+  hn::StoreInterleaved2(low, high, di, reinterpret_cast<std::int32_t*>(g.cover));
+  static_assert(std::endian::native == std::endian::little);
   // A small box that covers no sample draws nothing.
-  const VI small = hn::IfThenZeroElse(hn::Eq(cover, hn::Zero(di)), hn::Set(di, 3));
+  const VI small = hn::IfThenZeroElse(hn::Eq(hn::Or(low, high), hn::Zero(di)), hn::Set(di, 3));
   hn::Store(hn::IfThenElse(tiny, small, hn::Load(di, g.code)), di, g.code);
-  // The covered samples, lane by lane: lane << 4 | sample.
+  // The covered samples, lane by lane: lane << 6 | sample.
   const std::size_t lanes = hn::Lanes(di);
-  static_assert(sample_side == 4);
   const VI iota = hn::Iota(di, 0);
+  // The same count of chunks for every lane (rows that some lane needs),
+  // however many are empty: a count by lane would mispredict its branch.
+  const auto chunks = static_cast<std::size_t>(rows << shift);
   std::size_t n = 0;
   for (std::size_t l = 0; l < lanes; ++l) {
     g.first_sample[l] = static_cast<std::int32_t>(n);
-    const auto bits = static_cast<std::uint32_t>(g.cover[l]);
-    if (!bits) continue;
-    for (std::size_t c = 0; c < 16; c += lanes) {
+    const std::uint64_t bits = g.cover[l];
+    for (std::size_t c = 0; c < chunks; c += lanes) {
       const std::uint64_t chunk = bits >> c;
       std::uint8_t bytes[8];
       std::memcpy(bytes, &chunk, sizeof bytes);
-      const VI code = hn::Or(hn::Set(di, static_cast<std::int32_t>(l << 4 | c)), iota);
-      n += hn::CompressBitsStore(code, bytes, di, g.sample_lane + n);
+      const VI code = hn::Or(hn::Set(di, static_cast<std::int32_t>(l << 6 | c)), iota);
+      // Compressed in registers, then stored whole (faster than a compressing store).
+      const auto chosen = hn::LoadMaskBits(di, bytes);
+      hn::StoreU(hn::Compress(code, chosen), di, b.lane + n);
+      n += hn::CountTrue(di, chosen);
     }
   }
   g.first_sample[lanes] = static_cast<std::int32_t>(n);
-  hn::StoreU(hn::Zero(di), di, g.sample_lane + n);
+  hn::StoreU(hn::Zero(di), di, b.lane + n);
   // Each covered sample's depth, place and color, a vector of them at a time,
   // each from its lane's values.
   const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
@@ -251,13 +266,13 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
     fy = hn::Sub(hn::Load(df, g.fy0), hn::Set(df, colors->shift_y));
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   for (std::size_t i = 0; i < n; i += lanes) {
-    const VI code = hn::Load(di, g.sample_lane + i);
-    const VI lane_of = hn::ShiftRight<4>(code);
+    const VI code = hn::Load(di, b.lane + i);
+    const VI lane_of = hn::ShiftRight<6>(code);
     const auto li = hn::IndicesFromVec(di, lane_of);
     const auto lf = hn::IndicesFromVec(df, lane_of);
     const auto of = [&](V v) { return hn::TableLookupLanes(v, lf); };
-    const VI x = hn::Add(hn::TableLookupLanes(x0, li), hn::And(code, hn::Set(di, sample_side - 1)));
-    const VI y = hn::Add(hn::TableLookupLanes(y0, li), hn::And(hn::ShiftRight<2>(code), hn::Set(di, sample_side - 1)));
+    const VI x = hn::Add(hn::TableLookupLanes(x0, li), hn::And(code, hn::Set(di, (1 << shift) - 1)));
+    const VI y = hn::Add(hn::TableLookupLanes(y0, li), hn::ShiftRightSame(hn::And(code, hn::Set(di, 63)), shift));
     // The 4 x 4 block's origin and the sample's place in it (as the stamps
     // take depth, on every target alike).
     const V sza = of(za), szb = of(zb);
@@ -267,12 +282,12 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
         hn::Add(hn::Add(of(zc), hn::Mul(sza, hn::ConvertTo(df, sx))), hn::Mul(szb, hn::ConvertTo(df, sy)));
     const V z = hn::Add(z_origin, hn::Add(hn::Mul(lx, sza), hn::Mul(ly, szb)));
     const V depth = hn::MulAdd(hn::Min(hn::Max(z, zero), one), hn::Set(df, formats::depth_scale), hn::Set(df, 0.5f));
-    hn::Store(ConvertInRange(di, depth), di, g.sample_depth + i);
+    hn::Store(ConvertInRange(di, depth), di, b.depth + i);
     // Its place in the tile: tile_index(x, y).
     const VI place = hn::Add(hn::Add(hn::ShiftLeft<8>(hn::ShiftRight<2>(y)), hn::ShiftLeft<4>(hn::ShiftRight<2>(x))),
                              hn::Add(hn::ShiftLeft<2>(hn::And(y, hn::Set(di, 3))), hn::And(x, hn::Set(di, 3))));
     static_assert(raster_tile_size == 64);
-    hn::Store(place, di, g.sample_at + i);
+    hn::Store(place, di, b.at + i);
     if (!gouraud) continue;
     const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), of(fx));
     const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), of(fy));
@@ -286,7 +301,7 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g) {
       if (planes == 7) color = hn::Add(color, hn::Mul(at(4 + c), inv));
       rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
     }
-    hn::Store(rgb, di, g.sample_color + i);
+    hn::Store(rgb, di, b.color + i);
   }
 }
 
@@ -325,16 +340,16 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
 
 // Draws lane `l` of a group whose box is at most sample_side samples a side;
 // returns whether a pixel passed the depth test.
-HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, std::size_t l,
-                            std::uint32_t value) {
+HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, const BoxSamples& b,
+                            std::size_t l, std::uint32_t value) {
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
   for (int i = g.first_sample[l]; i < g.first_sample[l + 1]; ++i) {
-    const int p = g.sample_at[i];
-    const auto depth = static_cast<std::uint32_t>(g.sample_depth[i]);
+    const int p = b.at[i];
+    const auto depth = static_cast<std::uint32_t>(b.depth[i]);
     if (depth < out.depth[p]) {  // GL_LESS
       out.depth[p] = depth;
-      out.ids[p] = gouraud ? static_cast<std::uint32_t>(g.sample_color[i]) : value;
+      out.ids[p] = gouraud ? static_cast<std::uint32_t>(b.color[i]) : value;
       any = true;
     }
   }
@@ -347,7 +362,7 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 // each lane that draws, as the lane loop numbers them. Returns the lanes
 // that drew.
 HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const RasterGroup& g,
-                                      std::uint64_t run, const std::uint32_t* value, bool numbered,
+                                      const BoxSamples& b, std::uint64_t run, const std::uint32_t* value, bool numbered,
                                       std::uint32_t next_id) {
   const bool gouraud = in.colors && in.colors->varyings;
   std::uint64_t drew = 0;
@@ -365,28 +380,28 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
   for (int i = from; i < to; i += 16) {
     const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
     const __mmask16 valid = _mm512_cmplt_epi32_mask(index, _mm512_set1_epi32(to));
-    _mm512_mask_i32scatter_epi32(owner, valid, _mm512_loadu_si512(g.sample_at + i), index, 4);
+    _mm512_mask_i32scatter_epi32(owner, valid, _mm512_loadu_si512(b.at + i), index, 4);
   }
   __mmask16 shared = 0;
   for (int i = from; i < to; i += 16) {
     const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
     const __mmask16 valid = _mm512_cmplt_epi32_mask(index, _mm512_set1_epi32(to));
-    const __m512i found = _mm512_mask_i32gather_epi32(index, valid, _mm512_loadu_si512(g.sample_at + i), owner, 4);
+    const __m512i found = _mm512_mask_i32gather_epi32(index, valid, _mm512_loadu_si512(b.at + i), owner, 4);
     shared |= _mm512_mask_cmpneq_epi32_mask(valid, found, index);
   }
   if (!shared) {
     // The depth test, its depths written, and the lanes that drew.
-    __mmask16 pass[17];
+    __mmask16 pass[BoxSamples::room / 16];
     __m512i lanes_drew = _mm512_setzero_si512();
     for (int i = from, v = 0; i < to; i += 16, ++v) {
-      const __m512i place = _mm512_loadu_si512(g.sample_at + i);
-      const __m512i depth = _mm512_loadu_si512(g.sample_depth + i);
+      const __m512i place = _mm512_loadu_si512(b.at + i);
+      const __m512i depth = _mm512_loadu_si512(b.depth + i);
       const __mmask16 valid =
           _mm512_cmplt_epi32_mask(_mm512_add_epi32(iota, _mm512_set1_epi32(i)), _mm512_set1_epi32(to));
       const __m512i old = _mm512_mask_i32gather_epi32(depth, valid, place, out.depth, 4);
       pass[v] = _mm512_mask_cmplt_epu32_mask(valid, depth, old);  // GL_LESS
       _mm512_mask_i32scatter_epi32(out.depth, pass[v], place, depth, 4);
-      const __m512i lane = _mm512_srli_epi32(_mm512_loadu_si512(g.sample_lane + i), 4);
+      const __m512i lane = _mm512_srli_epi32(_mm512_loadu_si512(b.lane + i), 6);
       lanes_drew = _mm512_or_si512(lanes_drew, _mm512_maskz_sllv_epi32(pass[v], _mm512_set1_epi32(1), lane));
     }
     const auto part_drew = static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm512_reduce_or_epi32(lanes_drew)));
@@ -401,10 +416,10 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
     const __m512i values = _mm512_load_si512(lane_value);
     for (int i = from, v = 0; i < to; i += 16, ++v) {
       if (!pass[v]) continue;
-      const __m512i place = _mm512_loadu_si512(g.sample_at + i);
+      const __m512i place = _mm512_loadu_si512(b.at + i);
       const __m512i written =
-          gouraud ? _mm512_loadu_si512(g.sample_color + i)
-                  : _mm512_permutexvar_epi32(_mm512_srli_epi32(_mm512_loadu_si512(g.sample_lane + i), 4), values);
+          gouraud ? _mm512_loadu_si512(b.color + i)
+                  : _mm512_permutexvar_epi32(_mm512_srli_epi32(_mm512_loadu_si512(b.lane + i), 6), values);
       _mm512_mask_i32scatter_epi32(out.ids, pass[v], place, written, 4);
     }
     return drew;
@@ -412,7 +427,7 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
 #endif
   for (; run; run &= run - 1) {
     const auto l = static_cast<std::size_t>(std::countr_zero(run));
-    if (DrawSamples(in, out, g, l, numbered ? next_id : value[l])) {
+    if (DrawSamples(in, out, g, b, l, numbered ? next_id : value[l])) {
       drew |= std::uint64_t{1} << l;
       if (numbered) ++next_id;
     }
@@ -847,6 +862,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
   const std::size_t lanes = hn::Lanes(df);
   drawn_count = 0;
   const int count = samples.count;
+  BoxSamples box_samples;
   RasterGroup g[4];
   RasterInput sample_in[4];
   for (int s = 0; s < count; ++s) {
@@ -879,7 +895,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
     // Multisampling draws every triangle by sample stamps, small boxes too:
     // StampSamples draws all 4 samples at once, where SmallBoxes and
     // DrawSamples would draw each sample in turn.
-    SetupGroup(sample_in[0], tris, g[0], count == 1);
+    SetupGroup(sample_in[0], tris, g[0], count == 1 ? &box_samples : nullptr);
     for (int s = 1; s < count; ++s)
       ShiftGroup(sample_in[s], g[0], samples.shift_x[s] - samples.shift_x[0], samples.shift_y[s] - samples.shift_y[0],
                  g[s]);
@@ -910,7 +926,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
           const int k = std::countr_zero(bits);
           value[k] = colors && !colors->varyings ? FlatColor(*colors, tris[k]) : 0;
         }
-        lanes_drew = DrawSmallRun(in, samples.target, g[0], run, value, !colors,
+        lanes_drew = DrawSmallRun(in, samples.target, g[0], box_samples, run, value, !colors,
                                   first_id + static_cast<std::uint32_t>(drawn_count));
         visit &= ~run;
       } else {
