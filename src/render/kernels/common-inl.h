@@ -166,12 +166,6 @@ struct RasterGroup {
   // q = 1/w, then rgb / w (and the secondary's): value, d/di, d/dj.
   HWY_ALIGN float plane[7][3][max_lanes];
   std::uint32_t flat[max_lanes];  // flat shading: the packed color
-  // Boxes of at most 8 x 8 samples (code 3), sample s at (x0 + s % 2^shift,
-  // y0 + s >> shift), shift 2 where the group's small boxes are at most 4
-  // samples wide, else 3 (SmallBoxes):
-  std::uint64_t cover[max_lanes];  // bit s: inside the triangle and the box
-  // Lane l's covered samples in BoxSamples, from first_sample[l] to first_sample[l + 1].
-  std::int32_t first_sample[max_lanes + 1];
   // Multisampling, in sample 0's group (GatherSamples): the samples' boxes
   // together, and what differs by sample, each lane's 4 values side by side
   // (lane l's at 4 l): drawn here (-1) or not (0), edge constants, depth
@@ -185,10 +179,14 @@ struct RasterGroup {
 // by sample.
 constexpr int sample_side = 8;
 
-// A group's covered samples of small boxes, lane by lane: lane << 6 | s,
-// then each one's depth (24-bit), packed RGB (gouraud) and place in the
-// target. (A vector past the last is padding.)
+// A group's samples of small boxes (code 3), boxes of at most 8 x 8
+// samples: `count` of them, sample by sample (SmallBoxes), each as lane << 6
+// | s for sample s of the lane's box, at (x0 + s % 2^shift, y0 + s >>
+// shift) (shift 2 where the group's small boxes are at most 4 samples wide,
+// else 3); then each one's depth (24-bit), packed RGB (gouraud) and place in
+// the target. (A vector past the last is padding.)
 struct BoxSamples {
+  std::size_t count;
   static constexpr std::size_t room = (sample_side * sample_side + 1) * max_lanes;
   HWY_ALIGN std::int32_t lane[room];
   HWY_ALIGN std::int32_t depth[room];

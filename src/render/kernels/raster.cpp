@@ -178,10 +178,11 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   if (small_boxes) SmallBoxes(in, g, *small_boxes);
 }
 
-// Small boxes: each sample's coverage across the group; then the covered
-// samples listed lane by lane, and their depths, places and colors made a
-// vector of samples at a time (only for the samples there are, however
-// ragged the boxes), computed as a stamp would compute them.
+// Small boxes: each sample's coverage across the group, the lanes inside
+// listed sample by sample as they are found (BoxSamples); then their
+// depths, places and colors made a vector of listed samples at a time (only
+// for the samples there are, however ragged the boxes), computed as a stamp
+// would compute them.
 HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b) {
   const D df;
   const hn::RebindToSigned<D> di;
@@ -193,14 +194,14 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
   const VI one_i = hn::Set(di, 1), side = hn::Set(di, sample_side);
   const VI wide = hn::Sub(x1, x0), tall = hn::Sub(y1, y0);
   const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i), hn::And(hn::Lt(wide, side), hn::Lt(tall, side)));
+  b.count = 0;
   if (hn::AllFalse(di, tiny)) return;
   // The samples some lane needs: columns and rows up to the widest and tallest box.
   const int columns = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, wide)));
   const int rows = 1 + hn::GetLane(hn::MaxOfLanes(di, hn::IfThenElseZero(tiny, tall)));
   // Sample s at (x0 + s % 2^shift, y0 + s >> shift): boxes of at most 4
-  // columns take 4 bits a row, so that 4 rows fit in one vector's chunk.
+  // columns take 4 a row.
   const int shift = columns <= 4 ? 2 : 3;
-  VI low = hn::Zero(di), high = hn::Zero(di);  // the covers' bits 0-31 and 32-63
   // The edge functions at the box's first sample, then stepped along its
   // rows (wrapping 32-bit sums, the same as the products).
   VI ea[3], eb[3], row_e[3];
@@ -208,52 +209,29 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
     ea[k] = hn::Load(di, g.ea[k]), eb[k] = hn::Load(di, g.eb[k]);
     row_e[k] = hn::Add(hn::Add(hn::Load(di, g.ec[k]), hn::Mul(ea[k], x0)), hn::Mul(eb[k], y0));
   }
-  static_assert(sample_side == 8);
+  // Each sample's lanes inside, listed as it is tested: lane << 6 | s.
+  const VI lane_code = hn::ShiftLeft<6>(hn::Iota(di, 0));
+  auto covered = hn::FirstN(di, 0);
+  std::size_t n = 0;
   for (int r = 0; r < rows; ++r) {
     VI e[3] = {row_e[0], row_e[1], row_e[2]};
-    const auto in_rows = hn::Not(hn::Gt(hn::Add(y0, hn::Set(di, r)), y1));
+    const auto in_rows = hn::And(tiny, hn::Not(hn::Gt(hn::Add(y0, hn::Set(di, r)), y1)));
     for (int c = 0; c < columns; ++c) {
       const auto inside = hn::And(hn::And(hn::Not(hn::Gt(hn::Add(x0, hn::Set(di, c)), x1)), in_rows),
                                   hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
-      const VI bit = hn::IfThenElseZero(inside, hn::Set(di, 1 << (((r << shift) + c) % 32)));
-      if ((r << shift) < 32)
-        low = hn::Or(low, bit);
-      else
-        high = hn::Or(high, bit);
+      covered = hn::Or(covered, inside);
+      // Compressed in registers, then stored whole (faster than a compressing store).
+      hn::StoreU(hn::Compress(hn::Or(lane_code, hn::Set(di, (r << shift) + c)), inside), di, b.lane + n);
+      n += hn::CountTrue(di, inside);
       for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], ea[k]);
     }
     for (int k = 0; k < 3; ++k) row_e[k] = hn::Add(row_e[k], eb[k]);
   }
-  low = hn::IfThenElseZero(tiny, low), high = hn::IfThenElseZero(tiny, high);
-  // Each lane's 64 bits: its low and high halves side by side.
-  hn::StoreInterleaved2(low, high, di, reinterpret_cast<std::int32_t*>(g.cover));
-  static_assert(std::endian::native == std::endian::little);
-  // A small box that covers no sample draws nothing.
-  const VI small = hn::IfThenZeroElse(hn::Eq(hn::Or(low, high), hn::Zero(di)), hn::Set(di, 3));
-  hn::Store(hn::IfThenElse(tiny, small, hn::Load(di, g.code)), di, g.code);
-  // The covered samples, lane by lane: lane << 6 | sample.
-  const std::size_t lanes = hn::Lanes(di);
-  const VI iota = hn::Iota(di, 0);
-  // The same count of chunks for every lane (rows that some lane needs),
-  // however many are empty: a count by lane would mispredict its branch.
-  const auto chunks = static_cast<std::size_t>(rows << shift);
-  std::size_t n = 0;
-  for (std::size_t l = 0; l < lanes; ++l) {
-    g.first_sample[l] = static_cast<std::int32_t>(n);
-    const std::uint64_t bits = g.cover[l];
-    for (std::size_t c = 0; c < chunks; c += lanes) {
-      const std::uint64_t chunk = bits >> c;
-      std::uint8_t bytes[8];
-      std::memcpy(bytes, &chunk, sizeof bytes);
-      const VI code = hn::Or(hn::Set(di, static_cast<std::int32_t>(l << 6 | c)), iota);
-      // Compressed in registers, then stored whole (faster than a compressing store).
-      const auto chosen = hn::LoadMaskBits(di, bytes);
-      hn::StoreU(hn::Compress(code, chosen), di, b.lane + n);
-      n += hn::CountTrue(di, chosen);
-    }
-  }
-  g.first_sample[lanes] = static_cast<std::int32_t>(n);
+  b.count = n;
   hn::StoreU(hn::Zero(di), di, b.lane + n);
+  // A small box that covers no sample draws nothing.
+  hn::Store(hn::IfThenElse(tiny, hn::IfThenElseZero(covered, hn::Set(di, 3)), hn::Load(di, g.code)), di, g.code);
+  const std::size_t lanes = hn::Lanes(di);
   // Each covered sample's depth, place and color, a vector of them at a time,
   // each from its lane's values.
   const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
@@ -338,13 +316,24 @@ HWY_INLINE void ShiftGroup(const RasterInput& in, const RasterGroup& g, std::int
   hn::Store(zc, df, out.zc);
 }
 
-// Draws lane `l` of a group whose box is at most sample_side samples a side;
-// returns whether a pixel passed the depth test.
-HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const RasterGroup& g, const BoxSamples& b,
-                            std::size_t l, std::uint32_t value) {
+// The group's small-box samples in lane order: lane l's are order[first[l]]
+// to order[first[l + 1] - 1] (indices in b, in the list's order).
+HWY_INLINE void LaneOrder(const BoxSamples& b, std::int32_t first[max_lanes + 1], std::int32_t* order) {
+  std::int32_t at[max_lanes + 1] = {};
+  for (std::size_t i = 0; i < b.count; ++i) ++at[(b.lane[i] >> 6) + 1];
+  for (std::size_t l = 1; l <= max_lanes; ++l) at[l] += at[l - 1];
+  std::copy_n(at, max_lanes + 1, first);
+  for (std::size_t i = 0; i < b.count; ++i) order[at[b.lane[i] >> 6]++] = static_cast<std::int32_t>(i);
+}
+
+// Draws samples order[from] to order[to - 1] (one lane's) writing `value`
+// (gouraud: their colors); returns whether one passed the depth test.
+HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, const BoxSamples& b,
+                            const std::int32_t* order, int from, int to, std::uint32_t value) {
   const bool gouraud = in.colors && in.colors->varyings;
   bool any = false;
-  for (int i = g.first_sample[l]; i < g.first_sample[l + 1]; ++i) {
+  for (int k = from; k < to; ++k) {
+    const int i = order[k];
     const int p = b.at[i];
     const auto depth = static_cast<std::uint32_t>(b.depth[i]);
     if (depth < out.depth[p]) {  // GL_LESS
@@ -361,8 +350,8 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 // its samples' colors), or with `numbered` the next id (next_id on) for
 // each lane that draws, as the lane loop numbers them. Returns the lanes
 // that drew.
-HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const RasterGroup& g,
-                                      const BoxSamples& b, std::uint64_t run, const std::uint32_t* value, bool numbered,
+HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const BoxSamples& b,
+                                      std::uint64_t run, const std::uint32_t* value, bool numbered,
                                       std::uint32_t next_id) {
   const bool gouraud = in.colors && in.colors->varyings;
   std::uint64_t drew = 0;
@@ -374,18 +363,23 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
   static_assert(max_lanes == 16);
   HWY_ALIGN std::int32_t owner[raster_tile_size * raster_tile_size];
   const __m512i iota = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
-  // The run's samples (run is not empty: its lanes are below max_lanes).
-  const int from = g.first_sample[std::countr_zero(run) % max_lanes];
-  const int to = g.first_sample[std::min(std::bit_width(run), std::uint64_t{max_lanes})];
-  for (int i = from; i < to; i += 16) {
+  // The run's samples: valid(i), those of vector i.
+  const int to = static_cast<int>(b.count);
+  const __m512i run_lanes = _mm512_set1_epi32(static_cast<std::int32_t>(run)), one = _mm512_set1_epi32(1);
+  const auto valid_at = [&](int i) {
+    const __m512i lane = _mm512_srli_epi32(_mm512_loadu_si512(b.lane + i), 6);
+    return static_cast<__mmask16>(
+        _mm512_cmplt_epi32_mask(_mm512_add_epi32(iota, _mm512_set1_epi32(i)), _mm512_set1_epi32(to)) &
+        _mm512_test_epi32_mask(_mm512_srlv_epi32(run_lanes, lane), one));
+  };
+  for (int i = 0; i < to; i += 16) {
     const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
-    const __mmask16 valid = _mm512_cmplt_epi32_mask(index, _mm512_set1_epi32(to));
-    _mm512_mask_i32scatter_epi32(owner, valid, _mm512_loadu_si512(b.at + i), index, 4);
+    _mm512_mask_i32scatter_epi32(owner, valid_at(i), _mm512_loadu_si512(b.at + i), index, 4);
   }
   __mmask16 shared = 0;
-  for (int i = from; i < to; i += 16) {
+  for (int i = 0; i < to; i += 16) {
     const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
-    const __mmask16 valid = _mm512_cmplt_epi32_mask(index, _mm512_set1_epi32(to));
+    const __mmask16 valid = valid_at(i);
     const __m512i found = _mm512_mask_i32gather_epi32(index, valid, _mm512_loadu_si512(b.at + i), owner, 4);
     shared |= _mm512_mask_cmpneq_epi32_mask(valid, found, index);
   }
@@ -393,11 +387,10 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
     // The depth test, its depths written, and the lanes that drew.
     __mmask16 pass[BoxSamples::room / 16];
     __m512i lanes_drew = _mm512_setzero_si512();
-    for (int i = from, v = 0; i < to; i += 16, ++v) {
+    for (int i = 0, v = 0; i < to; i += 16, ++v) {
       const __m512i place = _mm512_loadu_si512(b.at + i);
       const __m512i depth = _mm512_loadu_si512(b.depth + i);
-      const __mmask16 valid =
-          _mm512_cmplt_epi32_mask(_mm512_add_epi32(iota, _mm512_set1_epi32(i)), _mm512_set1_epi32(to));
+      const __mmask16 valid = valid_at(i);
       const __m512i old = _mm512_mask_i32gather_epi32(depth, valid, place, out.depth, 4);
       pass[v] = _mm512_mask_cmplt_epu32_mask(valid, depth, old);  // GL_LESS
       _mm512_mask_i32scatter_epi32(out.depth, pass[v], place, depth, 4);
@@ -414,7 +407,7 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
       std::memcpy(lane_value, value, sizeof lane_value);
     }
     const __m512i values = _mm512_load_si512(lane_value);
-    for (int i = from, v = 0; i < to; i += 16, ++v) {
+    for (int i = 0, v = 0; i < to; i += 16, ++v) {
       if (!pass[v]) continue;
       const __m512i place = _mm512_loadu_si512(b.at + i);
       const __m512i written =
@@ -425,9 +418,12 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
     return drew;
   }
 #endif
+  std::int32_t first[max_lanes + 1];
+  HWY_ALIGN std::int32_t order[BoxSamples::room];
+  LaneOrder(b, first, order);
   for (; run; run &= run - 1) {
     const auto l = static_cast<std::size_t>(std::countr_zero(run));
-    if (DrawSamples(in, out, g, b, l, numbered ? next_id : value[l])) {
+    if (DrawSamples(in, out, b, order, first[l], first[l + 1], numbered ? next_id : value[l])) {
       drew |= std::uint64_t{1} << l;
       if (numbered) ++next_id;
     }
@@ -926,7 +922,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
           const int k = std::countr_zero(bits);
           value[k] = colors && !colors->varyings ? FlatColor(*colors, tris[k]) : 0;
         }
-        lanes_drew = DrawSmallRun(in, samples.target, g[0], box_samples, run, value, !colors,
+        lanes_drew = DrawSmallRun(in, samples.target, box_samples, run, value, !colors,
                                   first_id + static_cast<std::uint32_t>(drawn_count));
         visit &= ~run;
       } else {
