@@ -178,6 +178,40 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
   if (small_boxes) SmallBoxes(in, g, *small_boxes);
 }
 
+// The lanes of v where m is true, in order, stored as a whole vector at
+// out (past them, anything); returns how many. Targets of 4 or 8 lanes
+// take the lanes' order from a table made once (Highway's Compress rebuilds
+// its table on the stack at every call there).
+template <size_t kLanes>
+struct CompressOrder {
+  std::uint8_t lane[1 << kLanes][kLanes];
+  constexpr CompressOrder() : lane() {
+    for (std::size_t bits = 0; bits < (std::size_t{1} << kLanes); ++bits) {
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < kLanes; ++k)
+        if (bits >> k & 1) lane[bits][n++] = static_cast<std::uint8_t>(k);
+      for (std::size_t k = 0; n < kLanes; ++k)
+        if (!(bits >> k & 1)) lane[bits][n++] = static_cast<std::uint8_t>(k);
+    }
+  }
+};
+template <class DI, class M>
+HWY_INLINE std::size_t CompressTo(DI di, hn::Vec<DI> v, M m, std::int32_t* out) {
+  constexpr std::size_t kLanes = hn::MaxLanes(di);
+  if constexpr (!HWY_HAVE_SCALABLE && (kLanes == 4 || kLanes == 8)) {
+    static constexpr CompressOrder<kLanes> order;
+    std::uint8_t bytes[8] = {};
+    hn::StoreMaskBits(di, m, bytes);
+    const hn::Rebind<std::uint8_t, DI> d8;
+    const auto lanes = hn::PromoteTo(di, hn::LoadU(d8, order.lane[bytes[0]]));
+    hn::StoreU(hn::TableLookupLanes(v, hn::IndicesFromVec(di, lanes)), di, out);
+    return static_cast<std::size_t>(std::popcount(bytes[0]));
+  } else {
+    hn::StoreU(hn::Compress(v, m), di, out);
+    return hn::CountTrue(di, m);
+  }
+}
+
 // Small boxes: each sample's coverage across the group, the lanes inside
 // listed sample by sample as they are found (BoxSamples); then their
 // depths, places and colors made a vector of listed samples at a time (only
@@ -220,9 +254,7 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
       const auto inside = hn::And(hn::And(hn::Not(hn::Gt(hn::Add(x0, hn::Set(di, c)), x1)), in_rows),
                                   hn::Gt(hn::Or(hn::Or(e[0], e[1]), e[2]), hn::Set(di, -1)));
       covered = hn::Or(covered, inside);
-      // Compressed in registers, then stored whole (faster than a compressing store).
-      hn::StoreU(hn::Compress(hn::Or(lane_code, hn::Set(di, (r << shift) + c)), inside), di, b.lane + n);
-      n += hn::CountTrue(di, inside);
+      n += CompressTo(di, hn::Or(lane_code, hn::Set(di, (r << shift) + c)), inside, b.lane + n);
       for (int k = 0; k < 3; ++k) e[k] = hn::Add(e[k], ea[k]);
     }
     for (int k = 0; k < 3; ++k) row_e[k] = hn::Add(row_e[k], eb[k]);
