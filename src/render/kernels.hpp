@@ -173,7 +173,8 @@ inline void triangle_planes(const RasterDrawn& d, const float oow[3], const floa
 
 // Rasterizes triangles [begin, end) in order, with GL_LESS against 24-bit
 // depth. Each triangle that draws a pixel gets the next id from first_id and
-// is appended to drawn (room for end - begin), drawn_count of them. Stops at
+// is appended to drawn (room for end - begin), drawn_count of them (writing
+// colors, in.colors, only their index is set). Stops at
 // the first triangle spanning 64 pixels or more (its edge functions need more
 // than 32 bits) and returns its index, or end: the caller draws that one and
 // calls again from the next.

@@ -969,13 +969,17 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
         const auto k = static_cast<std::size_t>(std::countr_zero(lanes_drew));
         drew_lanes |= std::uint64_t{1} << k;
         lane_ids[k] = first_id + static_cast<std::uint32_t>(drawn_count);
-        drawn[drawn_count++] = {static_cast<std::uint32_t>(first + k),
-                                g[0].fx0[k],
-                                g[0].fy0[k],
-                                g[0].a1[k],
-                                g[0].b1[k],
-                                g[0].a2[k],
-                                g[0].b2[k]};
+        // Writing colors, the caller reads no more than the index.
+        if (colors)
+          drawn[drawn_count++].index = static_cast<std::uint32_t>(first + k);
+        else
+          drawn[drawn_count++] = {static_cast<std::uint32_t>(first + k),
+                                  g[0].fx0[k],
+                                  g[0].fy0[k],
+                                  g[0].a1[k],
+                                  g[0].b1[k],
+                                  g[0].a2[k],
+                                  g[0].b2[k]};
       }
     }
     if (in.planes && drew_lanes) WritePlanes(in, g[0], tris, drew_lanes, lane_ids);
