@@ -187,6 +187,7 @@ constexpr int sample_side = 8;
 // the target. (A vector past the last is padding.)
 struct BoxSamples {
   std::size_t count;
+  int shift;
   static constexpr std::size_t room = (sample_side * sample_side + 1) * max_lanes;
   HWY_ALIGN std::int32_t lane[room];
   HWY_ALIGN std::int32_t depth[room];

@@ -212,6 +212,51 @@ HWY_INLINE std::size_t CompressTo(DI di, hn::Vec<DI> v, M m, std::int32_t* out) 
   }
 }
 
+// What a small box's samples' gouraud colors are made from: the group's
+// color planes, vertex 0 less the shift, and the boxes' corners.
+struct BoxColors {
+  V plane[7][3], fx, fy;
+  hn::Vec<hn::RebindToSigned<D>> x0, y0;
+  int planes;
+  BoxColors(const RasterInput& in, const RasterGroup& g) {
+    const D df;
+    const hn::RebindToSigned<D> di;
+    planes = in.colors->secondary ? 7 : 4;
+    for (int c = 0; c < planes; ++c)
+      for (int k = 0; k < 3; ++k) plane[c][k] = hn::Load(df, g.plane[c][k]);
+    fx = hn::Sub(hn::Load(df, g.fx0), hn::Set(df, in.colors->shift_x));
+    fy = hn::Sub(hn::Load(df, g.fy0), hn::Set(df, in.colors->shift_y));
+    x0 = hn::Load(di, g.x0), y0 = hn::Load(di, g.y0);
+  }
+};
+
+// The packed colors of a vector of listed samples (BoxSamples' codes),
+// interpolated at the pixel centers as a stamp would.
+template <class VI>
+HWY_INLINE VI SampleColors(const RasterInput& in, const BoxColors& p, int shift, VI code) {
+  const D df;
+  const hn::RebindToSigned<D> di;
+  const VI lane_of = hn::ShiftRight<6>(code);
+  const auto li = hn::IndicesFromVec(di, lane_of);
+  const auto lf = hn::IndicesFromVec(df, lane_of);
+  const auto of = [&](V v) { return hn::TableLookupLanes(v, lf); };
+  const VI x = hn::Add(hn::TableLookupLanes(p.x0, li), hn::And(code, hn::Set(di, (1 << shift) - 1)));
+  const VI y = hn::Add(hn::TableLookupLanes(p.y0, li), hn::ShiftRightSame(hn::And(code, hn::Set(di, 63)), shift));
+  const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), of(p.fx));
+  const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), of(p.fy));
+  const auto at = [&](int c) {
+    return hn::Add(hn::Add(of(p.plane[c][0]), hn::Mul(of(p.plane[c][1]), pi)), hn::Mul(of(p.plane[c][2]), pj));
+  };
+  const V inv = hn::Div(hn::Set(df, 1.0f), at(0));
+  VI rgb = hn::Zero(di);
+  for (int c = 0; c < 3; ++c) {
+    V color = hn::Mul(at(1 + c), inv);
+    if (p.planes == 7) color = hn::Add(color, hn::Mul(at(4 + c), inv));
+    rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
+  }
+  return rgb;
+}
+
 // Small boxes: each sample's coverage across the group, the lanes inside
 // listed sample by sample as they are found (BoxSamples); then their
 // depths, places and colors made a vector of listed samples at a time (only
@@ -264,16 +309,11 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
   // A small box that covers no sample draws nothing.
   hn::Store(hn::IfThenElse(tiny, hn::IfThenElseZero(covered, hn::Set(di, 3)), hn::Load(di, g.code)), di, g.code);
   const std::size_t lanes = hn::Lanes(di);
-  // Each covered sample's depth, place and color, a vector of them at a time,
-  // each from its lane's values.
+  // Each covered sample's depth and place, a vector of them at a time, each
+  // from its lane's values; and its color (gouraud) where DrawSmallRun
+  // does not make the colors itself, for the samples that pass.
+  b.shift = shift;
   const V za = hn::Load(df, g.za), zb = hn::Load(df, g.zb), zc = hn::Load(df, g.zc);
-  V plane[7][3];
-  for (int c = 0; c < planes; ++c)
-    for (int k = 0; k < 3; ++k) plane[c][k] = hn::Load(df, g.plane[c][k]);
-  V fx = hn::Zero(df), fy = hn::Zero(df);
-  if (gouraud)
-    fx = hn::Sub(hn::Load(df, g.fx0), hn::Set(df, colors->shift_x)),
-    fy = hn::Sub(hn::Load(df, g.fy0), hn::Set(df, colors->shift_y));
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   for (std::size_t i = 0; i < n; i += lanes) {
     const VI code = hn::Load(di, b.lane + i);
@@ -298,21 +338,15 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
                              hn::Add(hn::ShiftLeft<2>(hn::And(y, hn::Set(di, 3))), hn::And(x, hn::Set(di, 3))));
     static_assert(raster_tile_size == 64);
     hn::Store(place, di, b.at + i);
-    if (!gouraud) continue;
-    const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), of(fx));
-    const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), of(fy));
-    const auto at = [&](int c) {
-      return hn::Add(hn::Add(of(plane[c][0]), hn::Mul(of(plane[c][1]), pi)), hn::Mul(of(plane[c][2]), pj));
-    };
-    const V inv = hn::Div(one, at(0));
-    VI rgb = hn::Zero(di);
-    for (int c = 0; c < 3; ++c) {
-      V color = hn::Mul(at(1 + c), inv);
-      if (planes == 7) color = hn::Add(color, hn::Mul(at(4 + c), inv));
-      rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
-    }
-    hn::Store(rgb, di, b.color + i);
   }
+#if HWY_TARGET > HWY_AVX3
+  if (gouraud) {
+    const BoxColors p(in, g);
+    for (std::size_t i = 0; i < n; i += lanes)
+      hn::Store(SampleColors(in, p, shift, hn::Load(di, b.lane + i)), di, b.color + i);
+  }
+#endif
+  (void)planes;
 }
 
 // Another sample's group from g, set up for the window moved by (dx, dy)
@@ -382,8 +416,8 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 // its samples' colors), or with `numbered` the next id (next_id on) for
 // each lane that draws, as the lane loop numbers them. Returns the lanes
 // that drew.
-HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const BoxSamples& b,
-                                      std::uint64_t run, const std::uint32_t* value, bool numbered,
+HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const RasterGroup& g,
+                                      BoxSamples& b, std::uint64_t run, const std::uint32_t* value, bool numbered,
                                       std::uint32_t next_id) {
   const bool gouraud = in.colors && in.colors->varyings;
   std::uint64_t drew = 0;
@@ -439,17 +473,43 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
       std::memcpy(lane_value, value, sizeof lane_value);
     }
     const __m512i values = _mm512_load_si512(lane_value);
+    if (!gouraud) {
+      for (int i = 0, v = 0; i < to; i += 16, ++v) {
+        if (!pass[v]) continue;
+        const __m512i place = _mm512_loadu_si512(b.at + i);
+        const __m512i written = _mm512_permutexvar_epi32(_mm512_srli_epi32(_mm512_loadu_si512(b.lane + i), 6), values);
+        _mm512_mask_i32scatter_epi32(out.ids, pass[v], place, written, 4);
+      }
+      return drew;
+    }
+    // Gouraud: the colors of the samples that passed only, listed together.
+    HWY_ALIGN std::int32_t passed[BoxSamples::room], passed_at[BoxSamples::room];
+    int m = 0;
     for (int i = 0, v = 0; i < to; i += 16, ++v) {
       if (!pass[v]) continue;
-      const __m512i place = _mm512_loadu_si512(b.at + i);
-      const __m512i written =
-          gouraud ? _mm512_loadu_si512(b.color + i)
-                  : _mm512_permutexvar_epi32(_mm512_srli_epi32(_mm512_loadu_si512(b.lane + i), 6), values);
-      _mm512_mask_i32scatter_epi32(out.ids, pass[v], place, written, 4);
+      _mm512_storeu_si512(passed + m, _mm512_maskz_compress_epi32(pass[v], _mm512_loadu_si512(b.lane + i)));
+      _mm512_storeu_si512(passed_at + m, _mm512_maskz_compress_epi32(pass[v], _mm512_loadu_si512(b.at + i)));
+      m += std::popcount(static_cast<unsigned>(pass[v]));
+    }
+    _mm512_storeu_si512(passed + m, _mm512_setzero_si512());
+    const BoxColors p(in, g);
+    const hn::RebindToSigned<D> di;
+    for (int i = 0; i < m; i += 16) {
+      const __mmask16 some =
+          _mm512_cmplt_epi32_mask(_mm512_add_epi32(iota, _mm512_set1_epi32(i)), _mm512_set1_epi32(m));
+      const auto rgb = SampleColors(in, p, b.shift, hn::Load(di, passed + i));
+      _mm512_mask_i32scatter_epi32(out.ids, some, _mm512_load_si512(passed_at + i), rgb.raw, 4);
     }
     return drew;
   }
+  if (gouraud) {  // the colors the lists lack here
+    const BoxColors p(in, g);
+    const hn::RebindToSigned<D> di;
+    for (std::size_t i = 0; i < b.count; i += 16)
+      hn::Store(SampleColors(in, p, b.shift, hn::Load(di, b.lane + i)), di, b.color + i);
+  }
 #endif
+  (void)g;
   std::int32_t first[max_lanes + 1];
   HWY_ALIGN std::int32_t order[BoxSamples::room];
   LaneOrder(b, first, order);
@@ -954,7 +1014,7 @@ std::size_t RasterizeSamples(const RasterInput& in, const RasterSamples& samples
           const int k = std::countr_zero(bits);
           value[k] = colors && !colors->varyings ? FlatColor(*colors, tris[k]) : 0;
         }
-        lanes_drew = DrawSmallRun(in, samples.target, box_samples, run, value, !colors,
+        lanes_drew = DrawSmallRun(in, samples.target, g[0], box_samples, run, value, !colors,
                                   first_id + static_cast<std::uint32_t>(drawn_count));
         visit &= ~run;
       } else {
