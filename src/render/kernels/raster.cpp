@@ -422,10 +422,13 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
   const bool gouraud = in.colors && in.colors->varyings;
   std::uint64_t drew = 0;
 #if HWY_TARGET <= HWY_AVX3
-  // Where the lanes' samples are all in different pixels, a vector of
-  // samples at a time: their order does not matter there. Each sample's
-  // index written at its pixel in `owner`, then read back: a sample that
-  // finds another's shares its pixel, and the lanes are drawn in turn.
+  // A vector of samples at a time where no two of the samples that pass
+  // the depth test (against the depths before the run) are in one pixel:
+  // then each pixel has one writer, and the order does not matter (a sample
+  // that fails against the depth before fails against any the run writes).
+  // Each passing sample's index written at its pixel in `owner`, then read
+  // back: one that finds another's shares its pixel, and the lanes are
+  // drawn in turn.
   static_assert(max_lanes == 16);
   HWY_ALIGN std::int32_t owner[raster_tile_size * raster_tile_size];
   const __m512i iota = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
@@ -438,28 +441,29 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
         _mm512_cmplt_epi32_mask(_mm512_add_epi32(iota, _mm512_set1_epi32(i)), _mm512_set1_epi32(to)) &
         _mm512_test_epi32_mask(_mm512_srlv_epi32(run_lanes, lane), one));
   };
-  for (int i = 0; i < to; i += 16) {
-    const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
-    _mm512_mask_i32scatter_epi32(owner, valid_at(i), _mm512_loadu_si512(b.at + i), index, 4);
+  __mmask16 pass[BoxSamples::room / 16];
+  for (int i = 0, v = 0; i < to; i += 16, ++v) {
+    const __m512i place = _mm512_loadu_si512(b.at + i);
+    const __m512i depth = _mm512_loadu_si512(b.depth + i);
+    const __mmask16 valid = valid_at(i);
+    const __m512i old = _mm512_mask_i32gather_epi32(depth, valid, place, out.depth, 4);
+    pass[v] = _mm512_mask_cmplt_epu32_mask(valid, depth, old);  // GL_LESS
+    _mm512_mask_i32scatter_epi32(owner, pass[v], place, _mm512_add_epi32(iota, _mm512_set1_epi32(i)), 4);
   }
   __mmask16 shared = 0;
-  for (int i = 0; i < to; i += 16) {
+  for (int i = 0, v = 0; i < to; i += 16, ++v) {
+    if (!pass[v]) continue;
     const __m512i index = _mm512_add_epi32(iota, _mm512_set1_epi32(i));
-    const __mmask16 valid = valid_at(i);
-    const __m512i found = _mm512_mask_i32gather_epi32(index, valid, _mm512_loadu_si512(b.at + i), owner, 4);
-    shared |= _mm512_mask_cmpneq_epi32_mask(valid, found, index);
+    const __m512i found = _mm512_mask_i32gather_epi32(index, pass[v], _mm512_loadu_si512(b.at + i), owner, 4);
+    shared |= _mm512_mask_cmpneq_epi32_mask(pass[v], found, index);
   }
   if (!shared) {
-    // The depth test, its depths written, and the lanes that drew.
-    __mmask16 pass[BoxSamples::room / 16];
+    // The passing depths written, and the lanes that drew.
     __m512i lanes_drew = _mm512_setzero_si512();
     for (int i = 0, v = 0; i < to; i += 16, ++v) {
-      const __m512i place = _mm512_loadu_si512(b.at + i);
-      const __m512i depth = _mm512_loadu_si512(b.depth + i);
-      const __mmask16 valid = valid_at(i);
-      const __m512i old = _mm512_mask_i32gather_epi32(depth, valid, place, out.depth, 4);
-      pass[v] = _mm512_mask_cmplt_epu32_mask(valid, depth, old);  // GL_LESS
-      _mm512_mask_i32scatter_epi32(out.depth, pass[v], place, depth, 4);
+      if (!pass[v]) continue;
+      _mm512_mask_i32scatter_epi32(out.depth, pass[v], _mm512_loadu_si512(b.at + i), _mm512_loadu_si512(b.depth + i),
+                                   4);
       const __m512i lane = _mm512_srli_epi32(_mm512_loadu_si512(b.lane + i), 6);
       lanes_drew = _mm512_or_si512(lanes_drew, _mm512_maskz_sllv_epi32(pass[v], _mm512_set1_epi32(1), lane));
     }
