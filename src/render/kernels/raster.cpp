@@ -267,9 +267,6 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
   const hn::RebindToSigned<D> di;
   using VI = hn::Vec<decltype(di)>;
   const VI x0 = hn::Load(di, g.x0), x1 = hn::Load(di, g.x1), y0 = hn::Load(di, g.y0), y1 = hn::Load(di, g.y1);
-  const RasterColors* colors = in.colors;
-  const bool gouraud = colors && colors->varyings;
-  const int planes = gouraud ? (colors->secondary ? 7 : 4) : 0;
   const VI one_i = hn::Set(di, 1), side = hn::Set(di, sample_side);
   const VI wide = hn::Sub(x1, x0), tall = hn::Sub(y1, y0);
   const auto tiny = hn::And(hn::Eq(hn::Load(di, g.code), one_i), hn::And(hn::Lt(wide, side), hn::Lt(tall, side)));
@@ -340,13 +337,12 @@ HWY_INLINE void SmallBoxes(const RasterInput& in, RasterGroup& g, BoxSamples& b)
     hn::Store(place, di, b.at + i);
   }
 #if HWY_TARGET > HWY_AVX3
-  if (gouraud) {
+  if (in.colors && in.colors->varyings) {
     const BoxColors p(in, g);
     for (std::size_t i = 0; i < n; i += lanes)
       hn::Store(SampleColors(in, p, shift, hn::Load(di, b.lane + i)), di, b.color + i);
   }
 #endif
-  (void)planes;
 }
 
 // Another sample's group from g, set up for the window moved by (dx, dy)
