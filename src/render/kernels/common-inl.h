@@ -223,13 +223,15 @@ HWY_INLINE StampLanes LanesOf(const StampShape& stamp) {
 // A gouraud stamp's packed colors (RGB bytes) at pixel offsets (pi, pj)
 // from vertex 0, from a triangle's perspective-correct color planes (q =
 // 1/w, then rgb / w, then with `planes` 7 the secondary's; value, d/di, d/dj).
-HWY_INLINE StampInt StampColors(const StampFloat plane[7][3], int planes, StampFloat pi, StampFloat pj) {
-  const hn::Rebind<float, StampTag> df;
-  const auto at = [&](const StampFloat* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
-  const StampFloat inv = hn::Div(hn::Set(df, 1.0f), at(plane[0]));
-  StampInt rgb = hn::Zero(StampTag());
+// (Small boxes' samples take each lane's planes from its own triangle.)
+template <class VF>
+HWY_INLINE hn::Vec<hn::RebindToSigned<hn::DFromV<VF>>> StampColors(const VF plane[7][3], int planes, VF pi, VF pj) {
+  const hn::DFromV<VF> df;
+  const auto at = [&](const VF* f) { return hn::Add(hn::Add(f[0], hn::Mul(f[1], pi)), hn::Mul(f[2], pj)); };
+  const VF inv = hn::Div(hn::Set(df, 1.0f), at(plane[0]));
+  auto rgb = hn::Zero(hn::RebindToSigned<decltype(df)>());
   for (int c = 0; c < 3; ++c) {
-    StampFloat color = hn::Mul(at(plane[1 + c]), inv);
+    VF color = hn::Mul(at(plane[1 + c]), inv);
     if (planes == 7) color = hn::Add(color, hn::Mul(at(plane[4 + c]), inv));
     rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
   }

@@ -239,22 +239,15 @@ HWY_INLINE VI SampleColors(const RasterInput& in, const BoxColors& p, int shift,
   const VI lane_of = hn::ShiftRight<6>(code);
   const auto li = hn::IndicesFromVec(di, lane_of);
   const auto lf = hn::IndicesFromVec(df, lane_of);
-  const auto of = [&](V v) { return hn::TableLookupLanes(v, lf); };
+  // The sample's pixel, as SmallBoxes takes it.
   const VI x = hn::Add(hn::TableLookupLanes(p.x0, li), hn::And(code, hn::Set(di, (1 << shift) - 1)));
   const VI y = hn::Add(hn::TableLookupLanes(p.y0, li), hn::ShiftRightSame(hn::And(code, hn::Set(di, 63)), shift));
-  const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), of(p.fx));
-  const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), of(p.fy));
-  const auto at = [&](int c) {
-    return hn::Add(hn::Add(of(p.plane[c][0]), hn::Mul(of(p.plane[c][1]), pi)), hn::Mul(of(p.plane[c][2]), pj));
-  };
-  const V inv = hn::Div(hn::Set(df, 1.0f), at(0));
-  VI rgb = hn::Zero(di);
-  for (int c = 0; c < 3; ++c) {
-    V color = hn::Mul(at(1 + c), inv);
-    if (p.planes == 7) color = hn::Add(color, hn::Mul(at(4 + c), inv));
-    rgb = hn::Or(rgb, hn::ShiftLeftSame(ToByte(df, color), 8 * c));
-  }
-  return rgb;
+  V plane[7][3];
+  for (int c = 0; c < p.planes; ++c)
+    for (int k = 0; k < 3; ++k) plane[c][k] = hn::TableLookupLanes(p.plane[c][k], lf);
+  const V pi = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.tx0), x)), hn::TableLookupLanes(p.fx, lf));
+  const V pj = hn::Sub(hn::ConvertTo(df, hn::Add(hn::Set(di, in.ty0), y)), hn::TableLookupLanes(p.fy, lf));
+  return StampColors(plane, p.planes, pi, pj);
 }
 
 // Small boxes: each sample's coverage across the group, the lanes inside
@@ -415,9 +408,9 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget& out, const RasterGroup& g,
                                       BoxSamples& b, std::uint64_t run, const std::uint32_t* value, bool numbered,
                                       std::uint32_t next_id) {
-  const bool gouraud = in.colors && in.colors->varyings;
   std::uint64_t drew = 0;
 #if HWY_TARGET <= HWY_AVX3
+  const bool gouraud = in.colors && in.colors->varyings;
   // A vector of samples at a time where no two of the samples that pass
   // the depth test (against the depths before the run) are in one pixel:
   // then each pixel has one writer, and the order does not matter (a sample
@@ -508,8 +501,9 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
     for (std::size_t i = 0; i < b.count; i += 16)
       hn::Store(SampleColors(in, p, b.shift, hn::Load(di, b.lane + i)), di, b.color + i);
   }
+#else
+  (void)g;  // the samples' colors are in b already
 #endif
-  (void)g;
   std::int32_t first[max_lanes + 1];
   HWY_ALIGN std::int32_t order[BoxSamples::room];
   LaneOrder(b, first, order);
@@ -520,7 +514,6 @@ HWY_INLINE std::uint64_t DrawSmallRun(const RasterInput& in, const RasterTarget&
       if (numbered) ++next_id;
     }
   }
-  (void)gouraud;
   return drew;
 }
 
