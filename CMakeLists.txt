@@ -79,8 +79,9 @@ endif()
 include(cmake/core-sources.cmake)
 add_library(glint_core ${GLINT_CORE_SOURCES} src/platform/${GLINT_PLATFORM}.cpp)
 add_library(glint::core ALIAS glint_core)
-if(GLINT_PYTHON)
-  set_target_properties(glint_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the module
+if(GLINT_PYTHON OR (GLINT_MODELS AND GLINT_PLATFORM STREQUAL posix))
+  # Linked into the Python module and glint-assimp.so.
+  set_target_properties(glint_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 set_target_properties(glint_core PROPERTIES OUTPUT_NAME glint EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
@@ -117,15 +118,40 @@ if(GLINT_CLI OR GLINT_PYTHON OR GLINT_TESTS OR GLINT_FUZZ)
   # glint/models.hpp: model formats through Debian's assimp (OBJ stays on
   # glint's parser). GLINT_MODELS=OFF (the aarch64 cross build, whose assimp
   # package cannot sit beside the native one) reads OBJ alone.
-  add_library(glint_models STATIC src/models/models.cpp)
+  add_library(glint_models STATIC src/models/models.cpp src/models/reply.cpp)
   set_target_properties(glint_models PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
   target_include_directories(glint_models PRIVATE src)
   target_link_libraries(glint_models PUBLIC glint_core PRIVATE glint_warnings)
+  set(glint_assimp_module OFF)
   if(GLINT_MODELS)
     pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
-    target_link_libraries(glint_models PRIVATE PkgConfig::ASSIMP)
+    if(GLINT_PLATFORM STREQUAL posix)
+      # assimp in a module of its own, which only the isolated reader process
+      # loads (src/models/assimp.hpp): lib/glint/glint-assimp.so.
+      set(glint_assimp_module ON)
+      add_library(glint_assimp MODULE src/models/assimp.cpp src/models/reply.cpp)
+      set_target_properties(glint_assimp PROPERTIES PREFIX "" OUTPUT_NAME glint-assimp
+        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/glint CXX_VISIBILITY_PRESET hidden)
+      target_include_directories(glint_assimp PRIVATE src)
+      # Its copy of glint_core stays its own: nothing but the entry point is exported.
+      target_link_libraries(glint_assimp PRIVATE glint_core PkgConfig::ASSIMP glint_warnings)
+      target_link_options(glint_assimp PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
+      install(TARGETS glint_assimp LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
+      add_dependencies(glint_models glint_assimp)
+      target_link_libraries(glint_models PRIVATE ${CMAKE_DL_LIBS})
+      file(RELATIVE_PATH glint_assimp_from_bin /prefix/${CMAKE_INSTALL_BINDIR}
+        /prefix/${CMAKE_INSTALL_LIBDIR}/glint/glint-assimp.so)
+      target_compile_definitions(glint_models PRIVATE
+        GLINT_ASSIMP_FROM_BIN="${glint_assimp_from_bin}"
+        GLINT_ASSIMP_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/glint/glint-assimp.so"
+        GLINT_ASSIMP_BUILT="$<TARGET_FILE:glint_assimp>")
+    else()
+      target_sources(glint_models PRIVATE src/models/assimp.cpp)
+      target_link_libraries(glint_models PRIVATE PkgConfig::ASSIMP)
+    endif()
   endif()
-  target_compile_definitions(glint_models PUBLIC GLINT_ASSIMP=$<BOOL:${GLINT_MODELS}>)
+  target_compile_definitions(glint_models PUBLIC GLINT_ASSIMP=$<BOOL:${GLINT_MODELS}>
+    PRIVATE GLINT_ASSIMP_MODULE=$<BOOL:${glint_assimp_module}>)
   add_library(glint_batch STATIC src/batch/batch.cpp)
   set_target_properties(glint_batch PROPERTIES POSITION_INDEPENDENT_CODE ${GLINT_PYTHON})
   target_include_directories(glint_batch PRIVATE src)

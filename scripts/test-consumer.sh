@@ -35,6 +35,19 @@ for consumer in "$work/cmake/render_scene" "$work/pkgconfig"; do
     status=1
   fi
 done
+# Other model formats: the installed CLI reads them through the installed
+# glint-assimp.so, found from where the CLI lies (not the build tree's).
+if [ -f "$prefix/lib/glint/glint-assimp.so" ]; then
+  tail -c +2 tests/fuzz/seeds/model/cube-binary.stl > "$work/cube.stl"
+  LD_DEBUG=files "$prefix/bin/glint" render "$work/cube.stl" -o "$work/cube.png" --width 64 --height 64 2> "$work/ld.log"
+  if [ -s "$work/cube.png" ] && grep -q "file=$prefix/lib/glint/glint-assimp.so " "$work/ld.log"; then
+    echo "consumer: the installed CLI reads an STL model through $prefix/lib/glint/glint-assimp.so"
+  else
+    echo "consumer: the installed CLI did not read an STL model through the installed glint-assimp.so"
+    grep "glint-assimp" "$work/ld.log" | head -3
+    status=1
+  fi
+fi
 # The Python module, where the build has it: installed into the prefix's
 # site-packages, it imports from there and renders as the CLI does.
 if grep -q '^GLINT_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 
@@ -190,6 +191,54 @@ TEST(Models, DamagedFilesAreErrors) {
     EXPECT_NE(message.find("hang.ply: "), std::string::npos) << message;
     EXPECT_LT(seconds, 5.0);
   }
+  fs::remove_all(dir);
+}
+
+// Where readers run in processes of their own, assimp is loaded there
+// (glint-assimp.so), never into the program that asks: its maps name no
+// assimp after a model was read. A module that is missing or not glint's
+// is a one-line error naming the model.
+TEST(Models, AssimpIsLoadedOnlyByTheReader) {
+  if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
+  if (!glint::platform::isolates()) GTEST_SKIP() << "the portable platform layer links assimp in";
+  const fs::path dir = glint::testing::scratch_dir("glint-models");
+  const fs::path cube = seed_file(dir, "cube-binary.stl");
+  EXPECT_EQ(glint::load_model(cube).triangle_count(), 12u);
+  const std::string maps = slurp("/proc/self/maps");
+  ASSERT_NE(maps.find("glint_unit_tests"), std::string::npos) << "no maps to read";
+  EXPECT_EQ(maps.find("libassimp"), std::string::npos) << "assimp is mapped in the caller";
+  EXPECT_EQ(maps.find("glint-assimp"), std::string::npos) << "glint-assimp.so is mapped in the caller";
+  const auto error_with = [&](const std::string& module) {
+    ::setenv("GLINT_ASSIMP_MODULE", module.c_str(), 1);
+    std::string e = "no error";
+    try {
+      glint::load_model(cube);
+    } catch (const glint::InputError& error) {
+      e = error.describe();
+    }
+    ::unsetenv("GLINT_ASSIMP_MODULE");
+    return e;
+  };
+  for (const std::string& module : {(dir / "nothing.so").string(), cube.string()}) {
+    const std::string e = error_with(module);
+    EXPECT_EQ(e.rfind(cube.string() + ": cannot read this format: glint's assimp module", 0), 0u) << e;
+    EXPECT_NE(e.find(module), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  // No bytes are no model, even where a file has the name they were given.
+  const std::string none = [&] {
+    try {
+      glint::load_model_from_memory("", ".stl", cube.string());
+    } catch (const glint::InputError& error) {
+      return error.describe();
+    }
+    return std::string("no error");
+  }();
+  EXPECT_EQ(none.rfind(cube.string() + ": cannot read the model", 0), 0u) << none;
+  // A shared library that is not the module (the C library is always there).
+  const std::string libc = error_with("libc.so.6");
+  EXPECT_NE(libc.find("libc.so.6 is not glint's assimp module"), std::string::npos) << libc;
+  EXPECT_EQ(glint::load_model(cube).triangle_count(), 12u) << "the module is found again without the variable";
   fs::remove_all(dir);
 }
 
