@@ -30,6 +30,12 @@ print(os.path.relpath(sysconfig.get_path('platlib'), base))"
     "Where cmake --install puts the Python package, relative to the prefix")
 endif()
 install(TARGETS glint_python LIBRARY DESTINATION ${GLINT_PYTHON_INSTALL_DIR}/glint)
+if(TARGET glint_assimp)
+  # The installed package finds glint-assimp.so from where it lies, too.
+  file(RELATIVE_PATH glint_assimp_from_python /prefix/${GLINT_PYTHON_INSTALL_DIR}/glint
+    /prefix/${CMAKE_INSTALL_LIBDIR}/glint/glint-assimp.so)
+  target_compile_definitions(glint_models PRIVATE GLINT_ASSIMP_FROM_PYTHON="${glint_assimp_from_python}")
+endif()
 foreach(file ${glint_python_files})
   install(FILES glint/${file} DESTINATION ${GLINT_PYTHON_INSTALL_DIR}/glint)
 endforeach()

@@ -62,5 +62,16 @@ if grep -q '^GLINT_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then
     echo "consumer: the installed Python module renders $scene differently from the CLI"
     status=1
   fi
+  if [ -f "$prefix/lib/glint/glint-assimp.so" ]; then
+    (cd "$work" && LD_DEBUG=files PYTHONPATH="$prefix/$site" /usr/bin/python3 -c \
+      "import glint, sys; glint.render(sys.argv[1], width=64, height=64).save('py-cube.png')" "$work/cube.stl" \
+      2> "$work/ld-py.log")
+    if grep -q "file=$prefix/lib/glint/glint-assimp.so " "$work/ld-py.log"; then
+      echo "consumer: the installed Python module reads an STL model through $prefix/lib/glint/glint-assimp.so"
+    else
+      echo "consumer: the installed Python module did not read an STL model through the installed glint-assimp.so"
+      status=1
+    fi
+  fi
 fi
 exit $status

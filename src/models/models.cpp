@@ -49,17 +49,21 @@ namespace {
 // The module's entry point, loaded in the reader process (never here). Where
 // it is looked for: $GLINT_ASSIMP_MODULE when set; else where it is installed
 // relative to the directory of the program or library holding this code
-// (bin/../lib/glint: an installed glint, wherever its prefix was moved), where
-// it was installed, and the build tree.
+// (an installed glint's bin/, or its Python package, wherever the prefix
+// was moved), where it was installed, and the build tree.
 detail::AssimpRead assimp_reader(const std::string& name) {
   std::vector<std::string> candidates;
   if (const char* set = std::getenv("GLINT_ASSIMP_MODULE"); set && *set) {
     candidates.push_back(set);
   } else {
     Dl_info info{};
-    if (::dladdr(reinterpret_cast<const void*>(&assimp_reader), &info) != 0 && info.dli_fname)
-      candidates.push_back(
-          (std::filesystem::path(info.dli_fname).parent_path() / GLINT_ASSIMP_FROM_BIN).lexically_normal().string());
+    if (::dladdr(reinterpret_cast<const void*>(&assimp_reader), &info) != 0 && info.dli_fname) {
+      const std::filesystem::path here = std::filesystem::path(info.dli_fname).parent_path();
+      candidates.push_back((here / GLINT_ASSIMP_FROM_BIN).lexically_normal().string());
+#ifdef GLINT_ASSIMP_FROM_PYTHON
+      candidates.push_back((here / GLINT_ASSIMP_FROM_PYTHON).lexically_normal().string());
+#endif
+    }
     candidates.push_back(GLINT_ASSIMP_INSTALLED);
     candidates.push_back(GLINT_ASSIMP_BUILT);
   }
