@@ -148,8 +148,12 @@ bool Pipeline::setup_run(Chunk& chunk, std::uint32_t object, std::uint32_t slot,
     }
     for (std::size_t k = 0; k < kept; ++k) {
       if (tile[k] >= 0) {
+        // Neighbouring triangles often share a tile: their run in one append.
+        std::size_t e = k + 1;
+        while (e < kept && tile[e] == tile[k]) ++e;
         auto& bin = chunk.bins[static_cast<std::size_t>(tile[k])];
-        bin.push_back(triangles[k]);
+        bin.insert(bin.end(), triangles + k, triangles + e);
+        k = e - 1;
         // The bin's lines a few records on, for writing (they are seldom in the caches).
         __builtin_prefetch(
             reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(bin.data() + bin.size()) + 128), 1);
