@@ -39,14 +39,19 @@ done
 # glint-assimp.so, found from where the CLI lies (not the build tree's).
 if [ -f "$prefix/lib/glint/glint-assimp.so" ]; then
   tail -c +2 tests/fuzz/seeds/model/cube-binary.stl > "$work/cube.stl"
-  LD_DEBUG=files "$prefix/bin/glint" render "$work/cube.stl" -o "$work/cube.png" --width 64 --height 64 2> "$work/ld.log"
-  if [ -s "$work/cube.png" ] && grep -q "file=$prefix/lib/glint/glint-assimp.so " "$work/ld.log"; then
-    echo "consumer: the installed CLI reads an STL model through $prefix/lib/glint/glint-assimp.so"
-  else
-    echo "consumer: the installed CLI did not read an STL model through the installed glint-assimp.so"
-    grep "glint-assimp" "$work/ld.log" | head -3
-    status=1
-  fi
+  # Run as installed, and through a link elsewhere (as /usr/bin/glint -> /opt/glint/bin/glint).
+  mkdir "$work/links" && ln -s "$prefix/bin/glint" "$work/links/glint"
+  for cli in "$prefix/bin/glint" "$work/links/glint"; do
+    rm -f "$work/cube.png"
+    LD_DEBUG=files "$cli" render "$work/cube.stl" -o "$work/cube.png" --width 64 --height 64 2> "$work/ld.log"
+    if [ -s "$work/cube.png" ] && grep -q "file=$prefix/lib/glint/glint-assimp.so " "$work/ld.log"; then
+      echo "consumer: the installed CLI ($cli) reads an STL model through $prefix/lib/glint/glint-assimp.so"
+    else
+      echo "consumer: the installed CLI ($cli) did not read an STL model through the installed glint-assimp.so"
+      grep "glint-assimp" "$work/ld.log" | head -3
+      status=1
+    fi
+  done
 fi
 # The Python module, where the build has it: installed into the prefix's
 # site-packages, it imports from there and renders as the CLI does.

@@ -58,7 +58,11 @@ detail::AssimpRead assimp_reader(const std::string& name) {
   } else {
     Dl_info info{};
     if (::dladdr(reinterpret_cast<const void*>(&assimp_reader), &info) != 0 && info.dli_fname) {
-      const std::filesystem::path here = std::filesystem::path(info.dli_fname).parent_path();
+      // Where the file is, not a link to it.
+      std::error_code ec;
+      std::filesystem::path file = std::filesystem::weakly_canonical(info.dli_fname, ec);
+      if (ec) file = info.dli_fname;
+      const std::filesystem::path here = file.parent_path();
       candidates.push_back((here / GLINT_ASSIMP_FROM_BIN).lexically_normal().string());
 #ifdef GLINT_ASSIMP_FROM_PYTHON
       candidates.push_back((here / GLINT_ASSIMP_FROM_PYTHON).lexically_normal().string());
@@ -67,18 +71,23 @@ detail::AssimpRead assimp_reader(const std::string& name) {
     candidates.push_back(GLINT_ASSIMP_INSTALLED);
     candidates.push_back(GLINT_ASSIMP_BUILT);
   }
+  // Why it did not load: from a file that is there, where one is.
   std::string why;
+  bool why_of_a_file = false;
   for (const std::string& path : candidates) {
     void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!module) {
-      if (why.empty()) why = ::dlerror();
+      const char* error = ::dlerror();
+      std::error_code ec;
+      const bool there = std::filesystem::exists(path, ec);
+      if (why.empty() || (there && !why_of_a_file)) why = error ? error : path, why_of_a_file = there;
       continue;
     }
     if (void* entry = ::dlsym(module, detail::assimp_entry)) return reinterpret_cast<detail::AssimpRead>(entry);
     throw InputError(name, path + " is not glint's assimp module (no " + detail::assimp_entry + ")");
   }
-  throw InputError(name, "cannot read this format: glint's assimp module is not where it was installed (" + why +
-                             "; GLINT_ASSIMP_MODULE names it)");
+  throw InputError(name, "cannot read this format: glint's assimp module did not load (" + why +
+                             "; GLINT_ASSIMP_MODULE names where it is)");
 }
 #else
 detail::AssimpRead assimp_reader(const std::string&) { return &glint_assimp_read; }
