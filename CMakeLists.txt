@@ -126,8 +126,8 @@ if(GLINT_CLI OR GLINT_PYTHON OR GLINT_TESTS OR GLINT_FUZZ)
   if(GLINT_MODELS)
     pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
     if(GLINT_PLATFORM STREQUAL posix)
-      # assimp in a module of its own, which only the isolated reader process
-      # loads (src/models/assimp.hpp): lib/glint/glint-assimp.so.
+      # assimp in a module of its own, loaded at the first model that needs
+      # it (src/models/assimp.hpp): lib/glint/glint-assimp.so.
       set(glint_assimp_module ON)
       add_library(glint_assimp MODULE src/models/assimp.cpp src/models/reply.cpp)
       set_target_properties(glint_assimp PROPERTIES PREFIX "" OUTPUT_NAME glint-assimp

@@ -44,7 +44,7 @@ if [ -f "$prefix/lib/glint/glint-assimp.so" ]; then
   for cli in "$prefix/bin/glint" "$work/links/glint"; do
     rm -f "$work/cube.png"
     LD_DEBUG=files "$cli" render "$work/cube.stl" -o "$work/cube.png" --width 64 --height 64 2> "$work/ld.log"
-    if [ -s "$work/cube.png" ] && grep -q "file=$prefix/lib/glint/glint-assimp.so " "$work/ld.log"; then
+    if [ -s "$work/cube.png" ] && grep -q "file=$prefix/lib/glint/glint-assimp.so .*generating link map" "$work/ld.log"; then
       echo "consumer: the installed CLI ($cli) reads an STL model through $prefix/lib/glint/glint-assimp.so"
     else
       echo "consumer: the installed CLI ($cli) did not read an STL model through the installed glint-assimp.so"
@@ -71,7 +71,7 @@ if grep -q '^GLINT_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then
     (cd "$work" && LD_DEBUG=files PYTHONPATH="$prefix/$site" /usr/bin/python3 -c \
       "import glint, sys; glint.render(sys.argv[1], width=64, height=64).save('py-cube.png')" "$work/cube.stl" \
       2> "$work/ld-py.log")
-    if grep -q "file=$prefix/lib/glint/glint-assimp.so " "$work/ld-py.log"; then
+    if grep -q "file=$prefix/lib/glint/glint-assimp.so .*generating link map" "$work/ld-py.log"; then
       echo "consumer: the installed Python module reads an STL model through $prefix/lib/glint/glint-assimp.so"
     else
       echo "consumer: the installed Python module did not read an STL model through the installed glint-assimp.so"

@@ -445,4 +445,45 @@ TEST_F(Cli, ThumbnailerRunsAsAFileManagerRunsIt) {
   EXPECT_EQ(r.code, 2);
 }
 
+// Assimp (glint-assimp.so and libassimp) is mapped only by a glint that reads
+// a model through it, once however many it reads; a scene of OBJ models and
+// shapes never maps it. The dynamic loader's own log (LD_DEBUG=files) names
+// every file it maps.
+TEST_F(Cli, AssimpIsMappedOnlyWhereAModelNeedsIt) {
+  if (!fs::exists(fs::path(GLINT_BINARY).parent_path() / "lib/glint/glint-assimp.so"))
+    GTEST_SKIP() << "this build has no assimp module (GLINT_MODELS=OFF, or assimp linked in: the portable layer)";
+  const std::string seed = slurp(std::string(GLINT_SOURCE_DIR) + "/tests/fuzz/seeds/model/cube-binary.stl");
+  std::ofstream(dir / "cube.stl", std::ios::binary) << seed.substr(1);
+  // How many times the loader maps a file whose name holds `name`, running glint with `args`.
+  const auto maps = [&](const std::string& args, const std::string& name) {
+    const std::string cmd = std::string("LD_DEBUG=files '") + GLINT_BINARY + "' " + args + " >/dev/null 2>'" +
+                            (dir / "ld.txt").string() + "' </dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << args;
+    const std::string log = slurp(dir / "ld.txt");
+    // "file=PATH [0];  generating link map": PATH mapped (the loader names
+    // every place it looks in lines of their own).
+    std::size_t n = 0;
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);) {
+      const std::size_t at = line.find("file=");
+      if (at == std::string::npos || line.find("generating link map") == std::string::npos) continue;
+      n += line.substr(at, line.find(' ', at) - at).find(name) != std::string::npos;
+    }
+    return n;
+  };
+  const std::string to = " -o '" + (dir / "img.png").string() + "' --width 32 --height 32";
+  EXPECT_EQ(maps("render '" + sphere_obj + "'" + to, "assimp"), 0u) << "an OBJ model maps assimp";
+  EXPECT_EQ(maps("render '" + (dir / "cube.stl").string() + "'" + to, "glint-assimp.so"), 1u);
+  EXPECT_EQ(maps("render '" + (dir / "cube.stl").string() + "'" + to, "libassimp"), 1u);
+  // A batch of three STL models and an OBJ: the module mapped once, for all.
+  std::string items;
+  for (const char* name : {"a.stl", "b.stl", "sphere", "c.stl"}) {
+    const std::string input = std::string(name) == "sphere" ? sphere_obj : (dir / name).string();
+    if (input != sphere_obj) fs::copy_file(dir / "cube.stl", input);
+    items += "{\"input\": \"" + input + "\", \"output\": \"" + name + ".png\"}\n";
+  }
+  write("items.jsonl", items);
+  EXPECT_EQ(maps("batch '" + (dir / "items.jsonl").string() + "' -o '" + dir.string() + "'", "glint-assimp.so"), 1u);
+}
+
 }  // namespace

@@ -194,20 +194,15 @@ TEST(Models, DamagedFilesAreErrors) {
   fs::remove_all(dir);
 }
 
-// Where readers run in processes of their own, assimp is loaded there
-// (glint-assimp.so), never into the program that asks: its maps name no
-// assimp after a model was read. A module that is missing or not glint's
-// is a one-line error naming the model.
-TEST(Models, AssimpIsLoadedOnlyByTheReader) {
+// A module that is missing or not glint's is a one-line error naming the
+// model, and the module is found again once the variable is gone. (That a
+// glint reading no such model never maps assimp is Cli's
+// AssimpIsMappedOnlyWhereAModelNeedsIt.)
+TEST(Models, AnAssimpModuleThatDoesNotLoadIsAnError) {
   if (!GLINT_ASSIMP) GTEST_SKIP() << "built without assimp (GLINT_MODELS=OFF)";
   if (!glint::platform::isolates()) GTEST_SKIP() << "the portable platform layer links assimp in";
   const fs::path dir = glint::testing::scratch_dir("glint-models");
   const fs::path cube = seed_file(dir, "cube-binary.stl");
-  EXPECT_EQ(glint::load_model(cube).triangle_count(), 12u);
-  const std::string maps = slurp("/proc/self/maps");
-  ASSERT_NE(maps.find("glint_unit_tests"), std::string::npos) << "no maps to read";
-  EXPECT_EQ(maps.find("libassimp"), std::string::npos) << "assimp is mapped in the caller";
-  EXPECT_EQ(maps.find("glint-assimp"), std::string::npos) << "glint-assimp.so is mapped in the caller";
   const auto error_with = [&](const std::string& module) {
     ::setenv("GLINT_ASSIMP_MODULE", module.c_str(), 1);
     std::string e = "no error";

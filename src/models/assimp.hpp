@@ -1,7 +1,8 @@
 // Models through assimp, in a shared module of their own (glint-assimp.so,
-// built from assimp.cpp) that only the isolated reader process loads: a
-// glint that reads no STL, PLY, glTF, 3DS, COLLADA or FBX model never maps
-// assimp (some 3 MB of its pages in every process, and 2-3 ms of each start).
+// built from assimp.cpp) loaded at the first model that needs it: a glint
+// that reads no STL, PLY, glTF, 3DS, COLLADA or FBX model never maps assimp
+// (some 3 MB of its pages in every process, and 2-3 ms of each start). The
+// reading itself stays in the isolated reader process.
 // Where modules cannot be loaded (the portable platform layer) the same code
 // is linked in and called directly.
 #pragma once

@@ -46,8 +46,10 @@ std::string lower_extension(const std::filesystem::path& path) {
 namespace {
 
 #if GLINT_ASSIMP_MODULE
-// The module's entry point, loaded in the reader process (never here). Where
-// it is looked for: $GLINT_ASSIMP_MODULE when set; else where it is installed
+// The module's entry point. The module (and assimp with it) is loaded into
+// this process at the first model that needs it, and kept: a glint that
+// reads no such model never maps assimp, and every reader process forked
+// after the first finds it there. Where it is looked for: $GLINT_ASSIMP_MODULE when set; else where it is installed
 // relative to the directory of the program or library holding this code
 // (an installed glint's bin/, or its Python package, wherever the prefix
 // was moved), where it was installed, and the build tree.
@@ -100,6 +102,7 @@ detail::AssimpRead assimp_reader(const std::string&) { return &glint_assimp_read
 // (platform::run_isolated). The warnings its reading gave go to `warnings`.
 Mesh import_isolated(const std::string& name, const std::string& ext, std::string_view data, bool from_memory,
                      std::size_t max_bytes, const NormalOptions& normals, double seconds, Warnings* warnings) {
+  const detail::AssimpRead reader = assimp_reader(name);
   const auto work = [&] {
     const detail::AssimpRequest request{.version = version(),
                                         .name = name.c_str(),
@@ -109,7 +112,7 @@ Mesh import_isolated(const std::string& name, const std::string& ext, std::strin
                                         .max_bytes = max_bytes,
                                         .normals = normals};
     std::string out;
-    if (assimp_reader(name)(request, out) != 0) throw InputError(name, out);
+    if (reader(request, out) != 0) throw InputError(name, out);
     return out;
   };
   return detail::read_model_reply(platform::run_isolated(work, seconds, max_bytes, name), warnings);
