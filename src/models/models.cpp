@@ -1,6 +1,6 @@
 // Model files: OBJ on glint's own parser; STL, PLY, glTF 2.0, 3DS, COLLADA
-// and FBX through assimp (Debian's libassimp) in an isolated reader process,
-// which loads glint-assimp.so (assimp.hpp) for them.
+// and FBX through assimp (Debian's libassimp, in glint-assimp.so: assimp.hpp),
+// read in an isolated reader process.
 #include "glint/models.hpp"
 #include "glint/version.hpp"
 
