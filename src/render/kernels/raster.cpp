@@ -901,9 +901,9 @@ HWY_INLINE std::uint64_t LanesToVisit(const RasterGroup& g, bool samples, const 
 }
 
 // Fetches the vertices' screen positions of the m triangles at tris (at
-// most a group); a whole group's addresses made in SIMD. (Their varyings or
-// colors, fetched too before, cost more in prefetches than their gathers
-// waited: replays 1-2% faster without.)
+// most a group), and their gouraud colors; a whole group's addresses made
+// in SIMD. (Phong's varyings, fetched too before, cost more in prefetches
+// than their gathers waited.)
 HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tris, std::size_t m) {
   const hn::RebindToSigned<D> di;
   const std::size_t lanes = hn::Lanes(di);
@@ -923,6 +923,16 @@ HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tr
     hn::Store(hn::ShiftLeft<2>(hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta))), di, screen[k]);
   for (int k = 0; k < 3; ++k)
     for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.screen + screen[k][l]);
+  if (in.colors && in.colors->varyings) {
+    const int stride = in.colors->stride;
+    for (int k = 0; k < 3; ++k)
+      for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.colors->varyings + (screen[k][l] >> 2) * stride);
+  }
+  if (in.planes && in.stride > 0) {
+    const int stride = in.stride;
+    for (int k = 0; k < 3; ++k)
+      for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.varyings + (screen[k][l] >> 2) * stride);
+  }
 }
 
 // Flat shading's packed color of triangle t (its face's color for its side).
