@@ -105,6 +105,28 @@ HWY_INLINE void StorePlane(D d, const PlaneCoefficients& p, V f0, V f1, V f2, fl
   hn::Store(hn::Add(hn::Mul(p.b1, d1), hn::Mul(p.b2, d2)), d, out + 2 * stride);
 }
 
+#if HWY_TARGET <= HWY_AVX3
+// Four consecutive floats at base + offset[l] for each of the 16 lanes,
+// transposed: out[c] lane l = base[offset[l] + c]. Loaded 128 bits a lane
+// and transposed in registers, which costs less than gathers (by far on
+// AMD's cores); base + offset[l] + 3 must be readable for every lane.
+HWY_INLINE void LoadFours(const float* base, const std::int32_t* offset, __m512 out[4]) {
+  __m512 r[4];  // r[q], 128-bit block b: lane q + 4 b's four
+  for (int q = 0; q < 4; ++q) {
+    __m512 v = _mm512_castps128_ps512(_mm_loadu_ps(base + offset[q]));
+    v = _mm512_insertf32x4(v, _mm_loadu_ps(base + offset[q + 4]), 1);
+    v = _mm512_insertf32x4(v, _mm_loadu_ps(base + offset[q + 8]), 2);
+    r[q] = _mm512_insertf32x4(v, _mm_loadu_ps(base + offset[q + 12]), 3);
+  }
+  const __m512d t0 = _mm512_castps_pd(_mm512_unpacklo_ps(r[0], r[1]));
+  const __m512d t1 = _mm512_castps_pd(_mm512_unpackhi_ps(r[0], r[1]));
+  const __m512d t2 = _mm512_castps_pd(_mm512_unpacklo_ps(r[2], r[3]));
+  const __m512d t3 = _mm512_castps_pd(_mm512_unpackhi_ps(r[2], r[3]));
+  out[0] = _mm512_castpd_ps(_mm512_unpacklo_pd(t0, t2)), out[1] = _mm512_castpd_ps(_mm512_unpackhi_pd(t0, t2));
+  out[2] = _mm512_castpd_ps(_mm512_unpacklo_pd(t1, t3)), out[3] = _mm512_castpd_ps(_mm512_unpackhi_pd(t1, t3));
+}
+#endif
+
 // Gathering floats two at a time: each lane's float index (below 2^31) as
 // the byte offsets of 64-bit lanes, in two halves (one lane on the scalar
 // target), and the floats at index + o and index + o + 1 from one 64-bit

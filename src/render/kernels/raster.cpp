@@ -47,15 +47,42 @@ HWY_INLINE bool TooLarge(const RasterInput& in, const BinnedTriangle& t) {
   return span(x) > limit || span(y) > limit;
 }
 
-// The planes (StorePlane) of `count` varyings a vertex, gathered from base +
+// The planes (StorePlane) of `count` varyings a vertex, fetched from base +
 // first[k] (each lane's float index of vertex k's first) and multiplied by
-// the vertex's 1/w: varying c's three rows from out + 3 c max_lanes. Two at a
-// time (GatherPair), the last alone where they are odd.
+// the vertex's 1/w: varying c's three rows from out + 3 c max_lanes.
+// AVX-512: four at a time (LoadFours), the last four overlapping the ones
+// before; fewer than four read from up to 4 - count floats before the
+// vertex's (where there are such), so that nothing past its last is read.
+// Elsewhere two at a time (GatherPair), the last alone where they are odd.
 template <class VI>
 HWY_INLINE void StoreVaryingPlanes(const PlaneCoefficients& p, const float* base, const VI first[3], const V w[3],
                                    int count, float* out) {
   const D df;
   const hn::RebindToSigned<D> di;
+#if HWY_TARGET <= HWY_AVX3
+  const int shift = count < 4 ? 4 - count : 0;
+  HWY_ALIGN std::int32_t at[3][max_lanes];
+  hn::Mask<D> shifted[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto back = hn::Gt(first[k], hn::Set(di, shift - 1));
+    shifted[k] = hn::RebindMask(df, back);
+    hn::Store(hn::IfThenElse(back, hn::Sub(first[k], hn::Set(di, shift)), first[k]), di, at[k]);
+  }
+  for (int a = 0; a < count; a += 4) {
+    const int c = count < 4 ? 0 : std::min(a, count - 4);
+    V f[3][4];
+    for (int k = 0; k < 3; ++k) {
+      __m512 q[4];
+      LoadFours(base + c, at[k], q);
+      for (int j = 0; j < 4; ++j) f[k][j] = V{q[j]};
+      if (shift)
+        for (int j = 0; j + shift < 4; ++j) f[k][j] = hn::IfThenElse(shifted[k], V{q[j + shift]}, V{q[j]});
+    }
+    for (int j = a; j < std::min(a + 4, count); ++j)
+      StorePlane(df, p, hn::Mul(f[0][j - c], w[0]), hn::Mul(f[1][j - c], w[1]), hn::Mul(f[2][j - c], w[2]),
+                 out + 3 * j * max_lanes, max_lanes);
+  }
+#else
   const PairIndex<D> pairs[3] = {PairIndexOf(df, first[0]), PairIndexOf(df, first[1]), PairIndexOf(df, first[2])};
   for (int a = 0; a < count; a += 2) {
     const bool two = a + 1 < count;
@@ -71,6 +98,7 @@ HWY_INLINE void StoreVaryingPlanes(const PlaneCoefficients& p, const float* base
     StorePlane(df, p, f[0], f[1], f[2], out + 3 * a * max_lanes, max_lanes);
     if (two) StorePlane(df, p, next[0], next[1], next[2], out + 3 * (a + 1) * max_lanes, max_lanes);
   }
+#endif
 }
 
 // Sets up one group of lanes triangles (past m, copies of the last).
@@ -98,6 +126,14 @@ HWY_INLINE void SetupGroup(const RasterInput& in, const BinnedTriangle* tris, Ra
     Y[k] = hn::Add(hn::GatherIndex(di, in.screen, hn::Add(word, hn::Set(di, 1))), my);
     Z[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 2)));
     W[k] = hn::GatherIndex(df, screen_f, hn::Add(word, hn::Set(di, 3)));
+#elif HWY_TARGET <= HWY_AVX3
+    HWY_ALIGN std::int32_t word[max_lanes];
+    hn::Store(hn::ShiftLeft<2>(v[k]), di, word);
+    __m512 xyzw[4];
+    LoadFours(reinterpret_cast<const float*>(in.screen), word, xyzw);
+    X[k] = hn::Add(hn::BitCast(di, V{xyzw[0]}), mx);
+    Y[k] = hn::Add(hn::BitCast(di, V{xyzw[1]}), my);
+    Z[k] = V{xyzw[2]}, W[k] = V{xyzw[3]};
 #else
     // Two words a 64-bit lane (x, y, then z, w): half the gathered lanes.
     const hn::Repartition<std::int64_t, D> dl;
