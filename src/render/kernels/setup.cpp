@@ -99,8 +99,24 @@ HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput
   };
   VI x[3], y[3];
   auto small = hn::Eq(zero, zero);
+#if HWY_TARGET <= HWY_AVX3
+  // Each vertex's word offset in screen fits 32 bits.
+  const bool words = (std::size_t{in.base} + in.vertices) * 4 < (std::size_t{1} << 31);
+#endif
   for (int k = 0; k < 3; ++k) {
     v[k] = hn::Add(v[k], base);
+#if HWY_TARGET <= HWY_AVX3
+    if (words) {  // the vertices' screen records loaded and transposed (LoadFours)
+      HWY_ALIGN std::int32_t word[16];
+      hn::Store(hn::ShiftLeft<2>(v[k]), di, word);
+      __m512 xyzw[4];
+      LoadFours(reinterpret_cast<const float*>(in.screen), word, xyzw);
+      using VF = hn::Vec<hn::RebindToFloat<decltype(di)>>;
+      x[k] = hn::BitCast(di, VF{xyzw[0]}), y[k] = hn::BitCast(di, VF{xyzw[1]});
+      small = hn::And(small, hn::RebindMask(di, hn::And(in_range(x[k]), in_range(y[k]))));
+      continue;
+    }
+#endif
     // x and y in one 64-bit lane: y << 32 | x.
     const auto pair = [&](auto half) {
       return hn::BitCast(di, hn::GatherIndex(dl, screen_xy, hn::ShiftLeft<1>(hn::PromoteTo(dl, half))));
