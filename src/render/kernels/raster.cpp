@@ -937,9 +937,8 @@ HWY_INLINE std::uint64_t LanesToVisit(const RasterGroup& g, bool samples, const 
 }
 
 // Fetches the vertices' screen positions of the m triangles at tris (at
-// most a group), and their gouraud colors; a whole group's addresses made
-// in SIMD. (Phong's varyings, fetched too before, cost more in prefetches
-// than their gathers waited.)
+// most a group), and for a whole group their gouraud colors or phong
+// varyings; a whole group's addresses made in SIMD.
 HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tris, std::size_t m) {
   const hn::RebindToSigned<D> di;
   const std::size_t lanes = hn::Lanes(di);
