@@ -108,8 +108,9 @@ HWY_INLINE void StorePlane(D d, const PlaneCoefficients& p, V f0, V f1, V f2, fl
 #if HWY_TARGET <= HWY_AVX3
 // Four consecutive floats at base + offset[l] for each of the 16 lanes,
 // transposed: out[c] lane l = base[offset[l] + c]. Loaded 128 bits a lane
-// and transposed in registers, which costs less than gathers (by far on
-// AMD's cores); base + offset[l] + 3 must be readable for every lane.
+// and transposed in registers: in the kernels that use it, measured faster
+// than gathers on AMD's Zen 5, where a 16-lane gather takes about 20
+// cycles. base + offset[l] + 3 must be readable for every lane.
 HWY_INLINE void LoadFours(const float* base, const std::int32_t* offset, __m512 out[4]) {
   __m512 r[4];  // r[q], 128-bit block b: lane q + 4 b's four
   for (int q = 0; q < 4; ++q) {
