@@ -958,16 +958,14 @@ HWY_INLINE void PrefetchVertices(const RasterInput& in, const BinnedTriangle* tr
     hn::Store(hn::ShiftLeft<2>(hn::IfThenElse(hn::Lt(v[k], count), v[k], hn::Add(v[k], delta))), di, screen[k]);
   for (int k = 0; k < 3; ++k)
     for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.screen + screen[k][l]);
-  if (in.colors && in.colors->varyings) {
-    const int stride = in.colors->stride;
-    for (int k = 0; k < 3; ++k)
-      for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.colors->varyings + (screen[k][l] >> 2) * stride);
-  }
-  if (in.planes && in.stride > 0) {
-    const int stride = in.stride;
-    for (int k = 0; k < 3; ++k)
-      for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(in.varyings + (screen[k][l] >> 2) * stride);
-  }
+  // Gouraud's colors in the raster, or the varyings of the planes written
+  // for the deferred pass (never both).
+  const bool gouraud = in.colors && in.colors->varyings;
+  const float* varyings = gouraud ? in.colors->varyings : in.planes ? in.varyings : nullptr;
+  const int stride = gouraud ? in.colors->stride : in.stride;
+  if (!varyings || stride == 0) return;
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t l = 0; l < lanes; ++l) hwy::Prefetch(varyings + (screen[k][l] >> 2) * stride);
 }
 
 // Flat shading's packed color of triangle t (its face's color for its side).

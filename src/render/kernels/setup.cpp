@@ -113,16 +113,16 @@ HWY_INLINE int SetupSmall(const SetupInput& in, std::size_t t, const SetupOutput
       LoadFours(reinterpret_cast<const float*>(in.screen), word, xyzw);
       using VF = hn::Vec<hn::RebindToFloat<decltype(di)>>;
       x[k] = hn::BitCast(di, VF{xyzw[0]}), y[k] = hn::BitCast(di, VF{xyzw[1]});
-      small = hn::And(small, hn::RebindMask(di, hn::And(in_range(x[k]), in_range(y[k]))));
-      continue;
-    }
+    } else
 #endif
-    // x and y in one 64-bit lane: y << 32 | x.
-    const auto pair = [&](auto half) {
-      return hn::BitCast(di, hn::GatherIndex(dl, screen_xy, hn::ShiftLeft<1>(hn::PromoteTo(dl, half))));
-    };
-    const VI lo = pair(hn::LowerHalf(dh, v[k])), hi = pair(hn::UpperHalf(dh, v[k]));
-    x[k] = hn::ConcatEven(di, hi, lo), y[k] = hn::ConcatOdd(di, hi, lo);
+    {
+      // x and y in one 64-bit lane: y << 32 | x.
+      const auto pair = [&](auto half) {
+        return hn::BitCast(di, hn::GatherIndex(dl, screen_xy, hn::ShiftLeft<1>(hn::PromoteTo(dl, half))));
+      };
+      const VI lo = pair(hn::LowerHalf(dh, v[k])), hi = pair(hn::UpperHalf(dh, v[k]));
+      x[k] = hn::ConcatEven(di, hi, lo), y[k] = hn::ConcatOdd(di, hi, lo);
+    }
     small = hn::And(small, hn::RebindMask(di, hn::And(in_range(x[k]), in_range(y[k]))));
   }
   const VI min_x = hn::Min(x[0], hn::Min(x[1], x[2])), max_x = hn::Max(x[0], hn::Max(x[1], x[2]));
