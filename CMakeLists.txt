@@ -107,7 +107,7 @@ target_include_directories(glint_core PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DI
 # The shading explorer's engine (web/session.cpp), built natively too for its
 # tests and fuzz target; the page's build is web/CMakeLists.txt.
 if(GLINT_TESTS OR GLINT_FUZZ)
-  add_library(glint_web_session STATIC web/session.cpp web/probe.cpp)
+  add_library(glint_web_session STATIC web/session.cpp)
   target_include_directories(glint_web_session PUBLIC web PRIVATE src)
   target_link_libraries(glint_web_session PUBLIC glint_core nlohmann_json::nlohmann_json PRIVATE glint_warnings)
 endif()

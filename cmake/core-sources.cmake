@@ -29,6 +29,7 @@ set(GLINT_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/../src/image/image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/image/texture.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/render/terms.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/render/probe.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/util/threads.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/util/version.cpp
 )

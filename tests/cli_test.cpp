@@ -203,9 +203,10 @@ TEST_F(Cli, InterruptEndsPromptlyAndWritesNothing) {
 }
 
 TEST_F(Cli, BadOutputPathsExitTwoBeforeRendering) {
-  Result r = run("render -o '" + (dir / "nodir" / "x.png").string() + "'");
+  write("file", "not a folder");
+  Result r = run("render -o '" + (dir / "file" / "x.png").string() + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("directory does not exist"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not a directory"), std::string::npos) << r.err;
   r = run("render -o '" + (dir / "x.jpg").string() + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown image format"), std::string::npos) << r.err;
@@ -220,6 +221,91 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   text.replace(text.find(from), from.size(), to);
   return text;
 }
+
+// -o into folders that do not exist yet makes them (as docs/teaching.md's
+// `-o out/terms` expects), for every command that writes; a failed command
+// makes none.
+TEST_F(Cli, MissingFoldersAreMade) {
+  const auto scene = write("s.json", small_scene);
+  EXPECT_EQ(run("render '" + scene.string() + "' -o '" + (dir / "a" / "b" / "x.png").string() + "'").code, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir / "a" / "b" / "x.png"));
+  EXPECT_EQ(run("terms '" + scene.string() + "' -o '" + (dir / "terms" / "t4").string() + "'").code, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir / "terms" / "t4-sheet.png"));
+  EXPECT_EQ(run("sweep '" + scene.string() + "' --vary shading=flat,phong -o '" + (dir / "s" / "w.png").string() + "'")
+                .code,
+            0);
+  EXPECT_TRUE(fs::is_regular_file(dir / "s" / "w.png"));
+  EXPECT_EQ(run("brdf -o '" + (dir / "plots" / "lobe.svg").string() + "'").code, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir / "plots" / "lobe.svg"));
+  const auto bad = write("bad.json", replaced(small_scene, "\"shininess\": 20", "\"shininess\": -1"));
+  EXPECT_EQ(run("render '" + bad.string() + "' -o '" + (dir / "never" / "x.png").string() + "'").code, 2);
+  EXPECT_FALSE(fs::exists(dir / "never"));
+}
+
+// One size alone keeps the scene's aspect; --scale multiplies both sides.
+TEST_F(Cli, OneSizeKeepsTheAspect) {
+  const auto scene = write("s.json", small_scene);  // 48 x 36
+  const auto size = [&](const std::string& flags) {
+    const Result r = run("render '" + scene.string() + "' " + flags + " -o '" + (dir / "z.png").string() + "'");
+    EXPECT_EQ(r.code, 0) << r.err;
+    const glint::Image image = glint::read_png(dir / "z.png");
+    return std::pair{image.width, image.height};
+  };
+  EXPECT_EQ(size("--width 96"), std::pair(96, 72));
+  EXPECT_EQ(size("--height 18"), std::pair(24, 18));
+  EXPECT_EQ(size("--width 100"), std::pair(100, 75));
+  EXPECT_EQ(size("--width 50 --height 50"), std::pair(50, 50));
+  EXPECT_EQ(size("--scale 2"), std::pair(96, 72));
+  EXPECT_EQ(size("--width 100 --scale 0.5"), std::pair(50, 38));  // 37.5 rounds up
+  // The scaled render is the scene rendered at that size.
+  const auto big = write("big.json", replaced(replaced(small_scene, "\"width\": 48", "\"width\": 96"),
+                                              "\"height\": 36", "\"height\": 72"));
+  ASSERT_EQ(run("render '" + big.string() + "' -o '" + (dir / "big.png").string() + "'").code, 0);
+  ASSERT_EQ(run("render '" + scene.string() + "' --scale 2 -o '" + (dir / "scaled.png").string() + "'").code, 0);
+  EXPECT_EQ(glint::read_png(dir / "big.png").rgb, glint::read_png(dir / "scaled.png").rgb);
+  expect_bad("render '" + scene.string() + "' --scale 0", "--scale");
+}
+
+// --caption: the render (or the sheet) as before, a caption strip under it.
+TEST_F(Cli, CaptionGoesUnderTheImage) {
+  const auto scene = write("s.json", small_scene);
+  ASSERT_EQ(run("render '" + scene.string() + "' --width 240 -o '" + (dir / "plain.png").string() + "'").code, 0);
+  ASSERT_EQ(run("render '" + scene.string() + "' --width 240 --caption 'Iteration 3: k_s and n_s, the highlight' -o '" +
+                (dir / "cap.png").string() + "'")
+                .code,
+            0);
+  const glint::Image plain = glint::read_png(dir / "plain.png"), cap = glint::read_png(dir / "cap.png");
+  ASSERT_EQ(cap.width, plain.width);
+  ASSERT_GT(cap.height, plain.height);
+  EXPECT_TRUE(std::equal(plain.rgb.begin(), plain.rgb.end(), cap.rgb.begin()));  // the image's rows untouched
+  // Some ink in the strip.
+  EXPECT_TRUE(std::any_of(cap.rgb.begin() + static_cast<std::ptrdiff_t>(plain.rgb.size()), cap.rgb.end(),
+                          [](std::uint8_t b) { return b < 128; }));
+  ASSERT_EQ(run("sweep '" + scene.string() + "' --vary shading=flat,phong -o '" + (dir / "s1.png").string() + "'").code,
+            0);
+  ASSERT_EQ(run("sweep '" + scene.string() + "' --vary shading=flat,phong --caption 'flat and phong' -o '" +
+                (dir / "s2.png").string() + "'")
+                .code,
+            0);
+  EXPECT_GT(glint::read_png(dir / "s2.png").height, glint::read_png(dir / "s1.png").height);
+}
+
+// A preset's or a named material's field set with -D applies to that object,
+// the other fields the preset's: the same pixels as writing them out.
+TEST_F(Cli, DefineOverridesOneFieldOfAPreset) {
+  const std::string preset = replaced(small_scene, R"({"diffuse": [0.6, 0.3, 0.2], "specular": [0.3, 0.3, 0.3],
+                                                    "shininess": 20})", "\"preset:gold\"");
+  const auto scene = write("p.json", preset);
+  const Result r = run("render '" + scene.string() + "' -D objects[0].material.shininess=10 -o '" +
+                       (dir / "p.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto spelled = write("q.json", replaced(preset, "\"preset:gold\"", R"({"base": "preset:gold", "shininess": 10})"));
+  ASSERT_EQ(run("render '" + spelled.string() + "' -o '" + (dir / "q.png").string() + "'").code, 0);
+  EXPECT_EQ(glint::read_png(dir / "p.png").rgb, glint::read_png(dir / "q.png").rgb);
+  ASSERT_EQ(run("render '" + scene.string() + "' -o '" + (dir / "g.png").string() + "'").code, 0);
+  EXPECT_NE(glint::read_png(dir / "p.png").rgb, glint::read_png(dir / "g.png").rgb);
+}
+
 
 TEST_F(Cli, DefineIsTheFileWithThatValue) {
   const auto scene = write("s.json", small_scene);

@@ -1,4 +1,6 @@
 // Scene files: defaults, every key, and the errors for bad input.
+#include "glint/presets.hpp"
+#include "glint/render.hpp"
 #include "glint/scene.hpp"
 
 #include "scratch.hpp"
@@ -276,6 +278,80 @@ TEST(Scene, DefaultSceneIsLitTheLecturesWay) {
   EXPECT_EQ(s.objects.size(), 2u);
   EXPECT_EQ(s.lights.size(), 3u);
   EXPECT_GT(s.objects[0].mesh->triangle_count(), 1000u);
+}
+
+}  // namespace
+}  // namespace glint
+
+namespace glint {
+namespace {
+
+Scene with_overrides(const std::string& text, std::vector<SceneOverride> overrides) {
+  return parse_scene(text, dir, overrides);
+}
+
+// An override of one field of a preset or of a named material applies to that
+// object alone: its material is the preset (or the named one) with that field
+// replaced; the document keeps the name as the material's base.
+TEST(Scene, OverridesOfOneFieldOfANamedMaterial) {
+  const std::string text = R"({"materials": {"red": {"diffuse": [1, 0, 0], "shininess": 30}},
+    "objects": [{"sphere": {}, "material": "preset:gold"}, {"sphere": {}, "material": "red"},
+                {"sphere": {}, "material": "red"}]})";
+  const Material gold = *find_material_preset("gold");
+  const Scene s = with_overrides(text, {{"objects[0].material.shininess", "10"}, {"objects[1].material.shininess", "5"}});
+  Material expected = gold;
+  expected.shininess = 10;
+  EXPECT_EQ(s.objects[0].material.diffuse, gold.diffuse);
+  EXPECT_EQ(s.objects[0].material.specular, gold.specular);
+  EXPECT_EQ(s.objects[0].material.ambient, gold.ambient);
+  EXPECT_EQ(s.objects[0].material.shininess, 10.0f);
+  EXPECT_EQ(s.objects[1].material.diffuse, Color(1, 0, 0, 1));
+  EXPECT_EQ(s.objects[1].material.shininess, 5.0f);
+  EXPECT_EQ(s.objects[2].material.shininess, 30.0f);  // the other object naming "red" keeps it
+  // The same as writing the base out.
+  const Scene spelled = parse(R"({"objects": [{"sphere": {}, "material": {"base": "preset:gold", "shininess": 10}}]})");
+  EXPECT_EQ(spelled.objects[0].material.diffuse, s.objects[0].material.diffuse);
+  EXPECT_EQ(spelled.objects[0].material.shininess, 10.0f);
+  // A back material too, and a color field.
+  const Scene back = with_overrides(R"({"objects": [{"sphere": {}, "backMaterial": "preset:jade"}]})",
+                                    {{"objects[0].backMaterial.diffuse", "[0,0,1]"}});
+  EXPECT_EQ(back.objects[0].back_material.diffuse, Color(0, 0, 1, 1));
+  EXPECT_EQ(back.objects[0].back_material.specular, find_material_preset("jade")->specular);
+  // Bad bases name their place.
+  EXPECT_NE(error_of(R"({"objects": [{"sphere": {}, "material": {"base": "preset:glod"}}]})")
+                .find("no material preset named 'glod' (did you mean 'preset:gold'?); `glint materials` lists them at objects[0].material.base"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"materials": {"a": {"base": "b"}, "b": {}}, "objects": [{"sphere": {}}]})")
+                .find("a named material's base must be a preset"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"objects": [{"sphere": {}, "material": {"base": 3}}]})").find("objects[0].material.base"),
+            std::string::npos);
+}
+
+// A light's intensity multiplies its ambient, diffuse and specular colors
+// (the lecture's single I_L) when the scene is lit, and nothing else.
+TEST(Scene, LightIntensityScalesItsColors) {
+  const Scene s = parse(R"({"lights": [{"diffuse": [0.5, 0.25, 1], "specular": [0.1, 0.2, 0.3],
+    "ambient": [0.05, 0.05, 0.05], "intensity": 2}, {"intensity": 0}], "objects": [{"sphere": {}}]})");
+  EXPECT_EQ(s.lights[0].intensity, 2.0f);
+  EXPECT_EQ(s.lights[0].light.diffuse, Color(0.5f, 0.25f, 1.0f, 1.0f));  // as written
+  const std::vector<Light> lit = eye_space_lights(s);
+  ASSERT_EQ(lit.size(), 2u);
+  EXPECT_EQ(lit[0].diffuse, Color(1.0f, 0.5f, 2.0f, 1.0f));
+  EXPECT_EQ(lit[0].specular, Color(0.2f, 0.4f, 0.6f, 1.0f));
+  EXPECT_EQ(lit[0].ambient, Color(0.1f, 0.1f, 0.1f, 1.0f));
+  EXPECT_EQ(lit[1].diffuse, Color(0.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_NE(error_of(R"({"lights": [{"intensity": -1}], "objects": [{"sphere": {}}]})")
+                .find("must be >= 0, found -1 at lights[0].intensity"),
+            std::string::npos);
+  // In pixels: intensity 2 is the colors written doubled.
+  const Scene doubled = parse(R"({"width": 64, "height": 48, "lights": [{"diffuse": [1, 0.5, 2],
+    "specular": [0.2, 0.4, 0.6], "ambient": [0.1, 0.1, 0.1]}],
+    "objects": [{"sphere": {}, "material": {"specular": [0.5, 0.5, 0.5], "shininess": 20}}]})");
+  const Scene scaled = parse(R"({"width": 64, "height": 48, "lights": [{"diffuse": [0.5, 0.25, 1],
+    "specular": [0.1, 0.2, 0.3], "ambient": [0.05, 0.05, 0.05], "intensity": 2}],
+    "objects": [{"sphere": {}, "material": {"specular": [0.5, 0.5, 0.5], "shininess": 20}}]})");
+  EXPECT_EQ(render(doubled, {}).rgb, render(scaled, {}).rgb);
 }
 
 }  // namespace

@@ -210,15 +210,58 @@ TEST(Lobe, PeakSearchFindsTheMirrorDirection) {
       const Lobe lobe{model, 0.3f, 0.7f, 20.0f, theta_in};
       const LobePeak peak = lobe_peak(lobe);
       EXPECT_NEAR(peak.theta_out, theta_in, 0.3f) << to_string(model);
-      EXPECT_EQ(peak.value, lobe_value(lobe, peak.theta_out));
+      EXPECT_NEAR(peak.value, lobe_value(lobe, peak.theta_out), 1e-5f * peak.value);
       EXPECT_GE(peak.value, lobe_value(lobe, theta_in));
+      EXPECT_FALSE(peak.flat);
     }
-  // Lambert's lobe is the same in every direction: the first angle of the grid wins.
-  const Lobe lambert{IlluminationModel::lambert, 0.5f, 0.0f, 1.0f, 30.0f};
-  const LobePeak flat = lobe_peak(lambert, 10);
-  EXPECT_EQ(flat.theta_out, -90.0f);
-  EXPECT_EQ(flat.value, lobe_value(lambert, 0.0f));
-  EXPECT_GT(flat.value, 0.0f);
+  // Lambert's lobe, and any with n_s 0, is the same in every direction: it
+  // has no peak.
+  for (const Lobe& l : {Lobe{IlluminationModel::lambert, 0.5f, 0.0f, 1.0f, 30.0f},
+                        Lobe{IlluminationModel::blinn_phong, 0.5f, 0.5f, 0.0f, 45.0f},
+                        Lobe{IlluminationModel::phong, 0.5f, 0.5f, 0.0f, 10.0f}}) {
+    const LobePeak flat = lobe_peak(l, 10);
+    EXPECT_TRUE(flat.flat);
+    EXPECT_EQ(flat.theta_out, 0.0f);
+    EXPECT_EQ(flat.value, lobe_value(l, 0.0f));
+    EXPECT_GT(flat.value, 0.0f);
+  }
+  // At normal incidence the peak is N itself, +0 (a flat top of equal
+  // floats around it is one peak, not its first point).
+  for (float ns : {1.0f, 10.0f, 100.0f}) {
+    const LobePeak at_n = lobe_peak(Lobe{IlluminationModel::blinn_phong, 0.5f, 1.0f, ns, 0.0f});
+    EXPECT_NEAR(at_n.theta_out, 0.0f, 0.05f) << ns;
+    EXPECT_FALSE(std::signbit(std::round(at_n.theta_out * 10.0f) / 10.0f + 0.0f)) << ns;
+  }
+}
+
+// No two labels of a BRDF plot overlap, whatever the lobes: the lecture's
+// and the cases (w_in along N, two angles, a ring at the plot's
+// edge beside "f_r"), at the default size and small.
+TEST(Lobe, PlotLabelsNeverOverlap) {
+  std::vector<std::vector<Lobe>> cases;
+  std::vector<Lobe> grid;
+  for (float ks : {0.5f, 1.0f})
+    for (float ns : {1.0f, 10.0f, 100.0f})
+      for (float t : {0.0f, 60.0f}) grid.push_back({IlluminationModel::blinn_phong, 0.5f, ks, ns, t});
+  cases.push_back(grid);
+  cases.push_back({{IlluminationModel::phong, 0.5f, 0.5f, 10.0f, 0.0f}});
+  cases.push_back({{IlluminationModel::blinn_phong, 0.5f, 1.0f, 1.0f, 0.0f}});
+  cases.push_back({{IlluminationModel::lambert, 1.0f, 0.0f, 1.0f, 85.0f}, {IlluminationModel::phong, 0.2f, 0.8f, 5.0f, 5.0f}});
+  for (const auto& lobes : cases)
+    for (const auto& [w, h] : {std::pair{900, 460}, std::pair{600, 320}, std::pair{1600, 900}}) {
+      const std::vector<PlotLabel> labels = lobe_plot_labels(lobes, w, h);
+      ASSERT_GE(labels.size(), 10u);
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        const PlotLabel& a = labels[i];
+        EXPECT_LT(a.x0, a.x1);
+        for (std::size_t j = i + 1; j < labels.size(); ++j) {
+          const PlotLabel& b = labels[j];
+          EXPECT_FALSE(a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1)
+              << "'" << a.text << "' and '" << b.text << "' overlap in a " << w << "x" << h << " plot of "
+              << lobes.size() << " lobes";
+        }
+      }
+    }
 }
 
 // The sheet's boost: the largest power of two up to 64 keeping a term at or
@@ -350,6 +393,17 @@ TEST(Sweep, ValuesSplitOutsideBrackets) {
   EXPECT_THROW(parse_vary("x=1,,2"), InputError);
   EXPECT_THROW(parse_vary("x=[1,2"), InputError);
   EXPECT_THROW(parse_vary("=1,2"), InputError);
+  // Keys in lock step, and a label.
+  const Vary both = parse_vary("lights[0].diffuse+lights[0].specular=[1,1,1],[2,2,2]");
+  EXPECT_EQ(both.path, "lights[0].diffuse");
+  EXPECT_EQ(both.with, std::vector<std::string>{"lights[0].specular"});
+  EXPECT_EQ(both.values, (std::vector<std::string>{"[1,1,1]", "[2,2,2]"}));
+  EXPECT_EQ(vary_label(both), "diffuse+specular");
+  const Vary named = parse_vary("I_L:lights[0].diffuse+lights[0].specular=0.5,1");
+  EXPECT_EQ(named.label, "I_L");
+  EXPECT_EQ(vary_label(named), "I_L");
+  EXPECT_THROW(parse_vary("a++b=1"), InputError);
+  EXPECT_THROW(parse_vary(":a=1"), InputError);
 }
 
 TEST(Sweep, EachCellIsTheSingleRender) {
@@ -422,6 +476,23 @@ TEST(Compare, DifferencesAreExact) {
   EXPECT_EQ(m.names[0], "blinn-phong");
   EXPECT_EQ(m.names[1], "phong");
   EXPECT_GT(m.differences[0].pixels, 0u);
+}
+
+// Keys varied in lock step: each cell is the scene with every key set to
+// the cell's value, and the sheet labels them by their short names.
+TEST(Sweep, KeysInLockStepTakeTheSameValue) {
+  const std::vector<Vary> varies{parse_vary("lights[0].diffuse+lights[0].specular=[0.2,0.2,0.2],[1,1,1]")};
+  RenderOptions options;
+  options.width = 64;
+  const SweepResult r = sweep(scene_text, "teach.json", varies, {}, options);
+  ASSERT_EQ(r.cells.size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    const std::string v = varies[0].values[c];
+    const SceneOverride both[] = {{"lights[0].diffuse", v}, {"lights[0].specular", v}};
+    EXPECT_EQ(r.cells[c].image.rgb, render(parse_scene(scene_text, "teach.json", both), options).rgb) << v;
+  }
+  EXPECT_NE(r.cells[0].image.rgb, r.cells[1].image.rgb);
+  EXPECT_EQ(r.sheet.column_labels[1], "diffuse+specular [1,1,1]");
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ target_compile_options(glint_core PRIVATE -Wall -Wextra -Wno-sign-conversion -Wn
 # Node (the tests: the real file system, files read where they lie).
 set(module_flags --bind -sMODULARIZE=1 -sEXPORT_NAME=createGlint -sALLOW_MEMORY_GROWTH=1
   -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=64MB -sTOTAL_STACK=1MB -sDISABLE_EXCEPTION_CATCHING=0)
-add_executable(glint_explorer bindings.cpp session.cpp probe.cpp)
+add_executable(glint_explorer bindings.cpp session.cpp)
 target_include_directories(glint_explorer PRIVATE ${root}/src)
 target_link_libraries(glint_explorer PRIVATE glint_core)
 # The CIE tables of spectral color: colord-data's files, embedded where the
@@ -71,7 +71,7 @@ endforeach()
 target_link_options(glint_explorer PRIVATE ${module_flags} -sENVIRONMENT=worker -sSINGLE_FILE=1
   -sFILESYSTEM=1 -sEXPORTED_RUNTIME_METHODS=FS ${colord_files})
 set_target_properties(glint_explorer PROPERTIES SUFFIX .js OUTPUT_NAME glint)
-add_executable(glint_explorer_node bindings.cpp session.cpp probe.cpp)
+add_executable(glint_explorer_node bindings.cpp session.cpp)
 target_include_directories(glint_explorer_node PRIVATE ${root}/src)
 target_link_libraries(glint_explorer_node PRIVATE glint_core)
 target_link_options(glint_explorer_node PRIVATE ${module_flags} -sENVIRONMENT=node -sNODERAWFS=1)

@@ -8,7 +8,7 @@
 #include "glint/terms.hpp"
 #include "glint/version.hpp"
 
-#include "probe.hpp"
+#include "render/probe.hpp"
 #include "scene/scene_io.hpp"
 
 #include <glm/geometric.hpp>
@@ -54,6 +54,7 @@ Json light_json(const glint::SceneLight& l) {
           {"spotDirection", vec3(g.spot_direction)},
           {"spotCutoff", json_number(g.spot_cutoff)},
           {"spotExponent", json_number(g.spot_exponent)},
+          {"intensity", json_number(l.intensity)},
           {"enabled", g.enabled}};
 }
 
@@ -131,7 +132,7 @@ std::string Session::timings() const {
 
 std::string Session::scene() const { return doc_.dump(1); }
 
-std::string Session::probe(int x, int y) const { return glint::web::probe(scene_, probe_image_, x, y).dump(); }
+std::string Session::probe(int x, int y) const { return glint::probe(scene_, probe_image_, x, y).dump(); }
 
 std::string Session::values() const { return scene_values(scene_).dump(); }
 

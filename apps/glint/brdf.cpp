@@ -5,6 +5,7 @@
 #include "glint/teach/lobe.hpp"
 #include "glint/teach/sheet.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -43,10 +44,14 @@ int run_brdf(const Flags& f) {
   std::printf("%10s %10s %12s %10s  %s\n", "f_r at N", "mirror", "f_r mirror", "peak at", "lobe");
   for (const glint::Lobe& l : lobes) {
     const glint::LobePeak peak = glint::lobe_peak(l);
-    std::printf("%10.5f %9.1f° %12.5f %9.1f°  %s\n", glint::lobe_value(l, 0.0f), l.theta_in,
-                glint::lobe_value(l, l.theta_in), peak.theta_out, glint::lobe_label(l).c_str());
+    char at[32];
+    if (peak.flat) std::snprintf(at, sizeof at, "%10s", "flat");
+    else std::snprintf(at, sizeof at, "%9.1f°", std::round(peak.theta_out * 10.0) / 10.0 + 0.0);  // never -0.0
+    std::printf("%10.5f %9.1f° %12.5f %s  %s\n", glint::lobe_value(l, 0.0f), static_cast<double>(l.theta_in),
+                glint::lobe_value(l, l.theta_in), at, glint::lobe_label(l).c_str());
   }
   if (!f.three_d) {
+    make_parent(f.output);
     glint::write_lobe_plot(lobes, f.output, f.width.value_or(900), f.height.value_or(460));
   } else {
     glint::RenderOptions options = render_options(f);
@@ -58,6 +63,7 @@ int run_brdf(const Flags& f) {
       sheet.cells.push_back({glint::render(scene, options), glint::lobe_label(l, lobes)});
       if (interrupted) throw glint::Cancelled();
     }
+    make_parent(f.output);
     glint::write_image(glint::draw_sheet(sheet), f.output, f.threads.value_or(0));
   }
   std::printf("wrote %s\n", f.output.c_str());

@@ -17,6 +17,8 @@ struct Flags {
   std::string input;
   std::string output;
   std::optional<int> width, height, threads, samples;
+  std::optional<float> scale;           // --scale
+  std::string caption;                  // render, sweep --caption
   std::optional<std::string> model, shading, color;
   std::optional<std::string> up, view;  // framing of a bare model
   std::optional<float> crease;          // a bare model's crease angle
@@ -54,8 +56,11 @@ std::vector<SceneOverride> overrides(const Flags& f);
 Scene load_input_on_threads(const Flags& f, Warnings& warnings, std::size_t max_bytes);
 // The render options the flags give (--width, --model, --max-memory, ...).
 RenderOptions render_options(const Flags& f);
-// Exits with an error unless a file can be written at `output`.
+// Exits with an error unless a file can be written at `output`: its folder
+// exists, or the nearest folder above it that exists is writable.
 void check_directory(const std::string& output);
+// Makes the folders above `output` that are missing (before it is written).
+void make_parent(const std::string& output);
 // The same, and `output` must name a .png or .ppm image.
 void check_output(const std::string& output);
 void print_warnings(const Warnings& warnings);

@@ -63,7 +63,8 @@ glint::Scene load_input(const Flags& f, glint::Warnings& warnings, std::size_t m
       if (!view) input_error("--view: unknown view '" + *f.view + "' (iso, front, back, left, right, top, bottom)");
       framing.view = *view;
     }
-    framing.aspect = static_cast<float>(f.width.value_or(1920)) / static_cast<float>(f.height.value_or(1080));
+    // One side alone keeps the framed scene's 16:9 (glint::render_size).
+    if (f.width && f.height) framing.aspect = static_cast<float>(*f.width) / static_cast<float>(*f.height);
     glint::NormalOptions normals;
     normals.crease_angle = f.crease.value_or(glint::model_crease_angle);
     return glint::scene_for_model(
@@ -86,6 +87,7 @@ glint::RenderOptions render_options(const Flags& f) {
   glint::RenderOptions o;
   o.width = f.width;
   o.height = f.height;
+  o.scale = f.scale.value_or(1.0f);
   glint::batch::ItemOptions names;
   names.samples = f.samples, names.model = f.model, names.shading = f.shading, names.color = f.color;
   try {
@@ -105,11 +107,23 @@ glint::RenderOptions render_options(const Flags& f) {
 
 void check_directory(const std::string& output) {
   const std::filesystem::path path(output);
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) input_error(output + ": directory does not exist");
-  if (!glint::platform::writable_directory(dir)) input_error(output + ": directory is not writable");
+  // Folders that are missing are made when the output is written
+  // (make_parent); the nearest one that exists must be a writable folder.
+  while (!std::filesystem::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  if (!std::filesystem::exists(dir, ec)) dir = ".";
+  if (!std::filesystem::is_directory(dir, ec)) input_error(output + ": " + dir.string() + " is not a directory");
+  if (!glint::platform::writable_directory(dir)) input_error(output + ": directory " + dir.string() + " is not writable");
   if (std::filesystem::is_directory(path, ec)) input_error(output + ": is a directory");
+}
+
+void make_parent(const std::string& output) {
+  const std::filesystem::path path(output);
+  if (!path.has_parent_path()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) input_error(output + ": cannot make the directory " + path.parent_path().string() + ": " + ec.message());
 }
 
 void check_output(const std::string& output) {

@@ -27,6 +27,7 @@ int run_compare(const Flags& f) {
   for (const glint::Difference& d : c.differences)
     std::printf("%-26s largest difference %3d/255, %zu pixels differ, shown x%d\n", d.label.c_str(), d.max, d.pixels,
                 d.amplify);
+  make_parent(f.output);
   glint::write_image(glint::draw_sheet(c.sheet), f.output, f.threads.value_or(0));
   std::printf("wrote %s\n", f.output.c_str());
   return 0;

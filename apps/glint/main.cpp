@@ -24,6 +24,8 @@ void add_define_flag(CLI::App* app, Flags& f) {
 void add_render_flags(CLI::App* app, Flags& f) {
   app->add_option("--width", f.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--height", f.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, 1 << 20));
+  app->add_option("--scale", f.scale, "multiply the image's width and height by this (after --width, --height)")
+      ->check(CLI::Range(1e-3, 1e3));
   app->add_flag("--srgb", f.srgb, "encode the image as an sRGB framebuffer does (GL_FRAMEBUFFER_SRGB)");
   app->add_option("--samples", f.samples,
                   "samples a pixel: 1, or 4 for OpenGL's multisampling (overrides the scene; bare models: 4)");
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
       "scene file (.json) or model (.obj, .stl, .ply, .gltf, .glb, .3ds, .dae, .fbx); none: the default scene");
   render->add_option("-o,--output", f.output,
                      "output image, .png or .ppm, or - for PNG on standard output (default: default.png)");
+  render->add_option("--caption", f.caption, "a caption written under the image (wrapped to its width)");
   add_render_flags(render, f);
   add_define_flag(render, f);
   CLI::App* materials = app.add_subcommand("materials", "list the material presets (\"material\": \"preset:NAME\")");
@@ -96,11 +99,13 @@ int main(int argc, char** argv) {
 
   CLI::App* sweep = app.add_subcommand("sweep", "render a grid of a scene with keys varied by JSON path");
   sweep->add_option("input", f.input, "scene file (.json)")->required();
-  sweep->add_option("--vary", f.varies, "PATH=v1,v2,...: the first --vary along the columns, the others down the rows")
+  sweep->add_option("--vary", f.varies, "[LABEL:]PATH[+PATH...]=v1,v2,...: the first --vary along the columns, the others down the "
+                    "rows; PATH+PATH sets both keys to each value")
       ->expected(1)
       ->allow_extra_args(false)
       ->take_all();
   sweep->add_option("-o,--output", f.output, "contact sheet, .png or .ppm")->required();
+  sweep->add_option("--caption", f.caption, "a caption written under the sheet");
   add_render_flags(sweep, f);
   add_define_flag(sweep, f);
 

@@ -2,6 +2,7 @@
 #include "cli.hpp"
 
 #include "glint/image.hpp"
+#include "glint/teach/sheet.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -19,10 +20,11 @@ int run_render(const Flags& f) {
   const glint::Image image = glint::render(scene, options);
   if (interrupted) throw glint::Cancelled();
   if (to_stdout) {
-    glint::write_image(image, stdout, "png", "standard output", options.threads);
+    glint::write_image(f.caption.empty() ? image : glint::captioned(image, f.caption), stdout, "png", "standard output", options.threads);
     return 0;
   }
-  glint::write_image(image, output, options.threads);
+  make_parent(output);
+  glint::write_image(f.caption.empty() ? image : glint::captioned(image, f.caption), output, options.threads);
   if (f.input.empty()) std::cout << "wrote " << output << " (the default scene)\n";
   return 0;
 }

@@ -19,6 +19,7 @@ int run_spectrum(const Flags& f) {
     input_error("--object " + std::to_string(f.object) + ": the scene has " + std::to_string(scene.objects.size()) +
                 " objects (0 to " + std::to_string(static_cast<long>(scene.objects.size()) - 1) + ")");
   const glint::SpectrumCurves c = glint::spectrum_curves(scene, static_cast<std::size_t>(f.object));
+  make_parent(f.output);
   glint::write_spectrum_plot(c, f.output, f.width.value_or(900), f.height.value_or(520));
   std::printf("diffuse at N.L = 1, per wavelength: (%.4f, %.4f, %.4f); per RGB channel: (%.4f, %.4f, %.4f)\n",
               double(c.spectral.r), double(c.spectral.g), double(c.spectral.b), double(c.rgb.r), double(c.rgb.g),

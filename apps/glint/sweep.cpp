@@ -34,7 +34,10 @@ int run_sweep(const Flags& f) {
       &warnings);
   print_warnings(warnings);
   if (interrupted) throw glint::Cancelled();
-  glint::write_image(glint::draw_sheet(result.sheet), f.output, f.threads.value_or(0));
+  glint::Sheet sheet = result.sheet;
+  sheet.caption = f.caption;
+  make_parent(f.output);
+  glint::write_image(glint::draw_sheet(sheet), f.output, f.threads.value_or(0));
   std::printf("wrote %s (%d x %d cells)\n", f.output.c_str(), result.columns, result.rows);
   return 0;
 }

@@ -32,6 +32,7 @@ int run_terms(const Flags& f) {
   if (interrupted) throw glint::Cancelled();
 
   const glint::TermsSheet sheet = glint::terms_sheet(t, f.boost);  // --boost brightens faint terms in the sheet
+  make_parent(f.output + "-sheet.png");
   std::printf("%-16s %-32s %s\n", "term", "largest r g b (unclamped)", "file");
   for (std::size_t k = 0; k < glint::all_terms.size(); ++k) {
     const std::string name(glint::to_string(glint::all_terms[k]));

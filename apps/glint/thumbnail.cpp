@@ -35,6 +35,7 @@ int run_thumbnail(const Flags& f) {
   scene.background.a = 0.0f;  // transparent where the model is not
   const glint::Image image = glint::render(scene, options);
   if (interrupted) throw glint::Cancelled();
+  make_parent(f.output);
   glint::write_image(image, f.output, options.threads);
   return 0;
 }

@@ -22,8 +22,9 @@ using Mat4 = glm::mat4;
 
 // What a render may override in its scene, and its limits.
 struct RenderOptions {
-  std::optional<int> width;                       // overrides Scene::width
-  std::optional<int> height;                      // overrides Scene::height
+  std::optional<int> width;                       // overrides Scene::width (alone: the height keeps the scene's aspect)
+  std::optional<int> height;                      // overrides Scene::height (alone: the width keeps the aspect)
+  float scale = 1.0f;                             // both sides multiplied by this, after width and height
   std::optional<IlluminationModel> model;         // overrides Scene::model
   std::optional<Shading> shading;                 // overrides Scene::shading
   std::optional<ColorMode> color;                 // overrides Scene::color
@@ -49,8 +50,21 @@ Mat4 clip_from_eye(const Camera& camera, float aspect);         // gluPerspectiv
 Mat4 world_from_object(const std::vector<TransformStep>& steps);  // glTranslate/... in order
 Mat3 normal_matrix(const Mat4& eye_from_object);                // inverse transpose of the upper 3x3
 
-// The lights of a scene in eye space, as glLight stores them.
+// The light with its ambient, diffuse and specular colors (and spectra)
+// multiplied by `intensity` (SceneLight::intensity).
+Light with_intensity(const Light& light, float intensity);
+// The enabled lights of a scene in eye space, as glLight stores them, each
+// with its intensity applied.
 std::vector<Light> eye_space_lights(const Scene& scene);
+
+// The size of a render in pixels: the options' width and height where both
+// are given; one alone, with the other side in the scene's aspect; neither,
+// the scene's. Then each side times `scale`, rounded (at least 1 pixel).
+// Throws InputError for a scale that is not positive and finite.
+struct RenderSize {
+  int width = 0, height = 0;
+};
+RenderSize render_size(const Scene& scene, const RenderOptions& options);
 
 // Bytes of framebuffer a render of width x height needs.
 std::size_t framebuffer_bytes(int width, int height) noexcept;

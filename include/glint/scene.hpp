@@ -51,6 +51,9 @@ enum class LightSpace {
 struct SceneLight {
   Light light;  // position and spot direction in `space`
   LightSpace space = LightSpace::world;
+  // The lecture's single I_L: it multiplies the light's ambient, diffuse and
+  // specular colors (and spectra) when the scene is lit (eye_space_lights).
+  float intensity = 1.0f;
 };
 
 // One step of an object's transform, applied as the matching GL call.

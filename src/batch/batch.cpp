@@ -572,7 +572,8 @@ Scene item_scene(const Item& item, const ItemOptions& o, MeshStore& meshes, Warn
                          "options.view: unknown view '" + *o.view + "' (iso, front, back, left, right, top, bottom)");
       framing.view = *view;
     }
-    framing.aspect = static_cast<float>(o.width.value_or(1920)) / static_cast<float>(o.height.value_or(1080));
+    // One side alone keeps the framed scene's 16:9 (glint::render_size).
+    if (o.width && o.height) framing.aspect = static_cast<float>(*o.width) / static_cast<float>(*o.height);
     NormalOptions normals;
     normals.crease_angle = o.crease.value_or(model_crease_angle);
     std::error_code ec;

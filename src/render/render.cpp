@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <thread>
 
@@ -15,8 +16,8 @@ namespace glint::pipeline {
 // Unclamped: colors are never clamped, and run() writes them to a float image too.
 Pipeline::Pipeline(const Scene& scene, const RenderOptions& options, Renderer::Workspace& w, bool unclamped)
     : scene_(scene),
-      width_(options.width.value_or(scene.width)),
-      height_(options.height.value_or(scene.height)),
+      width_(render_size(scene, options).width),
+      height_(render_size(scene, options).height),
       model_(options.model.value_or(scene.model)),
       shading_(options.shading.value_or(scene.shading) == Shading::normals ? Shading::phong
                                                                            : options.shading.value_or(scene.shading)),
@@ -342,6 +343,24 @@ Image Renderer::render(const Scene& scene, const RenderOptions& options, RenderT
   return image;
 }
 
+RenderSize render_size(const Scene& scene, const RenderOptions& options) {
+  if (!(options.scale > 0.0f) || !std::isfinite(options.scale))
+    throw InputError("", "scale must be a positive number, not " + std::to_string(options.scale));
+  double w = options.width.value_or(scene.width), h = options.height.value_or(scene.height);
+  if (options.width && !options.height && scene.width > 0)
+    h = std::max(1.0, std::round(w * scene.height / scene.width));
+  else if (options.height && !options.width && scene.height > 0)
+    w = std::max(1.0, std::round(h * scene.width / scene.height));
+  const auto side = [&](double v) {
+    const double scaled = options.scale == 1.0f ? v : std::max(1.0, std::round(v * options.scale));
+    if (scaled > double(1 << 20)) 
+      throw InputError("", "an image side of " + std::to_string(static_cast<long long>(scaled)) +
+                               " pixels is too large (at most 1048576)");
+    return static_cast<int>(scaled);
+  };
+  return {side(w), side(h)};
+}
+
 Image render(const Scene& scene, const RenderOptions& options, RenderTimings* timings) {
   return Renderer().render(scene, options, timings);
 }
@@ -352,8 +371,7 @@ namespace {
 // image of more than options.max_memory at `bytes_per_pixel`. (Indices past
 // the mesh's vertices are found by the pipeline, as it reads them.)
 void check_render(const Scene& scene, const RenderOptions& options, std::size_t bytes_per_pixel) {
-  const int width = options.width.value_or(scene.width);
-  const int height = options.height.value_or(scene.height);
+  const auto [width, height] = render_size(scene, options);
   if (width < 1 || height < 1) throw InputError("", "image size must be at least 1x1");
   const int samples = options.samples.value_or(scene.samples);
   if (samples != 1 && samples != 4)

@@ -1,6 +1,7 @@
 // The GL matrix calls, one for one: gluLookAt, gluPerspective, glOrtho,
 // glTranslate, glRotate, glScale, glMultMatrix.
 #include "glint/render.hpp"
+#include "glint/spectral.hpp"
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -49,12 +50,26 @@ Mat4 world_from_object(const std::vector<TransformStep>& steps) {
 
 Mat3 normal_matrix(const Mat4& eye_from_object) { return glm::inverseTranspose(Mat3(eye_from_object)); }
 
+Light with_intensity(const Light& light, float intensity) {
+  if (intensity == 1.0f) return light;
+  Light l = light;
+  for (Color* c : {&l.ambient, &l.diffuse, &l.specular}) c->r *= intensity, c->g *= intensity, c->b *= intensity;
+  if (l.spectra) {
+    LightSpectra spectra = *l.spectra;
+    for (std::optional<Spectrum>* s : {&spectra.ambient, &spectra.diffuse, &spectra.specular})
+      if (*s)
+        for (float& v : (*s)->value) v *= intensity;
+    l.spectra = std::make_shared<const LightSpectra>(std::move(spectra));
+  }
+  return l;
+}
+
 std::vector<Light> eye_space_lights(const Scene& scene) {
   const Mat4 view = eye_from_world(scene.camera);
   std::vector<Light> lights;
   for (const SceneLight& s : scene.lights) {
     if (!s.light.enabled) continue;
-    Light l = s.light;
+    Light l = with_intensity(s.light, s.intensity);
     if (s.space == LightSpace::world) {
       // glLight transforms the position by the modelview, the spot direction by its upper 3x3.
       l.position = view * l.position;

@@ -16,6 +16,15 @@ Json override_value(const std::string& text) {
   }
 }
 
+// Whether a JSON path names an object's material or back material.
+bool is_material_slot(const std::string& where) {
+  for (const std::string_view key : {".material", ".backMaterial"})
+    if (where.size() > key.size() && where.compare(where.size() - key.size(), key.size(), key) == 0 &&
+        where.rfind("objects[", 0) == 0)
+      return true;
+  return false;
+}
+
 }  // namespace
 
 void apply_override(Json& root, const SceneOverride& o, const std::string& file) {
@@ -53,6 +62,9 @@ void apply_override(Json& root, const SceneOverride& o, const std::string& file)
       const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
       if (key.empty()) fail("not a JSON path: empty key", "");
       if (at->is_null()) *at = Json::object();  // a missing object on the way
+      // A material given by name (a preset or one of `materials`): this
+      // object's own material from now on, the named one as its base.
+      if (at->is_string() && is_material_slot(where)) *at = Json{{"base", *at}};
       if (!at->is_object())
         fail(std::string("is ") + type_name(*at) + ", not an object, so it has no key '" + key + "'",
              where.empty() ? "the scene" : where);

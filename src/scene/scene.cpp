@@ -146,7 +146,7 @@ LightModel read_light_model(const Reader& r, const Json& j, const std::string& p
 SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
   r.expect_object(j, path,
                   {"position", "space", "ambient", "diffuse", "specular", "attenuation", "spotDirection", "spotCutoff",
-                   "spotExponent", "enabled"});
+                   "spotExponent", "intensity", "enabled"});
   SceneLight s;
   Light& l = s.light;
   if (j.contains("position")) {
@@ -183,15 +183,40 @@ SceneLight read_light(const Reader& r, const Json& j, const std::string& path) {
       r.fail(path + ".spotCutoff", "must be in [0, 90] or exactly 180, found " + Reader::format(l.spot_cutoff));
   }
   if (j.contains("spotExponent")) l.spot_exponent = r.number_at_least(j["spotExponent"], path + ".spotExponent", 0.0f);
+  if (j.contains("intensity")) s.intensity = r.number_at_least(j["intensity"], path + ".intensity", 0.0f);
   if (j.contains("enabled")) l.enabled = r.boolean(j["enabled"], path + ".enabled");
   return s;
 }
 
-Material read_material(const Reader& r, const Json& j, const std::string& path) {
-  r.expect_object(j, path, {"emission", "ambient", "diffuse", "specular", "shininess", "texture"});
+// A material reference given by name: "preset:NAME", or a name from
+// `materials` (where `named` is given).
+Material named_material(const Reader& r, const std::string& name, const std::string& path,
+                        const std::map<std::string, Material>* named) {
+  if (name.rfind("preset:", 0) == 0) {
+    const std::string preset = name.substr(7);
+    if (const auto m = find_material_preset(preset)) return *m;
+    std::vector<std::string_view> names;
+    for (const MaterialPreset& p : material_presets()) names.push_back(p.name);
+    r.fail(path, "no material preset named '" + preset + "'" + suggestion(preset, names, "preset:") +
+                     "; `glint materials` lists them");
+  }
+  if (!named) r.fail(path, "a named material's base must be a preset (\"preset:NAME\"), found '" + name + "'");
+  const auto it = named->find(name);
+  if (it != named->end()) return it->second;
+  std::vector<std::string_view> names;
+  for (const auto& entry : *named) names.push_back(entry.first);
+  r.fail(path, "no material named '" + name + "' in materials" + suggestion(name, names));
+}
+
+// An inline material. With `base` ("preset:NAME", or a name from `named`),
+// it starts as that material and its own keys replace the base's.
+Material read_material(const Reader& r, const Json& j, const std::string& path,
+                       const std::map<std::string, Material>* named) {
+  r.expect_object(j, path, {"base", "emission", "ambient", "diffuse", "specular", "shininess", "texture"});
   Material m;
+  if (j.contains("base")) m = named_material(r, r.string(j["base"], path + ".base"), path + ".base", named);
   // k_e is light given off; k_a, k_d and k_s are reflectances.
-  MaterialSpectra spectra;
+  MaterialSpectra spectra = m.spectra ? *m.spectra : MaterialSpectra{};
   const auto slot = [&](const char* key, Color& rgb, std::optional<Spectrum>& spectrum, ColorKind kind) {
     if (j.contains(key)) spectrum = read_color(r, j[key], path + "." + key, rgb, kind);
   };
@@ -199,6 +224,7 @@ Material read_material(const Reader& r, const Json& j, const std::string& path) 
   slot("ambient", m.ambient, spectra.ambient, ColorKind::reflectance);
   slot("diffuse", m.diffuse, spectra.diffuse, ColorKind::reflectance);
   slot("specular", m.specular, spectra.specular, ColorKind::reflectance);
+  m.spectra = nullptr;
   if (spectra.emission || spectra.ambient || spectra.diffuse || spectra.specular)
     m.spectra = std::make_shared<const MaterialSpectra>(std::move(spectra));
   if (j.contains("shininess")) m.shininess = r.number_at_least(j["shininess"], path + ".shininess", 0.0f);
@@ -206,28 +232,13 @@ Material read_material(const Reader& r, const Json& j, const std::string& path) 
   return m;
 }
 
-// A material reference: a name from `materials`, or an inline material.
+// A material reference: a name from `materials`, a preset, or an inline material.
 Material material_ref(const Reader& r, const Json& j, const std::string& path,
                       const std::map<std::string, Material>& named) {
-  if (j.is_string() && j.get_ref<const std::string&>().rfind("preset:", 0) == 0) {
-    const std::string preset = j.get_ref<const std::string&>().substr(7);
-    if (const auto m = find_material_preset(preset)) return *m;
-    std::vector<std::string_view> names;
-    for (const MaterialPreset& p : material_presets()) names.push_back(p.name);
-    r.fail(path, "no material preset named '" + preset + "'" + suggestion(preset, names, "preset:") +
-                     "; `glint materials` lists them");
-  }
-  if (j.is_string()) {
-    const std::string& name = j.get_ref<const std::string&>();
-    const auto it = named.find(name);
-    if (it != named.end()) return it->second;
-    std::vector<std::string_view> names;
-    for (const auto& entry : named) names.push_back(entry.first);
-    r.fail(path, "no material named '" + name + "' in materials" + suggestion(name, names));
-  }
+  if (j.is_string()) return named_material(r, j.get_ref<const std::string&>(), path, &named);
   if (!j.is_object())
     r.fail(path, std::string("expected a material name or an inline material, found ") + type_name(j));
-  return read_material(r, j, path);
+  return read_material(r, j, path, &named);
 }
 
 std::vector<TransformStep> read_transform(const Reader& r, const Json& j, const std::string& path) {
@@ -334,7 +345,7 @@ Scene read_scene(const Json& root, const std::filesystem::path& file, Warnings* 
     const Json& mats = root["materials"];
     if (!mats.is_object()) r.fail("materials", std::string("expected an object, found ") + type_name(mats));
     for (auto it = mats.begin(); it != mats.end(); ++it)
-      named[it.key()] = read_material(r, it.value(), "materials." + it.key());
+      named[it.key()] = read_material(r, it.value(), "materials." + it.key(), nullptr);
   }
   if (!root.contains("objects")) r.fail("objects", "missing key 'objects' (the list of what is drawn)");
   const Json& objects = root["objects"];

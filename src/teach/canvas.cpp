@@ -114,6 +114,16 @@ void text(cairo_t* cr, std::string_view s, double x, double y, double size, Alig
   cairo_show_text(cr, str.c_str());
 }
 
+Box text_box(cairo_t* cr, std::string_view s, double x, double y, double size, Align align) {
+  const std::string str(s);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, str.c_str(), &e);
+  const double left = align == Align::left ? x : align == Align::center ? x - e.x_advance / 2 : x - e.x_advance;
+  const double baseline = y + 0.36 * size;
+  return {left + e.x_bearing, baseline + e.y_bearing, left + e.x_bearing + e.width, baseline + e.y_bearing + e.height};
+}
+
 void set_color(cairo_t* cr, unsigned rgb, double alpha) {
   cairo_set_source_rgba(cr, ((rgb >> 16) & 255) / 255.0, ((rgb >> 8) & 255) / 255.0, (rgb & 255) / 255.0, alpha);
 }

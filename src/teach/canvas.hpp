@@ -44,6 +44,12 @@ Image to_image(cairo_surface_t* surface);
 enum class Align { left, center, right };
 void text(cairo_t* cr, std::string_view s, double x, double y, double size, Align align = Align::left);
 double text_width(cairo_t* cr, std::string_view s, double size);
+// The box of the ink that text() draws with the same arguments.
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+Box text_box(cairo_t* cr, std::string_view s, double x, double y, double size, Align align = Align::left);
 
 void set_color(cairo_t* cr, unsigned rgb, double alpha = 1.0);
 

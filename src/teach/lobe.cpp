@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <utility>
 
 namespace glint {
 namespace {
@@ -30,8 +32,45 @@ std::string number(float v) {
   return buf;
 }
 
+// The plot's labels, each drawn where it overlaps none drawn before it: at
+// the first of its candidate places (where it was asked for, then each nudge
+// from there, then steps up and down) that is free and inside the plot.
+class Labels {
+ public:
+  Labels(cairo_t* cr, int width, int height, std::vector<PlotLabel>* out)
+      : cr_(cr), width_(width), height_(height), out_(out) {}
+
+  void put(const std::string& s, double x, double y, double size, draw::Align align = draw::Align::left,
+           std::vector<std::pair<double, double>> nudges = {}) {
+    nudges.insert(nudges.begin(), {0.0, 0.0});
+    for (int k = 1; k <= 12; ++k)
+      for (double sign : {1.0, -1.0}) nudges.push_back({0.0, sign * k * 0.6 * size});
+    // Where none is free: where it was asked for.
+    double at_x = x, at_y = y;
+    draw::Box box = draw::text_box(cr_, s, x, y, size, align);
+    for (const auto& [dx, dy] : nudges) {
+      const draw::Box b = draw::text_box(cr_, s, x + dx, y + dy, size, align);
+      const bool inside = b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width_ && b.y1 <= height_;
+      if (inside && std::none_of(placed_.begin(), placed_.end(), [&](const draw::Box& p) { return p.overlaps(b); })) {
+        at_x = x + dx, at_y = y + dy, box = b;
+        break;
+      }
+    }
+    draw::text(cr_, s, at_x, at_y, size, align);
+    placed_.push_back(box);
+    if (out_) out_->push_back({s, box.x0, box.y0, box.x1, box.y1});
+  }
+
+ private:
+  cairo_t* cr_;
+  int width_, height_;
+  std::vector<PlotLabel>* out_;
+  std::vector<draw::Box> placed_;
+};
+
 // An arrow from the plot's origin along the angle `theta` (degrees from N), `length` pixels.
-void arrow(cairo_t* cr, double cx, double cy, double theta, double length, const std::string& label, bool dashed) {
+void arrow(cairo_t* cr, Labels& labels, double cx, double cy, double theta, double length, const std::string& label,
+           bool dashed) {
   const double a = theta * pi / 180, dx = std::sin(a), dy = -std::cos(a);
   const double ex = cx + dx * length, ey = cy + dy * length;
   if (dashed) {
@@ -49,10 +88,15 @@ void arrow(cairo_t* cr, double cx, double cy, double theta, double length, const
                   ey - head * (dx * std::sin(s) + dy * std::cos(s)));
   }
   cairo_stroke(cr);
-  draw::text(cr, label, ex + dx * 16, ey + dy * 12, 15, draw::Align::center);
+  // Taken further out along the arrow, then to either side, where it would cover another label.
+  std::vector<std::pair<double, double>> nudges;
+  for (int k = 1; k <= 4; ++k) nudges.push_back({dx * 16 * k, dy * 16 * k});
+  for (int k = 1; k <= 4; ++k) nudges.push_back({-dy * 30 * k, dx * 30 * k}), nudges.push_back({dy * 30 * k, -dx * 30 * k});
+  labels.put(label, ex + dx * 16, ey + dy * 12, 15, draw::Align::center, nudges);
 }
 
-void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) {
+void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height, std::vector<PlotLabel>* placed) {
+  Labels labels(cr, width, height, placed);
   draw::set_color(cr, 0xFFFFFF);
   cairo_paint(cr);
   // The polar plot: origin on the surface line, the upper half-plane above it.
@@ -86,16 +130,23 @@ void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) 
     cairo_stroke(cr);
   }
   draw::set_color(cr, ink);
+  // Title first: everything else keeps clear of it.
+  std::vector<float> angles;
+  for (const Lobe& l : lobes)
+    if (std::find(angles.begin(), angles.end(), l.theta_in) == angles.end()) angles.push_back(l.theta_in);
+  std::string title = "BRDF f_r(ω_in, ω_out) in the plane of incidence, ω_in fixed";
+  if (angles.size() == 1) title += " at θ_in = " + number(angles[0]) + "°";
+  labels.put(title, 20, 22, std::min(17.0, 17 * (width - 28) / draw::text_width(cr, title, 17)));
   for (int deg = -90; deg <= 90; deg += 30) {
     const double a = deg * pi / 180;
-    draw::text(cr, std::to_string(deg) + "°", cx + (radius + 18) * std::sin(a), cy - (radius + 14) * std::cos(a), 13,
+    labels.put(std::to_string(deg) + "°", cx + (radius + 18) * std::sin(a), cy - (radius + 14) * std::cos(a), 13,
                deg < 0   ? draw::Align::right
                : deg > 0 ? draw::Align::left
                          : draw::Align::center);
   }
   for (double r = step; r <= top + 1e-9; r += step)
-    draw::text(cr, number(static_cast<float>(r)), cx + r * scale, cy + 14, 12, draw::Align::center);
-  draw::text(cr, "f_r", cx + radius + 8, cy + 14, 12, draw::Align::left);
+    labels.put(number(static_cast<float>(r)), cx + r * scale, cy + 14, 12, draw::Align::center, {{0, 12}});
+  labels.put("f_r", cx + radius + 8, cy + 14, 12, draw::Align::left, {{16, 0}, {24, 0}, {8, 14}, {32, 0}});
   // The surface.
   cairo_set_line_width(cr, 2.5);
   cairo_move_to(cr, cx - radius - 10, cy);
@@ -127,34 +178,37 @@ void draw_plot(cairo_t* cr, std::span<const Lobe> lobes, int width, int height) 
   // N, w_in and the mirror direction of each distinct theta_in.
   cairo_set_line_width(cr, 1.6);
   draw::set_color(cr, ink);
-  arrow(cr, cx, cy, 0, radius * 0.85, "N", false);
-  std::vector<float> angles;
-  for (const Lobe& l : lobes)
-    if (std::find(angles.begin(), angles.end(), l.theta_in) == angles.end()) angles.push_back(l.theta_in);
+  arrow(cr, labels, cx, cy, 0, radius * 0.85, "N", false);
   for (float t : angles) {
     draw::set_color(cr, 0xB8860B);
-    arrow(cr, cx, cy, -t, radius * 0.92, angles.size() > 1 ? "ω_in " + number(t) + "°" : "ω_in", false);
+    arrow(cr, labels, cx, cy, -t, radius * 0.92, angles.size() > 1 ? "ω_in " + number(t) + "°" : "ω_in", false);
     draw::set_color(cr, 0x606060);
-    arrow(cr, cx, cy, t, radius * 0.92, "mirror", true);
+    arrow(cr, labels, cx, cy, t, radius * 0.92, "mirror", true);
   }
 
-  // Title and legend.
+  // The legend.
   draw::set_color(cr, ink);
-  std::string title = "BRDF f_r(ω_in, ω_out) in the plane of incidence, ω_in fixed";
-  if (angles.size() == 1) title += " at θ_in = " + number(angles[0]) + "°";
-  draw::text(cr, title, 20, 22, 17);
+  // As large as fits (14 px type, 26 px a line at most): every entry and the
+  // formula inside the legend's column, the formula's line under the last.
   const double lx = width - legend_w + 10, ly = 60;
+  const std::string formula = "radius: f_r = B [k_d (N·L) + k_s f_s]";
+  double size = 14;
+  for (const Lobe& l : lobes)
+    size = std::min(size, 14 * (width - lx - 44) / draw::text_width(cr, lobe_label(l, lobes), 14));
+  size = std::min({size, 12 * (width - lx - 4) / draw::text_width(cr, formula, 12) * 14 / 12,
+                   14 * (height - ly - 8) / (26.0 * static_cast<double>(lobes.size()) + 16)});
+  const double line = 26 * size / 14;
   for (std::size_t l = 0; l < lobes.size(); ++l) {
-    const double y = ly + 26.0 * static_cast<double>(l);
+    const double y = ly + line * static_cast<double>(l);
     draw::set_color(cr, palette[l % std::size(palette)]);
     cairo_set_line_width(cr, 3);
     cairo_move_to(cr, lx, y);
     cairo_line_to(cr, lx + 28, y);
     cairo_stroke(cr);
     draw::set_color(cr, ink);
-    draw::text(cr, lobe_label(lobes[l], lobes), lx + 36, y, 14);
+    labels.put(lobe_label(lobes[l], lobes), lx + 36, y, size);
   }
-  draw::text(cr, "radius: f_r = B [k_d (N·L) + k_s f_s]", lx, ly + 26.0 * static_cast<double>(lobes.size()) + 10, 12);
+  labels.put(formula, lx, ly + line * static_cast<double>(lobes.size()) + 10 * size / 14, size * 12 / 14);
 }
 
 }  // namespace
@@ -194,7 +248,15 @@ float lobe_value(const Lobe& lobe, Vec3 w_out) {
 float lobe_value(const Lobe& lobe, float theta_out) { return lobe_value(lobe, lobe_w_out(theta_out)); }
 
 void write_lobe_plot(std::span<const Lobe> lobes, const std::filesystem::path& path, int width, int height) {
-  draw::write_plot(path, width, height, [&](cairo_t* cr) { draw_plot(cr, lobes, width, height); });
+  draw::write_plot(path, width, height, [&](cairo_t* cr) { draw_plot(cr, lobes, width, height, nullptr); });
+}
+
+std::vector<PlotLabel> lobe_plot_labels(std::span<const Lobe> lobes, int width, int height) {
+  std::vector<PlotLabel> out;
+  draw::Surface surface = draw::blank(width, height, 0xFFFFFF);
+  draw::Context cr = draw::context(surface.get());
+  draw_plot(cr.get(), lobes, width, height, &out);
+  return out;
 }
 
 Mesh lobe_mesh(const Lobe& lobe, int rings, int segments) {
@@ -287,11 +349,20 @@ Scene lobe_scene(const Lobe& lobe, int width, int height) {
 }
 
 LobePeak lobe_peak(const Lobe& lobe, int steps) {
-  LobePeak peak{0.0f, -1.0f};
-  for (int k = 0; k <= steps; ++k) {
-    const float theta_out = -90.0f + 180.0f * static_cast<float>(k) / static_cast<float>(steps);
-    if (const float v = lobe_value(lobe, theta_out); v > peak.value) peak = {theta_out, v};
-  }
+  const auto angle = [&](int k) { return -90.0f + 180.0f * static_cast<float>(k) / static_cast<float>(steps); };
+  std::vector<float> v(static_cast<std::size_t>(steps) + 1);
+  for (int k = 0; k <= steps; ++k) v[static_cast<std::size_t>(k)] = lobe_value(lobe, angle(k));
+  const auto [least, most] = std::minmax_element(v.begin(), v.end());
+  LobePeak peak{0.0f, *most};
+  // Values this close to the largest are float rounding of one flat top:
+  // the peak is the middle of the run of them around the first largest.
+  const float near = 1e-6f * std::max(*most, 1e-30f);
+  peak.flat = *most - *least <= near;
+  if (peak.flat) return peak;
+  std::size_t first = static_cast<std::size_t>(most - v.begin()), last = first;
+  while (first > 0 && v[first - 1] >= *most - near) --first;
+  while (last + 1 < v.size() && v[last + 1] >= *most - near) ++last;
+  peak.theta_out = 0.5f * (angle(static_cast<int>(first)) + angle(static_cast<int>(last))) + 0.0f;  // + 0: never -0
   return peak;
 }
 

@@ -20,7 +20,48 @@ std::vector<std::string> lines(const std::string& s) {
   return out;
 }
 
+// The caption's lines: its own lines, each broken at spaces to fit `width`
+// (a word wider than that stays whole on a line of its own).
+std::vector<std::string> wrapped(cairo_t* cr, const std::string& caption, double width) {
+  std::vector<std::string> out;
+  for (const std::string& line : lines(caption)) {
+    std::string current;
+    std::size_t start = 0;
+    while (start <= line.size()) {
+      const std::size_t space = std::min(line.find(' ', start), line.size());
+      const std::string word = line.substr(start, space - start);
+      const std::string longer = current.empty() ? word : current + " " + word;
+      if (!current.empty() && draw::text_width(cr, longer, font_size) > width) {
+        out.push_back(current);
+        current = word;
+      } else {
+        current = longer;
+      }
+      start = space + 1;
+    }
+    out.push_back(current);
+  }
+  return out;
+}
+
 }  // namespace
+
+Image captioned(const Image& image, const std::string& caption) {
+  if (caption.empty()) return image;
+  draw::Surface probe = draw::blank(1, 1, paper);
+  draw::Context m = draw::context(probe.get());
+  const int width = std::max(image.width, 1);
+  const std::vector<std::string> text = wrapped(m.get(), caption, width - 2.0 * pad);
+  const int strip = static_cast<int>(text.size()) * line_h + pad;
+  draw::Surface surface = draw::blank(width, image.height + strip, paper);
+  draw::Context cr = draw::context(surface.get());
+  draw::set_color(cr.get(), ink);
+  for (std::size_t l = 0; l < text.size(); ++l)
+    draw::text(cr.get(), text[l], pad, image.height + pad / 2.0 + line_h * (static_cast<double>(l) + 0.5), font_size);
+  cr.reset();
+  draw::paint_image(surface.get(), image, 0, 0);
+  return draw::to_image(surface.get());
+}
 
 Image draw_sheet(const Sheet& sheet, std::vector<SheetRect>* cell_rects) {
   const int columns = std::max(1, sheet.columns);
@@ -53,7 +94,10 @@ Image draw_sheet(const Sheet& sheet, std::vector<SheetRect>* cell_rects) {
   const int step_x = cell_w + pad, step_y = ch + label_h + pad;
   double title_w = draw::text_width(m.get(), sheet.title, title_size);
   const int width = std::max(left + columns * step_x, static_cast<int>(title_w) + 2 * pad);
-  const int height = top + rows * step_y;
+  const std::vector<std::string> caption =
+      sheet.caption.empty() ? std::vector<std::string>{} : wrapped(m.get(), sheet.caption, width - 2.0 * pad);
+  const int caption_h = caption.empty() ? 0 : static_cast<int>(caption.size()) * line_h + pad;
+  const int height = top + rows * step_y + caption_h;
 
   draw::Surface surface = draw::blank(width, height, paper);
   draw::Context cr = draw::context(surface.get());
@@ -65,6 +109,8 @@ Image draw_sheet(const Sheet& sheet, std::vector<SheetRect>* cell_rects) {
   for (int r = 0; r < rows && r < static_cast<int>(sheet.row_labels.size()); ++r)
     draw::text(cr.get(), sheet.row_labels[r], left - 2 * pad, top + r * step_y + ch / 2.0, font_size,
                draw::Align::right);
+  for (std::size_t l = 0; l < caption.size(); ++l)
+    draw::text(cr.get(), caption[l], pad, top + rows * step_y + line_h * (static_cast<double>(l) + 0.5), font_size);
   if (cell_rects) cell_rects->clear();
   for (std::size_t k = 0; k < sheet.cells.size(); ++k) {
     const SheetCell& cell = sheet.cells[k];

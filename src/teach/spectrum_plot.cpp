@@ -1,6 +1,7 @@
 #include "glint/teach/spectrum_plot.hpp"
 
 #include "glint/error.hpp"
+#include "glint/render.hpp"
 
 #include "teach/canvas.hpp"
 
@@ -134,8 +135,8 @@ SpectrumCurves spectrum_curves(const Scene& scene, std::size_t object) {
   std::vector<Spectrum> lights;
   Vec3 rgb_sum(0.0f);
   for (std::size_t j = 0; j < scene.lights.size(); ++j) {
-    const Light& l = scene.lights[j].light;
-    if (!l.enabled) continue;
+    if (!scene.lights[j].light.enabled) continue;
+    const Light l = with_intensity(scene.lights[j].light, scene.lights[j].intensity);
     lights.push_back(*full_spectra(l).diffuse);
     c.light_names.push_back("light " + std::to_string(j));
     rgb_sum += Vec3(l.diffuse);

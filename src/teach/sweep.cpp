@@ -17,16 +17,44 @@ std::string short_name(const std::string& path) {
   return dot == std::string::npos ? path : path.substr(dot + 1);
 }
 
-std::string assignment(const Vary& v, std::size_t i) { return short_name(v.path) + " " + v.values[i]; }
+std::string assignment(const Vary& v, std::size_t i) { return vary_label(v) + " " + v.values[i]; }
+
+std::string all_paths(const Vary& v) {
+  std::string out = v.path;
+  for (const std::string& p : v.with) out += "+" + p;
+  return out;
+}
 
 }  // namespace
+
+std::string vary_label(const Vary& v) {
+  if (!v.label.empty()) return v.label;
+  std::string out = short_name(v.path);
+  for (const std::string& p : v.with) out += "+" + short_name(p);
+  return out;
+}
 
 Vary parse_vary(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("", "--vary '" + text + "' is not PATH=v1,v2,... (e.g. objects[0].material.shininess=5,20,80)");
   Vary v;
-  v.path = text.substr(0, eq);
+  std::string keys = text.substr(0, eq);
+  if (const std::size_t colon = keys.find(':'); colon != std::string::npos) {
+    v.label = keys.substr(0, colon);
+    keys = keys.substr(colon + 1);
+    if (v.label.empty()) throw InputError("", "--vary '" + text + "': empty label before ':'");
+  }
+  for (std::size_t start = 0;;) {
+    const std::size_t plus = keys.find('+', start);
+    const std::string path = keys.substr(start, plus == std::string::npos ? std::string::npos : plus - start);
+    if (path.empty())
+      throw InputError("", "--vary '" + text + "': empty path (PATH+PATH=... sets several keys in lock step)");
+    if (v.path.empty()) v.path = path;
+    else v.with.push_back(path);
+    if (plus == std::string::npos) break;
+    start = plus + 1;
+  }
   int depth = 0;
   bool quoted = false;
   std::string current;
@@ -65,6 +93,7 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
   // Read every cell's scene first: errors come before any rendering.
   MeshCache meshes;
   std::vector<Scene> scenes;
+  std::vector<std::vector<std::size_t>> choices;  // each cell's value of each Vary
   for (std::size_t cell = 0; cell < total; ++cell) {
     SweepCell c;
     c.overrides.assign(fixed.begin(), fixed.end());
@@ -76,17 +105,20 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
       choice[k] = row % varies[k].values.size();
       row /= varies[k].values.size();
     }
-    for (std::size_t k = 0; k < varies.size(); ++k) c.overrides.push_back({varies[k].path, varies[k].values[choice[k]]});
+    for (std::size_t k = 0; k < varies.size(); ++k) {
+      c.overrides.push_back({varies[k].path, varies[k].values[choice[k]]});
+      for (const std::string& p : varies[k].with) c.overrides.push_back({p, varies[k].values[choice[k]]});
+    }
+    choices.push_back(std::move(choice));
     scenes.push_back(parse_scene(text, file, c.overrides, cell == 0 ? warnings : nullptr, options.max_memory, &meshes));
     out.cells.push_back(std::move(c));
   }
   for (const Scene& s : scenes) {
-    const std::size_t bytes = framebuffer_bytes(options.width.value_or(s.width), options.height.value_or(s.height));
+    const RenderSize size = render_size(s, options);
+    const std::size_t bytes = framebuffer_bytes(size.width, size.height);
     if (bytes * 2 * total > options.max_memory)
-      throw InputError("", "a sweep of " + std::to_string(total) + " cells of " +
-                               std::to_string(options.width.value_or(s.width)) + "x" +
-                               std::to_string(options.height.value_or(s.height)) +
-                               " needs more memory than the limit (--max-memory)");
+      throw InputError("", "a sweep of " + std::to_string(total) + " cells of " + std::to_string(size.width) + "x" +
+                               std::to_string(size.height) + " needs more memory than the limit (--max-memory)");
   }
 
   // Many cells: one thread each, all cores busy. Few: one at a time, each on every core.
@@ -115,16 +147,14 @@ SweepResult sweep(const std::string& text, const std::filesystem::path& file, st
   // The sheet: values of the first Vary over the columns, the rest down the rows.
   out.sheet.columns = out.columns;
   if (!varies.empty()) {
-    out.sheet.title = "sweep: " + varies[0].path + " across";
-    for (std::size_t k = 1; k < varies.size(); ++k) out.sheet.title += (k == 1 ? ", " : " x ") + varies[k].path;
+    out.sheet.title = "sweep: " + all_paths(varies[0]) + " across";
+    for (std::size_t k = 1; k < varies.size(); ++k) out.sheet.title += (k == 1 ? ", " : " x ") + all_paths(varies[k]);
     if (varies.size() > 1) out.sheet.title += " down";
     for (std::size_t i = 0; i < varies[0].values.size(); ++i) out.sheet.column_labels.push_back(assignment(varies[0], i));
     for (int r = 0; r < out.rows && varies.size() > 1; ++r) {
       std::string label;
-      for (std::size_t k = 1; k < varies.size(); ++k) {
-        const SceneOverride& o = out.cells[static_cast<std::size_t>(r) * out.columns].overrides[fixed.size() + k];
-        label += (label.empty() ? "" : ", ") + short_name(o.path) + " " + o.value;
-      }
+      const std::vector<std::size_t>& choice = choices[static_cast<std::size_t>(r) * out.columns];
+      for (std::size_t k = 1; k < varies.size(); ++k) label += (label.empty() ? "" : ", ") + assignment(varies[k], choice[k]);
       out.sheet.row_labels.push_back(label);
     }
   }

@@ -9,7 +9,8 @@ namespace glint {
 std::string_view term_formula(Term term) noexcept {
   // In all_terms order, as the lecture writes them.
   static constexpr std::array<std::string_view, all_terms.size()> formulas{
-      "k_e", "k_a I_La", "sum_j k_a I_La,j", "sum_j k_d I_Ld,j (N.L)", "sum_j k_s I_Ls,j f_s"};
+      "k_e", "k_a I_La", "Σ_j att_j spot_j k_a I_La,j", "Σ_j att_j spot_j B k_d I_Ld,j (N·L)",
+      "Σ_j att_j spot_j B k_s I_Ls,j f_s"};
   return formulas[static_cast<std::size_t>(term)];
 }
 

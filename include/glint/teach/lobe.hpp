@@ -38,8 +38,9 @@ float lobe_value(const Lobe& lobe, float theta_out);
 
 // Where f_r in the plane of incidence is largest, and its value there.
 struct LobePeak {
-  float theta_out = 0;  // degrees from N, [-90, 90]
+  float theta_out = 0;  // degrees from N, [-90, 90] (never -0); 0 for a flat lobe
   float value = 0;      // f_r there
+  bool flat = false;    // f_r is the same in every direction (n_s 0, Lambert): no peak
 };
 // Searched at `steps` + 1 evenly spaced angles over [-90, 90] (0.025 degrees
 // apart by default); the first of equal values wins.
@@ -50,6 +51,15 @@ LobePeak lobe_peak(const Lobe& lobe, int steps = 7200);
 // surface, N, w_in and the mirror direction marked, a polar grid and a legend.
 // Throws InputError for another extension or an unwritable path.
 void write_lobe_plot(std::span<const Lobe> lobes, const std::filesystem::path& path, int width = 900, int height = 460);
+
+// A label of the plot and the box of its ink, in pixels from the top left.
+// No two labels of a plot overlap.
+struct PlotLabel {
+  std::string text;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+// The labels write_lobe_plot draws for the same lobes and size, where it draws them.
+std::vector<PlotLabel> lobe_plot_labels(std::span<const Lobe> lobes, int width = 900, int height = 460);
 
 // The lobe as a surface: the point f_r(w_out) w_out for w_out over the upper
 // hemisphere (N = +y, w_in in the plane z = 0, as above), `rings` from N to

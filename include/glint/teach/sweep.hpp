@@ -12,15 +12,24 @@
 
 namespace glint {
 
-// One swept key: its JSON path and the values it takes (JSON text or bare strings).
+// One swept key: its JSON path and the values it takes (JSON text or bare
+// strings). Keys in `with` take each value at the same time (in lock step).
 struct Vary {
   std::string path;
   std::vector<std::string> values;
+  std::vector<std::string> with;  // more paths set to the same values
+  std::string label;              // the sheet's name for the key(s); empty: their last keys
 };
 
-// `PATH=v1,v2,...` as a Vary. Values are split at commas outside brackets and
-// quotes, so colors may be given as [1,0,0],[0,1,0]. Throws InputError.
+// `[LABEL:]PATH[+PATH...]=v1,v2,...` as a Vary: `lights[0].diffuse+
+// lights[0].specular=[1,1,1],[2,2,2]` sets both keys to each value; `I_L:...`
+// names them I_L on the sheet. Values are split at commas outside brackets
+// and quotes, so colors may be given as [1,0,0],[0,1,0]. Throws InputError.
 Vary parse_vary(const std::string& text);
+
+// The name a sheet gives a Vary: its label, else the last key of each path
+// joined by '+' (objects[0].material.shininess -> shininess).
+std::string vary_label(const Vary& v);
 
 struct SweepCell {
   std::vector<SceneOverride> overrides;  // the fixed overrides, then one value of each Vary

@@ -2,7 +2,7 @@
 // library's own functions (eye_from_world, normal_matrix, shade_terms, ...)
 // the way the renderer feeds them: per pixel for phong, per vertex for
 // gouraud, per face for flat.
-#include "probe.hpp"
+#include "render/probe.hpp"
 
 #include "glint/render.hpp"
 
@@ -15,7 +15,7 @@
 #include <limits>
 #include <optional>
 
-namespace glint::web {
+namespace glint {
 namespace {
 
 using Json = nlohmann::json;
@@ -208,4 +208,4 @@ Json probe(const Scene& scene, const Image& image, int x, int y) {
   return out;
 }
 
-}  // namespace glint::web
+}  // namespace glint

@@ -1,4 +1,5 @@
-// The pixel probe of the shading explorer.
+// The pixel probe: the lecture's variables at one pixel (the shading
+// explorer's probe, and glint.probe in Python).
 #pragma once
 
 #include "glint/image.hpp"
@@ -6,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace glint::web {
+namespace glint {
 
 // A float as the shortest decimal that reads back as the same float; null
 // for NaN and infinities.
@@ -21,4 +22,4 @@ nlohmann::json json_number(float v);
 // "hit" is false where no triangle covers the pixel's center.
 nlohmann::json probe(const Scene& scene, const Image& image, int x, int y);
 
-}  // namespace glint::web
+}  // namespace glint
