@@ -37,3 +37,10 @@ endif()
 file(RELATIVE_PATH GLINT_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/glint.pc.in ${CMAKE_BINARY_DIR}/glint.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/glint.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The lecture's gallery, found by glint.gallery() in Python: the example
+# scenes, and the mesh presets.json reads from beside them.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/glint/examples
+  FILES_MATCHING PATTERN "*.json" PATTERN "*.png" PATTERN consumer EXCLUDE PATTERN notebooks EXCLUDE)
+install(FILES ${PROJECT_SOURCE_DIR}/tests/conformance/meshes/sphere.obj
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/glint/tests/conformance/meshes)

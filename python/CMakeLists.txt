@@ -8,7 +8,14 @@ set(glint_python_dir ${CMAKE_BINARY_DIR}/python/glint)
 pybind11_add_module(glint_python NO_EXTRAS module.cpp)
 set_target_properties(glint_python PROPERTIES OUTPUT_NAME _glint LIBRARY_OUTPUT_DIRECTORY ${glint_python_dir})
 target_include_directories(glint_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(glint_python PRIVATE glint_core glint_batch glint_models glint_warnings)
+target_link_libraries(glint_python PRIVATE glint_core glint_batch glint_models glint_warnings
+  nlohmann_json::nlohmann_json)
+if(TARGET glint_teach)
+  # glint.brdf_plot: the lecture's labelled lobe plot (glint/teach/lobe.hpp).
+  set_target_properties(glint_teach PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(glint_python PRIVATE glint_teach)
+  target_compile_definitions(glint_python PRIVATE GLINT_PYTHON_TEACH=1)
+endif()
 # pybind11's headers are not ours to warn about.
 target_compile_options(glint_python PRIVATE -Wno-shadow -Wno-conversion)
 
@@ -30,6 +37,13 @@ print(os.path.relpath(sysconfig.get_path('platlib'), base))"
     "Where cmake --install puts the Python package, relative to the prefix")
 endif()
 install(TARGETS glint_python LIBRARY DESTINATION ${GLINT_PYTHON_INSTALL_DIR}/glint)
+# glint.gallery(): the examples installed under the prefix
+# (DATADIR/glint/examples, found from where the package lies), or, for the
+# package in this build tree and where none are installed, the source tree's.
+file(RELATIVE_PATH glint_examples_from_python /prefix/${GLINT_PYTHON_INSTALL_DIR}/glint
+  /prefix/${CMAKE_INSTALL_DATADIR}/glint/examples)
+target_compile_definitions(glint_python PRIVATE GLINT_EXAMPLES_FROM_PYTHON="${glint_examples_from_python}"
+  GLINT_SOURCE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples" GLINT_BUILD_PACKAGE="${glint_python_dir}")
 if(TARGET glint_assimp)
   # The installed package finds glint-assimp.so from where it lies, too.
   file(RELATIVE_PATH glint_assimp_from_python /prefix/${GLINT_PYTHON_INSTALL_DIR}/glint

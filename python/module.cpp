@@ -1,7 +1,8 @@
 // glint._glint, the compiled half of the Python module: scenes loaded once,
 // renders with the GIL released and Ctrl-C heard, images that numpy reads in
-// place, and the library's InputError as glint.InputError. glint/__init__.py
-// is the module's face; this file stays close to the C++ API.
+// place, the pixel probe, the BRDF plot, and the library's InputError as
+// glint.InputError. glint/__init__.py is the module's face; this file stays
+// close to the C++ API.
 #include "glint/batch.hpp"
 #include "glint/image.hpp"
 #include "glint/models.hpp"
@@ -11,6 +12,10 @@
 #include "glint/terms.hpp"
 #include "glint/threads.hpp"
 #include "glint/version.hpp"
+#include "render/probe.hpp"
+#if GLINT_PYTHON_TEACH
+#include "glint/teach/lobe.hpp"
+#endif
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -31,6 +36,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace py = pybind11;
@@ -336,6 +342,55 @@ PyImage render_with(glint::Renderer* renderer, const PyScene& s, const PyOptions
       cancel, [&] { return PyImage(renderer ? renderer->render(s.scene, r) : glint::render(s.scene, r)); });
 }
 
+// The probe of glint.probe: the scene as the render with `o` draws it (its
+// size, model, shading, color and samples those of the image), rendered,
+// then probed at pixel (x, y), as the explorer's page probes its canvas.
+std::string probe_with(const PyScene& s, int x, int y, const PyOptions& o) {
+  std::atomic<bool> cancel{false};
+  glint::RenderOptions r = render_options(o);
+  r.cancel = &cancel;
+  return run_interruptible(cancel, [&] {
+    glint::Scene scene = s.scene;
+    const glint::RenderSize size = glint::render_size(scene, r);
+    scene.width = size.width, scene.height = size.height;
+    scene.model = r.model.value_or(scene.model);
+    scene.shading = r.shading.value_or(scene.shading);
+    scene.color = r.color.value_or(scene.color);
+    scene.samples = r.samples.value_or(scene.samples);
+    r.width.reset(), r.height.reset(), r.model.reset(), r.shading.reset(), r.color.reset(), r.samples.reset();
+    const glint::Image image = glint::render(scene, r);
+    return glint::probe(scene, image, x, y).dump();
+  });
+}
+
+#if GLINT_PYTHON_TEACH
+// The lobes of a BRDF plot, each (model, k_d, k_s, n_s, theta_in), checked
+// as `glint brdf` checks its flags.
+std::vector<glint::Lobe> lobes_of(const std::vector<std::tuple<std::string, float, float, float, float>>& tuples) {
+  if (tuples.empty()) throw glint::InputError("", "brdf_plot: no lobes to plot");
+  if (tuples.size() > 16)
+    throw glint::InputError("", "brdf_plot: " + std::to_string(tuples.size()) + " lobes; at most 16 in one plot");
+  std::vector<glint::Lobe> lobes;
+  for (const auto& [name, kd, ks, ns, theta_in] : tuples) {
+    const auto model = glint::illumination_model_from_string(name);
+    if (!model || (*model != glint::IlluminationModel::phong && *model != glint::IlluminationModel::blinn_phong &&
+                   *model != glint::IlluminationModel::lambert))
+      throw glint::InputError("", "model: '" + name + "' has no lobe to plot (use blinn-phong, phong or lambert)");
+    for (const auto& [what, v, hi, range] : {std::tuple{"kd", kd, 1e6f, "[0, 1e6)"},
+                                             {"ks", ks, 1e6f, "[0, 1e6)"},
+                                             {"ns", ns, 1e6f, "[0, 1e6)"},
+                                             {"theta_in", theta_in, 90.0f, "[0, 90)"}})
+      if (!(v >= 0.0f && v < hi)) {
+        char text[80];
+        std::snprintf(text, sizeof text, "%s: %g is out of range %s", what, static_cast<double>(v), range);
+        throw glint::InputError("", text);
+      }
+    lobes.push_back({*model, kd, ks, ns, theta_in});
+  }
+  return lobes;
+}
+#endif
+
 // A batch's items, planned in the client; their results come back as dicts.
 struct PyPlan {
   glint::batch::Manifest manifest;
@@ -575,6 +630,41 @@ PYBIND11_MODULE(_glint, m) {
       },
       py::arg("model"), py::arg("kd"), py::arg("ks"), py::arg("ns"), py::arg("normal"), py::arg("w_in"),
       py::arg("w_out"));
+
+  m.def("probe", &probe_with, py::arg("scene"), py::arg("x"), py::arg("y"), py::arg("options"));
+
+#if GLINT_PYTHON_TEACH
+  m.def(
+      "write_lobe_plot",
+      [](const std::vector<std::tuple<std::string, float, float, float, float>>& tuples,
+         const std::filesystem::path& path, int width, int height) {
+        const std::vector<glint::Lobe> lobes = lobes_of(tuples);
+        for (const auto& [name, value] : {std::pair{"width", width}, std::pair{"height", height}})
+          if (value < 1 || value > 16384)
+            throw glint::InputError("", std::string(name) + " must be in [1, 16384], found " + std::to_string(value));
+        py::gil_scoped_release release;
+        glint::write_lobe_plot(lobes, path, width, height);
+      },
+      py::arg("lobes"), py::arg("path"), py::arg("width"), py::arg("height"));
+#endif
+
+  m.def(
+      "read_png",
+      [](const std::filesystem::path& path) {
+        glint::Image image;
+        {
+          py::gil_scoped_release release;
+          image = glint::read_png(path);
+        }
+        return PyImage(image);
+      },
+      py::arg("path"));
+
+  // Where glint.gallery() finds the lecture's examples: beside the installed
+  // package (the path from it), or in the source tree of this build.
+  m.attr("_examples_from_package") = GLINT_EXAMPLES_FROM_PYTHON;
+  m.attr("_source_examples") = GLINT_SOURCE_EXAMPLES;
+  m.attr("_build_package") = GLINT_BUILD_PACKAGE;
 
   py::class_<PyPlan, std::shared_ptr<PyPlan>>(m, "Plan")
       .def_property_readonly("items",

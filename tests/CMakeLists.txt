@@ -68,17 +68,18 @@ endif()
 if(GLINT_PYTHON AND GLINT_CLI)
   # pytest, one CTest test per file, against the module in the build tree.
   set(python_env PYTHONPATH=${CMAKE_BINARY_DIR}/python GLINT_BINARY=$<TARGET_FILE:glint_cli> PYTHONDONTWRITEBYTECODE=1)
-  foreach(name render errors batch)
+  foreach(name render errors batch probe lecture)
     add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     set_tests_properties(python.${name} PROPERTIES LABELS python ENVIRONMENT "${python_env}" TIMEOUT 600)
   endforeach()
-  # The lecture's notebook, executed from top to bottom so that it cannot rot.
-  # (tests/python/notebook_executor.py: nbconvert's executor, tolerant of Debian 12's ipywidgets 6.)
-  add_test(NAME python.notebook COMMAND ${Python3_EXECUTABLE} -Xfrozen_modules=off -m nbconvert --to notebook --execute
-    "--Exporter.default_preprocessors=['notebook_executor.Executor']" --ExecutePreprocessor.timeout=300
-    --output-dir ${CMAKE_BINARY_DIR}/notebooks ${PROJECT_SOURCE_DIR}/examples/notebooks/lecture.ipynb
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/notebooks)
+  # The lecture's notebook, executed from top to bottom so that it cannot rot:
+  # plain nbconvert, from outside the notebook's folder (python.lecture runs it
+  # from stdin too, where the kernel knows no notebook path).
+  add_test(NAME python.notebook COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute
+    --ExecutePreprocessor.timeout=300 --output-dir ${CMAKE_BINARY_DIR}/notebooks
+    ${PROJECT_SOURCE_DIR}/examples/notebooks/lecture.ipynb
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(python.notebook PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PYDEVD_DISABLE_FILE_VALIDATION=1")
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()

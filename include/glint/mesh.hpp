@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,8 @@ struct MeshRun {
   std::optional<Material> material;  // from the MTL libraries, when one defines it
 };
 
+struct Profile;
+
 // An indexed triangle mesh in object space; normals are per vertex, unit length.
 struct Mesh {
   std::vector<Vec3> positions;         // object-space vertex positions
@@ -35,6 +38,8 @@ struct Mesh {
   // Two or more runs of faces with their own materials, in file order, from
   // triangle 0 and vertex 0 on; empty: one material for the whole mesh.
   std::vector<MeshRun> runs;
+  // A surface of revolution's profile (make_revolve), for the probe; else null.
+  std::shared_ptr<const Profile> profile;
 
   std::size_t triangle_count() const noexcept { return indices.size() / 3; }
 };
@@ -122,5 +127,16 @@ struct Profile {
 // N is along (z' cos theta, z' sin theta, -r'), oriented outward, and along the
 // axis where r = 0. Throws std::invalid_argument for a profile that is too short.
 Mesh make_revolve(const Profile& profile, int segments, float angle = 360.0f);
+
+// The point of the profile curve nearest to (r, z): its parameter t (the
+// piece or segment index plus the position along it, in [0, 1]), the curve's
+// point (r(t), z(t)) and derivative (r'(t), z'(t)) there, and the sign that
+// make_revolve gives (z', -r') to point outward (+1 or -1).
+struct ProfilePoint {
+  float t = 0;
+  glm::vec2 point{0.0f}, derivative{0.0f};
+  float orientation = 1;
+};
+ProfilePoint profile_point(const Profile& profile, glm::vec2 rz);
 
 }  // namespace glint

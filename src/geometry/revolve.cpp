@@ -7,7 +7,10 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -98,26 +101,83 @@ std::vector<ProfileSample> sample(const Profile& profile) {
   return out;
 }
 
+// The sign make_revolve gives the profile's normals: +1 where the profile,
+// closed along the axis, runs counter-clockwise in the (r, z) plane.
+float orientation(const std::vector<ProfileSample>& samples) {
+  double area = 0.0;
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i)
+    area += double(samples[i].point.x) * samples[i + 1].point.y - double(samples[i + 1].point.x) * samples[i].point.y;
+  area += double(samples.back().point.x) * samples.back().point.y -
+          double(samples.front().point.x) * samples.front().point.y;
+  return area < 0.0 ? -1.0f : 1.0f;
+}
+
 }  // namespace
+
+ProfilePoint profile_point(const Profile& profile, Vec2 rz) {
+  const auto& c = profile.points;
+  ProfilePoint best;
+  float best_d = std::numeric_limits<float>::infinity();
+  best.orientation = orientation(sample(profile));
+  const auto consider = [&](float t, Vec2 p, Vec2 d) {
+    const float dist = glm::length(p - rz);
+    if (dist < best_d) best_d = dist, best.t = t, best.point = p, best.derivative = d;
+  };
+  if (profile.curve == Profile::Curve::polyline) {
+    for (std::size_t i = 0; i + 1 < c.size(); ++i) {
+      const Vec2 d = c[i + 1] - c[i];
+      const float len2 = glm::dot(d, d);
+      const float u = len2 > 0.0f ? std::clamp(glm::dot(rz - c[i], d) / len2, 0.0f, 1.0f) : 0.0f;
+      consider(float(i) + u, c[i] + u * d, d);
+    }
+    return best;
+  }
+  const bool is_bezier = profile.curve == Profile::Curve::bezier;
+  const std::size_t pieces = is_bezier ? (c.size() - 1) / 3 : c.size() - 3;
+  const auto eval = is_bezier ? bezier : bspline;
+  for (std::size_t k = 0; k < pieces; ++k) {
+    const Vec2* cp = is_bezier ? &c[3 * k] : &c[k];
+    // Sampled, then narrowed around the nearest sample.
+    constexpr int steps = 64;
+    float at = 0, at_d = std::numeric_limits<float>::infinity();
+    for (int s = 0; s <= steps; ++s) {
+      Vec2 p, d;
+      eval(cp, float(s) / steps, p, d);
+      if (const float dist = glm::length(p - rz); dist < at_d) at_d = dist, at = float(s) / steps;
+    }
+    float lo = std::max(0.0f, at - 1.0f / steps), hi = std::min(1.0f, at + 1.0f / steps);
+    for (int i = 0; i < 40; ++i) {
+      const float a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+      Vec2 pa, pb, d;
+      eval(cp, a, pa, d);
+      eval(cp, b, pb, d);
+      if (glm::length(pa - rz) < glm::length(pb - rz))
+        hi = b;
+      else
+        lo = a;
+    }
+    Vec2 p, d;
+    const float u = 0.5f * (lo + hi);
+    eval(cp, u, p, d);
+    consider(float(k) + u, p, d);
+  }
+  return best;
+}
 
 Mesh make_revolve(const Profile& profile, int segments, float angle) {
   if (segments < 1) throw std::invalid_argument("a surface of revolution needs at least 1 segment");
   std::vector<ProfileSample> samples = sample(profile);
   // Outward: with the profile and the axis closing it counter-clockwise in
   // the (r, z) plane, (z', -r') points away from the axis side. Otherwise flip.
-  // The signed area of the profile closed along the axis: (0, z_last) then (0, z_first).
-  double area = 0.0;
-  for (std::size_t i = 0; i + 1 < samples.size(); ++i)
-    area += double(samples[i].point.x) * samples[i + 1].point.y - double(samples[i + 1].point.x) * samples[i].point.y;
-  area += double(samples.back().point.x) * samples.back().point.y -
-          double(samples.front().point.x) * samples.front().point.y;
-  const bool flip = area < 0.0;
+  // (The signed area of the profile closed along the axis: (0, z_last) then (0, z_first).)
+  const bool flip = orientation(samples) < 0.0f;
   for (ProfileSample& s : samples) {
     if (flip) s.normal = -s.normal;
     if (s.point.x == 0.0f) s.normal = Vec2(0.0f, s.normal.y >= 0.0f ? 1.0f : -1.0f);  // a pole: along the axis
   }
 
   Mesh mesh;
+  mesh.profile = std::make_shared<const Profile>(profile);
   const float sweep = glm::radians(angle);
   const int columns = segments;
   for (const ProfileSample& s : samples)

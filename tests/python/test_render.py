@@ -282,5 +282,15 @@ def test_public_names_have_docstrings_and_stubs():
     stubs = ast.parse((ROOT / "python" / "glint" / "_glint.pyi").read_text())
     stubbed = {n.name for n in stubs.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
     compiled = {n for n in dir(core) if not n.startswith("_")}
+    if not hasattr(core, "write_lobe_plot"):
+        stubbed.discard("write_lobe_plot")  # built without glint::teach
     assert stubbed == compiled, f"stubs without a binding: {stubbed - compiled}; bindings without a stub: " \
                                 f"{compiled - stubbed}"
+
+
+def test_namespace_holds_only_glint_names():
+    public = {n for n in dir(glint) if not n.startswith("_")}
+    assert public == set(glint.__all__), f"not in glint.__all__: {sorted(public - set(glint.__all__))}; " \
+                                         f"in __all__ but missing: {sorted(set(glint.__all__) - public)}"
+    for helper in ("Any", "Mapping", "json", "os", "annotations", "np"):
+        assert not hasattr(glint, helper), f"glint.{helper} is an imported helper, not glint's"
