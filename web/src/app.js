@@ -49,6 +49,7 @@
     split: 0.5,
     difference: false,
     amplify: 0,
+    zoom: 'fit',
   };
   const brdf = { object: 0, thetaIn: 45, fromProbe: false, cosine: false };
   let lastProbe = null;
@@ -99,6 +100,7 @@
     waiters = [];
     rendering = call('render', views()).then((r) => {
       draw(r);
+      drawMarker();
       // The split view keeps its two renders to move the divider over; other
       // frames hand their buffers back to the worker.
       if (lastFrame && lastFrame !== r && !view.compare) recycle(lastFrame);
@@ -143,16 +145,39 @@
     else requestFrame().catch(() => {});
   }
 
+  // The view's zoom: the canvas shown at a multiple of its pixels (or fitted
+  // to the page's width), for figures and a class's projector.
+  function applyZoom() {
+    const z = view.zoom === 'fit' ? null : Number(view.zoom);
+    canvas.style.width = z ? `${Math.round(canvas.width * z)}px` : '';
+    canvas.style.maxWidth = z ? 'none' : '';
+  }
+
   function imageData(i) {
     return new ImageData(new Uint8ClampedArray(i.pixels), i.width, i.height);
   }
 
+  // The sheet's layout: three by two cells, each the render's own size (its
+  // aspect kept, pixel for pixel, as glint terms' sheet has them), a strip
+  // for two lines of label under each.
+  const sheetLabelH = 40;
+  function sheetLayout(w, h) {
+    const cells = [];
+    for (let k = 0; k < 6; ++k) cells.push({ x: (k % 3) * w, y: Math.floor(k / 3) * (h + sheetLabelH), width: w, height: h });
+    return { width: 3 * w, height: 2 * (h + sheetLabelH), cells };
+  }
+  let shownLayout = null;  // the sheet's layout as last drawn, or null
+
   function draw(r) {
     const first = r.images[0];
-    if (canvas.width !== first.width || canvas.height !== first.height) {
-      canvas.width = first.width;
-      canvas.height = first.height;
+    const sheet = !view.compare && r.images.length > 1;
+    const size = sheet ? sheetLayout(first.width, first.height) : first;
+    if (canvas.width !== size.width || canvas.height !== size.height) {
+      canvas.width = size.width;
+      canvas.height = size.height;
     }
+    shownLayout = sheet ? size : null;
+    applyZoom();
     el('legend').textContent = '';
     if (view.compare) {
       const a = view.difference ? r.diff.image : r.images[0];
@@ -174,25 +199,22 @@
       context.putImageData(imageData(first), 0, 0);
       return;
     }
-    // The sheet: the five terms and their render, three by two, labelled.
-    const w = first.width, h = first.height;
+    // The sheet: the five terms and their render, three by two, labelled
+    // under each in two lines (the name, then the formula), never squeezed:
+    // a line too long for its cell is set in smaller type.
     context.fillStyle = '#111';
-    context.fillRect(0, 0, w, h);
-    const pw = Math.floor(w / 3), ph = Math.floor(h / 2);
-    const scratch = document.createElement('canvas');
-    scratch.width = w;
-    scratch.height = h;
-    const sc = scratch.getContext('2d');
-    const labels = terms.slice(1).map((t) => `${t[1]}: ${t[2]}`).concat(['the render: I, clamped']);
+    context.fillRect(0, 0, size.width, size.height);
+    const labels = terms.slice(1).map((t) => [t[1], t[2]]).concat([['the render', 'I, clamped']]);
     r.images.forEach((img, k) => {
-      sc.putImageData(imageData(img), 0, 0);
-      const x = (k % 3) * pw, y = Math.floor(k / 3) * ph;
-      context.drawImage(scratch, 0, 0, w, h, x, y, pw, ph);
-      context.fillStyle = 'rgba(0,0,0,0.6)';
-      context.fillRect(x, y + ph - 18, pw, 18);
-      context.fillStyle = '#fff';
-      context.font = '12px sans-serif';
-      context.fillText(labels[k], x + 4, y + ph - 5, pw - 8);
+      const cell = size.cells[k];
+      context.putImageData(imageData(img), cell.x, cell.y);
+      context.fillStyle = '#eee';
+      labels[k].forEach((line, n) => {
+        let px = 14;
+        context.font = `${px}px sans-serif`;
+        while (px > 7 && context.measureText(line).width > cell.width - 8) context.font = `${--px}px sans-serif`;
+        context.fillText(line, cell.x + 4, cell.y + cell.height + 16 + 18 * n);
+      });
     });
   }
 
@@ -262,6 +284,35 @@
 
   const round = (v) => Math.round(v * 1e6) / 1e6;
   const rgb = (c) => [c[0], c[1], c[2]];
+  // A color as the panel's numbers field shows it: "0.25, 0.25, 0.25", any
+  // real values (2 is 2); and back, or null for text that is not three numbers.
+  const colorText = (c) => c.slice(0, 3).map((v) => String(round(v))).join(', ');
+  const parseColor = (text) => {
+    const v = text.split(/[\s,]+/).filter(Boolean).map(Number);
+    return v.length === 3 && v.every(Number.isFinite) ? v : null;
+  };
+  const clamp01 = (c) => c.map((v) => Math.min(1, Math.max(0, v)));
+  // Each color key of `b` gets its picker's copy (clamped to [0, 1], which
+  // is all a picker can show) and its numbers.
+  function colorViews(b, keys) {
+    for (const k of keys) {
+      b[`${k}Picker`] = clamp01(b[k]);
+      b[`${k}Text`] = colorText(b[k]);
+    }
+  }
+  // A color's two controls: the picker, and its numbers, editable.
+  function addColor(folder, b, key, name, apply) {
+    folder.addColor(b, `${key}Picker`).name(name).onChange((x) => apply(x.map(round)));
+    folder.add(b, `${key}Text`).name(`${name} (numbers)`).onFinishChange((text) => {
+      const v = parseColor(text);
+      if (!v) {
+        showError(`${name}: '${text}' is not three numbers, such as 0.25, 0.25, 0.25`);
+        refresh();
+        return;
+      }
+      apply(v);
+    });
+  }
 
   function fill() {
     const v = state.values;
@@ -272,7 +323,9 @@
     bound.scene.shading = v.shading;
     bound.scene.color = v.color;
     bound.scene.background = rgb(v.background);
+    colorViews(bound.scene, ['background']);
     Object.assign(bound.lightModel, v.lightModel, { ambient: rgb(v.lightModel.ambient) });
+    colorViews(bound.lightModel, ['ambient']);
     Object.assign(bound.camera, {
       fovy: v.camera.fovy,
       orthographic: Boolean(v.camera.orthographic),
@@ -289,8 +342,9 @@
         ambient: rgb(l.ambient), diffuse: rgb(l.diffuse), specular: rgb(l.specular),
         constant: l.attenuation[0], linear: l.attenuation[1], quadratic: l.attenuation[2],
         sx: l.spotDirection[0], sy: l.spotDirection[1], sz: l.spotDirection[2],
-        cutoff: l.spotCutoff, exponent: l.spotExponent,
+        cutoff: l.spotCutoff, exponent: l.spotExponent, intensity: l.intensity,
       });
+      colorViews(b, ['ambient', 'diffuse', 'specular']);
     });
     v.objects.forEach((o, i) => {
       const b = bound.materials[i];
@@ -300,6 +354,7 @@
         emission: rgb(m.emission), ambient: rgb(m.ambient), diffuse: rgb(m.diffuse),
         specular: rgb(m.specular), shininess: m.shininess,
       });
+      colorViews(b, ['emission', 'ambient', 'diffuse', 'specular']);
     });
   }
 
@@ -310,28 +365,19 @@
     lobeDirty = true;  // drawn after the next frame, which goes first
   }
 
-  // The JSON path that edits object i's material: its named material in
-  // `materials` when it names one, else the object's own (inline) material.
-  function materialPath(i) {
+  // A change to object i's material is that object's alone: a preset or a
+  // named material becomes its base (as -D objects[i].material.KEY does);
+  // a model's MTL material is written out whole with the key changed.
+  function setMaterialKey(i, key, value) {
     const doc = JSON.parse(state.scene);
     const m = doc.objects && doc.objects[i] && doc.objects[i].material;
-    if (typeof m === 'string' && !m.startsWith('preset:')) return `materials.${m}`;
-    return `objects[${i}].material`;
-  }
-  function setMaterialKey(i, key, value) {
-    const path = materialPath(i);
-    if (path.startsWith('materials.')) {
-      change(`${path}.${key}`, value);
-      return;
-    }
-    // An inline material written whole from the values shown: a preset or the
-    // MTL's material becomes an explicit one with this key changed.
-    const m = { ...state.values.objects[i].material, [key]: value };
-    change(path, m);
+    if (m === undefined) change(`objects[${i}].material`, { ...state.values.objects[i].material, [key]: value });
+    else change(`objects[${i}].material.${key}`, value);
   }
 
   function rebuild() {
     updateLink();
+    lastProbe = null;  // a new panel: its scene's marker goes with the old one
     if (gui) gui.destroy();
     gui = new GUI({ container: el('panel'), title: 'glint', width: 320 });
     const v = state.values;
@@ -352,11 +398,13 @@
     sceneFolder.add(bound.scene, 'shading', ['flat', 'gouraud', 'phong', 'normals']).onChange((x) => change('shading', x));
     sceneFolder.add(bound.scene, 'color', ['rgb', 'spectral']).name('color (per channel or wavelength)')
       .onChange((x) => change('color', x));
-    sceneFolder.addColor(bound.scene, 'background').onChange((x) => change('background', x.map(round)));
+    addColor(sceneFolder, bound.scene, 'background', 'background', (x) => change('background', x));
 
     const viewFolder = gui.addFolder('View');
     viewFolder.add(view, 'show', Object.fromEntries(terms.map((t) => [t[1], t[0]]).concat([['the six-panel sheet', 'sheet']])))
       .name('terms').onChange(() => requestFrame().catch(() => {}));
+    viewFolder.add(view, 'zoom', ['fit', '0.5', '1', '2', '3', '4']).name('zoom (fit: the page\'s width)')
+      .onChange(() => { applyZoom(); drawMarker(); });
     const cmp = viewFolder.addFolder('Compare');
     cmp.add(view, 'compare').name('split view').onChange(() => requestFrame().catch(() => {}));
     cmp.add(view, 'key').name('key (JSON path)').onFinishChange(() => requestFrame().catch(() => {}));
@@ -368,7 +416,7 @@
     cmp.close();
 
     const lm = gui.addFolder('Light model');
-    lm.addColor(bound.lightModel, 'ambient').name('global ambient I_La').onChange((x) => change('lightModel.ambient', x.map(round)));
+    addColor(lm, bound.lightModel, 'ambient', 'global ambient I_La', (x) => change('lightModel.ambient', x));
     lm.add(bound.lightModel, 'localViewer').name('local viewer').onChange((x) => change('lightModel.localViewer', x));
     lm.add(bound.lightModel, 'twoSided').name('two-sided').onChange((x) => change('lightModel.twoSided', x));
     lm.add(bound.lightModel, 'separateSpecular').name('separate specular').onChange((x) => change('lightModel.separateSpecular', x));
@@ -400,19 +448,19 @@
       const position = () => change(`${p}.position`, [b.x, b.y, b.z, b.w]);
       for (const k of ['x', 'y', 'z']) f.add(b, k, -20, 20, 0.01).name(`position ${k}`).onChange(position);
       f.add(b, 'w', [0, 1]).name('w (0: directional)').onChange((x) => { b.w = Number(x); position(); });
-      for (const k of ['ambient', 'diffuse', 'specular']) {
-        f.addColor(b, k).name(`${k} I_L${k[0]}`).onChange((x) => change(`${p}.${k}`, x.map(round)));
-      }
+      f.add(b, 'intensity', 0, 10, 0.01).name('intensity I_L (× its colors)')
+        .onChange((x) => change(`${p}.intensity`, x));
+      for (const k of ['ambient', 'diffuse', 'specular']) addColor(f, b, k, `${k} I_L${k[0]}`, (x) => change(`${p}.${k}`, x));
       const att = () => change(`${p}.attenuation`, [b.constant, b.linear, b.quadratic]);
       f.add(b, 'constant', 0, 4, 0.001).name('attenuation a').onChange(att);
       f.add(b, 'linear', 0, 4, 0.001).name('attenuation b').onChange(att);
       f.add(b, 'quadratic', 0, 4, 0.001).name('attenuation c').onChange(att);
       const dir = () => change(`${p}.spotDirection`, [b.sx, b.sy, b.sz]);
       for (const k of ['sx', 'sy', 'sz']) f.add(b, k, -10, 10, 0.01).name(`spot direction ${k[1]}`).onChange(dir);
-      f.add(b, 'cutoff', 0, 180, 0.5).name('spot cutoff ° (180: none)').onChange((x) => {
-        const c = x > 90 ? 180 : x;
-        change(`${p}.spotCutoff`, c);
-      });
+      // Kept as given: a cutoff OpenGL refuses (not in [0, 90] nor 180) is
+      // refused with the CLI's message and the control put back.
+      f.add(b, 'cutoff', 0, 180, 0.5).name('spot cutoff ° (0-90, or 180: none)')
+        .onFinishChange((x) => change(`${p}.spotCutoff`, x));
       f.add(b, 'exponent', 0, 128, 0.1).name('spot exponent').onChange((x) => change(`${p}.spotExponent`, x));
       f.add({ remove: () => removeLight(i) }, 'remove').name('remove this light');
       f.close();
@@ -429,7 +477,7 @@
       });
       for (const k of ['emission', 'ambient', 'diffuse', 'specular']) {
         const letter = { emission: 'e', ambient: 'a', diffuse: 'd', specular: 's' }[k];
-        f.addColor(b, k).name(`${k} k_${letter}`).onChange((x) => setMaterialKey(i, k, x.map(round)));
+        addColor(f, b, k, `${k} k_${letter}`, (x) => setMaterialKey(i, k, x));
       }
       f.add(b, 'shininess', 0, 256, 0.1).name('shininess n_s').onChange((x) => setMaterialKey(i, 'shininess', x));
       if (i > 0) f.close();
@@ -443,7 +491,7 @@
     brdfFolder.add(brdf, 'cosine').name('× N·L').onChange(drawLobe);
 
     const probeFolder = gui.addFolder('Probe');
-    const at = { x: 0, y: 0 };
+    const at = probeAt.fields;
     probeFolder.add(at, 'x', 0, 4096, 1).onFinishChange(() => probeAt(at.x, at.y));
     probeFolder.add(at, 'y', 0, 4096, 1).onFinishChange(() => probeAt(at.x, at.y));
     probeFolder.add({ go: () => probeAt(at.x, at.y) }, 'go').name('probe (or click the view)');
@@ -480,30 +528,53 @@
   const fmt = (x) => (x === null || x === undefined ? '–' : typeof x === 'number' ? (Math.abs(x) < 1e-4 && x !== 0 ? x.toExponential(2) : x.toFixed(4)) : String(x));
   const vec = (v) => (v ? `(${v.map(fmt).join(', ')})` : '–');
 
+  const esc = (t) => String(t).replace(/&/g, '&amp;').replace(/</g, '&lt;');
+  const row = (name, value) => `<tr><th>${name}</th><td>${value}</td></tr>`;
+  const worked = (text) => `<p class="worked">${esc(text)}</p>`;
+
+  // One point's variables, every vector named with its frame (eye space), and
+  // each term worked out with its numbers.
   function pointTable(p, title) {
-    let html = `<h3>${title}</h3><table><tr><th>P (eye)</th><td>${vec(p.P)}</td></tr>` +
-      `<tr><th>N</th><td>${vec(p.N)}</td></tr><tr><th>V</th><td>${vec(p.V)}</td></tr></table>`;
+    let html = `<section><h3>${title}</h3><table>${row('P (eye)', vec(p.P))}${row('N (eye)', vec(p.N))}` +
+      `${row('V (eye)', vec(p.V))}</table>`;
+    const m = p.material;
+    if (m) {
+      html += `<h4>material</h4><table>${row('k_e', vec(m.emission))}${row('k_a', vec(m.ambient))}` +
+        `${row('k_d', vec(m.diffuse))}${row('k_s', vec(m.specular))}${row('n_s', fmt(m.shininess))}` +
+        `${row('I_La (global)', vec(p.globalAmbientLight))}</table>`;
+    }
+    html += '</section>';
     p.lights.forEach((l, j) => {
-      const spec = l.H ? `<tr><th>H</th><td>${vec(l.H)}</td></tr><tr><th>N·H</th><td>${fmt(l.NdotH)}</td></tr>`
-        : `<tr><th>R</th><td>${vec(l.R)}</td></tr><tr><th>R·V</th><td>${fmt(l.RdotV)}</td></tr>`;
-      html += `<h4>light ${j}</h4><table><tr><th>L</th><td>${vec(l.L)}</td></tr>` +
-        `<tr><th>N·L</th><td>${fmt(l.NdotL)}</td></tr><tr><th>B</th><td>${fmt(l.B)}</td></tr>${spec}` +
-        `<tr><th>f_s</th><td>${fmt(l.fs)}</td></tr><tr><th>attenuation</th><td>${fmt(l.attenuation)}</td></tr>` +
-        `<tr><th>spot</th><td>${fmt(l.spot)}</td></tr><tr><th>ambient</th><td>${vec(l.ambient)}</td></tr>` +
-        `<tr><th>diffuse</th><td>${vec(l.diffuse)}</td></tr><tr><th>specular</th><td>${vec(l.specular)}</td></tr></table>`;
+      const spec = l.H ? row('H (eye)', vec(l.H)) + row('N·H', fmt(l.NdotH)) : row('R (eye)', vec(l.R)) + row('R·V', fmt(l.RdotV));
+      const li = l.light || {};
+      html += `<section><h4>light ${j}</h4><table>${row('L (eye)', vec(l.L))}${row('N·L', fmt(l.NdotL))}` +
+        `${row('B', fmt(l.B))}${spec}${row('f_s', fmt(l.fs))}` +
+        `${row('distance r', l.distance === null ? '– (directional)' : fmt(l.distance))}` +
+        `${row('spot angle', l.spotAngle === null ? '– (no spotlight)' : `${fmt(l.spotAngle)}° (cutoff ${fmt(li.spotCutoff)}°)`)}` +
+        `${row('attenuation', fmt(l.attenuation))}${row('spot', fmt(l.spot))}` +
+        `${row('I_La', vec(li.ambient))}${row('I_Ld', vec(li.diffuse))}${row('I_Ls', vec(li.specular))}</table>`;
+      if (l.worked) {
+        html += [l.worked.attenuation, l.worked.spot, l.worked.fs, l.worked.ambient.text, l.worked.diffuse.text,
+          l.worked.specular.text].map(worked).join('');
+      }
+      html += '</section>';
     });
-    html += '<h4>terms</h4><table>' +
-      `<tr><th>emission k_e</th><td>${vec(p.emission)}</td></tr>` +
-      `<tr><th>global ambient k_a I_La</th><td>${vec(p.globalAmbient)}</td></tr>` +
-      `<tr><th>lights' ambient</th><td>${vec(p.lightsAmbient)}</td></tr>` +
-      `<tr><th>diffuse</th><td>${vec(p.diffuse)}</td></tr><tr><th>specular</th><td>${vec(p.specular)}</td></tr>` +
-      `<tr><th>sum</th><td>${vec(p.sum)}</td></tr><tr><th>clamped</th><td>${vec(p.color)}</td></tr></table>`;
-    return html;
+    html += '<section><h4>terms</h4><table>' +
+      `${row('emission k_e', vec(p.emission))}${row('global ambient k_a I_La', vec(p.globalAmbient))}` +
+      `${row('lights\' ambient', vec(p.lightsAmbient))}${row('diffuse', vec(p.diffuse))}` +
+      `${row('specular', vec(p.specular))}${row('sum', vec(p.sum))}${row('clamped', vec(p.color))}</table>`;
+    if (p.worked) html += [p.worked.sum, p.worked.clamp, p.worked.byte].map(worked).join('');
+    return `${html}</section>`;
   }
 
   async function probe(x, y) {
-    const p = await call('probe', { x: Math.floor(x), y: Math.floor(y) });
+    const px = Math.floor(x), py = Math.floor(y);
+    probeAt.fields.x = px;
+    probeAt.fields.y = py;
+    if (gui) for (const c of gui.controllersRecursive()) if (c.object === probeAt.fields) c.updateDisplay();
+    const p = await call('probe', { x: px, y: py });
     lastProbe = p;
+    drawMarker();
     const box = el('probe');
     if (!p.hit) {
       box.innerHTML = `<p>pixel (${p.x}, ${p.y})${p.pixel ? `: ${p.pixel.join(' ')}` : ''}: no triangle here</p>`;
@@ -512,11 +583,23 @@
     let html = `<p>pixel (${p.x}, ${p.y}): ${p.pixel.join(' ')} drawn; object ${p.object}, triangle ${p.triangle}, ` +
       `${p.front ? 'front' : 'back'} face, ${p.shading} shading, ${p.model}; color ${vec(p.color)} ` +
       `(×255: ${p.color.map((c) => Math.round(c * 255)).join(' ')})</p>`;
+    if (p.shading === 'normals' && p.worked) html += worked(p.worked.normals);
+    html += '<div class="blocks">';
     if (p.point) html += pointTable(p.point, 'at the pixel');
     if (p.face) html += pointTable(p.face, 'at the face\'s centroid (flat)');
+    if (p.vertices) p.vertices.forEach((v, k) => { html += pointTable(v, `vertex ${k}`); });
+    html += '</div>';
     if (p.vertices) {
-      html += `<p>weights ${vec(p.weights)}: the three vertices' clamped colors interpolated</p>`;
-      p.vertices.forEach((v, k) => { html += pointTable(v, `vertex ${k}`); });
+      html += `<p>weights ${vec(p.weights)}: the three vertices' clamped colors interpolated</p>` +
+        worked(p.worked.interpolation) + worked(p.worked.byte);
+    }
+    if (p.revolve) {
+      const r = p.revolve;
+      html += '<section><h4>surface of revolution</h4><table>' +
+        `${row('t', fmt(r.t))}${row('θ', `${fmt(r.theta)}°`)}${row('r(t), z(t)', vec([r.r, r.z]))}` +
+        `${row('r′(t), z′(t)', vec([r.dr, r.dz]))}${row('N from the profile (object)', vec(r.Nobject))}` +
+        `${row('N from the profile (eye)', vec(r.N))}${row('the renderer\'s N (eye)', vec(r.rendererN))}` +
+        `${row('angle between them', `${fmt(r.angleToRenderer)}°`)}</table>${worked(r.worked)}</section>`;
     }
     box.innerHTML = html;
     if (brdf.fromProbe) drawLobe();
@@ -524,6 +607,42 @@
   }
   function probeAt(x, y) {
     probe(x, y).catch((e) => showError(e.message));
+  }
+  probeAt.fields = { x: 0, y: 0 };  // the Probe panel's x and y, which follow each probe
+
+  // The probed pixel marked on an overlay (the canvas's own pixels stay the
+  // render's); in Gouraud shading, its triangle and three vertices too.
+  function drawMarker() {
+    const marker = el('marker');
+    marker.width = canvas.width;
+    marker.height = canvas.height;
+    const g = marker.getContext('2d');
+    g.clearRect(0, 0, marker.width, marker.height);
+    const p = lastProbe;
+    if (!p || view.compare) return;
+    const cell = shownLayout ? shownLayout.cells[5] : { x: 0, y: 0 };  // the sheet: on its render
+    const ox = cell.x, oy = cell.y;
+    const cx = ox + p.x + 0.5, cy = oy + p.y + 0.5;
+    g.lineWidth = 1;
+    g.strokeStyle = '#ff0';
+    g.beginPath();
+    g.moveTo(cx - 9, cy); g.lineTo(cx - 3, cy); g.moveTo(cx + 3, cy); g.lineTo(cx + 9, cy);
+    g.moveTo(cx, cy - 9); g.lineTo(cx, cy - 3); g.moveTo(cx, cy + 3); g.lineTo(cx, cy + 9);
+    g.stroke();
+    g.strokeRect(cx - 1.5, cy - 1.5, 3, 3);
+    if (p.corners) {
+      g.strokeStyle = '#0ff';
+      g.beginPath();
+      p.corners.forEach(([x, y], k) => (k ? g.lineTo(ox + x, oy + y) : g.moveTo(ox + x, oy + y)));
+      g.closePath();
+      g.stroke();
+      g.fillStyle = '#0ff';
+      g.font = '11px sans-serif';
+      p.corners.forEach(([x, y], k) => {
+        g.fillRect(ox + x - 2, oy + y - 2, 4, 4);
+        g.fillText(String(k), ox + x + 4, oy + y - 4);
+      });
+    }
   }
 
   // ---- the BRDF plot ----------------------------------------------------
@@ -541,12 +660,15 @@
     if (token !== lobeToken || !lobe) return;
     const c = el('brdf');
     const g = c.getContext('2d');
+    // Two lines of title on top, the half-disc of the plot under them.
+    const top = 30;
     const w = c.width, h = c.height, cx = w / 2, cy = h - 16;
     g.fillStyle = '#fff';
     g.fillRect(0, 0, w, h);
     const all = lobe.r.concat(lobe.g, lobe.b);
     const max = Math.max(1e-6, ...all);
-    const scale = (Math.min(cx, cy) - 8) / max;
+    const r = Math.min(cx - 8, cy - top - 14);
+    const scale = r / max;
     g.strokeStyle = '#ddd';
     for (let k = 1; k <= 4; ++k) {
       g.beginPath();
@@ -558,9 +680,9 @@
     g.moveTo(0, cy);
     g.lineTo(w, cy);
     g.moveTo(cx, cy);
-    g.lineTo(cx, 8);
+    g.lineTo(cx, cy - r);
     g.stroke();
-    const a = thetaIn * Math.PI / 180, r = Math.min(cx, cy) - 8;
+    const a = thetaIn * Math.PI / 180;
     g.strokeStyle = '#e0a000';
     g.beginPath();
     g.moveTo(cx, cy);
@@ -586,11 +708,26 @@
     }
     g.fillStyle = '#333';
     g.font = '11px sans-serif';
-    g.fillText(`f_r${brdf.cosine ? ' · N·L' : ''}, θ_in ${thetaIn.toFixed(1)}°, ${state.values.model}; ` +
-      `largest ${max.toPrecision(4)} (ring ${(max / 4).toPrecision(3)})`, 6, 12);
-    g.fillText('w_in', Math.max(2, cx - Math.sin(a) * r - 30), Math.max(24, cy - Math.cos(a) * r));
-    g.fillText('N', cx + 4, 18);
+    // Each label where it covers none before it (their boxes: glint.lobeLabels()).
+    lobeLabels = [];
+    const label = (text, x, y) => {
+      const m = g.measureText(text);
+      let box;
+      for (let k = 0; k < 12; ++k) {
+        const yy = y + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * 12;
+        box = { text, x0: x - m.actualBoundingBoxLeft, x1: x + m.actualBoundingBoxRight,
+          y0: yy - m.actualBoundingBoxAscent, y1: yy + m.actualBoundingBoxDescent };
+        if (!lobeLabels.some((b) => box.x0 < b.x1 && b.x0 < box.x1 && box.y0 < b.y1 && b.y0 < box.y1)) break;
+      }
+      g.fillText(text, x, box.y0 + m.actualBoundingBoxAscent);
+      lobeLabels.push(box);
+    };
+    label(`f_r${brdf.cosine ? ' · N·L' : ''}, θ_in ${thetaIn.toFixed(1)}°, ${state.values.model}`, 6, 12);
+    label(`largest ${max.toPrecision(4)} (ring ${(max / 4).toPrecision(3)})`, 6, 25);
+    label('N', cx + 4, cy - r + 8);
+    label('ω_in', Math.max(2, cx - Math.sin(a) * r - 30), Math.max(top + 12, cy - Math.cos(a) * r));
   }
+  let lobeLabels = [];
 
   // ---- the camera: orbit, pan, zoom with mouse and touch ----------------
   const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -679,7 +816,14 @@
     pointers.delete(e.pointerId);
     if (p && !dragged && pointers.size === 0) {
       const rect = canvas.getBoundingClientRect();
-      probeAt((e.clientX - rect.left) * canvas.width / rect.width, (e.clientY - rect.top) * canvas.height / rect.height);
+      let x = (e.clientX - rect.left) * canvas.width / rect.width, y = (e.clientY - rect.top) * canvas.height / rect.height;
+      if (shownLayout) {  // the sheet: the pixel of the cell clicked
+        const cell = shownLayout.cells.find((c) => x >= c.x && x < c.x + c.width && y >= c.y && y < c.y + c.height);
+        if (!cell) return;
+        x -= cell.x;
+        y -= cell.y;
+      }
+      probeAt(x, y);
     }
   };
   canvas.addEventListener('pointerup', release);
@@ -772,6 +916,10 @@
     scene: () => state.scene,
     link: () => { writeLink(); return location.href; },
     probe: (x, y) => probe(x, y),
+    // The sheet's cells on the canvas ({width, height, cells: [{x, y, width, height}]}), or null.
+    sheetLayout: () => shownLayout,
+    // The BRDF plot's labels and their boxes, in the plot's pixels.
+    lobeLabels: () => lobeLabels,
     benchmark: (frames) => call('benchmark', { frames }),
     view,
     get frameMs() { return state.frameMs; },

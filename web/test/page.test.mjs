@@ -87,8 +87,10 @@ test('changes through the controls, then the exported JSON renders the same pixe
   const s = await scene();
   assert.equal(s.shading, 'gouraud');
   assert.equal(s.width, 320);
-  assert.equal(s.materials.metal.shininess, 12);
-  assert.deepEqual(s.materials.plastic.specular.map((c) => Math.round(c * 255)), [0x40, 0xff, 0x80]);
+  // A named material's field changed in the panel is that object's alone, the named one its base.
+  assert.deepEqual(s.objects[1].material, { base: 'metal', shininess: 12 });
+  assert.equal(s.objects[0].material.base, 'plastic');
+  assert.deepEqual(s.objects[0].material.specular.map((c) => Math.round(c * 255)), [0x40, 0xff, 0x80]);
   const canvas = await canvasRgb(page);
   assert.equal(canvas.width, 320);
   assertSamePixels('default, changed in the panel', canvas,
@@ -350,4 +352,111 @@ test('the frame time is shown, and a screenshot for the docs', async () => {
   assert.match(await page.$eval('#frame', (e) => e.textContent), /\d+\.\d ms/);
   const shot = process.env.GLINT_WEB_SCREENSHOT;
   if (shot) await page.screenshot({ path: shot });
+});
+
+test('the six-panel sheet keeps the render\'s aspect, as glint terms\' sheet does', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  const single = await canvasRgb(page);
+  await page.evaluate(() => { window.glint.view.show = 'sheet'; return window.glint.render(); });
+  const layout = await page.evaluate(() => window.glint.sheetLayout());
+  const s = await scene();
+  const w = s.width || 640, h = s.height || 480;
+  assert.equal(layout.cells.length, 6);
+  for (const c of layout.cells) {
+    // Each cell is the term's render pixel for pixel, as in the CLI's sheet: its aspect is the render's.
+    assert.equal(c.width, w);
+    assert.equal(c.height, h);
+  }
+  // The canvas is shown unsqueezed, and its last cell is the render itself.
+  const shown = await page.$eval('#view', (v) => { const r = v.getBoundingClientRect(); return [r.width / r.height, v.width / v.height]; });
+  assert.ok(Math.abs(shown[0] - shown[1]) < 0.01, `the sheet is shown at aspect ${shown[0]}, drawn at ${shown[1]}`);
+  const last = layout.cells[5];
+  const cell = await page.evaluate((c) => Array.from(document.getElementById('view').getContext('2d')
+    .getImageData(c.x, c.y, c.width, c.height).data), last);
+  let differ = 0;
+  for (let i = 0, j = 0; i < cell.length; i += 4, j += 3)
+    if (cell[i] !== single.rgb[j] || cell[i + 1] !== single.rgb[j + 1] || cell[i + 2] !== single.rgb[j + 2]) ++differ;
+  assert.equal(differ, 0, 'the sheet\'s render differs from the render');
+  await page.evaluate(() => { window.glint.view.show = 'sum'; return window.glint.render(); });
+});
+
+test('colors are shown and edited as numbers, above 1 too, and each light has an intensity', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  await page.evaluate(() => window.glint.set('lights[0].diffuse', [2, 2, 2]));
+  const field = await (await control('light 0', 'diffuse I_Ld (numbers)')).$('input');
+  assert.equal(await field.evaluate((i) => i.value), '2, 2, 2');
+  await typeInto(await (await control('light 0', 'specular I_Ls (numbers)')).$('input'), '0.25, 1.5, 0');
+  await page.waitForFunction(() => JSON.stringify(JSON.parse(window.glint.scene()).lights[0].specular) === '[0.25,1.5,0]');
+  await typeInto(await (await control('light 0', 'intensity I_L (× its colors)')).$('input'), '1.5');
+  await page.waitForFunction(() => JSON.parse(window.glint.scene()).lights[0].intensity === 1.5);
+  await typeInto(await (await control('light 0', 'ambient I_La (numbers)')).$('input'), 'bright');
+  assert.match(await page.$eval('#error', (e) => e.textContent), /'bright' is not three numbers/);
+  assert.deepEqual(errors, []);
+});
+
+test('a refused value is not kept: a cutoff of 100 shows the CLI\'s message and the control goes back', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  const before = (await scene()).lights[2].spotCutoff;
+  const input = await (await control('light 2', 'spot cutoff ° (0-90, or 180: none)')).$('input');
+  await typeInto(input, '100');
+  await input.evaluate((i) => i.blur());  // a slider's number is finished when it loses the focus
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  assert.match(await page.$eval('#error', (e) => e.textContent), /must be in \[0, 90\] or exactly 180, found 100 at lights\[2\]\.spotCutoff/);
+  assert.equal((await scene()).lights[2].spotCutoff, before);
+  assert.equal(Number(await input.evaluate((i) => i.value)), before);
+});
+
+test('a preset\'s field is varied for its object alone, with set() and the panel', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  const s0 = await scene();
+  const named = s0.objects[1].material;
+  await page.evaluate(() => window.glint.set('objects[1].material.shininess', 10));
+  const s1 = await scene();
+  assert.deepEqual(s1.objects[1].material, { base: named, shininess: 10 });
+  await page.evaluate(() => window.glint.set('objects[0].material', 'preset:gold'));
+  await typeInto(await (await control('object 0', 'shininess n_s')).$('input'), '12');
+  await page.waitForFunction(() => JSON.stringify(JSON.parse(window.glint.scene()).objects[0].material) ===
+    JSON.stringify({ base: 'preset:gold', shininess: 12 }));
+});
+
+test('the probe works the equation out, marks its pixel and fills its fields', async () => {
+  await page.evaluate(() => { window.glint.view.show = 'sum'; return window.glint.loadGallery('default'); });
+  await page.evaluate(() => window.glint.set('shading', 'phong').then(() => window.glint.render()));
+  const p = await page.evaluate(() => window.glint.probe(560, 250));
+  const text = await page.$eval('#probe', (e) => e.textContent);
+  assert.match(text, /diffuse = k_d · I_Ld · B · \(N·L\) · att · spot = /);
+  assert.match(text, /round\(255 · .*\) = \d+ \d+ \d+/);
+  assert.match(text, /L \(eye\)/);
+  assert.match(text, /distance r/);
+  assert.ok(text.includes(p.worked.byte));
+  assert.equal(Number(await (await (await control('Probe', 'x')).$('input')).evaluate((i) => i.value)), 560);
+  assert.equal(Number(await (await (await control('Probe', 'y')).$('input')).evaluate((i) => i.value)), 250);
+  const marked = await page.evaluate(() => document.getElementById('marker').getContext('2d').getImageData(552, 250, 4, 1).data[3]);
+  assert.ok(marked > 0, 'no marker at the probed pixel');
+  // Gouraud: the triangle and its corners are marked, and the three vertices' blocks sit in the grid.
+  await page.evaluate(() => window.glint.set('shading', 'gouraud').then(() => window.glint.render()));
+  const g = await page.evaluate(() => window.glint.probe(560, 250));
+  assert.equal(g.corners.length, 3);
+  const corner = await page.evaluate(([x, y]) => document.getElementById('marker').getContext('2d')
+    .getImageData(Math.round(x), Math.round(y), 1, 1).data[3], g.corners[0]);
+  assert.ok(corner > 0, 'no marker at the triangle\'s corner');
+  const overflow = await page.$$eval('#probe section', (ss) => ss.some((s) => s.scrollWidth > s.clientWidth + 1));
+  assert.ok(!overflow, 'a probe block spills out of its column');
+  await page.evaluate(() => window.glint.set('shading', 'phong').then(() => window.glint.render()));
+});
+
+test('the BRDF plot\'s labels never overlap', async () => {
+  await page.evaluate(() => window.glint.loadGallery('default'));
+  for (const thetaIn of [0, 30, 60, 89.9]) {
+    const [folder] = [await control('BRDF', 'θ_in °')];
+    await typeInto(await folder.$('input'), String(thetaIn));
+    await page.waitForFunction((t) => window.glint.lobeLabels().some((l) => l.text.includes(`θ_in ${t.toFixed(1)}°`)), {}, thetaIn);
+    const labels = await page.evaluate(() => window.glint.lobeLabels());
+    assert.ok(labels.length >= 4);
+    for (let i = 0; i < labels.length; ++i)
+      for (let j = i + 1; j < labels.length; ++j) {
+        const a = labels[i], b = labels[j];
+        assert.ok(!(a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1), `θ_in ${thetaIn}: '${a.text}' and '${b.text}' overlap`);
+      }
+  }
 });
