@@ -467,7 +467,7 @@ HWY_INLINE bool DrawSamples(const RasterInput& in, const RasterTarget& out, cons
 // Zen 4 and later, where SamePlaces takes a third of the time of the
 // scatter and gather it replaces (Zen 5, measured). Intel's cores are
 // left to the scatter: their vpconflictd on 16 lanes is listed at over 20
-// cycles (not measured here: no Intel machine this session).
+// cycles (the published figure; not measured on Intel).
 HWY_INLINE bool FastConflicts() {
   static const bool fast = [] {
     __builtin_cpu_init();
